@@ -1,0 +1,63 @@
+cmake_minimum_required(VERSION 3.22)
+project(safecell VERSION 0.1.0 LANGUAGES CXX)
+
+# Build type: optimised by default, the controller runs at 1 kHz.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SAFECELL_WERROR "Treat warnings in safecell's own code as errors" ON)
+option(SAFECELL_BUILD_TESTS "Build the test suite" ON)
+option(SAFECELL_BUILD_BENCH "Build the benchmarks" ON)
+
+# ---- Dependencies: Debian packages, found by name, linked as targets ----
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(urdfdom REQUIRED)
+find_package(orocos_kdl REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+# orocos_kdl's Debian config exports variables only; wrap them in a target.
+if(NOT TARGET orocos_kdl::orocos_kdl)
+  find_library(SAFECELL_KDL_LIBRARY NAMES ${orocos_kdl_LIBRARIES} REQUIRED)
+  add_library(orocos_kdl::orocos_kdl UNKNOWN IMPORTED)
+  set_target_properties(orocos_kdl::orocos_kdl PROPERTIES
+    IMPORTED_LOCATION "${SAFECELL_KDL_LIBRARY}"
+    INTERFACE_INCLUDE_DIRECTORIES "${orocos_kdl_INCLUDE_DIRS}")
+  target_link_libraries(orocos_kdl::orocos_kdl INTERFACE Eigen3::Eigen)
+endif()
+
+# ---- Warnings for our own code only (third-party headers are SYSTEM) ----
+add_library(safecell_warnings INTERFACE)
+target_compile_options(safecell_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
+  -Woverloaded-virtual -Wnull-dereference -Wdouble-promotion
+  $<$<BOOL:${SAFECELL_WERROR}>:-Werror>)
+
+# safecell_module(NAME DIR SOURCES... [DEPS ...]): one library per module,
+# headers included as "dir/file.h" from the project root.
+function(safecell_module name)
+  cmake_parse_arguments(M "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(${name} STATIC ${M_SOURCES})
+  add_library(safecell::${name} ALIAS ${name})
+  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PUBLIC ${M_PUBLIC_DEPS} PRIVATE ${M_PRIVATE_DEPS} safecell_warnings)
+endfunction()
+
+add_subdirectory(control)
+add_subdirectory(twin)
+add_subdirectory(perception)
+add_subdirectory(apps)
+
+if(SAFECELL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SAFECELL_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,16 @@
+# apps/runner: scenario loading (yaml-cpp), the simulation loop on one clock,
+# and the run's outputs. apps/safecell: the command-line program.
+add_library(safecell_runner STATIC
+  runner/run.cc
+  runner/scenario_loader.cc
+  runner/simulation.cc)
+add_library(safecell::safecell_runner ALIAS safecell_runner)
+target_include_directories(safecell_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(safecell_runner
+  PUBLIC safecell_control safecell_twin safecell_perception
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json safecell_warnings)
+
+add_executable(safecell safecell_main.cc)
+target_link_libraries(safecell PRIVATE safecell_runner safecell_warnings)
+# The program sits at the top of the build tree: build/safecell.
+set_target_properties(safecell PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,0 +1,233 @@
+#include "runner/run.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "runner/simulation.h"
+
+namespace safecell::runner {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* const kOutputs[] = {"summary.json", "timeseries.csv", "events.csv"};
+
+// A file written as NAME.part and renamed to NAME on Commit().
+class StagedFile {
+ public:
+  StagedFile(const fs::path& dir, const std::string& name) : final_(dir / name), part_(dir / (name + ".part")) {
+    out_.open(part_, std::ios::trunc);
+    if (!out_) throw std::runtime_error("cannot write '" + part_.string() + "'; check that the output folder is writable");
+  }
+  std::ofstream& out() { return out_; }
+  void Commit() {
+    out_.close();
+    if (!out_) throw std::runtime_error("writing '" + part_.string() + "' failed (disk full?)");
+    fs::rename(part_, final_);
+  }
+
+ private:
+  fs::path final_, part_;
+  std::ofstream out_;
+};
+
+// Events go straight to events.csv.part and are counted by kind.
+class CsvEventSink final : public control::EventSink {
+ public:
+  explicit CsvEventSink(std::ofstream* out) : out_(out) { *out_ << "t,kind,detail\n"; }
+  void Emit(double t, const std::string& kind, const std::string& detail) override {
+    std::string d = detail;
+    for (char& c : d) {
+      if (c == '"') c = '\'';
+    }
+    char buf[32];
+    std::snprintf(buf, sizeof(buf), "%.3f", t);
+    *out_ << buf << ',' << kind << ",\"" << d << "\"\n";
+    ++counts_[kind];
+  }
+  long count(const std::string& kind) const {
+    auto it = counts_.find(kind);
+    return it == counts_.end() ? 0 : it->second;
+  }
+
+ private:
+  std::ofstream* out_;
+  std::map<std::string, long> counts_;
+};
+
+const char* const kColumns =
+    "t,state,s_n,s_r,ds,ds_dot,ds_ddot,f,d,d_dot,d_ddot,p_r_x,p_r_y,p_r_z,p_n_x,p_n_y,p_n_z,p_o_x,p_o_y,p_o_z,"
+    "task_error,observer_error,f_min,s_r_dot,A1,A2,bound_lo,bound_hi,f_r_x,f_r_y,f_r_z,beta1,beta2,"
+    "p_c_x,p_c_y,p_c_z,v_o_x,v_o_y,v_o_z,a_o_x,a_o_y,a_o_z,sigma_min_min,damped_workers";
+
+void WriteRow(std::ofstream& out, const CellSimulation& sim) {
+  const auto& st = sim.controller().safety().status();
+  const auto& op = sim.operator_estimate();
+  Eigen::Vector3d p_c = Eigen::Vector3d::Zero();  // true centroid of the end-effectors
+  double sigma_min = std::numeric_limits<double>::infinity();
+  int damped = 0;
+  for (int i = 0; i < sim.controller().num_workers(); ++i) {
+    p_c += sim.x().segment<3>(6 * i);
+    sigma_min = std::min(sigma_min, sim.controller().step_info(i).local.sigma_min);
+    damped += sim.controller().step_info(i).local.mu > 0.0;
+  }
+  p_c /= sim.controller().num_workers();
+  char buf[1024];
+  const double bl = std::isfinite(st.bound_lo) ? st.bound_lo : std::copysign(1e300, st.bound_lo);
+  const double bh = std::isfinite(st.bound_hi) ? st.bound_hi : std::copysign(1e300, st.bound_hi);
+  std::snprintf(buf, sizeof(buf),
+                "%.3f,%s,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,"
+                "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,"
+                "%.9g,%.9g,%.9g,%.9g,%d\n",
+                sim.time(), control::ToString(st.mode), st.s_n, st.s_r, st.ds, st.ds_dot, st.ds_ddot, st.f, st.d,
+                st.d_dot, st.d_ddot, st.p_r.x(), st.p_r.y(), st.p_r.z(), st.p_n.x(), st.p_n.y(), st.p_n.z(),
+                op.p_WO.x(), op.p_WO.y(), op.p_WO.z(), sim.TaskError(), sim.ObserverError(),
+                sim.controller().safety().params().f_min, st.s_r_dot, st.A1, st.A2, bl, bh, st.f_r.x(), st.f_r.y(),
+                st.f_r.z(), st.beta1, st.beta2, p_c.x(), p_c.y(), p_c.z(), op.v_WO.x(), op.v_WO.y(), op.v_WO.z(),
+                op.a_WO.x(), op.a_WO.y(), op.a_WO.z(), sigma_min, damped);
+  out << buf;
+}
+
+nlohmann::json ToJson(const RunSummary& s) {
+  nlohmann::json j;
+  j["scenario"] = s.scenario;
+  j["seed"] = s.seed;
+  j["duration_s"] = s.duration_s;
+  j["phases"] = nlohmann::json::array();
+  for (const auto& p : s.phases) j["phases"].push_back({{"state", p.state}, {"t_start", p.t_start}, {"t_end", p.t_end}});
+  j["f_min"] = s.f_min;
+  j["f_min_observed"] = s.f_min_observed;
+  j["f_min_observed_scaling"] = s.f_min_observed_scaling;
+  j["worst_scaling_undershoot"] = s.worst_scaling_undershoot;
+  j["task_completed"] = s.task_completed;
+  j["completion_time_s"] = s.completion_time_s;
+  j["nominal_completion_time_s"] = s.nominal_completion_time_s;
+  j["task_error_final"] = s.task_error_final;
+  j["task_error_max"] = s.task_error_max;
+  j["observer_error_initial"] = s.observer_error_initial;
+  j["observer_error_final"] = s.observer_error_final;
+  j["gain_condition"] = {{"lambda_L", s.gain_condition.lambda_L},
+                         {"bound", s.gain_condition.bound},
+                         {"k_sigma", s.gain_condition.k_sigma},
+                         {"satisfied", s.gain_condition.satisfied}};
+  j["limit_hits"] = s.limit_hits;
+  j["damping_events"] = s.damping_events;
+  j["messages_dropped"] = s.messages_dropped;
+  j["messages_delivered"] = s.messages_delivered;
+  j["min_operator_distance_m"] = s.min_operator_distance;
+  j["ticks"] = s.ticks;
+  j["wall_time_s"] = s.wall_time_s;
+  j["real_time_factor"] = s.real_time_factor;
+  return j;
+}
+
+}  // namespace
+
+RunSummary RunScenario(const ScenarioConfig& config_in, const RunOptions& options) {
+  ScenarioConfig config = config_in;
+  if (options.duration) config.duration = *options.duration;
+  const std::uint64_t seed = options.seed.value_or(config.seed);
+  if (!(config.duration > 0.0)) throw ScenarioError(config.source, {"--duration: must be > 0 s"});
+
+  // Output folder: old outputs go first, so nothing stale looks complete.
+  const fs::path dir(options.out_dir);
+  fs::create_directories(dir);
+  for (const char* name : kOutputs) fs::remove(dir / name);
+  StagedFile ts(dir, "timeseries.csv"), ev(dir, "events.csv");
+  CsvEventSink events(&ev.out());
+
+  const auto wall0 = std::chrono::steady_clock::now();
+  CellSimulation sim(config, seed, &events);
+  RunSummary s;
+  s.scenario = config.name;
+  s.seed = seed;
+  s.duration_s = config.duration;
+  s.f_min = config.controller.safety.f_min;
+  s.nominal_completion_time_s = sim.path().final_s();
+  s.gain_condition = control::CheckGainCondition(sim.graph(), config.controller.gains.observer.k_o,
+                                                 config.controller.gains.observer.k_sigma);
+  s.f_min_observed = s.f_min_observed_scaling = std::numeric_limits<double>::infinity();
+  s.min_operator_distance = std::numeric_limits<double>::infinity();
+
+  const long n_ticks = std::lround(config.duration / config.time_step);
+  const long log_every = std::max(1L, std::lround(config.log_period / config.time_step));
+  const bool tty = options.progress && isatty(STDERR_FILENO);
+  auto last_progress = wall0;
+  bool progress_shown = false;
+  ts.out() << kColumns << '\n';
+
+  control::SafetyMode prev_mode = control::SafetyMode::kNominal;
+  for (long k = 0; k <= n_ticks; ++k) {
+    sim.Evaluate();
+    const auto& st = sim.controller().safety().status();
+    const double t = sim.time();
+    // Phases, extremes and completion, from every tick.
+    if (st.mode != prev_mode) {
+      if (prev_mode != control::SafetyMode::kNominal) s.phases.back().t_end = t;
+      if (st.mode != control::SafetyMode::kNominal) s.phases.push_back({control::ToString(st.mode), t, t});
+      prev_mode = st.mode;
+    }
+    s.f_min_observed = std::min(s.f_min_observed, st.f);
+    if (st.mode == control::SafetyMode::kScaling) {
+      s.f_min_observed_scaling = std::min(s.f_min_observed_scaling, st.f);
+      s.worst_scaling_undershoot = std::max(s.worst_scaling_undershoot, s.f_min - st.f);
+    }
+    s.min_operator_distance = std::min(s.min_operator_distance, st.d);
+    const double task_error = sim.TaskError();
+    if (k == 0) s.observer_error_initial = sim.ObserverError();
+    s.task_error_max = std::max(s.task_error_max, task_error);
+    if (s.completion_time_s < 0.0 && st.mode != control::SafetyMode::kImpedance &&
+        st.s_r >= sim.path().final_s() - 1e-9) {
+      s.completion_time_s = t;
+    }
+    if (k % log_every == 0) WriteRow(ts.out(), sim);
+    if (k == n_ticks) {
+      s.task_error_final = task_error;
+      s.observer_error_final = sim.ObserverError();
+      break;
+    }
+    sim.Advance();
+
+    if (tty && (k & 255) == 0) {
+      const auto now = std::chrono::steady_clock::now();
+      const double wall = std::chrono::duration<double>(now - wall0).count();
+      if (wall > 1.0 && std::chrono::duration<double>(now - last_progress).count() > 0.2) {
+        std::fprintf(stderr, "\r  t = %6.2f / %.2f s  [%s]  %.0fx real time   ", t, config.duration,
+                     control::ToString(st.mode), t / wall);
+        last_progress = now;
+        progress_shown = true;
+      }
+    }
+  }
+  if (!s.phases.empty() && prev_mode != control::SafetyMode::kNominal) s.phases.back().t_end = sim.time();
+  if (progress_shown) std::fprintf(stderr, "\r%80s\r", "");
+
+  // The task is done when the reference reached the end of the path and the
+  // cell tracks it (task error under 1 cm / 0.01 rad, as a norm).
+  s.task_completed = s.completion_time_s >= 0.0 && s.task_error_final < 1e-2;
+  s.limit_hits = sim.limit_hits();
+  s.damping_events = events.count("damping_on");
+  s.messages_dropped = sim.controller().bus().dropped();
+  s.messages_delivered = sim.controller().bus().delivered();
+  s.ticks = n_ticks + 1;
+  s.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  s.real_time_factor = s.duration_s / s.wall_time_s;
+
+  ts.Commit();
+  ev.Commit();
+  StagedFile sum(dir, "summary.json");
+  sum.out() << ToJson(s).dump(2) << '\n';
+  sum.Commit();
+  return s;
+}
+
+}  // namespace safecell::runner

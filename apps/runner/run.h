@@ -1,0 +1,55 @@
+#pragma once
+// `safecell run`: a scenario, headless, to completion, with its outputs
+//   DIR/timeseries.csv   one row per logged tick
+//   DIR/events.csv       t, kind, detail
+//   DIR/summary.json     the run's figures; written last
+// written atomically: each file is written as NAME.part and renamed when the
+// run has finished, summary.json last, so a run is complete exactly when
+// DIR/summary.json exists. Earlier outputs in DIR are removed at the start.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "control/graph.h"
+#include "runner/scenario.h"
+
+namespace safecell::runner {
+
+struct RunOptions {
+  std::string out_dir;
+  std::optional<std::uint64_t> seed;    // overrides the scenario's
+  std::optional<double> duration;       // overrides the scenario's, s
+  bool progress = false;                // progress line on stderr
+};
+
+struct PhaseRecord {
+  std::string state;  // "scaling" or "impedance"
+  double t_start = 0.0, t_end = 0.0;
+};
+
+struct RunSummary {
+  std::string scenario;
+  std::uint64_t seed = 0;
+  double duration_s = 0.0;
+  std::vector<PhaseRecord> phases;
+  double f_min = 0.0;
+  double f_min_observed = 0.0;             // over the whole run
+  double f_min_observed_scaling = 0.0;     // over scaling ticks
+  double worst_scaling_undershoot = 0.0;   // max(f_min - f) over scaling ticks, >= 0
+  bool task_completed = false;
+  double completion_time_s = -1.0;         // first t with s_r at the path's end; -1 if never
+  double nominal_completion_time_s = 0.0;
+  double task_error_final = 0.0, task_error_max = 0.0;
+  double observer_error_initial = 0.0, observer_error_final = 0.0;
+  control::GainCondition gain_condition;
+  long limit_hits = 0, damping_events = 0, messages_dropped = 0, messages_delivered = 0;
+  double min_operator_distance = 0.0;      // min ||p_r - p_o|| over the run, m
+  double wall_time_s = 0.0, real_time_factor = 0.0;
+  long ticks = 0;
+};
+
+RunSummary RunScenario(const ScenarioConfig& config, const RunOptions& options);
+
+}  // namespace safecell::runner

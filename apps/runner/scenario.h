@@ -1,0 +1,96 @@
+#pragma once
+// A scenario: the whole cell as plain config structs, parsed from YAML by
+// scenario_loader.cc (yaml-cpp stays there) and validated as a whole.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "control/cell_controller.h"
+#include "twin/operator_script.h"
+
+namespace safecell::runner {
+
+// Every problem found in a scenario, each with its field path; what() lists
+// them all, one per line.
+class ScenarioError : public std::runtime_error {
+ public:
+  ScenarioError(const std::string& source, std::vector<std::string> problems);
+  const std::vector<std::string>& problems() const { return problems_; }
+
+ private:
+  std::vector<std::string> problems_;
+};
+
+struct StationConfig {
+  enum class Kind { kPicking, kDepositing, kOperatorBase };
+  std::string name;
+  Kind kind = Kind::kPicking;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // on the floor, m
+};
+
+struct WorkerConfig {
+  std::string name;
+  Eigen::Vector2d base_start = Eigen::Vector2d::Zero();  // base joints at t0, m
+  Eigen::VectorXd arm_seed;                              // IK seed for the arm joints, rad
+  Eigen::Vector3d grasp_p_L = Eigen::Vector3d::Zero();   // grasp point in the load frame
+  Eigen::Vector3d grasp_o = Eigen::Vector3d::Zero();     // tool ZYX Euler in the load frame, rad
+};
+
+struct WaypointConfig {
+  std::string at;                                  // station name, or empty
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // resolved load position, m
+  double yaw = 0.0;                                // rad
+  double move = 0.0;                               // s
+  double dwell = 0.0;                              // s
+};
+
+struct WatcherConfig {
+  std::string name;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d look_at = Eigen::Vector3d::Zero();
+};
+
+struct ScenarioConfig {
+  std::string source;  // file it came from (for messages)
+  std::string name;
+  std::uint64_t seed = 1;
+  double duration = 0.0;    // s
+  double time_step = 1e-3;  // s
+  double log_period = 1e-2; // s
+
+  Eigen::Vector2d floor_size = Eigen::Vector2d(14.0, 10.0);
+  std::vector<StationConfig> stations;
+
+  std::string urdf_path;  // resolved
+  std::string root_link = "world", arm_root_link = "base_link", tool_link = "tool";
+  std::vector<WorkerConfig> workers;
+
+  std::vector<std::pair<int, int>> edges;  // 0-based worker indices
+  int leader = 0;
+
+  control::CellControllerConfig controller;
+  double null_space_gain = 0.0;
+  double initial_error_position = 0.0;     // m, std of each agent's prior on x
+  double initial_error_orientation = 0.0;  // rad
+
+  std::vector<WaypointConfig> waypoints;
+  twin::OperatorScriptConfig operator_script;
+  std::string perception_mode = "ideal";
+  std::vector<WatcherConfig> watchers;
+};
+
+// Reads and validates `path`. Relative paths inside (the URDF) are resolved
+// against the scenario's folder. Throws ScenarioError listing every problem.
+ScenarioConfig LoadScenario(const std::string& path);
+// Same, from YAML text; `source` names it in messages, `base_dir` resolves paths.
+ScenarioConfig LoadScenarioFromString(const std::string& yaml, const std::string& source,
+                                      const std::string& base_dir);
+
+// Semantic checks of a parsed (or hand-built) scenario; appends problems.
+void ValidateScenario(const ScenarioConfig& config, std::vector<std::string>* problems);
+
+}  // namespace safecell::runner

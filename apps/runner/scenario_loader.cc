@@ -1,0 +1,574 @@
+// YAML -> ScenarioConfig. Every problem is collected with its field path
+// and reported at once; nothing the user wrote wrong gets a silent default.
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "control/graph.h"
+#include "runner/scenario.h"
+
+namespace safecell::runner {
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+std::string JoinProblems(const std::string& source, const std::vector<std::string>& problems) {
+  std::ostringstream os;
+  os << "scenario '" << source << "': " << problems.size() << (problems.size() == 1 ? " problem" : " problems");
+  for (const auto& p : problems) os << "\n  - " << p;
+  return os.str();
+}
+
+std::string Join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
+std::string Index(const std::string& path, size_t i) { return path + "[" + std::to_string(i) + "]"; }
+
+const char* TypeName(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Map:
+      return "a mapping";
+    case YAML::NodeType::Sequence:
+      return "a list";
+    case YAML::NodeType::Scalar:
+      return "a scalar";
+    case YAML::NodeType::Null:
+      return "null";
+    default:
+      return "undefined";
+  }
+}
+
+// A mapping being read: tracks which keys were consumed so that unknown
+// keys (typos) are reported, and records problems with their paths.
+class MapReader {
+ public:
+  MapReader(const YAML::Node& node, std::string path, std::vector<std::string>* problems)
+      : node_(node), path_(std::move(path)), problems_(problems) {
+    ok_ = node.IsMap();
+    if (!ok_) Problem("", std::string("must be a mapping of keys to values, got ") + TypeName(node));
+  }
+  ~MapReader() {
+    if (!ok_) return;
+    for (const auto& kv : node_) {
+      const std::string key = kv.first.as<std::string>();
+      if (!used_.count(key)) {
+        Problem(key, "unknown key; known keys here: " + Known() + " (check the spelling)");
+      }
+    }
+  }
+  MapReader(const MapReader&) = delete;
+  MapReader& operator=(const MapReader&) = delete;
+
+  bool ok() const { return ok_; }
+  const std::string& path() const { return path_; }
+  std::string PathOf(const std::string& key) const { return Join(path_, key); }
+  void Problem(const std::string& key, const std::string& msg) const {
+    problems_->push_back((key.empty() ? (path_.empty() ? std::string("(top level)") : path_) : PathOf(key)) + ": " +
+                         msg);
+  }
+
+  // Returns the child node if present (marks it known); records a problem if
+  // required and missing.
+  YAML::Node Child(const std::string& key, bool required) {
+    used_.insert(key);
+    known_.insert(key);
+    if (!ok_) return YAML::Node(YAML::NodeType::Undefined);
+    // Look up through a const node: operator[] on a mutable one inserts.
+    const YAML::Node& lookup = node_;
+    YAML::Node c = lookup[key];
+    if (!c.IsDefined() || c.IsNull()) {
+      if (required) Problem(key, "missing; this field is required");
+      return YAML::Node(YAML::NodeType::Undefined);
+    }
+    return c;
+  }
+
+  bool Number(const std::string& key, double* out, bool required) {
+    YAML::Node c = Child(key, required);
+    if (!c) return false;
+    return ToNumber(c, PathOf(key), out, problems_);
+  }
+  bool Integer(const std::string& key, long* out, bool required) {
+    YAML::Node c = Child(key, required);
+    if (!c) return false;
+    try {
+      if (!c.IsScalar()) throw YAML::Exception(YAML::Mark(), "");
+      *out = c.as<long>();
+      return true;
+    } catch (const YAML::Exception&) {
+      problems_->push_back(PathOf(key) + ": must be an integer, got " + Describe(c));
+      return false;
+    }
+  }
+  bool String(const std::string& key, std::string* out, bool required) {
+    YAML::Node c = Child(key, required);
+    if (!c) return false;
+    if (!c.IsScalar()) {
+      problems_->push_back(PathOf(key) + ": must be a string, got " + TypeName(c));
+      return false;
+    }
+    *out = c.as<std::string>();
+    return true;
+  }
+  // A fixed-size list of numbers.
+  bool Vector(const std::string& key, int size, Eigen::VectorXd* out, bool required) {
+    YAML::Node c = Child(key, required);
+    if (!c) return false;
+    return ToVector(c, PathOf(key), size, out, problems_);
+  }
+
+  static bool ToNumber(const YAML::Node& c, const std::string& path, double* out, std::vector<std::string>* problems) {
+    try {
+      if (!c.IsScalar()) throw YAML::Exception(YAML::Mark(), "");
+      const double v = c.as<double>();
+      if (!std::isfinite(v)) {
+        problems->push_back(path + ": must be a finite number, got " + c.as<std::string>());
+        return false;
+      }
+      *out = v;
+      return true;
+    } catch (const YAML::Exception&) {
+      problems->push_back(path + ": must be a number, got " + Describe(c));
+      return false;
+    }
+  }
+  static bool ToVector(const YAML::Node& c, const std::string& path, int size, Eigen::VectorXd* out,
+                       std::vector<std::string>* problems) {
+    if (!c.IsSequence() || (size >= 0 && static_cast<int>(c.size()) != size)) {
+      problems->push_back(path + ": must be a list of " + (size >= 0 ? std::to_string(size) : std::string("some")) +
+                          " numbers, got " + Describe(c));
+      return false;
+    }
+    out->resize(static_cast<Eigen::Index>(c.size()));
+    bool ok = true;
+    for (size_t i = 0; i < c.size(); ++i) {
+      double v = 0.0;
+      ok = ToNumber(c[i], Index(path, i), &v, problems) && ok;
+      (*out)(static_cast<Eigen::Index>(i)) = v;
+    }
+    return ok;
+  }
+  static std::string Describe(const YAML::Node& c) {
+    if (c.IsScalar()) return "'" + c.as<std::string>() + "'";
+    if (c.IsSequence()) return "a list of " + std::to_string(c.size());
+    return TypeName(c);
+  }
+
+ private:
+  std::string Known() const {
+    std::string s;
+    for (const auto& k : known_) s += (s.empty() ? "" : ", ") + k;
+    return s;
+  }
+  YAML::Node node_;
+  std::string path_;
+  std::vector<std::string>* problems_;
+  std::set<std::string> used_, known_;
+  bool ok_ = false;
+};
+
+// Reads a key that must be declared before the destructor runs: all keys a
+// section knows are declared by calling Child/Number/... on every load.
+
+// A list at `key` whose items are read by `item`.
+void ForEach(MapReader& m, const std::string& key, bool required,
+             const std::function<void(const YAML::Node&, const std::string&)>& item) {
+  YAML::Node c = m.Child(key, required);
+  if (!c) return;
+  if (!c.IsSequence()) {
+    m.Problem(key, std::string("must be a list, got ") + TypeName(c));
+    return;
+  }
+  for (size_t i = 0; i < c.size(); ++i) item(c[i], Index(m.PathOf(key), i));
+}
+
+Eigen::Vector3d V3(const Eigen::VectorXd& v) {
+  return v.size() == 3 ? Eigen::Vector3d(v(0), v(1), v(2)) : Eigen::Vector3d::Zero();
+}
+
+struct Loader {
+  std::vector<std::string> problems;
+  std::string base_dir;
+  ScenarioConfig cfg;
+  std::map<std::string, int> station_index, worker_index;
+
+  void Load(const YAML::Node& root) {
+    MapReader top(root, "", &problems);
+    if (!top.ok()) return;
+    top.String("scenario", &cfg.name, true);
+    long seed = 1;
+    if (top.Integer("seed", &seed, true)) {
+      if (seed < 0) top.Problem("seed", "must be >= 0, got " + std::to_string(seed));
+      cfg.seed = static_cast<std::uint64_t>(seed);
+    }
+    top.Number("duration", &cfg.duration, true);
+    top.Number("time_step", &cfg.time_step, false);
+    top.Number("log_period", &cfg.log_period, false);
+    Cell(top.Child("cell", true), top.PathOf("cell"));
+    Robots(top.Child("robots", true), top.PathOf("robots"));
+    Graph(top.Child("graph", true), top.PathOf("graph"));
+    Network(top.Child("network", false), top.PathOf("network"));
+    Control(top.Child("control", true), top.PathOf("control"));
+    Safety(top.Child("safety", true), top.PathOf("safety"));
+    Task(top.Child("task", true), top.PathOf("task"));
+    Operator(top.Child("operator", true), top.PathOf("operator"));
+    Perception(top.Child("perception", false), top.PathOf("perception"));
+    ForEach(top, "watchers", false, [&](const YAML::Node& n, const std::string& path) {
+      MapReader w(n, path, &problems);
+      WatcherConfig wc;
+      Eigen::VectorXd v;
+      w.String("name", &wc.name, true);
+      if (w.Vector("position", 3, &v, true)) wc.position = V3(v);
+      if (w.Vector("look_at", 3, &v, true)) wc.look_at = V3(v);
+      cfg.watchers.push_back(wc);
+    });
+  }
+
+  void Cell(const YAML::Node& n, const std::string& path) {
+    if (!n) return;
+    MapReader m(n, path, &problems);
+    Eigen::VectorXd v;
+    if (m.Vector("floor_size", 2, &v, true)) cfg.floor_size = Eigen::Vector2d(v(0), v(1));
+    ForEach(m, "stations", true, [&](const YAML::Node& s, const std::string& sp) {
+      MapReader r(s, sp, &problems);
+      StationConfig st;
+      std::string kind;
+      r.String("name", &st.name, true);
+      if (r.String("kind", &kind, true)) {
+        if (kind == "picking") st.kind = StationConfig::Kind::kPicking;
+        else if (kind == "depositing") st.kind = StationConfig::Kind::kDepositing;
+        else if (kind == "operator_base") st.kind = StationConfig::Kind::kOperatorBase;
+        else r.Problem("kind", "must be one of picking, depositing, operator_base; got '" + kind + "'");
+      }
+      if (r.Vector("position", 2, &v, true)) st.position = Eigen::Vector3d(v(0), v(1), 0.0);
+      if (!st.name.empty()) {
+        if (station_index.count(st.name)) r.Problem("name", "station '" + st.name + "' is defined twice");
+        station_index[st.name] = static_cast<int>(cfg.stations.size());
+      }
+      cfg.stations.push_back(st);
+    });
+  }
+
+  void Robots(const YAML::Node& n, const std::string& path) {
+    if (!n) return;
+    MapReader m(n, path, &problems);
+    std::string urdf;
+    if (m.String("urdf", &urdf, true)) {
+      namespace fs = std::filesystem;
+      fs::path p(urdf);
+      cfg.urdf_path = (p.is_absolute() ? p : fs::path(base_dir) / p).lexically_normal().string();
+      std::error_code ec;
+      if (!fs::is_regular_file(cfg.urdf_path, ec)) {
+        m.Problem("urdf", "file '" + cfg.urdf_path + "' does not exist (relative paths are relative to the scenario's folder)");
+      }
+    }
+    m.String("root_link", &cfg.root_link, false);
+    m.String("arm_root_link", &cfg.arm_root_link, false);
+    m.String("tool_link", &cfg.tool_link, false);
+    ForEach(m, "workers", true, [&](const YAML::Node& w, const std::string& wp) {
+      MapReader r(w, wp, &problems);
+      WorkerConfig wc;
+      Eigen::VectorXd v;
+      r.String("name", &wc.name, true);
+      if (r.Vector("base_start", 2, &v, true)) wc.base_start = Eigen::Vector2d(v(0), v(1));
+      if (r.Vector("arm_seed_deg", 6, &v, true)) wc.arm_seed = v * kDeg;
+      YAML::Node g = r.Child("grasp", true);
+      if (g) {
+        MapReader gr(g, r.PathOf("grasp"), &problems);
+        if (gr.Vector("position", 3, &v, true)) wc.grasp_p_L = V3(v);
+        if (gr.Vector("ypr_deg", 3, &v, true)) wc.grasp_o = V3(v) * kDeg;
+      }
+      if (!wc.name.empty()) {
+        if (worker_index.count(wc.name)) r.Problem("name", "worker '" + wc.name + "' is defined twice");
+        worker_index[wc.name] = static_cast<int>(cfg.workers.size());
+      }
+      cfg.workers.push_back(wc);
+    });
+  }
+
+  int WorkerRef(const YAML::Node& n, const std::string& path) {
+    if (!n.IsScalar()) {
+      problems.push_back(path + ": must name a worker, got " + TypeName(n));
+      return -1;
+    }
+    const std::string name = n.as<std::string>();
+    auto it = worker_index.find(name);
+    if (it == worker_index.end()) {
+      std::string names;
+      for (const auto& [k, i] : worker_index) names += (names.empty() ? "" : ", ") + k;
+      problems.push_back(path + ": '" + name + "' is not a worker (workers: " + names + ")");
+      return -1;
+    }
+    return it->second;
+  }
+
+  void Graph(const YAML::Node& n, const std::string& path) {
+    if (!n) return;
+    MapReader m(n, path, &problems);
+    YAML::Node leader = m.Child("leader", true);
+    if (leader) cfg.leader = WorkerRef(leader, m.PathOf("leader"));
+    ForEach(m, "edges", true, [&](const YAML::Node& e, const std::string& ep) {
+      if (!e.IsSequence() || e.size() != 2) {
+        problems.push_back(ep + ": an edge is a list of two worker names, got " + MapReader::Describe(e));
+        return;
+      }
+      const int a = WorkerRef(e[0], Index(ep, 0)), b = WorkerRef(e[1], Index(ep, 1));
+      if (a >= 0 && b >= 0) {
+        if (a == b) problems.push_back(ep + ": an edge must join two different workers");
+        else cfg.edges.emplace_back(a, b);
+      }
+    });
+  }
+
+  void Network(const YAML::Node& n, const std::string& path) {
+    if (!n) return;
+    MapReader m(n, path, &problems);
+    long delay = cfg.controller.bus.delay_ticks;
+    if (m.Integer("delay_ticks", &delay, false)) {
+      if (delay < 1) m.Problem("delay_ticks", "must be >= 1 (messages arrive at the earliest next tick), got " + std::to_string(delay));
+      cfg.controller.bus.delay_ticks = static_cast<int>(delay);
+    }
+    double p = 0.0;
+    if (m.Number("drop_probability", &p, false)) {
+      if (!(p >= 0.0 && p < 1.0)) m.Problem("drop_probability", "must be in [0, 1), got " + std::to_string(p));
+      cfg.controller.bus.drop_probability = p;
+    }
+  }
+
+  void Positive(MapReader& m, const std::string& key, double* out, bool required) {
+    if (m.Number(key, out, required) && !(*out > 0.0)) {
+      std::ostringstream os;
+      os << "must be > 0, got " << *out;
+      m.Problem(key, os.str());
+    }
+  }
+
+  void Control(const YAML::Node& n, const std::string& path) {
+    if (!n) return;
+    MapReader m(n, path, &problems);
+    auto& g = cfg.controller.gains;
+    Positive(m, "k1", &g.estimator.k1, true);
+    Positive(m, "k2", &g.estimator.k2, true);
+    Positive(m, "k_o", &g.observer.k_o, true);
+    Positive(m, "k_sigma", &g.observer.k_sigma, true);
+    Positive(m, "lambda_sigma", &g.local.lambda_sigma, true);
+    Positive(m, "damping_threshold", &g.local.damping_threshold, false);
+    Positive(m, "damping_max", &g.local.damping_max, false);
+    if (m.Number("null_space_gain", &cfg.null_space_gain, false) && cfg.null_space_gain < 0.0) {
+      m.Problem("null_space_gain", "must be >= 0 (0 disables the posture task)");
+    }
+    g.local.null_space_gain = cfg.null_space_gain;
+    YAML::Node e = m.Child("initial_estimate_error", false);
+    if (e) {
+      MapReader r(e, m.PathOf("initial_estimate_error"), &problems);
+      if (r.Number("position", &cfg.initial_error_position, true) && cfg.initial_error_position < 0.0)
+        r.Problem("position", "must be >= 0 (m)");
+      if (r.Number("orientation", &cfg.initial_error_orientation, true) && cfg.initial_error_orientation < 0.0)
+        r.Problem("orientation", "must be >= 0 (rad)");
+    }
+  }
+
+  void Diagonal(MapReader& m, const std::string& key, Eigen::Matrix3d* out) {
+    Eigen::VectorXd v;
+    if (!m.Vector(key, 3, &v, false)) return;
+    if ((v.array() <= 0.0).any()) m.Problem(key, "diagonal entries must be > 0 (positive definite)");
+    *out = v.asDiagonal();
+  }
+
+  void Safety(const YAML::Node& n, const std::string& path) {
+    if (!n) return;
+    MapReader m(n, path, &problems);
+    auto& s = cfg.controller.safety;
+    if (m.Number("f_min", &s.f_min, true) && s.f_min < 0.0) {
+      std::ostringstream os;
+      os << "must be >= 0 (the paper requires 0 <= f_min), got " << s.f_min;
+      m.Problem("f_min", os.str());
+    }
+    YAML::Node w = m.Child("weights", true);
+    if (w) {
+      MapReader r(w, m.PathOf("weights"), &problems);
+      Positive(r, "g1", &s.f.g1, true);
+      Positive(r, "g2", &s.f.g2, true);
+      Positive(r, "g3", &s.f.g3, true);
+      Positive(r, "k_a1", &s.f.k_a1, true);
+      Positive(r, "k_a2", &s.f.k_a2, true);
+      if (r.Number("a0", &s.f.a0, true) && s.f.a0 < 0.0) r.Problem("a0", "must be >= 0");
+    }
+    YAML::Node sc = m.Child("scaling", true);
+    if (sc) {
+      MapReader r(sc, m.PathOf("scaling"), &problems);
+      Positive(r, "k_d", &s.k_d, true);
+      Positive(r, "k_p", &s.k_p, true);
+      if (r.Number("max_rate", &s.max_rate, false) && !(s.max_rate >= 1.0))
+        r.Problem("max_rate", "must be >= 1 (the nominal rate); the catch-up bound on s_r_dot");
+      Positive(r, "max_accel", &s.max_accel, false);
+      Positive(r, "return_tol", &s.ds_return_tol, false);
+    }
+    YAML::Node im = m.Child("impedance", true);
+    if (im) {
+      MapReader r(im, m.PathOf("impedance"), &problems);
+      auto& ip = s.impedance;
+      Diagonal(r, "M", &ip.M);
+      Diagonal(r, "D", &ip.D);
+      Diagonal(r, "K", &ip.K);
+      Positive(r, "k_r1", &ip.k_r1, true);
+      Positive(r, "k_r2", &ip.k_r2, true);
+      if (r.Number("delta_d", &ip.delta_d, true) && ip.delta_d < 0.0) r.Problem("delta_d", "must be >= 0 (m)");
+      Positive(r, "beta1_width", &ip.beta1_width, false);
+      Positive(r, "beta2_width", &ip.beta2_width, false);
+      Positive(r, "return_tol_p", &ip.return_tol_p, false);
+      Positive(r, "return_tol_v", &ip.return_tol_v, false);
+    }
+  }
+
+  // A point on the floor: a station name or [x, y].
+  bool FloorPoint(const YAML::Node& n, const std::string& path, Eigen::Vector2d* out, std::string* label) {
+    if (n.IsScalar() && station_index.count(n.as<std::string>())) {
+      *label = n.as<std::string>();
+      *out = cfg.stations[static_cast<size_t>(station_index[*label])].position.head<2>();
+      return true;
+    }
+    Eigen::VectorXd v;
+    if (n.IsSequence()) {
+      if (!MapReader::ToVector(n, path, 2, &v, &problems)) return false;
+      *out = Eigen::Vector2d(v(0), v(1));
+      *label = "[" + std::to_string(v(0)) + ", " + std::to_string(v(1)) + "]";
+      return true;
+    }
+    problems.push_back(path + ": must be a station name or [x, y], got " + MapReader::Describe(n));
+    return false;
+  }
+
+  void Task(const YAML::Node& n, const std::string& path) {
+    if (!n) return;
+    MapReader m(n, path, &problems);
+    ForEach(m, "waypoints", true, [&](const YAML::Node& w, const std::string& wp) {
+      MapReader r(w, wp, &problems);
+      WaypointConfig c;
+      YAML::Node at = r.Child("at", true);
+      double height = 0.0, yaw_deg = 0.0;
+      r.Number("height", &height, true);
+      if (at) {
+        Eigen::Vector2d xy;
+        if (FloorPoint(at, r.PathOf("at"), &xy, &c.at)) c.position = Eigen::Vector3d(xy.x(), xy.y(), height);
+      }
+      r.Number("yaw_deg", &yaw_deg, false);
+      c.yaw = yaw_deg * kDeg;
+      const bool first = cfg.waypoints.empty();
+      if (r.Number("move", &c.move, !first) && !first && !(c.move > 0.0)) r.Problem("move", "must be > 0 (s)");
+      if (r.Number("dwell", &c.dwell, false) && c.dwell < 0.0) r.Problem("dwell", "must be >= 0 (s)");
+      cfg.waypoints.push_back(c);
+    });
+  }
+
+  void Operator(const YAML::Node& n, const std::string& path) {
+    if (!n) return;
+    MapReader m(n, path, &problems);
+    auto& op = cfg.operator_script;
+    YAML::Node start = m.Child("start", true);
+    std::string label;
+    if (start) FloorPoint(start, m.PathOf("start"), &op.start, &label);
+    Positive(m, "chest_height", &op.chest_height, true);
+    Positive(m, "ramp_time", &op.ramp_time, false);
+    ForEach(m, "script", true, [&](const YAML::Node& a, const std::string& ap) {
+      MapReader r(a, ap, &problems);
+      twin::OperatorAction act;
+      YAML::Node walk = r.Child("walk_to", false);
+      YAML::Node pause = r.Child("pause", false);
+      if (walk && pause) {
+        r.Problem("", "an action is either walk_to or pause, not both");
+      } else if (walk) {
+        act.kind = twin::OperatorAction::Kind::kWalk;
+        std::string lbl;
+        if (FloorPoint(walk, r.PathOf("walk_to"), &act.target, &lbl)) act.label = "walk to " + lbl;
+        Positive(r, "speed", &act.speed, true);
+      } else if (pause) {
+        act.kind = twin::OperatorAction::Kind::kPause;
+        if (MapReader::ToNumber(pause, r.PathOf("pause"), &act.duration, &problems) && act.duration < 0.0)
+          r.Problem("pause", "must be >= 0 (s)");
+        act.label = "pause";
+        r.Child("speed", false);  // not used by a pause; flagged below if given
+        const YAML::Node& ca = a;
+        if (ca["speed"]) r.Problem("speed", "a pause has no speed");
+      } else {
+        r.Problem("", "needs walk_to: <station or [x, y]> (with speed) or pause: <seconds>");
+      }
+      op.actions.push_back(act);
+    });
+  }
+
+  void Perception(const YAML::Node& n, const std::string& path) {
+    if (!n) return;
+    MapReader m(n, path, &problems);
+    if (m.String("mode", &cfg.perception_mode, true) && cfg.perception_mode != "ideal") {
+      m.Problem("mode", "must be 'ideal' (the camera watchers are not built yet), got '" + cfg.perception_mode + "'");
+    }
+  }
+};
+
+}  // namespace
+
+ScenarioError::ScenarioError(const std::string& source, std::vector<std::string> problems)
+    : std::runtime_error(JoinProblems(source, problems)), problems_(std::move(problems)) {}
+
+void ValidateScenario(const ScenarioConfig& c, std::vector<std::string>* problems) {
+  auto add = [&](const std::string& s) { problems->push_back(s); };
+  if (!(c.time_step > 0.0 && c.time_step <= 0.01)) add("time_step: must be in (0, 0.01] s, got " + std::to_string(c.time_step));
+  if (!(c.duration > 0.0)) add("duration: must be > 0 s, got " + std::to_string(c.duration));
+  if (!(c.log_period >= c.time_step)) add("log_period: must be >= time_step, got " + std::to_string(c.log_period));
+  if (c.workers.size() < 2) add("robots.workers: need at least 2 workers for a cooperative task, got " + std::to_string(c.workers.size()));
+  if (c.leader < 0 || c.leader >= static_cast<int>(c.workers.size())) add("graph.leader: must name one of the workers");
+  if (c.workers.size() >= 1) {
+    try {
+      const control::CommGraph g(static_cast<int>(c.workers.size()), c.edges);
+      if (!g.IsConnected()) {
+        add("graph.edges: the communication graph is not connected; every worker must be reachable from the leader "
+            "(add edges)");
+      }
+    } catch (const std::invalid_argument& e) {
+      add(std::string("graph.edges: ") + e.what());
+    }
+  }
+  if (c.waypoints.size() < 2) add("task.waypoints: need at least 2 waypoints, got " + std::to_string(c.waypoints.size()));
+}
+
+ScenarioConfig LoadScenarioFromString(const std::string& yaml, const std::string& source, const std::string& base_dir) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::ParserException& e) {
+    throw ScenarioError(source, {"line " + std::to_string(e.mark.line + 1) + ", column " +
+                                 std::to_string(e.mark.column + 1) + ": not valid YAML (" + e.msg + ")"});
+  }
+  Loader loader;
+  loader.base_dir = base_dir;
+  loader.cfg.source = source;
+  loader.Load(root);
+  // Semantic checks only make sense on a structurally sound file; they still
+  // run when the problems so far are elsewhere.
+  ValidateScenario(loader.cfg, &loader.problems);
+  if (!loader.problems.empty()) throw ScenarioError(source, loader.problems);
+  return loader.cfg;
+}
+
+ScenarioConfig LoadScenario(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) {
+    throw ScenarioError(path, {"file does not exist or is not a regular file; check the path (try scenarios/paper.yaml)"});
+  }
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  if (!in) throw ScenarioError(path, {"could not be read"});
+  return LoadScenarioFromString(ss.str(), path, fs::path(path).parent_path().string());
+}
+
+}  // namespace safecell::runner

@@ -1,0 +1,191 @@
+#include "runner/simulation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <limits>
+#include <random>
+
+#include "twin/euler_zyx.h"
+
+namespace safecell::runner {
+
+namespace {
+
+std::string Fmt(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
+std::string Fmt(const char* fmt, ...) {
+  char buf[512];
+  va_list args;
+  va_start(args, fmt);
+  std::vsnprintf(buf, sizeof(buf), fmt, args);
+  va_end(args);
+  return buf;
+}
+
+}  // namespace
+
+CellSimulation::CellSimulation(const ScenarioConfig& config, std::uint64_t seed, control::EventSink* events)
+    : config_(config), events_(events), dt_(config.time_step) {
+  const int n_workers = static_cast<int>(config.workers.size());
+  robot_model_ = std::make_unique<twin::RobotModel>(
+      twin::RobotModel::FromUrdfFile(config.urdf_path, config.root_link, config.tool_link, config.arm_root_link));
+  const int nq = robot_model_->num_joints();
+  const int nb = robot_model_->num_base_joints();
+  if (nq - nb != 6 || nb != 2) {
+    throw ScenarioError(config.source, {"robots.urdf: '" + config.urdf_path +
+                                        "' must give 2 base joints and 6 arm joints between root and tool, got " +
+                                        std::to_string(nb) + " and " + std::to_string(nq - nb)});
+  }
+
+  // The models: task function, graph, nominal path.
+  task_ = std::make_unique<control::TaskFunction>(n_workers);
+  graph_ = std::make_unique<control::CommGraph>(n_workers, config.edges);
+  std::vector<control::LoadWaypoint> wps;
+  for (const auto& w : config.waypoints) wps.push_back({w.position, w.yaw, w.move, w.dwell});
+  std::vector<control::GraspFrame> grasps;
+  for (const auto& w : config.workers) grasps.push_back({w.grasp_p_L, w.grasp_o});
+  path_ = std::make_unique<control::LoadTransportPath>(*task_, wps, grasps);
+
+  // Start configurations: each arm grasps the load at the first waypoint.
+  Eigen::VectorXd x0_d, dx, ddx;
+  path_->EvalPoses(0.0, &x0_d, &dx, &ddx);
+  robots_.resize(static_cast<size_t>(n_workers));
+  std::vector<std::string> problems;
+  x_.setZero(task_->dim());
+  for (int i = 0; i < n_workers; ++i) {
+    const auto& wc = config.workers[static_cast<size_t>(i)];
+    workspaces_.push_back(robot_model_->MakeWorkspace());
+    Eigen::VectorXd seed_q(nq);
+    seed_q << wc.base_start, wc.arm_seed;
+    Eigen::Isometry3d X_WE = Eigen::Isometry3d::Identity();
+    const Eigen::Vector3d o_d = x0_d.segment<3>(6 * i + 3);
+    X_WE.translation() = x0_d.segment<3>(6 * i);
+    X_WE.linear() = twin::RotationFromEulerZyx(o_d);
+    RobotState& r = robots_[static_cast<size_t>(i)];
+    if (!robot_model_->SolveArmIk(X_WE, seed_q, &r.q)) {
+      problems.push_back(Fmt("robots.workers[%d] (%s): the arm cannot reach its grasp at the first waypoint "
+                             "(%.3f, %.3f, %.3f) within joint limits from base_start (%.3f, %.3f); move base_start "
+                             "closer or change arm_seed_deg",
+                             i, wc.name.c_str(), X_WE.translation().x(), X_WE.translation().y(),
+                             X_WE.translation().z(), wc.base_start.x(), wc.base_start.y()));
+      continue;
+    }
+    r.q_dot.setZero(nq);
+    r.last_position_limit.assign(static_cast<size_t>(nq), -std::numeric_limits<double>::infinity());
+    r.last_velocity_limit.assign(static_cast<size_t>(nq), -std::numeric_limits<double>::infinity());
+    robot_model_->CalcEndEffectorKinematics(r.q, r.q_dot, o_d, workspaces_.back().get(), &r.kin);
+    x_.segment<6>(6 * i) = r.kin.x;
+  }
+  if (!problems.empty()) throw ScenarioError(config.source, problems);
+
+  // Each agent's prior on x: the truth plus seeded Gaussian error.
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::vector<control::AgentMessage> initial;
+  std::vector<Eigen::VectorXd> postures, weights;
+  for (int i = 0; i < n_workers; ++i) {
+    Eigen::VectorXd xh0 = x_;
+    for (int j = 0; j < task_->dim(); ++j) {
+      const double s = (j % 6) < 3 ? config.initial_error_position : config.initial_error_orientation;
+      xh0(j) += s * normal(rng);
+    }
+    initial.push_back(control::MakeInitialAgentState(*task_, xh0, config.controller.gains.observer.k_sigma));
+    postures.push_back(robots_[static_cast<size_t>(i)].q);
+    Eigen::VectorXd w = Eigen::VectorXd::Ones(nq);
+    w.head(nb).setZero();  // the base is free to roam; the arm keeps its posture
+    weights.push_back(w);
+  }
+  control::CellControllerConfig cc = config.controller;
+  cc.leader = config.leader;
+  cc.bus.seed = seed ^ 0x9e3779b97f4a7c15ULL;
+  controller_ = std::make_unique<control::CellController>(*task_, *graph_, *path_, cc, initial, postures, weights);
+
+  operator_script_ = std::make_unique<twin::OperatorScript>(config.operator_script);
+  observer_ = std::make_unique<perception::IdealObserver>();
+  sensors_.resize(static_cast<size_t>(n_workers));
+}
+
+CellSimulation::~CellSimulation() = default;
+
+void CellSimulation::Evaluate() {
+  const double t = time();
+  op_truth_ = operator_script_->At(t);
+  op_estimate_ = observer_->Observe(t, op_truth_);
+
+  for (size_t i = 0; i < robots_.size(); ++i) {
+    RobotState& r = robots_[i];
+    const Eigen::Vector3d hint = r.kin.x.tail<3>();
+    robot_model_->CalcEndEffectorKinematics(r.q, r.q_dot, hint, workspaces_[i].get(), &r.kin);
+    control::AgentSensors& s = sensors_[i];
+    s.x = r.kin.x;
+    s.J = r.kin.J_analytic;
+    s.Jdot_qdot = r.kin.Jdot_qdot;
+    s.q = r.q;
+    s.q_dot = r.q_dot;
+    x_.segment<6>(static_cast<Eigen::Index>(6 * i)) = r.kin.x;
+    if (std::abs(r.kin.x(4)) > 1.4 && events_) {
+      events_->Emit(t, "orientation_chart", Fmt("worker %zu: |pitch| = %.3f rad near the ZYX singularity", i + 1,
+                                                r.kin.x(4)));
+    }
+  }
+  controller_->Step(tick_, t, dt_, sensors_, op_estimate_, &y_, events_);
+  for (size_t i = 0; i < y_.size(); ++i) {
+    if (!y_[i].allFinite()) {
+      throw SimulationError(Fmt("t = %.3f s: worker %zu's joint acceleration is not finite; the controller diverged "
+                                "(check the gains and time_step in '%s')",
+                                t, i + 1, config_.source.c_str()));
+    }
+  }
+}
+
+void CellSimulation::Advance() {
+  const double t_next = time() + dt_;
+  const auto& joints = robot_model_->joints();
+  for (size_t i = 0; i < robots_.size(); ++i) {
+    RobotState& r = robots_[i];
+    r.q_dot += dt_ * y_[i];
+    for (size_t j = 0; j < joints.size(); ++j) {
+      const auto jj = static_cast<Eigen::Index>(j);
+      const twin::JointInfo& info = joints[j];
+      // Velocity limit.
+      const bool v_hit = std::abs(r.q_dot(jj)) > info.velocity;
+      if (v_hit) r.q_dot(jj) = std::copysign(info.velocity, r.q_dot(jj));
+      if (v_hit && t_next - r.last_velocity_limit[j] > kLimitRearm_s) {
+        ++limit_hits_;
+        if (events_) {
+          events_->Emit(t_next, "velocity_limit", Fmt("worker %zu joint %s at %.4f %s", i + 1, info.name.c_str(),
+                                                      r.q_dot(jj), info.prismatic ? "m/s" : "rad/s"));
+        }
+      }
+      if (v_hit) r.last_velocity_limit[j] = t_next;
+      // Position limit: stop at the limit.
+      double q_new = r.q(jj) + dt_ * r.q_dot(jj);
+      const bool p_hit = q_new < info.lower || q_new > info.upper;
+      if (p_hit) {
+        q_new = std::clamp(q_new, info.lower, info.upper);
+        r.q_dot(jj) = 0.0;
+      }
+      if (p_hit && t_next - r.last_position_limit[j] > kLimitRearm_s) {
+        ++limit_hits_;
+        if (events_) {
+          events_->Emit(t_next, "position_limit",
+                        Fmt("worker %zu joint %s at %.4f %s", i + 1, info.name.c_str(), q_new, info.prismatic ? "m" : "rad"));
+        }
+      }
+      if (p_hit) r.last_position_limit[j] = t_next;
+      r.q(jj) = q_new;
+    }
+  }
+  ++tick_;
+}
+
+double CellSimulation::TaskError() const {
+  Eigen::VectorXd sigma;
+  task_->Apply(x_, &sigma);
+  return (controller_->safety().sigma_r() - sigma).norm();
+}
+
+double CellSimulation::ObserverError() const { return controller_->ObserverError(x_); }
+
+}  // namespace safecell::runner

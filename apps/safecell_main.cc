@@ -1,0 +1,136 @@
+// safecell: the command-line program.
+//   safecell run SCENARIO --out DIR [--seed N] [--duration T]
+//   safecell validate SCENARIO
+// Exit status: 0 success, 1 the run failed, 2 bad input (usage, scenario, model).
+
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "runner/run.h"
+#include "runner/scenario.h"
+#include "runner/simulation.h"
+#include "twin/robot_model.h"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage:\n"
+    "  safecell run SCENARIO --out DIR [--seed N] [--duration T]\n"
+    "      runs SCENARIO (YAML) headless and writes DIR/timeseries.csv, DIR/events.csv,\n"
+    "      DIR/summary.json (summary.json last: a run is complete when it exists)\n"
+    "  safecell validate SCENARIO\n"
+    "      checks SCENARIO and lists every problem with its field path\n";
+
+int Usage(const std::string& problem) {
+  std::cerr << "safecell: " << problem << "\n" << kUsage;
+  return 2;
+}
+
+bool ParseU64(const std::string& s, std::uint64_t* out) {
+  if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos) return false;
+  try {
+    *out = std::stoull(s);
+  } catch (...) {
+    return false;
+  }
+  return true;
+}
+
+bool ParseDouble(const std::string& s, double* out) {
+  char* end = nullptr;
+  *out = std::strtod(s.c_str(), &end);
+  return !s.empty() && end && *end == '\0';
+}
+
+int Run(const std::vector<std::string>& args) {
+  std::string scenario;
+  safecell::runner::RunOptions opt;
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&](const char* flag) -> const std::string* {
+      if (i + 1 >= args.size()) return nullptr;
+      (void)flag;
+      return &args[++i];
+    };
+    if (a == "--out") {
+      const std::string* v = value("--out");
+      if (!v) return Usage("--out needs a folder");
+      opt.out_dir = *v;
+    } else if (a == "--seed") {
+      const std::string* v = value("--seed");
+      std::uint64_t seed = 0;
+      if (!v || !ParseU64(*v, &seed)) return Usage("--seed needs a non-negative integer");
+      opt.seed = seed;
+    } else if (a == "--duration") {
+      const std::string* v = value("--duration");
+      double d = 0.0;
+      if (!v || !ParseDouble(*v, &d) || !(d > 0.0)) return Usage("--duration needs a positive number of seconds");
+      opt.duration = d;
+    } else if (!a.empty() && a[0] == '-') {
+      return Usage("unknown option '" + a + "'");
+    } else if (scenario.empty()) {
+      scenario = a;
+    } else {
+      return Usage("more than one scenario given ('" + scenario + "', '" + a + "')");
+    }
+  }
+  if (scenario.empty()) return Usage("run needs a SCENARIO file");
+  if (opt.out_dir.empty()) return Usage("run needs --out DIR");
+  opt.progress = true;
+
+  const auto config = safecell::runner::LoadScenario(scenario);
+  const auto s = safecell::runner::RunScenario(config, opt);
+  std::printf("safecell: ran '%s' (seed %llu) for %.2f s simulated in %.2f s wall (%.0fx real time)\n",
+              s.scenario.c_str(), static_cast<unsigned long long>(s.seed), s.duration_s, s.wall_time_s,
+              s.real_time_factor);
+  for (const auto& p : s.phases) std::printf("  %-9s %7.3f s -> %7.3f s\n", p.state.c_str(), p.t_start, p.t_end);
+  std::printf("  f_min %.3f, min f %.4f (scaling: %.6f), task %s", s.f_min, s.f_min_observed,
+              s.f_min_observed_scaling, s.task_completed ? "completed" : "NOT completed");
+  if (s.completion_time_s >= 0.0) {
+    std::printf(" at %.2f s (nominal %.2f s)", s.completion_time_s, s.nominal_completion_time_s);
+  }
+  std::printf("\n  task error final %.2e, observer error %.2e -> %.2e\n", s.task_error_final,
+              s.observer_error_initial, s.observer_error_final);
+  std::printf("  outputs: %s/{timeseries.csv,events.csv,summary.json}\n", opt.out_dir.c_str());
+  return 0;
+}
+
+int Validate(const std::vector<std::string>& args) {
+  if (args.size() != 1) return Usage("validate needs exactly one SCENARIO file");
+  const auto config = safecell::runner::LoadScenario(args[0]);
+  // Building the cell checks what the YAML alone cannot (URDF, reachability).
+  safecell::control::NullEventSink events;
+  safecell::runner::CellSimulation sim(config, config.seed, &events);
+  std::printf("safecell: '%s' is valid (%zu workers, %zu waypoints, nominal task %.2f s)\n", args[0].c_str(),
+              config.workers.size(), config.waypoints.size(), sim.path().final_s());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "-h" || args[0] == "--help") {
+    std::cout << kUsage;
+    return args.empty() ? 2 : 0;
+  }
+  const std::string cmd = args[0];
+  args.erase(args.begin());
+  try {
+    if (cmd == "run") return Run(args);
+    if (cmd == "validate") return Validate(args);
+    return Usage("unknown command '" + cmd + "'");
+  } catch (const safecell::runner::ScenarioError& e) {
+    std::cerr << "safecell: " << e.what() << "\n";
+    return 2;
+  } catch (const safecell::twin::ModelError& e) {
+    std::cerr << "safecell: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "safecell: run failed: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,17 @@
+# control/: the paper's method. Eigen only.
+safecell_module(safecell_control
+  SOURCES
+    cell_controller.cc
+    distributed_observer.cc
+    graph.cc
+    impedance_avoidance.cc
+    load_transport_path.cc
+    local_control.cc
+    message_bus.cc
+    reference_estimator.cc
+    safety_function.cc
+    safety_layer.cc
+    task_function.cc
+    trajectory_scaling.cc
+    worker_agent.cc
+  PUBLIC_DEPS Eigen3::Eigen)

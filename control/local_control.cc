@@ -1,0 +1,53 @@
+#include "control/local_control.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+namespace safecell::control {
+
+void CalcLocalControl(const LocalControlParams& params, const Matrix6X& J, const Vector6& Jdot_qdot,
+                      const Vector& q, const Vector& q_dot, const Vector6& v, const Vector6& v_dot,
+                      const Vector& q_posture, const Vector& posture_weight, LocalControlWorkspace* ws, Vector* y,
+                      LocalControlInfo* info) {
+  // Smallest singular value of J from the eigenvalues of J J^T, and the
+  // damping factor (zero away from singularities, growing smoothly to
+  // damping_max at sigma_min = 0).
+  ws->JJt.noalias() = J * J.transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> es(ws->JJt, Eigen::EigenvaluesOnly);
+  const double sigma_min = std::sqrt(std::max(es.eigenvalues()(0), 0.0));
+  double mu = 0.0;
+  if (sigma_min < params.damping_threshold) {
+    const double r = sigma_min / params.damping_threshold;
+    mu = params.damping_max * (1.0 - r * r);
+  }
+  info->sigma_min = sigma_min;
+  info->mu = mu;
+  ws->JJt.diagonal().array() += mu * mu;
+  ws->llt.compute(ws->JJt);
+
+  // J^+ a = J^T (J J^T + mu^2 I)^-1 a.
+  auto pinv = [&](const Vector6& a, Vector* out) {
+    ws->tmp6 = ws->llt.solve(a);
+    out->noalias() = J.transpose() * ws->tmp6;
+  };
+  auto null_project = [&](Vector* a) {  // a <- (I - J^+ J) a
+    ws->tmp6.noalias() = J * (*a);
+    ws->tmp6 = ws->llt.solve(ws->tmp6);
+    a->noalias() -= J.transpose() * ws->tmp6;
+  };
+
+  pinv(v, &ws->qd_sig);
+  pinv(v_dot - Jdot_qdot, &ws->qdd_sig);
+  if (params.null_space_gain > 0.0) {
+    ws->xi = params.null_space_gain * posture_weight.cwiseProduct(q_posture - q);
+    null_project(&ws->xi);
+    ws->qd_sig += ws->xi;
+    ws->tmp_n = -params.null_space_gain * q_dot;
+    null_project(&ws->tmp_n);
+    ws->qdd_sig += ws->tmp_n;
+  }
+  *y = ws->qdd_sig + params.lambda_sigma * (ws->qd_sig - q_dot);
+}
+
+}  // namespace safecell::control

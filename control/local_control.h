@@ -1,0 +1,44 @@
+#pragma once
+// The local control (12)-(14) of worker i: second-order inverse kinematics
+// of the velocity command v_i = Gamma_i J_sigma^-1 (z_i - k_sigma J_sigma xh_i).
+//   qd_sig  = J^+ v + N xi                      (N = I - J^+ J)
+//   qdd_sig = J^+ (v_dot - J_dot q_dot) - N lambda_n q_dot
+//   y       = qdd_sig + lambda_sigma (qd_sig - q_dot)
+// J^+ = J^T (J J^T + mu^2 I)^-1 is damped near singularities (mu > 0 when the
+// smallest singular value of J drops below `damping_threshold`), and xi =
+// k_n W (q_posture - q) is an optional posture task in the null space of J
+// (not in the paper; k_n = 0 gives the paper's law exactly). The null-space
+// terms do not act on the task: J N = 0 for the undamped inverse.
+
+#include <Eigen/Cholesky>
+
+#include "control/types.h"
+
+namespace safecell::control {
+
+struct LocalControlParams {
+  double lambda_sigma = 10.0;       // 1/s
+  double damping_threshold = 0.05;  // sigma_min of J below which mu > 0
+  double damping_max = 0.05;        // mu at sigma_min = 0
+  double null_space_gain = 0.0;     // k_n, 1/s
+};
+
+struct LocalControlWorkspace {
+  Eigen::Matrix<double, 6, 6> JJt;
+  Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt;
+  Vector xi, qd_sig, qdd_sig, tmp_n;
+  Vector6 tmp6;
+};
+
+struct LocalControlInfo {
+  double sigma_min = 0.0;  // smallest singular value of J
+  double mu = 0.0;         // damping used (0: plain pseudo-inverse)
+};
+
+// q_posture and posture_weight (W's diagonal) have the robot's joint count.
+void CalcLocalControl(const LocalControlParams& params, const Matrix6X& J, const Vector6& Jdot_qdot,
+                      const Vector& q, const Vector& q_dot, const Vector6& v, const Vector6& v_dot,
+                      const Vector& q_posture, const Vector& posture_weight, LocalControlWorkspace* ws, Vector* y,
+                      LocalControlInfo* info);
+
+}  // namespace safecell::control

@@ -1,0 +1,18 @@
+#pragma once
+// What the leader knows of the operator: the chest's position, velocity and
+// acceleration as estimated by the watchers (or the truth, in ideal mode),
+// with the time the estimate refers to and its uncertainty.
+
+#include <Eigen/Core>
+
+namespace safecell::control {
+
+struct OperatorEstimate {
+  double t_capture = 0.0;                 // s, time the estimate refers to
+  Eigen::Vector3d p_WO = Eigen::Vector3d::Zero();    // chest position, world
+  Eigen::Vector3d v_WO = Eigen::Vector3d::Zero();    // m/s
+  Eigen::Vector3d a_WO = Eigen::Vector3d::Zero();    // m/s^2
+  Eigen::Matrix3d position_cov = Eigen::Matrix3d::Zero();  // m^2
+};
+
+}  // namespace safecell::control

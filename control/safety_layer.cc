@@ -1,0 +1,212 @@
+#include "control/safety_layer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace safecell::control {
+namespace {
+
+std::string Fmt(const char* fmt, double a, double b = 0.0, double c = 0.0, double d = 0.0) {
+  char buf[256];
+  std::snprintf(buf, sizeof(buf), fmt, a, b, c, d);
+  return buf;
+}
+
+}  // namespace
+
+const char* ToString(SafetyMode mode) {
+  switch (mode) {
+    case SafetyMode::kNominal:
+      return "nominal";
+    case SafetyMode::kScaling:
+      return "scaling";
+    case SafetyMode::kImpedance:
+      return "impedance";
+  }
+  return "?";
+}
+
+SafetyLayer::SafetyLayer(const ReferencePath& path, const SafetyLayerParams& params)
+    : path_(path), params_(params) {
+  const int m = path.dim();
+  sigma_r_.setZero(m);
+  sigma_r_dot_.setZero(m);
+  sigma_r_ddot_.setZero(m);
+  path_.Eval(0.0, &sample_);
+  sigma_r_ = sample_.sigma;
+}
+
+void SafetyLayer::Transition(SafetyMode to, double t, const std::string& cause, EventSink* events) {
+  if (events) {
+    events->Emit(t, "transition", std::string(ToString(mode_)) + "->" + ToString(to) + ": " + cause);
+  }
+  mode_ = to;
+}
+
+PathPoint SafetyLayer::EvalPath(double s) {
+  path_.Eval(s, &sample_);
+  return PathPoint{sample_.sigma.head<3>(), sample_.dsigma.head<3>(), sample_.ddsigma.head<3>()};
+}
+
+void SafetyLayer::EnterImpedance(double t, const std::string& cause, const ScalingCoefficients& c,
+                                 EventSink* events) {
+  Transition(SafetyMode::kImpedance, t, cause, events);
+  // Continuity at t_s: Dp = 0, Dp' = p_r_dot(t_s^-); orientation and
+  // formation hold their t_s values; s_r stops where it is.
+  imp_.p_rs = sample_.sigma.head<3>();
+  imp_.d_s = c.d;
+  imp_.dp.setZero();
+  imp_.dp_dot = sample_.dsigma.head<3>() * s_r_dot_;
+  sigma_frozen_ = sample_.sigma;
+  s_r_dot_ = 0.0;
+}
+
+void SafetyLayer::StepImpedance(const OperatorEstimate& op, double dt, const ImpedanceOutput& out) {
+  sigma_r_ = sigma_frozen_;
+  sigma_r_.head<3>() = out.p_r;
+  sigma_r_dot_.setZero();
+  sigma_r_dot_.head<3>() = out.p_r_dot;
+  sigma_r_ddot_.setZero();
+  sigma_r_ddot_.head<3>() = out.p_r_ddot;
+  status_.f = out.f;
+  status_.d = out.d;
+  status_.d_dot = out.d_dot;
+  status_.d_ddot = out.d_ddot;
+  status_.p_r = out.p_r;
+  status_.f_r = out.f_r;
+  status_.beta1 = out.beta1;
+  status_.beta2 = out.beta2;
+  status_.A1 = status_.A2 = 0.0;
+  status_.ds_ddot = 0.0;
+  status_.s_r_ddot = 0.0;
+  (void)op;
+  AdvanceImpedance(out, dt, &imp_);
+}
+
+void SafetyLayer::Step(double t, const OperatorEstimate& op, double dt, EventSink* events) {
+  const double s_f = path_.final_s();
+  const double s_n = std::min(t, s_f);
+  const double s_n_dot = t < s_f ? 1.0 : 0.0;
+  const double s_n_ddot = 0.0;
+  const SafetyFunctionParams& fp = params_.f;
+
+  status_ = SafetyStatus{};
+  status_.s_n = s_n;
+  path_.Eval(s_n, &sample_);
+  status_.p_n = sample_.sigma.head<3>();
+  status_.p_rs = imp_.p_rs;
+
+  // IMPEDANCE: follow the impedance model until the return conditions hold.
+  if (mode_ == SafetyMode::kImpedance) {
+    const ImpedanceOutput out = CalcImpedance(params_.impedance, fp, imp_, op);
+    const bool force_off = out.beta1 == 0.0;
+    if (force_off && imp_.dp.norm() <= params_.impedance.return_tol_p &&
+        imp_.dp_dot.norm() <= params_.impedance.return_tol_v) {
+      Transition(SafetyMode::kScaling, t,
+                 Fmt("f_r = 0 (d = %.3f m), |Dp| = %.2e m, |Dp'| = %.2e m/s: back at p_r(t_s), s_r = %.3f s", out.d,
+                     imp_.dp.norm(), imp_.dp_dot.norm(), s_r_),
+                 events);
+      s_r_dot_ = 0.0;
+    } else {
+      status_.mode = mode_;
+      status_.s_r = s_r_;
+      status_.ds = s_r_ - s_n;
+      status_.ds_dot = -s_n_dot;
+      StepImpedance(op, dt, out);
+      return;
+    }
+  }
+
+  // SCALING with Ds back at zero: return to NOMINAL if the nominal step is safe.
+  if (mode_ == SafetyMode::kScaling && std::abs(s_r_ - s_n) <= params_.ds_return_tol &&
+      std::abs(s_r_dot_ - s_n_dot) <= params_.ds_return_tol) {
+    const ScalingCoefficients c = CalcScalingCoefficients(fp, EvalPath(s_n), s_n_dot, s_n_ddot, op);
+    if (c.A2 > params_.f_min) {
+      Transition(SafetyMode::kNominal, t,
+                 Fmt("Ds = %.2e s, Ds_dot = %.2e back to zero; nominal f = %.3f > f_min", s_r_ - s_n,
+                     s_r_dot_ - s_n_dot, c.A2),
+                 events);
+    }
+  }
+
+  if (mode_ == SafetyMode::kNominal) {
+    s_r_ = s_n;
+    s_r_dot_ = s_n_dot;
+  }
+  const PathPoint pp = EvalPath(s_r_);
+  const ScalingCoefficients c = CalcScalingCoefficients(fp, pp, s_r_dot_, s_n_ddot, op);
+  status_.A1 = c.A1;
+  status_.A2 = c.A2;
+  const DsBounds S = CalcSafetyBounds(c, params_.f_min);
+  status_.bound_lo = S.lo;
+  status_.bound_hi = S.hi;
+
+  double ds_ddot = 0.0;
+  if (mode_ == SafetyMode::kNominal && c.A2 <= params_.f_min) {
+    Transition(SafetyMode::kScaling, t,
+               Fmt("nominal step gives f = %.3f <= f_min = %.3f (d = %.3f m, d_dot = %.3f m/s)", c.A2,
+                   params_.f_min, c.d, c.d_dot),
+               events);
+  }
+  if (mode_ == SafetyMode::kScaling) {
+    // Recovery dynamics (29), saturated by the safety bounds and by the
+    // path constraints (20), (21) and the catch-up limits.
+    const PathConstraints pc{s_f, params_.max_rate, params_.max_accel};
+    DsBounds hard = CalcHardConstraintBounds(pc, s_r_, s_r_dot_, dt);
+    hard.lo -= s_n_ddot;
+    hard.hi -= s_n_ddot;
+    const double catch_up = CalcCatchUpBound(pc, s_r_dot_, dt) - s_n_ddot;
+    const double ds = s_r_ - s_n, ds_dot = s_r_dot_ - s_n_dot;
+    const double recovery = -params_.k_d * ds_dot - params_.k_p * ds;
+    const ScalingDecision dec = DecideScaling(c, S, hard, catch_up, recovery, params_.f_min, params_.f_tol);
+    ds_ddot = dec.ds_ddot;
+    if (!dec.feasible) {
+      const std::string which =
+          S.hi < hard.lo
+              ? Fmt("(20) no reverse motion: f >= f_min needs Ds_ddot <= %.3f, s_r_dot = %.3f allows >= %.3f", S.hi,
+                    s_r_dot_, hard.lo)
+              : (S.lo > hard.hi ? Fmt("(21) end of path: f >= f_min needs Ds_ddot >= %.3f, s_r = %.3f allows <= %.3f",
+                                      S.lo, s_r_, hard.hi)
+                                : Fmt("no Ds_ddot gives f >= f_min (A1 = %.3g, A2 = %.4f)", c.A1, c.A2));
+      EnterImpedance(t, which + Fmt(" (d = %.3f m, d_dot = %.3f m/s)", c.d, c.d_dot), c, events);
+      status_.mode = mode_;
+      status_.s_r = s_r_;
+      status_.ds = s_r_ - s_n;
+      status_.ds_dot = -s_n_dot;
+      StepImpedance(op, dt, CalcImpedance(params_.impedance, fp, imp_, op));
+      status_.p_rs = imp_.p_rs;
+      return;
+    }
+  }
+
+  // Reference on the path at s_r with s_r_ddot = s_n_ddot + Ds_ddot.
+  const double s_r_ddot = s_n_ddot + ds_ddot;
+  sigma_r_ = sample_.sigma;
+  sigma_r_dot_ = sample_.dsigma * s_r_dot_;
+  sigma_r_ddot_ = sample_.ddsigma * (s_r_dot_ * s_r_dot_) + sample_.dsigma * s_r_ddot;
+
+  status_.mode = mode_;
+  status_.s_r = s_r_;
+  status_.s_r_dot = s_r_dot_;
+  status_.s_r_ddot = s_r_ddot;
+  status_.ds = s_r_ - s_n;
+  status_.ds_dot = s_r_dot_ - s_n_dot;
+  status_.ds_ddot = ds_ddot;
+  status_.d = c.d;
+  status_.d_dot = c.d_dot;
+  // d_ddot of the chosen motion, from the geometry (not from A1, A2).
+  const Vector3 rd = pp.dp * s_r_dot_ - op.v_WO;
+  status_.d_ddot = c.n.dot(pp.dp) * s_r_ddot + c.n.dot(pp.ddp) * s_r_dot_ * s_r_dot_ - c.n.dot(op.a_WO) +
+                   (rd.squaredNorm() - c.d_dot * c.d_dot) / c.d;
+  status_.f = c.a2 * status_.d_ddot + c.a1 * c.d_dot + fp.a0 * c.d;
+  status_.p_r = pp.p;
+
+  // Advance s_r (semi-implicit Euler, as the constraints assume).
+  if (mode_ == SafetyMode::kScaling) {
+    s_r_dot_ += dt * s_r_ddot;
+    s_r_ += dt * s_r_dot_;
+  }
+}
+
+}  // namespace safecell::control

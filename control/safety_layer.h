@@ -1,0 +1,86 @@
+#pragma once
+// The leader's safety layer: the state machine of Fig. 2 over trajectory
+// scaling (19)-(29) and impedance avoidance (30)-(32). Each tick it turns the
+// nominal path, the clock and the operator estimate into the reference
+// sigma_r and its first two time derivatives.
+//
+//   NOMINAL   -> SCALING    the nominal step would give f <= f_min
+//   SCALING   -> NOMINAL    Ds, Ds_dot back within ds_return_tol and the
+//                           nominal step keeps f > f_min
+//   SCALING   -> IMPEDANCE  no Ds_ddot within the path constraints ((20),
+//                           (21), catch-up) keeps f >= f_min (Remark 1)
+//   IMPEDANCE -> SCALING    f_r = 0 (beta1 = 0) and |Dp|, |Dp'| within
+//                           return tolerances: p_r snaps (by < tol) back to
+//                           p_r(t_s), s_r resumes where it stopped
+// Every transition is reported to the EventSink with its time and cause.
+
+#include <string>
+
+#include "control/event_sink.h"
+#include "control/impedance_avoidance.h"
+#include "control/operator_estimate.h"
+#include "control/reference_path.h"
+#include "control/trajectory_scaling.h"
+
+namespace safecell::control {
+
+enum class SafetyMode { kNominal, kScaling, kImpedance };
+const char* ToString(SafetyMode mode);
+
+struct SafetyLayerParams {
+  SafetyFunctionParams f;
+  double f_min = 3.5;
+  double k_d = 4.5;            // 1/s
+  double k_p = 5.0;            // 1/s^2
+  double max_rate = 1.25;      // catch-up: s_r_dot <= max_rate
+  double max_accel = 0.5;      // catch-up: s_r_ddot <= max_accel (1/s)
+  double ds_return_tol = 1e-3; // s and s/s: SCALING -> NOMINAL
+  double f_tol = 1e-6;         // numerical slack on f >= f_min
+  ImpedanceParams impedance;
+};
+
+// Everything the layer decided this tick, for logs and tests.
+struct SafetyStatus {
+  SafetyMode mode = SafetyMode::kNominal;
+  double s_n = 0.0, s_r = 0.0, s_r_dot = 0.0, s_r_ddot = 0.0;
+  double ds = 0.0, ds_dot = 0.0, ds_ddot = 0.0;
+  double f = 0.0, d = 0.0, d_dot = 0.0, d_ddot = 0.0;
+  double A1 = 0.0, A2 = 0.0;
+  double bound_lo = 0.0, bound_hi = 0.0;  // safety bounds (27)-(28) on Ds_ddot
+  Vector3 p_r = Vector3::Zero(), p_n = Vector3::Zero();
+  Vector3 f_r = Vector3::Zero();
+  double beta1 = 0.0, beta2 = 0.0;
+  Vector3 p_rs = Vector3::Zero();  // p_r(t_s) of the current/last impedance phase
+};
+
+class SafetyLayer {
+ public:
+  // The first three entries of the path's sigma are the centroid position.
+  SafetyLayer(const ReferencePath& path, const SafetyLayerParams& params);
+
+  void Step(double t, const OperatorEstimate& op, double dt, EventSink* events);
+
+  const Vector& sigma_r() const { return sigma_r_; }
+  const Vector& sigma_r_dot() const { return sigma_r_dot_; }
+  const Vector& sigma_r_ddot() const { return sigma_r_ddot_; }
+  const SafetyStatus& status() const { return status_; }
+  const SafetyLayerParams& params() const { return params_; }
+
+ private:
+  void Transition(SafetyMode to, double t, const std::string& cause, EventSink* events);
+  PathPoint EvalPath(double s);
+  void StepImpedance(const OperatorEstimate& op, double dt, const ImpedanceOutput& out);
+  void EnterImpedance(double t, const std::string& cause, const ScalingCoefficients& c, EventSink* events);
+
+  const ReferencePath& path_;
+  SafetyLayerParams params_;
+  SafetyMode mode_ = SafetyMode::kNominal;
+  double s_r_ = 0.0, s_r_dot_ = 0.0;
+  ImpedanceState imp_;
+  Vector sigma_frozen_;  // sigma_r(t_s): orientation and formation held in IMPEDANCE
+  PathSample sample_;
+  Vector sigma_r_, sigma_r_dot_, sigma_r_ddot_;
+  SafetyStatus status_;
+};
+
+}  // namespace safecell::control

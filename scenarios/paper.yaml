@@ -1,0 +1,148 @@
+# The paper's cell (Lippi & Marino, MED 2018, Section V), laid out by safecell.
+#
+# Three workers (Comau Smart5 SiX on 2-DOF holonomic bases) carry a load in a
+# fixed triangular formation: picked at PS1, deposited at DS, then a second
+# pick at PS2 deposited at DS. Robot 1 (wo1) is the leader. An operator works
+# at base station BS1 and later walks to BS2. Two watcher cameras look over
+# the cell from opposite corners (used once the watchers are built).
+#
+# Layout (world frame: x east, y north, z up; metres; floor 16 x 12 m
+# centred at the origin; the load centre's height is 0.85 m on a station and
+# 1.10 m while carried; the operator's chest is at 1.30 m):
+#
+#    y
+#    5 |                   BS1 (0.5, 4.8)  <- the operator works here
+#    2 |  PS1 (-3, 1.8) .
+#    0 |                     `  .  .   DS (3, 0)
+#   -2 |  PS2 (-3, -1.8) .  `
+#   -4 |                  BS2 (-0.5, -4.2)         (5, -5) <- she leaves
+#      +-------------------------------------------------------> x
+#        -8      -4       0       4       8
+#
+# Nominal task (61 s of motion, 67 s with dwells): grasp at PS1 (0-2 s),
+# lift, carry to DS (4-20 s), deposit, back to PS2 (26-42 s), grasp, carry
+# to DS (48-64 s), deposit.
+#
+# Why the phases appear in the paper's order:
+# - Scaling (about 6-10 s): the first carry PS1 -> DS passes about 3.7 m
+#   from BS1 while the operator steps 1 m towards the oncoming load. f drops
+#   to f_min and the leader slows the task down along the path; she stops
+#   and goes back, the load passes, and the leader catches up (bounded by
+#   scaling.max_rate and max_accel).
+# - Impedance (about 39-50 s): at 36 s she walks from BS1 to BS2, straight
+#   across the path back from DS and past PS2 where the load is being
+#   grasped. The load cannot back away along the path (no reverse motion,
+#   and at rest the path gives no lever at all), so the leader leaves the
+#   path on the impedance model, and returns to p_r(t_s) once she has gone
+#   by; it then catches up the delay in a second scaling phase.
+scenario: paper
+seed: 7
+duration: 90.0        # s simulated
+time_step: 0.001      # s, control and integration step (1 kHz)
+log_period: 0.01      # s, one timeseries row every 10 ms
+
+cell:
+  floor_size: [16.0, 12.0]
+  stations:
+    - {name: ps1, kind: picking, position: [-3.0, 1.8]}
+    - {name: ps2, kind: picking, position: [-3.0, -1.8]}
+    - {name: ds, kind: depositing, position: [3.0, 0.0]}
+    - {name: bs1, kind: operator_base, position: [0.5, 4.8]}
+    - {name: bs2, kind: operator_base, position: [-0.5, -4.2]}
+
+robots:
+  urdf: ../assets/worker/smart5six_worker.urdf
+  root_link: world
+  arm_root_link: base_link
+  tool_link: tool
+  # Each base starts 1.45 m from the load centre, on the ray through its
+  # grasp point; the grasp points sit 0.45 m from the load centre at 90,
+  # 210 and 330 degrees; every tool frame is aligned with the load frame
+  # (the grippers grasp from above).
+  workers:
+    - name: wo1
+      base_start: [-3.0, 3.25]
+      arm_seed_deg: [90, 50, -110, 0, -60, 0]
+      grasp: {position: [0.0, 0.45, 0.0], ypr_deg: [0, 0, 0]}
+    - name: wo2
+      base_start: [-4.2557, 1.075]
+      arm_seed_deg: [-150, 50, -110, 0, -60, 0]
+      grasp: {position: [-0.3897, -0.225, 0.0], ypr_deg: [0, 0, 0]}
+    - name: wo3
+      base_start: [-1.7443, 1.075]
+      arm_seed_deg: [-30, 50, -110, 0, -60, 0]
+      grasp: {position: [0.3897, -0.225, 0.0], ypr_deg: [0, 0, 0]}
+
+graph:
+  leader: wo1
+  edges: [[wo1, wo2], [wo2, wo3], [wo3, wo1]]
+
+network:
+  delay_ticks: 1          # messages arrive one tick after they are sent
+  drop_probability: 0.0
+
+control:                  # the paper's gains, (8), (10), (12)
+  k1: 200.0
+  k2: 10.0
+  k_o: 20.0
+  k_sigma: 10.0
+  lambda_sigma: 10.0
+  damping_threshold: 0.05 # sigma_min(J) below which the pseudo-inverse is damped
+  damping_max: 0.05
+  null_space_gain: 1.0    # arm posture task in the null space (not in the paper; 0 = off)
+  initial_estimate_error: {position: 0.05, orientation: 0.05}  # std of each agent's prior on x
+
+safety:
+  f_min: 3.5
+  weights: {g1: 0.1, g2: 0.5, g3: 0.5, k_a1: 2.0, k_a2: 0.5, a0: 1.0}
+  scaling:
+    k_d: 4.5
+    k_p: 5.0
+    max_rate: 1.25        # catch-up: s_r_dot <= 1.25 (at most 25 % faster than nominal)
+    max_accel: 0.5        # catch-up: s_r_ddot <= 0.5 1/s
+    return_tol: 0.001     # |Ds|, |Ds_dot| below which scaling ends
+  impedance:
+    M: [1.0, 1.0, 1.0]
+    D: [6.5, 6.5, 6.5]
+    K: [10.0, 10.0, 10.0]
+    k_r1: 6.0
+    k_r2: 12.0
+    delta_d: 1.5          # m
+    beta1_width: 0.5      # m, beta1 falls from 1 to 0 over this distance
+    beta2_width: 0.2      # m/s, beta2 falls from 1 to 0 over this range of d_dot
+    return_tol_p: 0.001   # m
+    return_tol_v: 0.001   # m/s
+
+task:                     # load frame waypoints; heights of the load centre
+  waypoints:
+    - {at: ps1, height: 0.85, dwell: 2.0}            # grasp at PS1
+    - {at: ps1, height: 1.10, move: 2.0}             # lift
+    - {at: ds, height: 1.10, move: 16.0, yaw_deg: 15} # carry to DS
+    - {at: ds, height: 0.85, move: 2.0, dwell: 2.0, yaw_deg: 15}  # deposit
+    - {at: ds, height: 1.10, move: 2.0, yaw_deg: 15}
+    - {at: ps2, height: 1.10, move: 16.0}            # back to PS2
+    - {at: ps2, height: 0.85, move: 2.0, dwell: 2.0} # grasp at PS2
+    - {at: ps2, height: 1.10, move: 2.0}
+    - {at: ds, height: 1.10, move: 16.0}             # carry to DS
+    - {at: ds, height: 0.85, move: 2.0, dwell: 1.0}  # deposit
+
+operator:
+  start: bs1
+  chest_height: 1.30      # m (50th-percentile adult standing)
+  ramp_time: 0.8          # s to reach walking speed
+  script:
+    - {pause: 6.0}                         # works at BS1
+    - {walk_to: [-0.5, 4.8], speed: 0.8}   # steps towards the oncoming load (scaling)
+    - {pause: 4.0}
+    - {walk_to: bs1, speed: 0.8}
+    - {pause: 20.0}
+    - {walk_to: bs2, speed: 1.2}           # crosses the second carry's path (impedance)
+    - {pause: 3.0}
+    - {walk_to: [5.0, -5.0], speed: 1.0}   # leaves the area of the carries
+
+perception:
+  mode: ideal
+
+watchers:
+  - {name: wa1, position: [-6.5, 4.5, 3.5], look_at: [0.0, 0.0, 1.0]}
+  - {name: wa2, position: [6.5, -4.5, 3.5], look_at: [0.0, 0.0, 1.0]}

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages safecell builds against, by name.
+# Idempotent: packages already installed are skipped and nothing is printed.
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config
+  libeigen3-dev          # control/, twin/ linear algebra
+  liburdfdom-dev         # twin/: URDF parsing
+  liborocos-kdl-dev      # twin/: chain kinematics (FK, Jacobians, J_dot q_dot)
+  libyaml-cpp-dev        # twin/: scenario files
+  nlohmann-json3-dev     # twin/: summary.json
+  libgtest-dev           # tests/
+  libbenchmark-dev       # bench/
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+((${#missing[@]} == 0)) && exit 0
+
+echo "safecell setup: installing ${missing[*]}"
+sudo_cmd=()
+if [[ $(id -u) -ne 0 ]]; then
+  command -v sudo >/dev/null || { echo "setup.sh: need root or sudo to apt-get install ${missing[*]}" >&2; exit 1; }
+  sudo_cmd=(sudo)
+fi
+export DEBIAN_FRONTEND=noninteractive
+"${sudo_cmd[@]}" apt-get update -qq
+"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null

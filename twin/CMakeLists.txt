@@ -1,0 +1,9 @@
+# twin/: the robot model (URDF via urdfdom, kinematics via orocos-kdl) and
+# the operator's motion. urdfdom and KDL stay private to robot_model.cc.
+safecell_module(safecell_twin
+  SOURCES
+    euler_zyx.cc
+    operator_script.cc
+    robot_model.cc
+  PUBLIC_DEPS Eigen3::Eigen
+  PRIVATE_DEPS urdfdom::urdfdom_model orocos_kdl::orocos_kdl)

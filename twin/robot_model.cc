@@ -1,0 +1,251 @@
+#include "twin/robot_model.h"
+
+#include <kdl/chain.hpp>
+#include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/chainiksolverpos_lma.hpp>
+#include <kdl/chainjnttojacdotsolver.hpp>
+#include <kdl/chainjnttojacsolver.hpp>
+#include <kdl/frames.hpp>
+#include <kdl/jntarrayvel.hpp>
+#include <urdf_model/model.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "twin/euler_zyx.h"
+
+namespace safecell::twin {
+
+struct KinematicsWorkspace::Impl {
+  explicit Impl(const KDL::Chain& chain)
+      : fk(chain), jac(chain), jac_dot(chain), q(chain.getNrOfJoints()), qv(chain.getNrOfJoints()),
+        J(chain.getNrOfJoints()) {
+    jac_dot.setHybridRepresentation();  // reference point at E, world axes: same as J
+  }
+  KDL::ChainFkSolverPos_recursive fk;
+  KDL::ChainJntToJacSolver jac;
+  KDL::ChainJntToJacDotSolver jac_dot;
+  KDL::JntArray q;
+  KDL::JntArrayVel qv;
+  KDL::Jacobian J;
+};
+
+KinematicsWorkspace::KinematicsWorkspace(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+KinematicsWorkspace::~KinematicsWorkspace() = default;
+
+struct RobotModel::Impl {
+  std::string urdf_path;
+  KDL::Chain chain;      // root_link -> tip_link, all joints
+  KDL::Chain arm_chain;  // arm_root_link -> tip_link
+  std::vector<JointInfo> joints;
+  int num_base_joints = 0;
+};
+
+namespace {
+
+KDL::Frame ToKdl(const urdf::Pose& pose) {
+  double x, y, z, w;
+  pose.rotation.getQuaternion(x, y, z, w);
+  return KDL::Frame(KDL::Rotation::Quaternion(x, y, z, w),
+                    KDL::Vector(pose.position.x, pose.position.y, pose.position.z));
+}
+
+std::string Where(const std::string& path) { return "URDF file '" + path + "'"; }
+
+// Walks from tip up to root and returns the joints in root-to-tip order.
+std::vector<urdf::JointConstSharedPtr> JointsBetween(const urdf::ModelInterface& model, const std::string& path,
+                                                     const std::string& root, const std::string& tip) {
+  if (!model.getLink(root)) {
+    throw ModelError(Where(path) + ": no link named '" + root +
+                     "' (the chain root); add <link name=\"" + root + "\"/> or pass the robot's root link");
+  }
+  auto link = model.getLink(tip);
+  if (!link) {
+    throw ModelError(Where(path) + ": no link named '" + tip +
+                     "' (the chain tip, the end-effector frame); add it or name the tool link in the scenario");
+  }
+  std::vector<urdf::JointConstSharedPtr> joints;
+  while (link->name != root) {
+    if (!link->parent_joint) {
+      throw ModelError(Where(path) + ": link '" + tip + "' is not below link '" + root +
+                       "' in the kinematic tree; check the <parent>/<child> of the joints between them");
+    }
+    joints.push_back(link->parent_joint);
+    link = model.getLink(link->parent_joint->parent_link_name);
+  }
+  return {joints.rbegin(), joints.rend()};
+}
+
+KDL::Chain BuildChain(const std::vector<urdf::JointConstSharedPtr>& joints, const std::string& path,
+                      std::vector<JointInfo>* infos) {
+  KDL::Chain chain;
+  for (const auto& j : joints) {
+    const KDL::Frame X_PJ = ToKdl(j->parent_to_joint_origin_transform);
+    const KDL::Vector axis_J(j->axis.x, j->axis.y, j->axis.z);
+    KDL::Joint kdl_joint(j->name, KDL::Joint::None);
+    JointInfo info;
+    info.name = j->name;
+    switch (j->type) {
+      case urdf::Joint::FIXED:
+        break;
+      case urdf::Joint::REVOLUTE:
+      case urdf::Joint::PRISMATIC: {
+        if (axis_J.Norm() < 1e-9) {
+          throw ModelError(Where(path) + ": joint '" + j->name + "' has a zero <axis>; give a unit axis");
+        }
+        if (!j->limits || !(j->limits->velocity > 0.0) || !(j->limits->lower < j->limits->upper)) {
+          throw ModelError(Where(path) + ": joint '" + j->name +
+                           "' needs <limit lower=... upper=... velocity=...> with lower < upper and velocity > 0");
+        }
+        const bool prismatic = j->type == urdf::Joint::PRISMATIC;
+        kdl_joint = KDL::Joint(j->name, X_PJ.p, X_PJ.M * axis_J,
+                               prismatic ? KDL::Joint::TransAxis : KDL::Joint::RotAxis);
+        info.prismatic = prismatic;
+        info.lower = j->limits->lower;
+        info.upper = j->limits->upper;
+        info.velocity = j->limits->velocity;
+        break;
+      }
+      default:
+        throw ModelError(Where(path) + ": joint '" + j->name +
+                         "' has a type safecell does not model (continuous, floating or planar); "
+                         "use revolute with limits, prismatic or fixed");
+    }
+    chain.addSegment(KDL::Segment(j->child_link_name, kdl_joint, X_PJ));
+    if (kdl_joint.getType() != KDL::Joint::None && infos) infos->push_back(info);
+  }
+  return chain;
+}
+
+}  // namespace
+
+RobotModel::RobotModel(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+RobotModel::RobotModel(RobotModel&&) noexcept = default;
+RobotModel& RobotModel::operator=(RobotModel&&) noexcept = default;
+RobotModel::~RobotModel() = default;
+
+RobotModel RobotModel::FromUrdfFile(const std::string& urdf_path, const std::string& root_link,
+                                    const std::string& tip_link, const std::string& arm_root_link) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_regular_file(urdf_path, ec)) {
+    throw ModelError(Where(urdf_path) + " does not exist or is not a file; fix the robot's 'urdf' path "
+                     "(relative paths are relative to the scenario file)");
+  }
+  urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(urdf_path);
+  if (!model) {
+    throw ModelError(Where(urdf_path) + " could not be parsed by urdfdom (its message is printed above); "
+                     "check that it is well-formed XML with one <robot> element");
+  }
+  auto impl = std::make_unique<Impl>();
+  impl->urdf_path = urdf_path;
+  const auto all = JointsBetween(*model, urdf_path, root_link, tip_link);
+  impl->chain = BuildChain(all, urdf_path, &impl->joints);
+  const auto arm = JointsBetween(*model, urdf_path, arm_root_link, tip_link);
+  impl->arm_chain = BuildChain(arm, urdf_path, nullptr);
+  impl->num_base_joints = static_cast<int>(impl->chain.getNrOfJoints() - impl->arm_chain.getNrOfJoints());
+  if (impl->joints.empty()) {
+    throw ModelError(Where(urdf_path) + ": the chain from '" + root_link + "' to '" + tip_link +
+                     "' has no movable joint");
+  }
+  return RobotModel(std::move(impl));
+}
+
+int RobotModel::num_joints() const { return static_cast<int>(impl_->joints.size()); }
+const std::vector<JointInfo>& RobotModel::joints() const { return impl_->joints; }
+const std::string& RobotModel::urdf_path() const { return impl_->urdf_path; }
+int RobotModel::num_base_joints() const { return impl_->num_base_joints; }
+
+std::unique_ptr<KinematicsWorkspace> RobotModel::MakeWorkspace() const {
+  return std::unique_ptr<KinematicsWorkspace>(
+      new KinematicsWorkspace(std::make_unique<KinematicsWorkspace::Impl>(impl_->chain)));
+}
+
+Eigen::Isometry3d RobotModel::CalcEndEffectorPose(const Eigen::VectorXd& q, KinematicsWorkspace* workspace) const {
+  KinematicsWorkspace::Impl* ws = workspace->impl_.get();
+  ws->q.data = q;
+  KDL::Frame X;
+  ws->fk.JntToCart(ws->q, X);
+  Eigen::Isometry3d X_WE = Eigen::Isometry3d::Identity();
+  for (int r = 0; r < 3; ++r) {
+    X_WE.translation()(r) = X.p(r);
+    for (int c = 0; c < 3; ++c) X_WE.linear()(r, c) = X.M(r, c);
+  }
+  return X_WE;
+}
+
+void RobotModel::CalcEndEffectorKinematics(const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot,
+                                           const Eigen::Vector3d& o_hint, KinematicsWorkspace* workspace,
+                                           EndEffectorKinematics* out) const {
+  const int n = num_joints();
+  out->X_WE = CalcEndEffectorPose(q, workspace);
+  KinematicsWorkspace::Impl* ws = workspace->impl_.get();
+  const Eigen::Vector3d o = EulerZyxFromRotation(out->X_WE.linear(), o_hint);
+  out->x << out->X_WE.translation(), o;
+
+  // Geometric Jacobian, reference point E, world axes.
+  ws->jac.JntToJac(ws->q, ws->J);
+  out->J_geometric = ws->J.data;
+
+  // d/dt(J) q_dot in the same (hybrid) representation.
+  ws->qv.q.data = q;
+  ws->qv.qdot.data = q_dot;
+  KDL::Twist jdot_qdot;
+  ws->jac_dot.JntToJacDot(ws->qv, jdot_qdot);
+
+  // Analytical Jacobian of the ZYX chart: o_dot = T(o)^-1 omega,
+  // o_ddot = T^-1 (omega_dot - T_dot o_dot).
+  const Eigen::Matrix3d T = EulerZyxRateMatrix(o);
+  const Eigen::Matrix3d T_inv = T.inverse();
+  out->J_analytic.resize(6, n);
+  out->J_analytic.topRows<3>() = out->J_geometric.topRows<3>();
+  out->J_analytic.bottomRows<3>().noalias() = T_inv * out->J_geometric.bottomRows<3>();
+  const Eigen::Vector3d o_dot = out->J_analytic.bottomRows<3>() * q_dot;
+  const Eigen::Vector3d a_lin(jdot_qdot.vel.x(), jdot_qdot.vel.y(), jdot_qdot.vel.z());
+  const Eigen::Vector3d a_rot(jdot_qdot.rot.x(), jdot_qdot.rot.y(), jdot_qdot.rot.z());
+  out->Jdot_qdot << a_lin, T_inv * (a_rot - EulerZyxRateMatrixDotTimesRate(o, o_dot));
+}
+
+bool RobotModel::SolveArmIk(const Eigen::Isometry3d& X_WE, const Eigen::VectorXd& q_seed,
+                            Eigen::VectorXd* q_out) const {
+  const int nb = num_base_joints();
+  const int na = static_cast<int>(impl_->arm_chain.getNrOfJoints());
+  // Pose of arm_root in the world with the base joints at their seed values.
+  KDL::Chain base_chain;
+  for (unsigned i = 0; i < impl_->chain.getNrOfSegments() - impl_->arm_chain.getNrOfSegments(); ++i) {
+    base_chain.addSegment(impl_->chain.getSegment(i));
+  }
+  KDL::JntArray qb(base_chain.getNrOfJoints());
+  qb.data = q_seed.head(nb);
+  KDL::Frame X_WA;
+  KDL::ChainFkSolverPos_recursive(base_chain).JntToCart(qb, X_WA);
+
+  KDL::Frame X_WE_kdl;
+  for (int r = 0; r < 3; ++r) {
+    X_WE_kdl.p(r) = X_WE.translation()(r);
+    for (int c = 0; c < 3; ++c) X_WE_kdl.M(r, c) = X_WE.linear()(r, c);
+  }
+  const KDL::Frame X_AE = X_WA.Inverse() * X_WE_kdl;
+
+  KDL::ChainIkSolverPos_LMA ik(impl_->arm_chain, 1e-10, 1000, 1e-15);
+  KDL::JntArray qa_seed(na), qa(na);
+  qa_seed.data = q_seed.tail(na);
+  const int rc = ik.CartToJnt(qa_seed, X_AE, qa);
+  q_out->resize(num_joints());
+  *q_out << q_seed.head(nb), qa.data;
+
+  // Check the result ourselves: residual and limits.
+  KDL::Frame X_check;
+  KDL::ChainFkSolverPos_recursive(impl_->arm_chain).JntToCart(qa, X_check);
+  const KDL::Twist err = KDL::diff(X_check, X_AE);
+  bool ok = rc >= 0 && err.vel.Norm() < 1e-6 && err.rot.Norm() < 1e-6;
+  for (int i = 0; i < num_joints(); ++i) {
+    const auto& j = impl_->joints[static_cast<size_t>(i)];
+    ok = ok && (*q_out)(i) >= j.lower && (*q_out)(i) <= j.upper;
+  }
+  return ok;
+}
+
+}  // namespace safecell::twin
