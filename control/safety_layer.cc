@@ -152,7 +152,7 @@ void SafetyLayer::Step(double t, const OperatorEstimate& op, double dt, EventSin
   if (mode_ == SafetyMode::kScaling) {
     // Recovery dynamics (29), saturated by the safety bounds and by the
     // path constraints (20), (21) and the catch-up limits.
-    const PathConstraints pc{s_f, params_.max_rate, params_.max_accel};
+    const PathConstraints pc{s_f, params_.max_rate, params_.max_accel, params_.max_path_accel};
     DsBounds hard = CalcHardConstraintBounds(pc, s_r_, s_r_dot_, dt);
     hard.lo -= s_n_ddot;
     hard.hi -= s_n_ddot;
@@ -164,9 +164,9 @@ void SafetyLayer::Step(double t, const OperatorEstimate& op, double dt, EventSin
     if (!dec.feasible) {
       const std::string which =
           S.hi < hard.lo
-              ? Fmt("(20) no reverse motion: f >= f_min needs Ds_ddot <= %.3f, s_r_dot = %.3f allows >= %.3f", S.hi,
+              ? Fmt("(20)/max_path_accel: f >= f_min needs Ds_ddot <= %.3f, s_r_dot = %.3f allows >= %.3f", S.hi,
                     s_r_dot_, hard.lo)
-              : (S.lo > hard.hi ? Fmt("(21) end of path: f >= f_min needs Ds_ddot >= %.3f, s_r = %.3f allows <= %.3f",
+              : (S.lo > hard.hi ? Fmt("(21)/max_path_accel: f >= f_min needs Ds_ddot >= %.3f, s_r = %.3f allows <= %.3f",
                                       S.lo, s_r_, hard.hi)
                                 : Fmt("no Ds_ddot gives f >= f_min (A1 = %.3g, A2 = %.4f)", c.A1, c.A2));
       EnterImpedance(t, which + Fmt(" (d = %.3f m, d_dot = %.3f m/s)", c.d, c.d_dot), c, events);

@@ -34,6 +34,7 @@ struct SafetyLayerParams {
   double k_p = 5.0;            // 1/s^2
   double max_rate = 1.25;      // catch-up: s_r_dot <= max_rate
   double max_accel = 0.5;      // catch-up: s_r_ddot <= max_accel (1/s)
+  double max_path_accel = 4.0; // |s_r_ddot| <= max_path_accel always (1/s)
   double ds_return_tol = 1e-3; // s and s/s: SCALING -> NOMINAL
   double f_tol = 1e-6;         // numerical slack on f >= f_min
   ImpedanceParams impedance;

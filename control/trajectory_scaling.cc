@@ -37,8 +37,8 @@ DsBounds CalcSafetyBounds(const ScalingCoefficients& c, double f_min, double a1_
 
 DsBounds CalcHardConstraintBounds(const PathConstraints& c, double s_r, double s_r_dot, double dt) {
   DsBounds b;
-  b.lo = -s_r_dot / dt;                                 // (20)
-  b.hi = ((c.s_final - s_r) / dt - s_r_dot) / dt;       // (21)
+  b.lo = std::max(-s_r_dot / dt, -c.max_path_accel);                      // (20)
+  b.hi = std::min(((c.s_final - s_r) / dt - s_r_dot) / dt, c.max_path_accel);  // (21)
   return b;
 }
 

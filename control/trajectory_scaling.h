@@ -40,8 +40,11 @@ DsBounds CalcSafetyBounds(const ScalingCoefficients& c, double f_min, double a1_
 // The constraints on s_r over one step of length dt (semi-implicit Euler:
 // s_r_dot' = s_r_dot + dt s_r_ddot, s_r' = s_r + dt s_r_dot'), as intervals
 // on s_r_ddot:
-//   hard (the paper's):  (20) s_r_dot' >= 0 (no reverse motion),
-//                        (21) s_r' <= s_final (the end point is not overcome)
+//   hard:  (20) s_r_dot' >= 0 (no reverse motion),
+//          (21) s_r' <= s_final (the end point is not overcome),
+//          |s_r_ddot| <= max_path_accel: what the robots can follow (the
+//          paper has no such bound; without it a safety bound with A1 ~ 0
+//          asks for an unbounded path acceleration)
 //   catch-up (ours):     s_r_dot' <= max_rate, s_r_ddot <= max_accel
 // The catch-up limits bound the recovery towards the nominal timing only:
 // when the safety bound itself asks for a faster motion along the path
@@ -50,6 +53,7 @@ struct PathConstraints {
   double s_final = 0.0;
   double max_rate = 1.25;   // s_r_dot upper bound for catching up (1 = nominal speed)
   double max_accel = 0.5;   // 1/s, s_r_ddot upper bound for catching up
+  double max_path_accel = 4.0;  // 1/s, |s_r_ddot| bound in every case
 };
 DsBounds CalcHardConstraintBounds(const PathConstraints& c, double s_r, double s_r_dot, double dt);
 // Upper bound on s_r_ddot from the catch-up limits (the lower side is -inf).

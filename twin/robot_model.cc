@@ -30,6 +30,8 @@ struct KinematicsWorkspace::Impl {
   KDL::JntArray q;
   KDL::JntArrayVel qv;
   KDL::Jacobian J;
+  // Per movable joint, world frame: axis and origin (fast path).
+  std::vector<Eigen::Vector3d> z, o;
 };
 
 KinematicsWorkspace::KinematicsWorkspace(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -40,6 +42,7 @@ struct RobotModel::Impl {
   KDL::Chain chain;      // root_link -> tip_link, all joints
   KDL::Chain arm_chain;  // arm_root_link -> tip_link
   std::vector<JointInfo> joints;
+  std::vector<bool> revolute;  // per movable joint
   int num_base_joints = 0;
 };
 
@@ -146,6 +149,7 @@ RobotModel RobotModel::FromUrdfFile(const std::string& urdf_path, const std::str
   const auto arm = JointsBetween(*model, urdf_path, arm_root_link, tip_link);
   impl->arm_chain = BuildChain(arm, urdf_path, nullptr);
   impl->num_base_joints = static_cast<int>(impl->chain.getNrOfJoints() - impl->arm_chain.getNrOfJoints());
+  for (const auto& j : impl->joints) impl->revolute.push_back(!j.prismatic);
   if (impl->joints.empty()) {
     throw ModelError(Where(urdf_path) + ": the chain from '" + root_link + "' to '" + tip_link +
                      "' has no movable joint");
@@ -180,32 +184,98 @@ void RobotModel::CalcEndEffectorKinematics(const Eigen::VectorXd& q, const Eigen
                                            const Eigen::Vector3d& o_hint, KinematicsWorkspace* workspace,
                                            EndEffectorKinematics* out) const {
   const int n = num_joints();
-  out->X_WE = CalcEndEffectorPose(q, workspace);
   KinematicsWorkspace::Impl* ws = workspace->impl_.get();
-  const Eigen::Vector3d o = EulerZyxFromRotation(out->X_WE.linear(), o_hint);
-  out->x << out->X_WE.translation(), o;
+  ws->z.resize(static_cast<size_t>(n));
+  ws->o.resize(static_cast<size_t>(n));
+  std::vector<bool>& revolute = impl_->revolute;
 
-  // Geometric Jacobian, reference point E, world axes.
-  ws->jac.JntToJac(ws->q, ws->J);
-  out->J_geometric = ws->J.data;
+  // One pass over the chain's segments (KDL's model): the world axis and
+  // origin of every joint, and the tool pose.
+  KDL::Frame X_WF = KDL::Frame::Identity();
+  int j = 0;
+  for (const KDL::Segment& seg : impl_->chain.segments) {
+    const KDL::Joint& joint = seg.getJoint();
+    if (joint.getType() == KDL::Joint::None) {
+      X_WF = X_WF * seg.getFrameToTip();
+      continue;
+    }
+    const KDL::Vector z_W = X_WF.M * joint.JointAxis();
+    const KDL::Vector o_W = X_WF * joint.JointOrigin();
+    ws->z[static_cast<size_t>(j)] = Eigen::Vector3d(z_W.x(), z_W.y(), z_W.z());
+    ws->o[static_cast<size_t>(j)] = Eigen::Vector3d(o_W.x(), o_W.y(), o_W.z());
+    X_WF = X_WF * seg.pose(q(j));
+    ++j;
+  }
+  Eigen::Isometry3d& X_WE = out->X_WE;
+  X_WE.setIdentity();
+  for (int r = 0; r < 3; ++r) {
+    X_WE.translation()(r) = X_WF.p(r);
+    for (int c2 = 0; c2 < 3; ++c2) X_WE.linear()(r, c2) = X_WF.M(r, c2);
+  }
+  const Eigen::Vector3d p_WE = X_WE.translation();
+  const Eigen::Vector3d o = EulerZyxFromRotation(X_WE.linear(), o_hint);
+  out->x << p_WE, o;
 
-  // d/dt(J) q_dot in the same (hybrid) representation.
-  ws->qv.q.data = q;
-  ws->qv.qdot.data = q_dot;
-  KDL::Twist jdot_qdot;
-  ws->jac_dot.JntToJacDot(ws->qv, jdot_qdot);
+  // Geometric Jacobian (reference point E, world axes):
+  //   revolute  J_j = [z_j x (p_E - o_j); z_j],  prismatic J_j = [z_j; 0].
+  Matrix6X& J = out->J_geometric;
+  J.resize(6, n);
+  for (int k = 0; k < n; ++k) {
+    const auto& z = ws->z[static_cast<size_t>(k)];
+    if (revolute[static_cast<size_t>(k)]) {
+      J.col(k) << z.cross(p_WE - ws->o[static_cast<size_t>(k)]), z;
+    } else {
+      J.col(k) << z, Eigen::Vector3d::Zero();
+    }
+  }
+  // J_dot q_dot = sum_j J_dot_j q_dot_j with, for joint j, omega_j the angular
+  // velocity of the link carrying its axis and v_oj the velocity of its origin:
+  //   z_dot_j = omega_j x z_j,
+  //   revolute:  d/dt[z x (p_E - o)] = z_dot x (p_E - o) + z x (v_E - v_o)
+  //   prismatic: d/dt[z] = z_dot
+  const Eigen::Vector3d v_E = J.topRows<3>() * q_dot;
+  Eigen::Vector3d omega = Eigen::Vector3d::Zero();
+  Eigen::Vector3d a_lin = Eigen::Vector3d::Zero(), a_rot = Eigen::Vector3d::Zero();
+  for (int k = 0; k < n; ++k) {
+    const auto& z = ws->z[static_cast<size_t>(k)];
+    const auto& ok = ws->o[static_cast<size_t>(k)];
+    Eigen::Vector3d v_o = Eigen::Vector3d::Zero();
+    for (int i = 0; i < k; ++i) {
+      const auto& zi = ws->z[static_cast<size_t>(i)];
+      v_o += (revolute[static_cast<size_t>(i)] ? zi.cross(ok - ws->o[static_cast<size_t>(i)]) : zi) * q_dot(i);
+    }
+    const Eigen::Vector3d z_dot = omega.cross(z);
+    if (revolute[static_cast<size_t>(k)]) {
+      a_lin += (z_dot.cross(p_WE - ok) + z.cross(v_E - v_o)) * q_dot(k);
+      a_rot += z_dot * q_dot(k);
+      omega += z * q_dot(k);
+    } else {
+      a_lin += z_dot * q_dot(k);
+    }
+  }
 
   // Analytical Jacobian of the ZYX chart: o_dot = T(o)^-1 omega,
   // o_ddot = T^-1 (omega_dot - T_dot o_dot).
-  const Eigen::Matrix3d T = EulerZyxRateMatrix(o);
-  const Eigen::Matrix3d T_inv = T.inverse();
+  const Eigen::Matrix3d T_inv = EulerZyxRateMatrix(o).inverse();
   out->J_analytic.resize(6, n);
-  out->J_analytic.topRows<3>() = out->J_geometric.topRows<3>();
-  out->J_analytic.bottomRows<3>().noalias() = T_inv * out->J_geometric.bottomRows<3>();
+  out->J_analytic.topRows<3>() = J.topRows<3>();
+  out->J_analytic.bottomRows<3>().noalias() = T_inv * J.bottomRows<3>();
   const Eigen::Vector3d o_dot = out->J_analytic.bottomRows<3>() * q_dot;
-  const Eigen::Vector3d a_lin(jdot_qdot.vel.x(), jdot_qdot.vel.y(), jdot_qdot.vel.z());
-  const Eigen::Vector3d a_rot(jdot_qdot.rot.x(), jdot_qdot.rot.y(), jdot_qdot.rot.z());
   out->Jdot_qdot << a_lin, T_inv * (a_rot - EulerZyxRateMatrixDotTimesRate(o, o_dot));
+}
+
+void RobotModel::CalcReferenceKinematics(const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot,
+                                         KinematicsWorkspace* workspace, Matrix6X* J_geometric,
+                                         Vector6* Jdot_qdot) const {
+  KinematicsWorkspace::Impl* ws = workspace->impl_.get();
+  ws->q.data = q;
+  ws->jac.JntToJac(ws->q, ws->J);
+  *J_geometric = ws->J.data;
+  ws->qv.q.data = q;
+  ws->qv.qdot.data = q_dot;
+  KDL::Twist t;
+  ws->jac_dot.JntToJacDot(ws->qv, t);
+  *Jdot_qdot << t.vel.x(), t.vel.y(), t.vel.z(), t.rot.x(), t.rot.y(), t.rot.z();
 }
 
 bool RobotModel::SolveArmIk(const Eigen::Isometry3d& X_WE, const Eigen::VectorXd& q_seed,

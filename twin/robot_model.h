@@ -78,11 +78,19 @@ class RobotModel {
   // Fresh per-robot buffers (KDL solvers are stateful): one per robot/thread.
   std::unique_ptr<KinematicsWorkspace> MakeWorkspace() const;
 
-  // Pose, analytical and geometric Jacobians and J_A_dot q_dot at (q, q_dot).
+  // Pose, analytical and geometric Jacobians and J_A_dot q_dot at (q, q_dot),
+  // in one pass over the KDL chain's segments with the closed-form columns
+  // of J and of d/dt(J) q_dot.
   // o_hint selects the Euler branch (pass the previous o for continuity).
   void CalcEndEffectorKinematics(const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot,
                                  const Eigen::Vector3d& o_hint, KinematicsWorkspace* ws,
                                  EndEffectorKinematics* out) const;
+
+  // KDL's own solvers (ChainJntToJacSolver, ChainJntToJacDotSolver, hybrid
+  // representation) for the geometric J and d/dt(J) q_dot: the reference the
+  // fast path above is tested against (about 3x slower).
+  void CalcReferenceKinematics(const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot, KinematicsWorkspace* ws,
+                               Matrix6X* J_geometric, Vector6* Jdot_qdot) const;
 
   Eigen::Isometry3d CalcEndEffectorPose(const Eigen::VectorXd& q, KinematicsWorkspace* ws) const;
 

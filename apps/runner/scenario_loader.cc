@@ -409,6 +409,7 @@ struct Loader {
       if (r.Number("max_rate", &s.max_rate, false) && !(s.max_rate >= 1.0))
         r.Problem("max_rate", "must be >= 1 (the nominal rate); the catch-up bound on s_r_dot");
       Positive(r, "max_accel", &s.max_accel, false);
+      Positive(r, "max_path_accel", &s.max_path_accel, false);
       Positive(r, "return_tol", &s.ds_return_tol, false);
     }
     YAML::Node im = m.Child("impedance", true);
