@@ -11,6 +11,7 @@
 // terms do not act on the task: J N = 0 for the undamped inverse.
 
 #include <Eigen/Cholesky>
+#include <cmath>
 
 #include "control/types.h"
 
@@ -26,6 +27,8 @@ struct LocalControlParams {
 struct LocalControlWorkspace {
   Eigen::Matrix<double, 6, 6> JJt;
   Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt;
+  // Warm start of the inverse iteration for the smallest eigenvector of J J^T.
+  Vector6 v_min = Vector6::Constant(1.0 / std::sqrt(6.0));
   Vector xi, qd_sig, qdd_sig, tmp_n;
   Vector6 tmp6;
 };
@@ -34,6 +37,13 @@ struct LocalControlInfo {
   double sigma_min = 0.0;  // smallest singular value of J
   double mu = 0.0;         // damping used (0: plain pseudo-inverse)
 };
+
+// Smallest eigenvalue of the SPD matrix A (6 x 6) by inverse iteration on
+// its Cholesky factor, warm-started from *v (updated): converges in one or
+// two iterations when A changes little between ticks. Returns 0 when A is
+// not positive definite. `llt` receives the factorization of A.
+double SmallestEigenvalueSpd(const Eigen::Matrix<double, 6, 6>& A, Eigen::LLT<Eigen::Matrix<double, 6, 6>>* llt,
+                             Vector6* v);
 
 // q_posture and posture_weight (W's diagonal) have the robot's joint count.
 void CalcLocalControl(const LocalControlParams& params, const Matrix6X& J, const Vector6& Jdot_qdot,

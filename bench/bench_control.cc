@@ -1,0 +1,171 @@
+// Benchmarks of the controller and the kinematics.
+//   BM_ControlTick/N      one control tick of the whole cell (N agents, ring
+//                         graph, leader safety layer), kinematics given
+//   BM_Kinematics*        one robot's FK + J + J_dot q_dot (fast path, KDL)
+//   BM_SimulationTick     one tick of scenarios/paper.yaml (kinematics,
+//                         control, integration), no logging
+//   BM_PaperScenario      the whole paper scenario with its outputs; reports
+//                         real_time_factor and peak RSS
+#include <benchmark/benchmark.h>
+#include <sys/resource.h>
+
+#include <cmath>
+#include <filesystem>
+#include <random>
+
+#include "control/cell_controller.h"
+#include "control/load_transport_path.h"
+#include "runner/run.h"
+#include "runner/scenario.h"
+#include "runner/simulation.h"
+#include "twin/robot_model.h"
+
+#ifndef SAFECELL_SOURCE_DIR
+#error "SAFECELL_SOURCE_DIR must point at the project root"
+#endif
+
+namespace {
+
+using namespace safecell;
+
+std::string Source(const std::string& rel) { return std::string(SAFECELL_SOURCE_DIR) + "/" + rel; }
+
+// A ring of N workers around a load carried along x, with fixed synthetic
+// Jacobians (well conditioned) and end-effector poses on the nominal path.
+struct RingCell {
+  explicit RingCell(int n)
+      : task(n), graph(n, RingEdges(n)), path(task, Waypoints(), Grasps(n)) {
+    std::mt19937_64 rng(1);
+    std::normal_distribution<double> g(0.0, 1.0);
+    Eigen::VectorXd x0, dx, ddx;
+    path.EvalPoses(0.0, &x0, &dx, &ddx);
+    std::vector<control::AgentMessage> init;
+    std::vector<Eigen::VectorXd> postures, weights;
+    for (int i = 0; i < n; ++i) {
+      control::AgentSensors s;
+      s.x = x0.segment<6>(6 * i);
+      s.J = Eigen::MatrixXd::Identity(6, 8);
+      for (int r = 0; r < 6; ++r)
+        for (int c = 0; c < 8; ++c) s.J(r, c) += 0.3 * g(rng);
+      s.Jdot_qdot.setZero();
+      s.q = Eigen::VectorXd::Zero(8);
+      s.q_dot = Eigen::VectorXd::Zero(8);
+      sensors.push_back(s);
+      init.push_back(control::MakeInitialAgentState(task, x0, 10.0));
+      postures.push_back(Eigen::VectorXd::Zero(8));
+      Eigen::VectorXd w = Eigen::VectorXd::Ones(8);
+      w.head(2).setZero();
+      weights.push_back(w);
+    }
+    control::CellControllerConfig cfg;
+    cfg.gains.local.null_space_gain = 1.0;
+    controller = std::make_unique<control::CellController>(task, graph, path, cfg, init, postures, weights);
+    op.p_WO = Eigen::Vector3d(0.0, 4.0, 1.3);
+  }
+  static std::vector<std::pair<int, int>> RingEdges(int n) {
+    std::vector<std::pair<int, int>> e;
+    for (int i = 0; i < n; ++i) e.emplace_back(i, (i + 1) % n);
+    if (n == 2) e.pop_back();
+    return e;
+  }
+  static std::vector<control::LoadWaypoint> Waypoints() {
+    return {{Eigen::Vector3d(-3, 0, 1.1), 0.0, 0.0, 1.0}, {Eigen::Vector3d(3, 0, 1.1), 0.3, 10.0, 1.0}};
+  }
+  static std::vector<control::GraspFrame> Grasps(int n) {
+    std::vector<control::GraspFrame> g;
+    for (int i = 0; i < n; ++i) {
+      const double a = 2.0 * M_PI * i / n;
+      g.push_back({Eigen::Vector3d(0.5 * std::cos(a), 0.5 * std::sin(a), 0.0), Eigen::Vector3d(a, 0.0, 0.0)});
+    }
+    return g;
+  }
+  control::TaskFunction task;
+  control::CommGraph graph;
+  control::LoadTransportPath path;
+  std::vector<control::AgentSensors> sensors;
+  std::unique_ptr<control::CellController> controller;
+  control::OperatorEstimate op;
+};
+
+void BM_ControlTick(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  RingCell cell(n);
+  std::vector<Eigen::VectorXd> y;
+  control::NullEventSink events;
+  long tick = 0;
+  for (auto _ : state) {
+    const double t = 2.0 + 1e-3 * static_cast<double>(tick % 5000);  // stay inside the move
+    cell.controller->Step(tick, t, 1e-3, cell.sensors, cell.op, &y, &events);
+    benchmark::DoNotOptimize(y.data());
+    ++tick;
+  }
+  state.counters["workers"] = n;
+  state.SetComplexityN(n);
+}
+BENCHMARK(BM_ControlTick)->Arg(3)->Arg(6)->Arg(12)->Arg(24)->Arg(48)->Unit(benchmark::kMicrosecond)->Complexity();
+
+void BM_KinematicsFast(benchmark::State& state) {
+  const auto model = twin::RobotModel::FromUrdfFile(Source("assets/worker/smart5six_worker.urdf"));
+  auto ws = model.MakeWorkspace();
+  Eigen::VectorXd q = Eigen::VectorXd::Constant(8, 0.3), qd = Eigen::VectorXd::Constant(8, 0.2);
+  twin::EndEffectorKinematics k;
+  for (auto _ : state) {
+    q(0) += 1e-12;
+    model.CalcEndEffectorKinematics(q, qd, Eigen::Vector3d::Zero(), ws.get(), &k);
+    benchmark::DoNotOptimize(k.Jdot_qdot.data());
+  }
+}
+BENCHMARK(BM_KinematicsFast)->Unit(benchmark::kMicrosecond);
+
+void BM_KinematicsKdlReference(benchmark::State& state) {
+  const auto model = twin::RobotModel::FromUrdfFile(Source("assets/worker/smart5six_worker.urdf"));
+  auto ws = model.MakeWorkspace();
+  Eigen::VectorXd q = Eigen::VectorXd::Constant(8, 0.3), qd = Eigen::VectorXd::Constant(8, 0.2);
+  twin::Matrix6X J;
+  twin::Vector6 jdq;
+  for (auto _ : state) {
+    q(0) += 1e-12;
+    benchmark::DoNotOptimize(model.CalcEndEffectorPose(q, ws.get()));
+    model.CalcReferenceKinematics(q, qd, ws.get(), &J, &jdq);
+    benchmark::DoNotOptimize(jdq.data());
+  }
+}
+BENCHMARK(BM_KinematicsKdlReference)->Unit(benchmark::kMicrosecond);
+
+void BM_SimulationTick(benchmark::State& state) {
+  const auto config = runner::LoadScenario(Source("scenarios/paper.yaml"));
+  control::NullEventSink events;
+  auto sim = std::make_unique<runner::CellSimulation>(config, config.seed, &events);
+  for (auto _ : state) {
+    sim->Evaluate();
+    sim->Advance();
+    if (sim->time() > config.duration) {
+      state.PauseTiming();
+      sim = std::make_unique<runner::CellSimulation>(config, config.seed, &events);
+      state.ResumeTiming();
+    }
+  }
+}
+BENCHMARK(BM_SimulationTick)->Unit(benchmark::kMicrosecond);
+
+void BM_PaperScenario(benchmark::State& state) {
+  const auto config = runner::LoadScenario(Source("scenarios/paper.yaml"));
+  const auto dir = std::filesystem::temp_directory_path() / "safecell_bench_paper";
+  runner::RunSummary s;
+  for (auto _ : state) {
+    runner::RunOptions opt;
+    opt.out_dir = dir.string();
+    s = runner::RunScenario(config, opt);
+  }
+  std::filesystem::remove_all(dir);
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  state.counters["real_time_factor"] = s.real_time_factor;
+  state.counters["simulated_s"] = s.duration_s;
+  state.counters["peak_rss_MB"] = static_cast<double>(ru.ru_maxrss) / 1024.0;
+}
+BENCHMARK(BM_PaperScenario)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+}  // namespace
+
+BENCHMARK_MAIN();
