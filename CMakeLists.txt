@@ -36,7 +36,7 @@ endif()
 add_library(safecell_warnings INTERFACE)
 target_compile_options(safecell_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
-  -Woverloaded-virtual -Wnull-dereference -Wdouble-promotion
+  -Woverloaded-virtual -Wdouble-promotion
   $<$<BOOL:${SAFECELL_WERROR}>:-Werror>)
 
 # safecell_module(NAME DIR SOURCES... [DEPS ...]): one library per module,

@@ -46,6 +46,7 @@ class CellController {
   const AgentStepInfo& step_info(int i) const { return info_[static_cast<size_t>(i)]; }
   const MessageBus& bus() const { return bus_; }
   const Vector& zeta_d() const { return zeta_d_; }
+  const Vector& zeta_dot_d() const { return zeta_dot_d_; }
 
   // ||x_tilde*||: all agents' observer errors against the true x, stacked.
   double ObserverError(const Vector& x) const;

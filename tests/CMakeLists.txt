@@ -1,1 +1,41 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+# safecell_test(NAME source.cc LIBS...): one GoogleTest executable, its tests
+# registered with CTest one by one.
+function(safecell_test name)
+  cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${T_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main safecell_warnings)
+  target_compile_definitions(${name} PRIVATE
+    SAFECELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    SAFECELL_BINARY="$<TARGET_FILE:safecell>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+safecell_test(control_test
+  control/graph_test.cc
+  control/task_function_test.cc
+  control/reference_estimator_test.cc
+  control/distributed_observer_test.cc
+  control/local_control_test.cc
+  control/message_bus_test.cc
+  control/load_transport_path_test.cc
+  control/safety_function_test.cc
+  control/trajectory_scaling_test.cc
+  control/impedance_avoidance_test.cc
+  control/safety_layer_test.cc
+  LIBS safecell_control)
+
+safecell_test(twin_test
+  twin/euler_zyx_test.cc
+  twin/robot_model_test.cc
+  twin/operator_script_test.cc
+  LIBS safecell_twin)
+
+safecell_test(runner_test
+  runner/scenario_test.cc
+  runner/paper_scenario_test.cc
+  runner/cli_test.cc
+  LIBS safecell_runner nlohmann_json::nlohmann_json)
+add_dependencies(runner_test safecell)

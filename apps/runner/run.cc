@@ -67,7 +67,8 @@ class CsvEventSink final : public control::EventSink {
 const char* const kColumns =
     "t,state,s_n,s_r,ds,ds_dot,ds_ddot,f,d,d_dot,d_ddot,p_r_x,p_r_y,p_r_z,p_n_x,p_n_y,p_n_z,p_o_x,p_o_y,p_o_z,"
     "task_error,observer_error,f_min,s_r_dot,A1,A2,bound_lo,bound_hi,f_r_x,f_r_y,f_r_z,beta1,beta2,"
-    "p_c_x,p_c_y,p_c_z,v_o_x,v_o_y,v_o_z,a_o_x,a_o_y,a_o_z,sigma_min_min,damped_workers";
+    "p_c_x,p_c_y,p_c_z,v_o_x,v_o_y,v_o_z,a_o_x,a_o_y,a_o_z,sigma_min_min,damped_workers,estimator_error,"
+    "estimator_rate_error";
 
 void WriteRow(std::ofstream& out, const CellSimulation& sim) {
   const auto& st = sim.controller().safety().status();
@@ -81,19 +82,27 @@ void WriteRow(std::ofstream& out, const CellSimulation& sim) {
     damped += sim.controller().step_info(i).local.mu > 0.0;
   }
   p_c /= sim.controller().num_workers();
+  // The reference estimators' errors, all agents stacked: ||z_i - zeta_d||
+  // and ||w_i - zeta_dot_d||. The sign function chatters in discrete time
+  // (|w| ~ k1 dt per component): these columns show how much.
+  double ez = 0.0, ew = 0.0;
+  for (int i = 0; i < sim.controller().num_workers(); ++i) {
+    ez += (sim.controller().agent(i).state().z - sim.controller().zeta_d()).squaredNorm();
+    ew += (sim.controller().agent(i).state().w - sim.controller().zeta_dot_d()).squaredNorm();
+  }
   char buf[1024];
   const double bl = std::isfinite(st.bound_lo) ? st.bound_lo : std::copysign(1e300, st.bound_lo);
   const double bh = std::isfinite(st.bound_hi) ? st.bound_hi : std::copysign(1e300, st.bound_hi);
   std::snprintf(buf, sizeof(buf),
                 "%.3f,%s,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,"
                 "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,"
-                "%.9g,%.9g,%.9g,%.9g,%d\n",
+                "%.9g,%.9g,%.9g,%.9g,%d,%.9g,%.9g\n",
                 sim.time(), control::ToString(st.mode), st.s_n, st.s_r, st.ds, st.ds_dot, st.ds_ddot, st.f, st.d,
                 st.d_dot, st.d_ddot, st.p_r.x(), st.p_r.y(), st.p_r.z(), st.p_n.x(), st.p_n.y(), st.p_n.z(),
                 op.p_WO.x(), op.p_WO.y(), op.p_WO.z(), sim.TaskError(), sim.ObserverError(),
                 sim.controller().safety().params().f_min, st.s_r_dot, st.A1, st.A2, bl, bh, st.f_r.x(), st.f_r.y(),
                 st.f_r.z(), st.beta1, st.beta2, p_c.x(), p_c.y(), p_c.z(), op.v_WO.x(), op.v_WO.y(), op.v_WO.z(),
-                op.a_WO.x(), op.a_WO.y(), op.a_WO.z(), sigma_min, damped);
+                op.a_WO.x(), op.a_WO.y(), op.a_WO.z(), sigma_min, damped, std::sqrt(ez), std::sqrt(ew));
   out << buf;
 }
 

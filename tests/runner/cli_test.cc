@@ -1,0 +1,99 @@
+// The command-line program: exit status and outputs as a user sees them.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+
+#include "test_util.h"
+
+namespace safecell::runner {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int status;
+  std::string output;
+};
+
+Result RunCli(const std::string& args) {
+  static int calls = 0;
+  const fs::path log = fs::temp_directory_path() /
+                       ("safecell_cli_test_" + std::to_string(getpid()) + "_" + std::to_string(calls++) + ".log");
+  const std::string cmd = std::string(SAFECELL_BINARY) + " " + args + " > " + log.string() + " 2>&1";
+  const int rc = std::system(cmd.c_str());
+  Result r{WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, testing::ReadFile(log.string())};
+  fs::remove(log);
+  return r;
+}
+
+std::string WriteScenario(const std::string& name, const std::string& text) {
+  const fs::path dir = fs::temp_directory_path() / "safecell_cli_scenarios";
+  fs::create_directories(dir);
+  const fs::path p = dir / name;
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+std::string PaperWithAbsoluteUrdf() {
+  return testing::Replace(testing::ReadFile(testing::SourcePath("scenarios/paper.yaml")),
+                          "../assets/worker/smart5six_worker.urdf",
+                          testing::SourcePath("assets/worker/smart5six_worker.urdf"));
+}
+
+TEST(Cli, UsageErrorsExitWithStatus2) {
+  EXPECT_EQ(RunCli("").status, 2);
+  EXPECT_EQ(RunCli("run").status, 2);
+  EXPECT_EQ(RunCli("run " + testing::SourcePath("scenarios/paper.yaml")).status, 2);  // no --out
+  EXPECT_EQ(RunCli("fly").status, 2);
+  EXPECT_EQ(RunCli("--help").status, 0);
+}
+
+TEST(Cli, ABadScenarioListsItsProblemsAndExitsWith2) {
+  const auto path = WriteScenario("bad.yaml", testing::Replace(PaperWithAbsoluteUrdf(), "f_min: 3.5", "f_min: -1"));
+  const fs::path out = fs::temp_directory_path() / "safecell_cli_bad";
+  fs::remove_all(out);
+  const Result r = RunCli("run " + path + " --out " + out.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("safety.f_min"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(path), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+  EXPECT_EQ(RunCli("validate " + path).status, 2);
+  EXPECT_EQ(RunCli("run /no/such.yaml --out " + out.string()).status, 2);
+}
+
+TEST(Cli, RunWritesOutputsAndValidatePasses) {
+  EXPECT_EQ(RunCli("validate " + testing::SourcePath("scenarios/paper.yaml")).status, 0);
+  const fs::path out = fs::temp_directory_path() / "safecell_cli_ok";
+  fs::remove_all(out);
+  const Result r = RunCli("run " + testing::SourcePath("scenarios/paper.yaml") + " --out " + out.string() +
+                       " --duration 2 --seed 3");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("outputs: " + out.string()), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(out / "summary.json"));
+  EXPECT_NE(testing::ReadFile((out / "summary.json").string()).find("\"seed\": 3"), std::string::npos);
+}
+
+// A run that dies leaves nothing that looks complete: earlier outputs are
+// removed first, and this run's files stay *.part.
+TEST(Cli, ADivergingRunLeavesNoCompleteLookingOutputs) {
+  std::string y = PaperWithAbsoluteUrdf();
+  y = testing::Replace(y, "time_step: 0.001", "time_step: 0.01");
+  y = testing::Replace(y, "k_o: 20.0", "k_o: 100000.0");  // explicit Euler far past its stability limit
+  const auto path = WriteScenario("diverging.yaml", y);
+  const fs::path out = fs::temp_directory_path() / "safecell_cli_diverging";
+  fs::remove_all(out);
+  fs::create_directories(out);
+  std::ofstream(out / "summary.json") << "{\"stale\": true}";  // from an earlier run
+  const Result r = RunCli("run " + path + " --out " + out.string());
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("not finite"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+  EXPECT_FALSE(fs::exists(out / "timeseries.csv"));
+  EXPECT_FALSE(fs::exists(out / "events.csv"));
+  EXPECT_TRUE(fs::exists(out / "timeseries.csv.part"));
+}
+
+}  // namespace
+}  // namespace safecell::runner

@@ -1,0 +1,60 @@
+#pragma once
+// Helpers shared by the runner tests: the paper scenario's text, CSV reading.
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace safecell::runner::testing {
+
+inline std::string SourcePath(const std::string& rel) { return std::string(SAFECELL_SOURCE_DIR) + "/" + rel; }
+
+inline std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Replaces the first occurrence of `from` (which must exist) by `to`.
+inline std::string Replace(std::string text, const std::string& from, const std::string& to) {
+  const auto pos = text.find(from);
+  if (pos == std::string::npos) throw std::runtime_error("test setup: '" + from + "' not in the scenario");
+  return text.replace(pos, from.size(), to);
+}
+
+// A CSV with a header row: numeric columns by name, plus the raw text of
+// one string column.
+struct Csv {
+  std::vector<std::string> header;
+  std::map<std::string, std::vector<double>> num;
+  std::map<std::string, std::vector<std::string>> text;
+  size_t rows() const { return num.empty() ? 0 : num.begin()->second.size(); }
+  const std::vector<double>& operator[](const std::string& c) const { return num.at(c); }
+};
+
+inline Csv ReadCsv(const std::string& path, const std::vector<std::string>& text_columns = {"state"}) {
+  Csv csv;
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  std::stringstream hs(line);
+  for (std::string c; std::getline(hs, c, ',');) csv.header.push_back(c);
+  while (std::getline(in, line)) {
+    std::stringstream ls(line);
+    std::string cell;
+    for (size_t i = 0; i < csv.header.size() && std::getline(ls, cell, ','); ++i) {
+      const std::string& name = csv.header[i];
+      bool is_text = false;
+      for (const auto& t : text_columns) is_text = is_text || t == name;
+      if (is_text) csv.text[name].push_back(cell);
+      else csv.num[name].push_back(std::stod(cell));
+    }
+  }
+  return csv;
+}
+
+}  // namespace safecell::runner::testing

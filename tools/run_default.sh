@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Installs the dependencies, builds, and runs the default scenario headless.
+# Outputs: out/paper/{timeseries.csv,events.csv,summary.json}.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+tools/setup.sh
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build -j"$(nproc)" --target safecell >/dev/null
+exec build/safecell run scenarios/paper.yaml --out out/paper "$@"
