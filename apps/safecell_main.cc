@@ -94,6 +94,9 @@ int Run(const std::vector<std::string>& args) {
   }
   std::printf("\n  task error final %.2e, observer error %.2e -> %.2e\n", s.task_error_final,
               s.observer_error_initial, s.observer_error_final);
+  std::printf("  gain condition (15): k_sigma = %.3g %s k_o lambda_L / (2 N^2) = %.3g (lambda_L = %.4f)%s\n",
+              s.gain_condition.k_sigma, s.gain_condition.satisfied ? "<" : ">=", s.gain_condition.bound,
+              s.gain_condition.lambda_L, s.gain_condition.satisfied ? "" : ": not satisfied (sufficient only)");
   std::printf("  outputs: %s/{timeseries.csv,events.csv,summary.json}\n", opt.out_dir.c_str());
   return 0;
 }

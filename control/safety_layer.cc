@@ -62,7 +62,7 @@ void SafetyLayer::EnterImpedance(double t, const std::string& cause, const Scali
   s_r_dot_ = 0.0;
 }
 
-void SafetyLayer::StepImpedance(const OperatorEstimate& op, double dt, const ImpedanceOutput& out) {
+void SafetyLayer::StepImpedance(double dt, const ImpedanceOutput& out) {
   sigma_r_ = sigma_frozen_;
   sigma_r_.head<3>() = out.p_r;
   sigma_r_dot_.setZero();
@@ -80,7 +80,6 @@ void SafetyLayer::StepImpedance(const OperatorEstimate& op, double dt, const Imp
   status_.A1 = status_.A2 = 0.0;
   status_.ds_ddot = 0.0;
   status_.s_r_ddot = 0.0;
-  (void)op;
   AdvanceImpedance(out, dt, &imp_);
 }
 
@@ -113,7 +112,7 @@ void SafetyLayer::Step(double t, const OperatorEstimate& op, double dt, EventSin
       status_.s_r = s_r_;
       status_.ds = s_r_ - s_n;
       status_.ds_dot = -s_n_dot;
-      StepImpedance(op, dt, out);
+      StepImpedance(dt, out);
       return;
     }
   }
@@ -174,7 +173,7 @@ void SafetyLayer::Step(double t, const OperatorEstimate& op, double dt, EventSin
       status_.s_r = s_r_;
       status_.ds = s_r_ - s_n;
       status_.ds_dot = -s_n_dot;
-      StepImpedance(op, dt, CalcImpedance(params_.impedance, fp, imp_, op));
+      StepImpedance(dt, CalcImpedance(params_.impedance, fp, imp_, op));
       status_.p_rs = imp_.p_rs;
       return;
     }

@@ -73,7 +73,6 @@ struct ScenarioConfig {
   int leader = 0;
 
   control::CellControllerConfig controller;
-  double null_space_gain = 0.0;
   double initial_error_position = 0.0;     // m, std of each agent's prior on x
   double initial_error_orientation = 0.0;  // rad
 

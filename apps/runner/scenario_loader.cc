@@ -361,10 +361,9 @@ struct Loader {
     Positive(m, "lambda_sigma", &g.local.lambda_sigma, true);
     Positive(m, "damping_threshold", &g.local.damping_threshold, false);
     Positive(m, "damping_max", &g.local.damping_max, false);
-    if (m.Number("null_space_gain", &cfg.null_space_gain, false) && cfg.null_space_gain < 0.0) {
+    if (m.Number("null_space_gain", &g.local.null_space_gain, false) && g.local.null_space_gain < 0.0) {
       m.Problem("null_space_gain", "must be >= 0 (0 disables the posture task)");
     }
-    g.local.null_space_gain = cfg.null_space_gain;
     YAML::Node e = m.Child("initial_estimate_error", false);
     if (e) {
       MapReader r(e, m.PathOf("initial_estimate_error"), &problems);

@@ -101,6 +101,16 @@ CellSimulation::CellSimulation(const ScenarioConfig& config, std::uint64_t seed,
   cc.bus.seed = seed ^ 0x9e3779b97f4a7c15ULL;
   controller_ = std::make_unique<control::CellController>(*task_, *graph_, *path_, cc, initial, postures, weights);
 
+  // Theorem 1's sufficient condition (15), reported, never silently ignored.
+  const control::GainCondition gc =
+      control::CheckGainCondition(*graph_, config.controller.gains.observer.k_o, config.controller.gains.observer.k_sigma);
+  if (events_) {
+    events_->Emit(0.0, "gain_condition",
+                  Fmt("(15) k_sigma < k_o lambda_L / (2 N^2): lambda_L = %.4f, bound = %.4f, k_sigma = %.4f: %s",
+                      gc.lambda_L, gc.bound, gc.k_sigma,
+                      gc.satisfied ? "satisfied" : "NOT satisfied (the condition is sufficient only)"));
+  }
+
   operator_script_ = std::make_unique<twin::OperatorScript>(config.operator_script);
   observer_ = std::make_unique<perception::IdealObserver>();
   sensors_.resize(static_cast<size_t>(n_workers));
@@ -124,10 +134,13 @@ void CellSimulation::Evaluate() {
     s.q = r.q;
     s.q_dot = r.q_dot;
     x_.segment<6>(static_cast<Eigen::Index>(6 * i)) = r.kin.x;
-    if (std::abs(r.kin.x(4)) > 1.4 && events_) {
-      events_->Emit(t, "orientation_chart", Fmt("worker %zu: |pitch| = %.3f rad near the ZYX singularity", i + 1,
-                                                r.kin.x(4)));
+    const bool near = std::abs(r.kin.x(4)) > 1.4;
+    if (near && !r.near_chart_singularity && events_) {
+      events_->Emit(t, "orientation_chart", Fmt("worker %zu: |pitch| = %.3f rad, near the ZYX chart's singularity at "
+                                                "pi/2; the analytical Jacobian is ill-conditioned there",
+                                                i + 1, r.kin.x(4)));
     }
+    r.near_chart_singularity = near;
   }
   controller_->Step(tick_, t, dt_, sensors_, op_estimate_, &y_, events_);
   for (size_t i = 0; i < y_.size(); ++i) {

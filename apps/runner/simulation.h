@@ -30,6 +30,7 @@ struct RobotState {
   // is logged when the joint has been free of that limit for kLimitRearm_s.
   std::vector<double> last_position_limit, last_velocity_limit;
   twin::EndEffectorKinematics kin;  // at (q, q_dot) of the current tick
+  bool near_chart_singularity = false;  // |pitch| > 1.4 rad, logged at onset
 };
 
 class CellSimulation {

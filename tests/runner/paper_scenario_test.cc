@@ -186,5 +186,23 @@ TEST_F(PaperScenario, SameSeedSameNumbers) {
   fs::remove_all(dir);
 }
 
+// A slower, lossy network: five-tick delay, 5 % of messages dropped (seeded).
+TEST_F(PaperScenario, ToleratesDelayAndDrops) {
+  ScenarioConfig c = *config_;
+  c.controller.bus.delay_ticks = 5;
+  c.controller.bus.drop_probability = 0.05;
+  RunOptions opt;
+  opt.out_dir = (fs::temp_directory_path() / ("safecell_paper_test_lossy_" + std::to_string(getpid()))).string();
+  opt.duration = 23.8;  // ends in the dwell at DS (22-24 s): the cell at rest
+  const RunSummary s = RunScenario(c, opt);
+  const double rate = static_cast<double>(s.messages_dropped) / (s.messages_dropped + s.messages_delivered);
+  EXPECT_NEAR(rate, 0.05, 0.005);  // 150k link deliveries: binomial std 0.0006
+  EXPECT_LT(s.task_error_max, 0.2);
+  EXPECT_LT(s.observer_error_final, 1e-3);
+  EXPECT_LT(s.task_error_final, 2e-3);
+  EXPECT_EQ(s.phases.front().state, "scaling");
+  fs::remove_all(opt.out_dir);
+}
+
 }  // namespace
 }  // namespace safecell::runner
