@@ -21,6 +21,7 @@ find_package(urdfdom REQUIRED)
 find_package(orocos_kdl REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(assimp REQUIRED)
 
 # orocos_kdl's Debian config exports variables only; wrap them in a target.
 if(NOT TARGET orocos_kdl::orocos_kdl)
@@ -53,6 +54,7 @@ add_subdirectory(control)
 add_subdirectory(twin)
 add_subdirectory(perception)
 add_subdirectory(apps)
+add_subdirectory(tools)
 
 if(SAFECELL_BUILD_TESTS)
   enable_testing()

@@ -8,6 +8,8 @@ packages=(
   libeigen3-dev          # control/, twin/ linear algebra
   liburdfdom-dev         # twin/: URDF parsing
   liborocos-kdl-dev      # twin/: chain kinematics (FK, Jacobians, J_dot q_dot)
+  libbullet-dev          # twin/: the collision world
+  libassimp-dev          # twin/: meshes in, scene snapshots out
   libyaml-cpp-dev        # twin/: scenario files
   nlohmann-json3-dev     # twin/: summary.json
   libgtest-dev           # tests/

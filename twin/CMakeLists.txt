@@ -3,7 +3,12 @@
 safecell_module(safecell_twin
   SOURCES
     euler_zyx.cc
+    human_avatar.cc
+    human_body.cc
+    mesh.cc
+    mesh_io.cc
     operator_script.cc
     robot_model.cc
+    shape_builder.cc
   PUBLIC_DEPS Eigen3::Eigen
-  PRIVATE_DEPS urdfdom::urdfdom_model orocos_kdl::orocos_kdl)
+  PRIVATE_DEPS urdfdom::urdfdom_model orocos_kdl::orocos_kdl assimp::assimp)

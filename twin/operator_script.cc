@@ -37,12 +37,21 @@ OperatorScript::OperatorScript(const OperatorScriptConfig& config) : config_(con
     t = leg.t1;
     legs_.push_back(leg);
   }
+  for (const Leg& leg : legs_) {
+    if (leg.length > 0.0) {
+      initial_heading_ = (leg.to - leg.from) / leg.length;
+      break;
+    }
+  }
 }
 
 OperatorState OperatorScript::At(double t) const {
   OperatorState s;
-  Eigen::Vector2d p = config_.start, v = Eigen::Vector2d::Zero(), acc = Eigen::Vector2d::Zero();
+  s.heading = initial_heading_;
+  Eigen::Vector2d p = config_.start, v = Eigen::Vector2d::Zero(), acc = Eigen::Vector2d::Zero(),
+                  jerk = Eigen::Vector2d::Zero();
   for (const Leg& leg : legs_) {
+    if (leg.length > 0.0 && t >= leg.t0) s.heading = (leg.to - leg.from) / leg.length;
     if (t >= leg.t1) {
       p = leg.to;
       continue;
@@ -52,25 +61,29 @@ OperatorState OperatorScript::At(double t) const {
     if (leg.length > 0.0) {
       const Eigen::Vector2d e = (leg.to - leg.from) / leg.length;
       const double tau = t - leg.t0, T = leg.t1 - leg.t0, ta = leg.ramp, vc = leg.speed;
-      double xi, xid, xidd;
+      double xi, xid, xidd, xiddd;
       if (tau < ta) {
         const double u = tau / ta;
         xi = vc * ta * (u * u * u - 0.5 * u * u * u * u);
         xid = vc * (3.0 * u * u - 2.0 * u * u * u);
         xidd = vc * (6.0 * u - 6.0 * u * u) / ta;
+        xiddd = vc * (6.0 - 12.0 * u) / (ta * ta);
       } else if (tau > T - ta) {
         const double u = (T - tau) / ta;
         xi = leg.length - vc * ta * (u * u * u - 0.5 * u * u * u * u);
         xid = vc * (3.0 * u * u - 2.0 * u * u * u);
         xidd = -vc * (6.0 * u - 6.0 * u * u) / ta;
+        xiddd = vc * (6.0 - 12.0 * u) / (ta * ta);
       } else {
         xi = 0.5 * vc * ta + vc * (tau - ta);
         xid = vc;
         xidd = 0.0;
+        xiddd = 0.0;
       }
       p = leg.from + xi * e;
       v = xid * e;
       acc = xidd * e;
+      jerk = xiddd * e;
     } else {
       p = leg.from;
     }
@@ -79,6 +92,7 @@ OperatorState OperatorScript::At(double t) const {
   s.p_WC << p, config_.chest_height;
   s.v_WC << v, 0.0;
   s.a_WC << acc, 0.0;
+  s.j_WC << jerk, 0.0;
   return s;
 }
 

@@ -31,6 +31,8 @@ struct OperatorState {
   Eigen::Vector3d p_WC = Eigen::Vector3d::Zero();  // chest position
   Eigen::Vector3d v_WC = Eigen::Vector3d::Zero();
   Eigen::Vector3d a_WC = Eigen::Vector3d::Zero();
+  Eigen::Vector3d j_WC = Eigen::Vector3d::Zero();  // jerk, m/s^3
+  Eigen::Vector2d heading = Eigen::Vector2d::UnitX();  // unit direction of the current or last walk
   int action = -1;  // index of the action in progress, -1 before/after all
 };
 
@@ -54,6 +56,7 @@ class OperatorScript {
  private:
   OperatorScriptConfig config_;
   std::vector<Leg> legs_;
+  Eigen::Vector2d initial_heading_ = Eigen::Vector2d::UnitX();  // towards the first walk
 };
 
 }  // namespace safecell::twin

@@ -1,0 +1,33 @@
+#pragma once
+// Reading and writing meshes with assimp (kept out of this header).
+// Formats by file extension: .obj, .stl, .dae (COLLADA), .glb/.gltf for
+// export. Each mesh of the file becomes one part of the MeshSet; node
+// transforms (where COLLADA puts its unit and up-axis conventions) are
+// applied to the vertices.
+
+#include <string>
+
+#include "twin/mesh.h"
+
+namespace safecell::twin {
+
+struct MeshRequirements {
+  bool solid = true;  // closed with a positive volume (collision geometry)
+};
+
+// Loads `path` for `owner` (a link or body part name, for messages). Throws
+// MeshError for a missing file, an unreadable or empty mesh, a non-finite
+// vertex, or (when `solid`) a part with no volume.
+MeshSet LoadMeshSet(const std::string& path, const std::string& owner, const MeshRequirements& req = {});
+
+// A coloured part for export.
+struct ColoredMesh {
+  TriangleMesh mesh;
+  Eigen::Vector3d rgb = Eigen::Vector3d::Constant(0.7);
+};
+
+// Writes the parts, one mesh and material each, in the format the
+// extension names (.obj, .stl, .glb, .gltf, .dae). Throws MeshError.
+void WriteMeshes(const std::string& path, const std::vector<ColoredMesh>& parts);
+
+}  // namespace safecell::twin
