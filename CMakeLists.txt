@@ -22,6 +22,19 @@ find_package(orocos_kdl REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(assimp REQUIRED)
+# Bullet in double precision (Debian ships both builds; the float64 config
+# names the -float64 libraries and BT_USE_DOUBLE_PRECISION).
+find_package(Bullet REQUIRED CONFIG CONFIGS BulletConfig-float64.cmake)
+if(NOT TARGET Bullet::Collision)
+  foreach(lib BulletCollision LinearMath)
+    find_library(SAFECELL_${lib}_LIBRARY NAMES ${lib}-float64 REQUIRED
+                 HINTS ${BULLET_ROOT_DIR}/${BULLET_LIBRARY_DIRS})
+  endforeach()
+  add_library(Bullet::Collision INTERFACE IMPORTED)
+  target_include_directories(Bullet::Collision SYSTEM INTERFACE ${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR})
+  target_compile_definitions(Bullet::Collision INTERFACE BT_USE_DOUBLE_PRECISION)
+  target_link_libraries(Bullet::Collision INTERFACE ${SAFECELL_BulletCollision_LIBRARY} ${SAFECELL_LinearMath_LIBRARY})
+endif()
 
 # orocos_kdl's Debian config exports variables only; wrap them in a target.
 if(NOT TARGET orocos_kdl::orocos_kdl)

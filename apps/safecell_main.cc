@@ -97,6 +97,14 @@ int Run(const std::vector<std::string>& args) {
   std::printf("  gain condition (15): k_sigma = %.3g %s k_o lambda_L / (2 N^2) = %.3g (lambda_L = %.4f)%s\n",
               s.gain_condition.k_sigma, s.gain_condition.satisfied ? "<" : ">=", s.gain_condition.bound,
               s.gain_condition.lambda_L, s.gain_condition.satisfied ? "" : ": not satisfied (sufficient only)");
+  if (s.world_enabled) {
+    std::printf("  contacts:");
+    for (const char* kind : {"robot-human", "load-human", "robot-robot", "robot-station", "robot-load", "human-station"}) {
+      const auto it = s.contact_onsets.find(kind);
+      std::printf(" %s %ld", kind, it == s.contact_onsets.end() ? 0L : it->second);
+    }
+    std::printf("\n");
+  }
   std::printf("  outputs: %s/{timeseries.csv,events.csv,summary.json}\n", opt.out_dir.c_str());
   return 0;
 }

@@ -43,6 +43,7 @@ log_period: 0.01      # s, one timeseries row every 10 ms
 
 cell:
   floor_size: [16.0, 12.0]
+  meshes: ../assets/meshes  # cell/ (station, load, floor) and human/ (body parts), from tools/generate_meshes
   stations:
     - {name: ps1, kind: picking, position: [-3.0, 1.8]}
     - {name: ps2, kind: picking, position: [-3.0, -1.8]}
@@ -114,22 +115,27 @@ safety:
     return_tol_p: 0.001   # m
     return_tol_v: 0.001   # m/s
 
-task:                     # load frame waypoints; heights of the load centre
-  waypoints:
-    - {at: ps1, height: 0.85, dwell: 2.0}            # grasp at PS1
-    - {at: ps1, height: 1.10, move: 2.0}             # lift
-    - {at: ds, height: 1.10, move: 16.0, yaw_deg: 15} # carry to DS
-    - {at: ds, height: 0.85, move: 2.0, dwell: 2.0, yaw_deg: 15}  # deposit
+task:
+  # Two loads (triangular plates, frame on the top face centre): one on each
+  # picking station; both go to DS, the second stacked on the first.
+  loads:
+    - {name: load1, at: ps1, height: 0.85}
+    - {name: load2, at: ps2, height: 0.85}
+  waypoints:                # the load frame; grasp/release happen mid-dwell
+    - {at: ps1, height: 0.85, dwell: 2.0, grasp: load1}                        # grasp at PS1
+    - {at: ps1, height: 1.10, move: 2.0}                                       # lift
+    - {at: ds, height: 1.10, move: 16.0, yaw_deg: 15}                          # carry to DS
+    - {at: ds, height: 0.85, move: 2.0, dwell: 2.0, yaw_deg: 15, release: load1}  # deposit
     - {at: ds, height: 1.10, move: 2.0, yaw_deg: 15}
-    - {at: ps2, height: 1.10, move: 16.0}            # back to PS2
-    - {at: ps2, height: 0.85, move: 2.0, dwell: 2.0} # grasp at PS2
+    - {at: ps2, height: 1.10, move: 16.0}                                      # back to PS2
+    - {at: ps2, height: 0.85, move: 2.0, dwell: 2.0, grasp: load2}             # grasp at PS2
     - {at: ps2, height: 1.10, move: 2.0}
-    - {at: ds, height: 1.10, move: 16.0}             # carry to DS
-    - {at: ds, height: 0.85, move: 2.0, dwell: 1.0}  # deposit
+    - {at: ds, height: 1.10, move: 16.0, yaw_deg: 15}                          # carry to DS
+    - {at: ds, height: 0.90, move: 2.0, dwell: 1.0, yaw_deg: 15, release: load2}  # stack on load1
 
 operator:
   start: bs1
-  chest_height: 1.30      # m (50th-percentile adult standing)
+  stature: 1.75           # m: 50th-percentile adult (twin/human_body.h); chest point at 1.31 m
   ramp_time: 0.8          # s to reach walking speed
   script:
     - {pause: 6.0}                         # works at BS1
@@ -143,6 +149,11 @@ operator:
 
 perception:
   mode: ideal
+
+world:                    # the Bullet collision world
+  enabled: true
+  margin: 0.001           # m, collision margin of every convex hull (Bullet's default 0.04 m would inflate them by 4 cm)
+  period: 0.001           # s, contacts are detected every tick
 
 watchers:
   - {name: wa1, position: [-6.5, 4.5, 3.5], look_at: [0.0, 0.0, 1.0]}

@@ -94,11 +94,12 @@ int main(int argc, char** argv) {
     const auto c = out / "cell";
     // The load: a triangular plate through the grasp points (0.45 m from its centre), frame on its top face.
     std::vector<Eigen::Vector2d> tri;
-    for (double deg : {90.0, 210.0, 330.0}) tri.emplace_back(0.62 * std::cos(deg * M_PI / 180), 0.62 * std::sin(deg * M_PI / 180));
+    for (double deg : {90.0, 210.0, 330.0}) tri.emplace_back(0.55 * std::cos(deg * M_PI / 180), 0.55 * std::sin(deg * M_PI / 180));
     Write(c / "load.obj", {MakePrism("plate", tri, -0.05, 0.0, Eigen::Isometry3d::Identity())}, V(0.15, 0.45, 0.75));
-    // A station: pedestal and a 0.9 x 0.9 m top at 0.80 m (the load rests on it: its centre at 0.85 m).
+    // A station: pedestal and a 0.7 x 0.7 m top at 0.80 m (the load rests on it: its centre at 0.85 m),
+    // small enough to pass between the robots' bases as the formation arrives.
     Write(c / "station.obj",
-          {MakeBox("pedestal", V(0.3, 0.3, 0.38), T(0, 0, 0.38)), MakeBox("top", V(0.45, 0.45, 0.02), T(0, 0, 0.78))},
+          {MakeBox("pedestal", V(0.2, 0.2, 0.38), T(0, 0, 0.38)), MakeBox("top", V(0.35, 0.35, 0.02), T(0, 0, 0.78))},
           V(0.55, 0.55, 0.5));
     // A floor tile of 1 x 1 m, top at z = 0 (scaled to the cell's floor size).
     Write(c / "floor.obj", {MakeBox("floor", V(0.5, 0.5, 0.01), T(0, 0, -0.01))}, V(0.75, 0.75, 0.72));

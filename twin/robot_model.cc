@@ -44,6 +44,7 @@ struct RobotModel::Impl {
   std::vector<JointInfo> joints;
   std::vector<bool> revolute;  // per movable joint
   int num_base_joints = 0;
+  std::vector<LinkGeometry> geometry;
 };
 
 namespace {
@@ -122,7 +123,39 @@ KDL::Chain BuildChain(const std::vector<urdf::JointConstSharedPtr>& joints, cons
   return chain;
 }
 
+Eigen::Isometry3d ToEigen(const urdf::Pose& pose) {
+  double x, y, z, w;
+  pose.rotation.getQuaternion(x, y, z, w);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::Quaterniond(w, x, y, z).toRotationMatrix();
+  X.translation() << pose.position.x, pose.position.y, pose.position.z;
+  return X;
+}
+
 }  // namespace
+
+std::string ResolveMeshPath(const std::string& filename, const std::string& urdf_path, const std::string& link) {
+  namespace fs = std::filesystem;
+  const fs::path base = fs::absolute(fs::path(urdf_path)).parent_path();
+  const std::string pkg = "package://", file = "file://";
+  if (filename.rfind(file, 0) == 0) return filename.substr(file.size());
+  if (filename.rfind(pkg, 0) == 0) {
+    const std::string rest = filename.substr(pkg.size());
+    const auto slash = rest.find('/');
+    const std::string name = rest.substr(0, slash);
+    const std::string sub = slash == std::string::npos ? "" : rest.substr(slash + 1);
+    for (fs::path dir = base; !dir.empty(); dir = dir.parent_path()) {
+      if (dir.filename() == name) return (dir / sub).lexically_normal().string();
+      std::error_code ec;
+      if (fs::is_directory(dir / name, ec)) return (dir / name / sub).lexically_normal().string();
+      if (dir == dir.root_path()) break;
+    }
+    throw ModelError(Where(urdf_path) + ": link '" + link + "' mesh '" + filename + "': no folder named '" + name +
+                     "' at or above '" + base.string() + "'; use a path relative to the URDF instead");
+  }
+  const fs::path p(filename);
+  return (p.is_absolute() ? p : base / p).lexically_normal().string();
+}
 
 RobotModel::RobotModel(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 RobotModel::RobotModel(RobotModel&&) noexcept = default;
@@ -154,6 +187,42 @@ RobotModel RobotModel::FromUrdfFile(const std::string& urdf_path, const std::str
     throw ModelError(Where(urdf_path) + ": the chain from '" + root_link + "' to '" + tip_link +
                      "' has no movable joint");
   }
+  // Geometry of the chain's links.
+  for (unsigned s = 0; s < impl->chain.getNrOfSegments(); ++s) {
+    const std::string& name = impl->chain.getSegment(s).getName();
+    const auto link = model->getLink(name);
+    if (!link) continue;
+    LinkGeometry g;
+    g.link = name;
+    g.segment = static_cast<int>(s);
+    if (link->visual && link->visual->geometry && link->visual->geometry->type == urdf::Geometry::MESH) {
+      const auto* mesh = static_cast<const urdf::Mesh*>(link->visual->geometry.get());
+      g.visual_mesh = ResolveMeshPath(mesh->filename, urdf_path, name);
+      g.visual_scale << mesh->scale.x, mesh->scale.y, mesh->scale.z;
+      g.X_LV = ToEigen(link->visual->origin);
+      if (link->visual->material) {
+        const auto& c = link->visual->material->color;
+        g.rgba << c.r, c.g, c.b, c.a;
+        // urdfdom resolves named materials defined at the robot level.
+        if (link->visual->material->color.r == 0 && link->visual->material->color.g == 0 &&
+            link->visual->material->color.b == 0) {
+          const auto named = model->getMaterial(link->visual->material_name);
+          if (named) g.rgba << named->color.r, named->color.g, named->color.b, named->color.a;
+        }
+      }
+    }
+    if (link->collision && link->collision->geometry && link->collision->geometry->type == urdf::Geometry::MESH) {
+      const auto* mesh = static_cast<const urdf::Mesh*>(link->collision->geometry.get());
+      g.collision_mesh = ResolveMeshPath(mesh->filename, urdf_path, name);
+      g.collision_scale << mesh->scale.x, mesh->scale.y, mesh->scale.z;
+      g.X_LC = ToEigen(link->collision->origin);
+    } else if (link->collision && link->collision->geometry) {
+      throw ModelError(Where(urdf_path) + ": link '" + name +
+                       "' has a primitive collision shape; safecell builds collision geometry from meshes only "
+                       "(use <mesh filename=...>)");
+    }
+    if (!g.visual_mesh.empty() || !g.collision_mesh.empty()) impl->geometry.push_back(g);
+  }
   return RobotModel(std::move(impl));
 }
 
@@ -161,6 +230,29 @@ int RobotModel::num_joints() const { return static_cast<int>(impl_->joints.size(
 const std::vector<JointInfo>& RobotModel::joints() const { return impl_->joints; }
 const std::string& RobotModel::urdf_path() const { return impl_->urdf_path; }
 int RobotModel::num_base_joints() const { return impl_->num_base_joints; }
+const std::vector<LinkGeometry>& RobotModel::link_geometry() const { return impl_->geometry; }
+int RobotModel::num_segments() const { return static_cast<int>(impl_->chain.getNrOfSegments()); }
+
+void RobotModel::CalcLinkPoses(const Eigen::VectorXd& q, KinematicsWorkspace* /*ws*/,
+                               std::vector<Eigen::Isometry3d>* X_WL) const {
+  X_WL->resize(impl_->chain.getNrOfSegments());
+  KDL::Frame X_WF = KDL::Frame::Identity();
+  int j = 0;
+  for (unsigned s = 0; s < impl_->chain.getNrOfSegments(); ++s) {
+    const KDL::Segment& seg = impl_->chain.getSegment(s);
+    if (seg.getJoint().getType() == KDL::Joint::None) {
+      X_WF = X_WF * seg.getFrameToTip();
+    } else {
+      X_WF = X_WF * seg.pose(q(j++));
+    }
+    Eigen::Isometry3d& X = (*X_WL)[s];
+    X.setIdentity();
+    for (int r = 0; r < 3; ++r) {
+      X.translation()(r) = X_WF.p(r);
+      for (int c2 = 0; c2 < 3; ++c2) X.linear()(r, c2) = X_WF.M(r, c2);
+    }
+  }
+}
 
 std::unique_ptr<KinematicsWorkspace> RobotModel::MakeWorkspace() const {
   return std::unique_ptr<KinematicsWorkspace>(

@@ -41,6 +41,23 @@ struct EndEffectorKinematics {
 
 class RobotModel;
 
+// A link's geometry as the URDF gives it (meshes only; primitives are not
+// used by safecell's assets). Paths are resolved: relative to the URDF's
+// folder, or package://NAME/REST against the nearest ancestor folder NAME.
+struct LinkGeometry {
+  std::string link;
+  int segment = -1;  // index of the chain segment whose tip frame is this link
+  std::string visual_mesh, collision_mesh;  // empty if none
+  Eigen::Vector3d visual_scale = Eigen::Vector3d::Ones(), collision_scale = Eigen::Vector3d::Ones();
+  Eigen::Isometry3d X_LV = Eigen::Isometry3d::Identity();  // visual origin in the link frame
+  Eigen::Isometry3d X_LC = Eigen::Isometry3d::Identity();  // collision origin in the link frame
+  Eigen::Vector4d rgba = Eigen::Vector4d(0.7, 0.7, 0.7, 1.0);
+};
+
+// Resolves a URDF mesh filename as described above; throws ModelError naming
+// the URDF and the link when a package:// folder cannot be found.
+std::string ResolveMeshPath(const std::string& filename, const std::string& urdf_path, const std::string& link);
+
 // Per-robot buffers of the kinematics solvers (KDL solvers are stateful):
 // one per robot and thread, made by RobotModel::MakeWorkspace().
 class KinematicsWorkspace {
@@ -51,6 +68,23 @@ class KinematicsWorkspace {
 
  private:
   friend class RobotModel;
+
+// A link's geometry as the URDF gives it (meshes only; primitives are not
+// used by safecell's assets). Paths are resolved: relative to the URDF's
+// folder, or package://NAME/REST against the nearest ancestor folder NAME.
+struct LinkGeometry {
+  std::string link;
+  int segment = -1;  // index of the chain segment whose tip frame is this link
+  std::string visual_mesh, collision_mesh;  // empty if none
+  Eigen::Vector3d visual_scale = Eigen::Vector3d::Ones(), collision_scale = Eigen::Vector3d::Ones();
+  Eigen::Isometry3d X_LV = Eigen::Isometry3d::Identity();  // visual origin in the link frame
+  Eigen::Isometry3d X_LC = Eigen::Isometry3d::Identity();  // collision origin in the link frame
+  Eigen::Vector4d rgba = Eigen::Vector4d(0.7, 0.7, 0.7, 1.0);
+};
+
+// Resolves a URDF mesh filename as described above; throws ModelError naming
+// the URDF and the link when a package:// folder cannot be found.
+std::string ResolveMeshPath(const std::string& filename, const std::string& urdf_path, const std::string& link);
   struct Impl;
   explicit KinematicsWorkspace(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
@@ -74,6 +108,13 @@ class RobotModel {
   const std::string& urdf_path() const;
   // Number of leading joints that belong to the base (before arm_root_link).
   int num_base_joints() const;
+
+  // Links of the chain (root excluded) that carry a mesh.
+  const std::vector<LinkGeometry>& link_geometry() const;
+  int num_segments() const;
+  // The world pose of every chain segment's tip frame (the link frames), in
+  // chain order: (num_segments).
+  void CalcLinkPoses(const Eigen::VectorXd& q, KinematicsWorkspace* ws, std::vector<Eigen::Isometry3d>* X_WL) const;
 
   // Fresh per-robot buffers (KDL solvers are stateful): one per robot/thread.
   std::unique_ptr<KinematicsWorkspace> MakeWorkspace() const;

@@ -133,6 +133,15 @@ nlohmann::json ToJson(const RunSummary& s) {
   j["messages_dropped"] = s.messages_dropped;
   j["messages_delivered"] = s.messages_delivered;
   j["min_operator_distance_m"] = s.min_operator_distance;
+  j["world"] = s.world_enabled;
+  nlohmann::json contacts = nlohmann::json::object();
+  for (const char* kind : {"robot-human", "load-human", "robot-robot", "robot-station", "robot-load", "human-station"}) {
+    const auto on = s.contact_onsets.find(kind);
+    const auto ti = s.contact_ticks.find(kind);
+    contacts[kind] = {{"count", on == s.contact_onsets.end() ? 0 : on->second},
+                      {"ticks", ti == s.contact_ticks.end() ? 0 : ti->second}};
+  }
+  j["contacts"] = contacts;
   j["ticks"] = s.ticks;
   j["wall_time_s"] = s.wall_time_s;
   j["real_time_factor"] = s.real_time_factor;
@@ -224,6 +233,9 @@ RunSummary RunScenario(const ScenarioConfig& config_in, const RunOptions& option
   // cell tracks it (task error under 1 cm / 0.01 rad, as a norm).
   s.task_completed = s.completion_time_s >= 0.0 && s.task_error_final < 1e-2;
   s.limit_hits = sim.limit_hits();
+  s.contact_onsets = sim.contact_onsets();
+  s.contact_ticks = sim.contact_ticks();
+  s.world_enabled = sim.world() != nullptr;
   s.damping_events = events.count("damping_on");
   s.messages_dropped = sim.controller().bus().dropped();
   s.messages_delivered = sim.controller().bus().delivered();

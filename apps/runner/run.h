@@ -8,6 +8,7 @@
 // DIR/summary.json exists. Earlier outputs in DIR are removed at the start.
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -46,6 +47,9 @@ struct RunSummary {
   control::GainCondition gain_condition;
   long limit_hits = 0, damping_events = 0, messages_dropped = 0, messages_delivered = 0;
   double min_operator_distance = 0.0;      // min ||p_r - p_o|| over the run, m
+  std::map<std::string, long> contact_onsets;  // by kind: robot-human, load-human, ...
+  std::map<std::string, long> contact_ticks;   // ticks spent in contact, by kind
+  bool world_enabled = false;
   double wall_time_s = 0.0, real_time_factor = 0.0;
   long ticks = 0;
 };

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "control/cell_controller.h"
+#include "twin/human_avatar.h"
 #include "twin/operator_script.h"
 
 namespace safecell::runner {
@@ -40,7 +41,14 @@ struct WorkerConfig {
   Eigen::Vector3d grasp_o = Eigen::Vector3d::Zero();     // tool ZYX Euler in the load frame, rad
 };
 
+struct LoadConfig {
+  std::string name;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // load frame (top face centre) at t0
+  double yaw = 0.0;
+};
+
 struct WaypointConfig {
+  std::string grasp, release;                      // load picked up / put down during the dwell, or empty
   std::string at;                                  // station name, or empty
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // resolved load position, m
   double yaw = 0.0;                                // rad
@@ -77,7 +85,15 @@ struct ScenarioConfig {
   double initial_error_orientation = 0.0;  // rad
 
   std::vector<WaypointConfig> waypoints;
+  std::vector<LoadConfig> loads;
   twin::OperatorScriptConfig operator_script;
+  double stature = 1.75;  // m
+  std::vector<twin::ReachGesture> gestures;
+
+  std::string mesh_dir;        // resolved: cell/ and human/ meshes
+  bool world_enabled = true;   // the Bullet world (contacts); off: kinematics only
+  double world_margin = 0.001; // m, Bullet collision margin of every hull
+  double world_period = 0.001; // s, how often contacts are detected
   std::string perception_mode = "ideal";
   std::vector<WatcherConfig> watchers;
 };

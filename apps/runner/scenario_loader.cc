@@ -220,6 +220,7 @@ struct Loader {
     Task(top.Child("task", true), top.PathOf("task"));
     Operator(top.Child("operator", true), top.PathOf("operator"));
     Perception(top.Child("perception", false), top.PathOf("perception"));
+    World(top.Child("world", false), top.PathOf("world"));
     ForEach(top, "watchers", false, [&](const YAML::Node& n, const std::string& path) {
       MapReader w(n, path, &problems);
       WatcherConfig wc;
@@ -236,6 +237,14 @@ struct Loader {
     MapReader m(n, path, &problems);
     Eigen::VectorXd v;
     if (m.Vector("floor_size", 2, &v, true)) cfg.floor_size = Eigen::Vector2d(v(0), v(1));
+    std::string meshes;
+    if (m.String("meshes", &meshes, true)) {
+      cfg.mesh_dir = Resolve(meshes);
+      std::error_code ec;
+      if (!std::filesystem::is_directory(cfg.mesh_dir, ec)) {
+        m.Problem("meshes", "folder '" + cfg.mesh_dir + "' does not exist (relative paths are relative to the scenario's folder)");
+      }
+    }
     ForEach(m, "stations", true, [&](const YAML::Node& s, const std::string& sp) {
       MapReader r(s, sp, &problems);
       StationConfig st;
@@ -254,6 +263,12 @@ struct Loader {
       }
       cfg.stations.push_back(st);
     });
+  }
+
+  std::string Resolve(const std::string& p) const {
+    namespace fs = std::filesystem;
+    const fs::path fp(p);
+    return (fp.is_absolute() ? fp : fs::path(base_dir) / fp).lexically_normal().string();
   }
 
   void Robots(const YAML::Node& n, const std::string& path) {
@@ -449,9 +464,32 @@ struct Loader {
   void Task(const YAML::Node& n, const std::string& path) {
     if (!n) return;
     MapReader m(n, path, &problems);
+    std::set<std::string> load_names;
+    ForEach(m, "loads", false, [&](const YAML::Node& l, const std::string& lp) {
+      MapReader r(l, lp, &problems);
+      LoadConfig lc;
+      double height = 0.0, yaw_deg = 0.0;
+      r.String("name", &lc.name, true);
+      YAML::Node at = r.Child("at", true);
+      r.Number("height", &height, true);
+      r.Number("yaw_deg", &yaw_deg, false);
+      std::string label;
+      Eigen::Vector2d xy;
+      if (at && FloorPoint(at, r.PathOf("at"), &xy, &label)) lc.position = Eigen::Vector3d(xy.x(), xy.y(), height);
+      lc.yaw = yaw_deg * kDeg;
+      if (!lc.name.empty() && !load_names.insert(lc.name).second) r.Problem("name", "load '" + lc.name + "' is defined twice");
+      cfg.loads.push_back(lc);
+    });
     ForEach(m, "waypoints", true, [&](const YAML::Node& w, const std::string& wp) {
       MapReader r(w, wp, &problems);
       WaypointConfig c;
+      for (const char* key : {"grasp", "release"}) {
+        std::string name;
+        if (r.String(key, &name, false)) {
+          if (!load_names.count(name)) r.Problem(key, "'" + name + "' is not one of task.loads");
+          (std::string(key) == "grasp" ? c.grasp : c.release) = name;
+        }
+      }
       YAML::Node at = r.Child("at", true);
       double height = 0.0, yaw_deg = 0.0;
       r.Number("height", &height, true);
@@ -475,7 +513,20 @@ struct Loader {
     YAML::Node start = m.Child("start", true);
     std::string label;
     if (start) FloorPoint(start, m.PathOf("start"), &op.start, &label);
-    Positive(m, "chest_height", &op.chest_height, true);
+    if (m.Number("stature", &cfg.stature, true) && !(cfg.stature >= 1.0 && cfg.stature <= 2.2)) {
+      m.Problem("stature", "must be in [1.0, 2.2] m (the body's proportions are those of an adult)");
+    }
+    const auto dims = twin::HumanBodyDims::FromStature(cfg.stature);
+    op.chest_height = dims.hip_height + dims.chest_z;  // the script's z: the standing chest point
+    ForEach(m, "gestures", false, [&](const YAML::Node& g, const std::string& gp) {
+      MapReader r(g, gp, &problems);
+      twin::ReachGesture gesture;
+      Eigen::VectorXd v;
+      if (r.Vector("reach", 3, &v, true)) gesture.target = V3(v);
+      if (r.Number("at", &gesture.t_start, true) && gesture.t_start < 0.0) r.Problem("at", "must be >= 0 (s)");
+      Positive(r, "duration", &gesture.duration, true);
+      cfg.gestures.push_back(gesture);
+    });
     Positive(m, "ramp_time", &op.ramp_time, false);
     ForEach(m, "script", true, [&](const YAML::Node& a, const std::string& ap) {
       MapReader r(a, ap, &problems);
@@ -502,6 +553,23 @@ struct Loader {
       }
       op.actions.push_back(act);
     });
+  }
+
+  void World(const YAML::Node& n, const std::string& path) {
+    if (!n) return;
+    MapReader m(n, path, &problems);
+    YAML::Node en = m.Child("enabled", false);
+    if (en) {
+      try {
+        cfg.world_enabled = en.as<bool>();
+      } catch (const YAML::Exception&) {
+        m.Problem("enabled", "must be true or false, got " + MapReader::Describe(en));
+      }
+    }
+    if (m.Number("margin", &cfg.world_margin, false) && !(cfg.world_margin > 0.0 && cfg.world_margin <= 0.01)) {
+      m.Problem("margin", "must be in (0, 0.01] m: Bullet inflates every hull by it");
+    }
+    Positive(m, "period", &cfg.world_period, false);
   }
 
   void Perception(const YAML::Node& n, const std::string& path) {
@@ -537,6 +605,7 @@ void ValidateScenario(const ScenarioConfig& c, std::vector<std::string>* problem
     }
   }
   if (c.waypoints.size() < 2) add("task.waypoints: need at least 2 waypoints, got " + std::to_string(c.waypoints.size()));
+  if (c.world_enabled && c.world_period < c.time_step) add("world.period: must be >= time_step");
 }
 
 ScenarioConfig LoadScenarioFromString(const std::string& yaml, const std::string& source, const std::string& base_dir) {

@@ -7,6 +7,8 @@
 #include <limits>
 #include <random>
 
+#include <Eigen/Geometry>
+
 #include "twin/euler_zyx.h"
 
 namespace safecell::runner {
@@ -112,15 +114,59 @@ CellSimulation::CellSimulation(const ScenarioConfig& config, std::uint64_t seed,
   }
 
   operator_script_ = std::make_unique<twin::OperatorScript>(config.operator_script);
+  avatar_ = std::make_unique<twin::HumanAvatar>(config.operator_script, config.stature, config.gestures);
   observer_ = std::make_unique<perception::IdealObserver>();
   sensors_.resize(static_cast<size_t>(n_workers));
+
+  // Loads: where they start, and when the formation picks them up or puts them down.
+  std::map<std::string, int> load_index;
+  for (const auto& l : config.loads) {
+    load_index[l.name] = static_cast<int>(X_W_loads_.size());
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.translation() = l.position;
+    X.linear() = Eigen::AngleAxisd(l.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    X_W_loads_.push_back(X);
+  }
+  for (size_t k = 0; k < config.waypoints.size(); ++k) {
+    const auto& w = config.waypoints[k];
+    const double s_mid = path_->ArrivalS(static_cast<int>(k)) + 0.5 * w.dwell;
+    if (!w.release.empty()) load_actions_.push_back({s_mid, load_index.at(w.release), false});
+    if (!w.grasp.empty()) load_actions_.push_back({s_mid, load_index.at(w.grasp), true});
+  }
+  grasp_points_.resize(3, n_workers);
+  for (int i = 0; i < n_workers; ++i) grasp_points_.col(i) = config.workers[static_cast<size_t>(i)].grasp_p_L;
+
+  // The Bullet world.
+  if (config.world_enabled) {
+    twin::WorldSpec spec;
+    spec.margin = config.world_margin;
+    spec.floor_size = config.floor_size;
+    spec.floor_mesh = config.mesh_dir + "/cell/floor.obj";
+    for (const auto& st : config.stations) {
+      if (st.kind == StationConfig::Kind::kOperatorBase) continue;  // a floor marking, not a solid
+      twin::StationSpec s;
+      s.name = st.name;
+      s.mesh = config.mesh_dir + "/cell/station.obj";
+      s.X_WS.translation() = st.position;
+      spec.stations.push_back(s);
+    }
+    for (size_t i = 0; i < config.loads.size(); ++i) {
+      spec.loads.push_back({config.loads[i].name, config.mesh_dir + "/cell/load.obj", X_W_loads_[i]});
+    }
+    spec.human_mesh_dir = config.mesh_dir + "/human";
+    spec.stature = config.stature;
+    std::vector<std::string> names;
+    for (const auto& w : config.workers) names.push_back(w.name);
+    world_ = std::make_unique<twin::CellWorld>(*robot_model_, names, spec);
+    world_every_ = std::max(1L, std::lround(config.world_period / config.time_step));
+  }
 }
 
 CellSimulation::~CellSimulation() = default;
 
 void CellSimulation::Evaluate() {
   const double t = time();
-  op_truth_ = operator_script_->At(t);
+  op_truth_ = avatar_->Chest(t);
   op_estimate_ = observer_->Observe(t, op_truth_);
 
   for (size_t i = 0; i < robots_.size(); ++i) {
@@ -143,6 +189,11 @@ void CellSimulation::Evaluate() {
     r.near_chart_singularity = near;
   }
   controller_->Step(tick_, t, dt_, sensors_, op_estimate_, &y_, events_);
+  UpdateLoads(t);
+  if (world_ && tick_ % world_every_ == 0) {
+    PoseWorld();
+    DetectContacts(t);
+  }
   for (size_t i = 0; i < y_.size(); ++i) {
     if (!y_[i].allFinite()) {
       throw SimulationError(Fmt("t = %.3f s: worker %zu's joint acceleration is not finite; the controller diverged "
@@ -191,6 +242,65 @@ void CellSimulation::Advance() {
     }
   }
   ++tick_;
+}
+
+void CellSimulation::UpdateLoads(double t) {
+  // Pick up / put down when the leader's path parameter reaches mid-dwell.
+  const double s_r = controller_->safety().status().s_r;
+  while (next_load_action_ < load_actions_.size() && s_r >= load_actions_[next_load_action_].s &&
+         controller_->safety().status().mode != control::SafetyMode::kImpedance) {
+    const LoadAction& a = load_actions_[next_load_action_++];
+    const std::string& name = config_.loads[static_cast<size_t>(a.load)].name;
+    if (a.grasp) {
+      attached_load_ = a.load;
+      X_fit_load_ = Eigen::Isometry3d::Identity();
+      Eigen::Matrix3Xd tcp(3, grasp_points_.cols());
+      for (Eigen::Index i = 0; i < tcp.cols(); ++i) tcp.col(i) = x_.segment<3>(6 * i);
+      const Eigen::Isometry3d X_fit(Eigen::umeyama(grasp_points_, tcp, false));
+      X_fit_load_ = X_fit.inverse() * X_W_loads_[static_cast<size_t>(a.load)];
+      if (events_) events_->Emit(t, "grasp", Fmt("%s picked up (s_r = %.3f s)", name.c_str(), s_r));
+    } else {
+      if (attached_load_ == a.load) attached_load_ = -1;
+      if (events_) events_->Emit(t, "release", Fmt("%s put down (s_r = %.3f s)", name.c_str(), s_r));
+    }
+  }
+  // A carried load follows the grippers: the rigid fit of its grasp points to the TCPs.
+  if (attached_load_ >= 0) {
+    Eigen::Matrix3Xd tcp(3, grasp_points_.cols());
+    for (Eigen::Index i = 0; i < tcp.cols(); ++i) tcp.col(i) = x_.segment<3>(6 * i);
+    X_W_loads_[static_cast<size_t>(attached_load_)] = Eigen::Isometry3d(Eigen::umeyama(grasp_points_, tcp, false)) * X_fit_load_;
+  }
+}
+
+void CellSimulation::PoseWorld() {
+  if (!world_) return;
+  for (size_t i = 0; i < robots_.size(); ++i) {
+    robot_model_->CalcLinkPoses(robots_[i].q, workspaces_[i].get(), &link_poses_);
+    world_->SetRobotLinkPoses(static_cast<int>(i), link_poses_);
+  }
+  for (size_t l = 0; l < X_W_loads_.size(); ++l) world_->SetLoadPose(static_cast<int>(l), X_W_loads_[l]);
+  world_->SetHumanPose(avatar_->Pose(time()));
+}
+
+void CellSimulation::DetectContacts(double t) {
+  const auto& contacts = world_->DetectContacts();
+  const double dt_world = dt_ * static_cast<double>(world_every_);
+  for (const twin::Contact& c : contacts) {
+    contact_ticks_[c.kind] += world_every_;
+    const auto key = std::make_pair(c.body_a, c.body_b);
+    auto it = contact_last_.find(key);
+    const bool onset = it == contact_last_.end() || t - it->second > kLimitRearm_s + dt_world;
+    contact_last_[key] = t;
+    if (!onset) continue;
+    ++contact_onsets_[c.kind];
+    if (events_) {
+      const auto& A = world_->bodies()[static_cast<size_t>(c.body_a)];
+      const auto& B = world_->bodies()[static_cast<size_t>(c.body_b)];
+      events_->Emit(t, "contact_" + c.kind,
+                    Fmt("%s <-> %s: depth %.1f mm at (%.3f, %.3f, %.3f)", A.name.c_str(), B.name.c_str(),
+                        1e3 * c.depth, c.p_W.x(), c.p_W.y(), c.p_W.z()));
+    }
+  }
 }
 
 double CellSimulation::TaskError() const {

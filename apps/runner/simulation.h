@@ -5,6 +5,7 @@
 // enforced). Kinematic simulation (Assumption 1: the robots' inner loops
 // track the commanded joint accelerations).
 
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -13,6 +14,8 @@
 #include "control/load_transport_path.h"
 #include "perception/operator_observer.h"
 #include "runner/scenario.h"
+#include "twin/cell_world.h"
+#include "twin/human_avatar.h"
 #include "twin/operator_script.h"
 #include "twin/robot_model.h"
 
@@ -65,6 +68,13 @@ class CellSimulation {
   const std::vector<Eigen::VectorXd>& joint_accelerations() const { return y_; }
 
   const Eigen::VectorXd& x() const { return x_; }  // true stacked poses (Np)
+  const twin::HumanAvatar& avatar() const { return *avatar_; }
+  const twin::CellWorld* world() const { return world_.get(); }  // null when world.enabled is false
+  // Onsets of contacts by kind ("robot-human", ...), and ticks spent in contact.
+  const std::map<std::string, long>& contact_onsets() const { return contact_onsets_; }
+  const std::map<std::string, long>& contact_ticks() const { return contact_ticks_; }
+  // Poses every world body at time() (robots, loads, avatar), without detecting contacts.
+  void PoseWorld();
   double TaskError() const;                      // ||sigma_r - sigma||
   double ObserverError() const;                  // ||x_tilde*||
   long limit_hits() const { return limit_hits_; }
@@ -89,6 +99,27 @@ class CellSimulation {
   control::OperatorEstimate op_estimate_;
   Eigen::VectorXd x_, sigma_;
   long limit_hits_ = 0;
+
+  // The world: bodies, loads carried by the formation, contacts.
+  void UpdateLoads(double t);
+  void DetectContacts(double t);
+  std::unique_ptr<twin::HumanAvatar> avatar_;
+  std::unique_ptr<twin::CellWorld> world_;
+  std::vector<Eigen::Isometry3d> X_W_loads_;
+  struct LoadAction {
+    double s = 0.0;  // path parameter at which it happens (mid-dwell)
+    int load = -1;
+    bool grasp = true;
+  };
+  std::vector<LoadAction> load_actions_;
+  size_t next_load_action_ = 0;
+  int attached_load_ = -1;
+  Eigen::Isometry3d X_fit_load_ = Eigen::Isometry3d::Identity();
+  Eigen::Matrix3Xd grasp_points_;  // (3 x N) grasp points in the load frame
+  long world_every_ = 1;
+  std::map<std::pair<int, int>, double> contact_last_;  // pair -> last time in contact
+  std::map<std::string, long> contact_onsets_, contact_ticks_;
+  std::vector<Eigen::Isometry3d> link_poses_;
 };
 
 }  // namespace safecell::runner

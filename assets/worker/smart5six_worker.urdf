@@ -26,10 +26,17 @@
   and its ZYX Euler angles are near (yaw, 0, 0), far from the chart's
   singularity at pitch = +-pi/2.
 
-  Visual and collision geometry: added with the meshes (twin world issue);
-  every link below is named so that a <visual>/<collision> can be attached.
+  Visual and collision geometry: the project's meshes (tools/generate_meshes.cc
+  writes assets/meshes/), one OBJ per link in the link's own frame, made of
+  closed convex parts (the collision world builds one hull per part). Mesh
+  paths are relative to this file; package://NAME/... is also accepted and
+  resolves against the nearest folder named NAME above this file.
 -->
 <robot name="smart5six_worker">
+  <material name="comau_white"><color rgba="0.92 0.92 0.90 1"/></material>
+  <material name="agv_grey"><color rgba="0.35 0.37 0.40 1"/></material>
+  <material name="steel"><color rgba="0.60 0.60 0.62 1"/></material>
+  <material name="gripper_black"><color rgba="0.20 0.20 0.22 1"/></material>
   <link name="world"/>
 
   <joint name="base_x" type="prismatic">
@@ -49,7 +56,15 @@
     <limit lower="-6.0" upper="6.0" velocity="1.0" effort="2000"/>
   </joint>
   <!-- The mobile base: its frame is on the floor under the arm's axis 1. -->
-  <link name="base_link"/>
+  <link name="base_link">
+    <visual>
+      <geometry><mesh filename="../meshes/worker/base_link.obj"/></geometry>
+      <material name="agv_grey"/>
+    </visual>
+    <collision>
+      <geometry><mesh filename="../meshes/worker/base_link.obj"/></geometry>
+    </collision>
+  </link>
 
   <joint name="arm_mount" type="fixed">
     <parent link="base_link"/>
@@ -57,7 +72,15 @@
     <origin xyz="0 0 0.50" rpy="0 0 0"/>
   </joint>
   <!-- DH frame 0 of the arm: base/column. -->
-  <link name="arm_base"/>
+  <link name="arm_base">
+    <visual>
+      <geometry><mesh filename="../meshes/worker/arm_base.obj"/></geometry>
+      <material name="comau_white"/>
+    </visual>
+    <collision>
+      <geometry><mesh filename="../meshes/worker/arm_base.obj"/></geometry>
+    </collision>
+  </link>
 
   <joint name="joint_1" type="revolute">
     <parent link="arm_base"/>
@@ -66,7 +89,15 @@
     <axis xyz="0 0 1"/>
     <limit lower="-2.96706" upper="2.96706" velocity="2.44346" effort="1000"/>
   </joint>
-  <link name="shoulder"/>
+  <link name="shoulder">
+    <visual>
+      <geometry><mesh filename="../meshes/worker/shoulder.obj"/></geometry>
+      <material name="comau_white"/>
+    </visual>
+    <collision>
+      <geometry><mesh filename="../meshes/worker/shoulder.obj"/></geometry>
+    </collision>
+  </link>
 
   <joint name="joint_2" type="revolute">
     <parent link="shoulder"/>
@@ -75,7 +106,15 @@
     <axis xyz="0 0 1"/>
     <limit lower="-1.48353" upper="2.70526" velocity="2.79253" effort="1000"/>
   </joint>
-  <link name="upper_arm"/>
+  <link name="upper_arm">
+    <visual>
+      <geometry><mesh filename="../meshes/worker/upper_arm.obj"/></geometry>
+      <material name="comau_white"/>
+    </visual>
+    <collision>
+      <geometry><mesh filename="../meshes/worker/upper_arm.obj"/></geometry>
+    </collision>
+  </link>
 
   <joint name="joint_3" type="revolute">
     <parent link="upper_arm"/>
@@ -85,7 +124,15 @@
     <limit lower="-2.96706" upper="0.0" velocity="2.96706" effort="1000"/>
   </joint>
   <!-- Elbow housing. -->
-  <link name="elbow"/>
+  <link name="elbow">
+    <visual>
+      <geometry><mesh filename="../meshes/worker/elbow.obj"/></geometry>
+      <material name="comau_white"/>
+    </visual>
+    <collision>
+      <geometry><mesh filename="../meshes/worker/elbow.obj"/></geometry>
+    </collision>
+  </link>
 
   <joint name="joint_4" type="revolute">
     <parent link="elbow"/>
@@ -94,7 +141,15 @@
     <axis xyz="0 0 1"/>
     <limit lower="-3.66519" upper="3.66519" velocity="7.85398" effort="500"/>
   </joint>
-  <link name="forearm"/>
+  <link name="forearm">
+    <visual>
+      <geometry><mesh filename="../meshes/worker/forearm.obj"/></geometry>
+      <material name="comau_white"/>
+    </visual>
+    <collision>
+      <geometry><mesh filename="../meshes/worker/forearm.obj"/></geometry>
+    </collision>
+  </link>
 
   <joint name="joint_5" type="revolute">
     <parent link="forearm"/>
@@ -103,7 +158,15 @@
     <axis xyz="0 0 1"/>
     <limit lower="-2.26893" upper="2.26893" velocity="6.54498" effort="500"/>
   </joint>
-  <link name="wrist"/>
+  <link name="wrist">
+    <visual>
+      <geometry><mesh filename="../meshes/worker/wrist.obj"/></geometry>
+      <material name="comau_white"/>
+    </visual>
+    <collision>
+      <geometry><mesh filename="../meshes/worker/wrist.obj"/></geometry>
+    </collision>
+  </link>
 
   <joint name="joint_6" type="revolute">
     <parent link="wrist"/>
@@ -112,7 +175,15 @@
     <axis xyz="0 0 1"/>
     <limit lower="-47.12389" upper="47.12389" velocity="9.59931" effort="300"/>
   </joint>
-  <link name="flange_link"/>
+  <link name="flange_link">
+    <visual>
+      <geometry><mesh filename="../meshes/worker/flange_link.obj"/></geometry>
+      <material name="steel"/>
+    </visual>
+    <collision>
+      <geometry><mesh filename="../meshes/worker/flange_link.obj"/></geometry>
+    </collision>
+  </link>
 
   <joint name="flange" type="fixed">
     <parent link="flange_link"/>
@@ -128,5 +199,13 @@
     <origin xyz="0 0 0.150" rpy="3.141592653589793 0 0"/>
   </joint>
   <!-- Tool centre point of the gripper: the end-effector frame E. -->
-  <link name="tool"/>
+  <link name="tool">
+    <visual>
+      <geometry><mesh filename="../meshes/worker/gripper.obj"/></geometry>
+      <material name="gripper_black"/>
+    </visual>
+    <collision>
+      <geometry><mesh filename="../meshes/worker/gripper.obj"/></geometry>
+    </collision>
+  </link>
 </robot>

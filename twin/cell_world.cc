@@ -1,0 +1,237 @@
+#include "twin/cell_world.h"
+
+#include <btBulletCollisionCommon.h>
+
+#include <algorithm>
+#include <map>
+#include <tuple>
+
+#include "twin/mesh_io.h"
+
+namespace safecell::twin {
+
+const char* ToString(BodyKind kind) {
+  switch (kind) {
+    case BodyKind::kRobotLink:
+      return "robot";
+    case BodyKind::kLoad:
+      return "load";
+    case BodyKind::kHuman:
+      return "human";
+    case BodyKind::kStation:
+      return "station";
+    case BodyKind::kFloor:
+      return "floor";
+  }
+  return "?";
+}
+
+namespace {
+
+btTransform ToBullet(const Eigen::Isometry3d& X) {
+  const Eigen::Matrix3d& R = X.linear();
+  const Eigen::Vector3d& p = X.translation();
+  return btTransform(btMatrix3x3(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2)),
+                     btVector3(p.x(), p.y(), p.z()));
+}
+
+// The kind of a pair, or "" for a pair that is never tested.
+std::string PairKind(const WorldBody& a, const WorldBody& b) {
+  const BodyKind ka = a.kind, kb = b.kind;
+  auto is = [&](BodyKind x, BodyKind y) { return (ka == x && kb == y) || (ka == y && kb == x); };
+  if (ka == BodyKind::kFloor || kb == BodyKind::kFloor) return "";
+  if (is(BodyKind::kRobotLink, BodyKind::kRobotLink)) return a.robot == b.robot ? "" : "robot-robot";
+  if (is(BodyKind::kRobotLink, BodyKind::kHuman)) return "robot-human";
+  if (is(BodyKind::kLoad, BodyKind::kHuman)) return "load-human";
+  if (is(BodyKind::kRobotLink, BodyKind::kStation)) return "robot-station";
+  if (is(BodyKind::kHuman, BodyKind::kStation)) return "human-station";
+  if (is(BodyKind::kRobotLink, BodyKind::kLoad)) {
+    const WorldBody& link = ka == BodyKind::kRobotLink ? a : b;
+    return link.gripper ? "" : "robot-load";
+  }
+  return "";  // human-human, load-load, load-station, station-station
+}
+
+}  // namespace
+
+struct CellWorld::Impl {
+  // Only the collision half of Bullet: no dynamics, every body kinematic.
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher{&config};
+  btDbvtBroadphase broadphase;
+  btCollisionWorld world{&dispatcher, &broadphase, &config};
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  std::vector<std::unique_ptr<btCollisionObject>> objects;
+
+  struct Filter : btOverlapFilterCallback {
+    const std::vector<WorldBody>* bodies = nullptr;
+    bool needBroadphaseCollision(btBroadphaseProxy* p0, btBroadphaseProxy* p1) const override {
+      const auto* o0 = static_cast<const btCollisionObject*>(p0->m_clientObject);
+      const auto* o1 = static_cast<const btCollisionObject*>(p1->m_clientObject);
+      return !PairKind((*bodies)[static_cast<size_t>(o0->getUserIndex())],
+                       (*bodies)[static_cast<size_t>(o1->getUserIndex())])
+                  .empty();
+    }
+  } filter;
+};
+
+CellWorld::CellWorld(const RobotModel& model, const std::vector<std::string>& robot_names, const WorldSpec& spec)
+    : margin_(spec.margin), impl_(std::make_unique<Impl>()) {
+  impl_->filter.bodies = &bodies_;
+  impl_->world.getPairCache()->setOverlapFilterCallback(&impl_->filter);
+  const Eigen::Vector3d one = Eigen::Vector3d::Ones();
+
+  // Floor, stations, loads.
+  {
+    WorldBody floor;
+    floor.kind = BodyKind::kFloor;
+    floor.name = "floor";
+    floor.mesh = LoadMeshSet(spec.floor_mesh, "the floor");
+    floor.rgb = Eigen::Vector3d(0.75, 0.75, 0.72);
+    const Eigen::Vector3d s(spec.floor_size.x(), spec.floor_size.y(), 1.0);
+    for (auto& p : floor.mesh.parts)
+      for (auto& v : p.vertices) v = v.cwiseProduct(s);
+    AddBody(floor, Eigen::Isometry3d::Identity(), one);
+  }
+  for (const auto& st : spec.stations) {
+    WorldBody b;
+    b.kind = BodyKind::kStation;
+    b.name = st.name;
+    b.mesh = LoadMeshSet(st.mesh, "station '" + st.name + "'");
+    b.rgb = Eigen::Vector3d(0.55, 0.55, 0.5);
+    const int id = AddBody(b, Eigen::Isometry3d::Identity(), one);
+    SetPose(id, st.X_WS);
+  }
+  for (size_t i = 0; i < spec.loads.size(); ++i) {
+    WorldBody b;
+    b.kind = BodyKind::kLoad;
+    b.name = spec.loads[i].name;
+    b.index = static_cast<int>(i);
+    b.mesh = LoadMeshSet(spec.loads[i].mesh, "load '" + b.name + "'");
+    b.rgb = Eigen::Vector3d(0.15, 0.45, 0.75);
+    load_bodies_.push_back(AddBody(b, Eigen::Isometry3d::Identity(), one));
+    SetPose(load_bodies_.back(), spec.loads[i].X_WL);
+  }
+
+  // Robot links: one body per link with a collision mesh (visual mesh for display).
+  const auto& geom = model.link_geometry();
+  robot_bodies_.assign(robot_names.size(), std::vector<int>(static_cast<size_t>(model.num_segments()), -1));
+  std::map<std::string, MeshSet> cache;  // the same link meshes for every robot
+  for (size_t r = 0; r < robot_names.size(); ++r) {
+    for (const LinkGeometry& g : geom) {
+      if (g.collision_mesh.empty()) continue;
+      const std::string owner = "link '" + g.link + "' of URDF '" + model.urdf_path() + "'";
+      auto it = cache.find(g.collision_mesh);
+      if (it == cache.end()) it = cache.emplace(g.collision_mesh, LoadMeshSet(g.collision_mesh, owner)).first;
+      WorldBody b;
+      b.kind = BodyKind::kRobotLink;
+      b.name = robot_names[r] + "/" + g.link;
+      b.robot = static_cast<int>(r);
+      b.index = g.segment;
+      b.gripper = g.segment == model.num_segments() - 1;
+      b.mesh = it->second;
+      for (auto& p : b.mesh.parts)
+        for (auto& v : p.vertices) v = g.X_LC * v.cwiseProduct(g.collision_scale);
+      b.rgb = g.rgba.head<3>();
+      if (r == 0) robot_triangles_ += static_cast<int>(b.mesh.num_triangles());
+      robot_bodies_[r][static_cast<size_t>(g.segment)] = AddBody(b, Eigen::Isometry3d::Identity(), one);
+    }
+  }
+
+  // The operator: the generator's parts, scaled to the stature.
+  const double k = spec.stature / 1.75;
+  for (int i = 0; i < kNumHumanParts; ++i) {
+    const auto part = static_cast<HumanPart>(i);
+    WorldBody b;
+    b.kind = BodyKind::kHuman;
+    b.name = ToString(part);
+    b.index = i;
+    b.mesh = LoadMeshSet(spec.human_mesh_dir + "/" + ToString(part) + ".obj", std::string("body part '") + b.name + "'");
+    b.rgb = HumanPartColor(part);
+    human_bodies_.push_back(AddBody(b, Eigen::Isometry3d::Identity(), Eigen::Vector3d::Constant(k)));
+  }
+}
+
+CellWorld::~CellWorld() = default;
+
+int CellWorld::AddBody(WorldBody body, const Eigen::Isometry3d& X_BC, const Eigen::Vector3d& scale) {
+  if (scale != Eigen::Vector3d::Ones()) {
+    for (auto& p : body.mesh.parts)
+      for (auto& v : p.vertices) v = v.cwiseProduct(scale);
+  }
+  const int id = static_cast<int>(bodies_.size());
+  auto compound = std::make_unique<btCompoundShape>(/*enableDynamicAabbTree=*/false);
+  for (const TriangleMesh& part : body.mesh.parts) {
+    auto hull = std::make_unique<btConvexHullShape>();
+    for (const auto& v : part.vertices) hull->addPoint(btVector3(v.x(), v.y(), v.z()), false);
+    hull->recalcLocalAabb();
+    hull->setMargin(margin_);
+    compound->addChildShape(ToBullet(X_BC), hull.get());
+    impl_->shapes.push_back(std::move(hull));
+  }
+  auto obj = std::make_unique<btCollisionObject>();
+  obj->setCollisionShape(compound.get());
+  obj->setUserIndex(id);
+  obj->setCollisionFlags(btCollisionObject::CF_KINEMATIC_OBJECT);
+  // The body must be known before Bullet sees the object: the broadphase
+  // tests a new proxy against the others at once, through the pair filter.
+  bodies_.push_back(std::move(body));
+  impl_->world.addCollisionObject(obj.get());
+  impl_->shapes.push_back(std::move(compound));
+  impl_->objects.push_back(std::move(obj));
+  return id;
+}
+
+void CellWorld::SetPose(int body, const Eigen::Isometry3d& X_WB) {
+  bodies_[static_cast<size_t>(body)].X_WB = X_WB;
+  impl_->objects[static_cast<size_t>(body)]->setWorldTransform(ToBullet(X_WB));
+}
+
+void CellWorld::SetRobotLinkPoses(int robot, const std::vector<Eigen::Isometry3d>& X_WL) {
+  const auto& ids = robot_bodies_[static_cast<size_t>(robot)];
+  for (size_t s = 0; s < ids.size() && s < X_WL.size(); ++s) {
+    if (ids[s] >= 0) SetPose(ids[s], X_WL[s]);
+  }
+}
+
+void CellWorld::SetLoadPose(int load, const Eigen::Isometry3d& X_WL) {
+  SetPose(load_bodies_[static_cast<size_t>(load)], X_WL);
+}
+
+void CellWorld::SetHumanPose(const HumanPose& pose) {
+  for (int i = 0; i < kNumHumanParts; ++i) SetPose(human_bodies_[static_cast<size_t>(i)], pose[static_cast<size_t>(i)]);
+}
+
+const std::vector<Contact>& CellWorld::DetectContacts() {
+  impl_->world.performDiscreteCollisionDetection();
+  contacts_.clear();
+  btDispatcher* d = impl_->world.getDispatcher();
+  for (int m = 0; m < d->getNumManifolds(); ++m) {
+    const btPersistentManifold* man = d->getManifoldByIndexInternal(m);
+    const int a = man->getBody0()->getUserIndex(), b = man->getBody1()->getUserIndex();
+    double deepest = 0.0;
+    Eigen::Vector3d where = Eigen::Vector3d::Zero();
+    for (int c = 0; c < man->getNumContacts(); ++c) {
+      const btManifoldPoint& pt = man->getContactPoint(c);
+      if (pt.getDistance() < -deepest) {
+        deepest = -pt.getDistance();
+        const btVector3& w = pt.getPositionWorldOnB();
+        where = Eigen::Vector3d(w.x(), w.y(), w.z());
+      }
+    }
+    if (deepest <= 0.0) continue;
+    Contact ct;
+    ct.kind = PairKind(bodies_[static_cast<size_t>(a)], bodies_[static_cast<size_t>(b)]);
+    ct.body_a = a;
+    ct.body_b = b;
+    ct.depth = deepest;
+    ct.p_W = where;
+    contacts_.push_back(ct);
+  }
+  std::sort(contacts_.begin(), contacts_.end(), [](const Contact& x, const Contact& y) {
+    return std::tie(x.body_a, x.body_b) < std::tie(y.body_a, y.body_b);
+  });
+  return contacts_;
+}
+
+}  // namespace safecell::twin
