@@ -3,7 +3,8 @@
 add_library(safecell_runner STATIC
   runner/run.cc
   runner/scenario_loader.cc
-  runner/simulation.cc)
+  runner/simulation.cc
+  runner/snapshot.cc)
 add_library(safecell::safecell_runner ALIAS safecell_runner)
 target_include_directories(safecell_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(safecell_runner

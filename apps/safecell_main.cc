@@ -12,6 +12,8 @@
 #include "runner/run.h"
 #include "runner/scenario.h"
 #include "runner/simulation.h"
+#include "runner/snapshot.h"
+#include "twin/mesh.h"
 #include "twin/robot_model.h"
 
 namespace {
@@ -21,6 +23,8 @@ constexpr const char* kUsage =
     "  safecell run SCENARIO --out DIR [--seed N] [--duration T]\n"
     "      runs SCENARIO (YAML) headless and writes DIR/timeseries.csv, DIR/events.csv,\n"
     "      DIR/summary.json (summary.json last: a run is complete when it exists)\n"
+    "  safecell snapshot SCENARIO --time T --out FILE\n"
+    "      exports the posed cell at time T (s) as FILE: .glb (glTF 2.0), .gltf, .obj or .dae\n"
     "  safecell validate SCENARIO\n"
     "      checks SCENARIO and lists every problem with its field path\n";
 
@@ -109,6 +113,30 @@ int Run(const std::vector<std::string>& args) {
   return 0;
 }
 
+int Snapshot(const std::vector<std::string>& args) {
+  std::string scenario, out;
+  double time = -1.0;
+  for (size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--time" && i + 1 < args.size()) {
+      if (!ParseDouble(args[++i], &time) || time < 0.0) return Usage("--time needs a non-negative number of seconds");
+    } else if (args[i] == "--out" && i + 1 < args.size()) {
+      out = args[++i];
+    } else if (!args[i].empty() && args[i][0] == '-') {
+      return Usage("unknown option '" + args[i] + "'");
+    } else if (scenario.empty()) {
+      scenario = args[i];
+    } else {
+      return Usage("more than one scenario given");
+    }
+  }
+  if (scenario.empty() || out.empty() || time < 0.0) return Usage("snapshot needs SCENARIO, --time T and --out FILE");
+  const auto config = safecell::runner::LoadScenario(scenario);
+  const auto info = safecell::runner::WriteSnapshot(config, time, out);
+  std::printf("safecell: wrote %s: the cell at t = %.3f s, %d bodies, %ld triangles\n", out.c_str(), info.time,
+              info.bodies, info.triangles);
+  return 0;
+}
+
 int Validate(const std::vector<std::string>& args) {
   if (args.size() != 1) return Usage("validate needs exactly one SCENARIO file");
   const auto config = safecell::runner::LoadScenario(args[0]);
@@ -133,8 +161,12 @@ int main(int argc, char** argv) {
   try {
     if (cmd == "run") return Run(args);
     if (cmd == "validate") return Validate(args);
+    if (cmd == "snapshot") return Snapshot(args);
     return Usage("unknown command '" + cmd + "'");
   } catch (const safecell::runner::ScenarioError& e) {
+    std::cerr << "safecell: " << e.what() << "\n";
+    return 2;
+  } catch (const safecell::twin::MeshError& e) {
     std::cerr << "safecell: " << e.what() << "\n";
     return 2;
   } catch (const safecell::twin::ModelError& e) {

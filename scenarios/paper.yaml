@@ -7,34 +7,40 @@
 # the cell from opposite corners (used once the watchers are built).
 #
 # Layout (world frame: x east, y north, z up; metres; floor 16 x 12 m
-# centred at the origin; the load centre's height is 0.85 m on a station and
-# 1.10 m while carried; the operator's chest is at 1.30 m):
+# centred at the origin; the load's top face is at 0.85 m on a station and
+# 1.10 m while carried; the operator's chest point is at 1.31 m):
 #
 #    y
 #    5 |                   BS1 (0.5, 4.8)  <- the operator works here
-#    2 |  PS1 (-3, 1.8) .
-#    0 |                     `  .  .   DS (3, 0)
-#   -2 |  PS2 (-3, -1.8) .  `
-#   -4 |                  BS2 (-0.5, -4.2)         (5, -5) <- she leaves
+#    2 |  PS1 (-3, 1.8)
+#    0 |          `.                  DS (3, 0)
+#   -1 |             `.  w1 (1.56, -0.83) /
+#   -2 |  PS2 (-3, -1.8)  w2 (-1.56, -2.63)
+#   -5 |                           BS2 (2.5, -4.6)     (5, -5) <- she leaves
 #      +-------------------------------------------------------> x
 #        -8      -4       0       4       8
 #
-# Nominal task (61 s of motion, 67 s with dwells): grasp at PS1 (0-2 s),
-# lift, carry to DS (4-20 s), deposit, back to PS2 (26-42 s), grasp, carry
-# to DS (48-64 s), deposit.
+# The robots stand around the load at 90, 210 and 330 degrees of the load
+# frame; a station (0.7 x 0.7 m top) enters and leaves the formation only
+# through the gaps at 30, 150 and 270 degrees, so every carry has a corner:
+# PS1 -> w1 -> DS, DS -> w2 -> PS2, PS2 -> w2 -> DS.
+# Nominal task (70 s): grasp load1 at PS1 (0-2 s), carry to DS (4-21 s),
+# deposit (23 s), back to PS2 (26-43 s), grasp load2 (46 s), carry to DS
+# (48-65 s), stack it on load1 (69.5 s).
 #
 # Why the phases appear in the paper's order:
-# - Scaling (about 6-10 s): the first carry PS1 -> DS passes about 3.7 m
-#   from BS1 while the operator steps 1 m towards the oncoming load. f drops
-#   to f_min and the leader slows the task down along the path; she stops
-#   and goes back, the load passes, and the leader catches up (bounded by
-#   scaling.max_rate and max_accel).
-# - Impedance (about 39-50 s): at 36 s she walks from BS1 to BS2, straight
-#   across the path back from DS and past PS2 where the load is being
-#   grasped. The load cannot back away along the path (no reverse motion,
-#   and at rest the path gives no lever at all), so the leader leaves the
-#   path on the impedance model, and returns to p_r(t_s) once she has gone
-#   by; it then catches up the delay in a second scaling phase.
+# - Scaling (about 6-9 s): the first carry heads towards BS1's side while
+#   the operator steps 1 m towards the oncoming load. Her approach drives f
+#   down to f_min and the leader slows the task down along the path; she
+#   steps back, and the leader catches up (bounded by scaling.max_rate and
+#   max_accel).
+# - Impedance (about 36-46 s): at 30 s she walks from BS1 to BS2, across the
+#   path back from DS. The load cannot back away along the path (no reverse
+#   motion, and the path acceleration is bounded), so the leader leaves the
+#   path on the impedance model and returns to p_r(t_s) once she has gone
+#   by; a second scaling phase then catches up the delay.
+# In the world (Bullet) the run reports no contact between the operator and
+# any robot link or load.
 scenario: paper
 seed: 7
 duration: 90.0        # s simulated
@@ -49,7 +55,9 @@ cell:
     - {name: ps2, kind: picking, position: [-3.0, -1.8]}
     - {name: ds, kind: depositing, position: [3.0, 0.0]}
     - {name: bs1, kind: operator_base, position: [0.5, 4.8]}
-    - {name: bs2, kind: operator_base, position: [-0.5, -4.2]}
+    - {name: bs2, kind: operator_base, position: [2.5, -4.6]}
+    - {name: w1, kind: waypoint, position: [1.559, -0.830]}   # path corners (no solid)
+    - {name: w2, kind: waypoint, position: [-1.559, -2.630]}
 
 robots:
   urdf: ../assets/worker/smart5six_worker.urdf
@@ -121,17 +129,23 @@ task:
   loads:
     - {name: load1, at: ps1, height: 0.85}
     - {name: load2, at: ps2, height: 0.85}
+  # The stations pass between the robots' bases: the formation leaves and
+  # enters a station only through the gaps of its triangle (at 30, 150 and
+  # 270 degrees of the load frame), hence the corner waypoints w1, w2.
   waypoints:                # the load frame; grasp/release happen mid-dwell
-    - {at: ps1, height: 0.85, dwell: 2.0, grasp: load1}                        # grasp at PS1
-    - {at: ps1, height: 1.10, move: 2.0}                                       # lift
-    - {at: ds, height: 1.10, move: 16.0, yaw_deg: 15}                          # carry to DS
-    - {at: ds, height: 0.85, move: 2.0, dwell: 2.0, yaw_deg: 15, release: load1}  # deposit
-    - {at: ds, height: 1.10, move: 2.0, yaw_deg: 15}
-    - {at: ps2, height: 1.10, move: 16.0}                                      # back to PS2
-    - {at: ps2, height: 0.85, move: 2.0, dwell: 2.0, grasp: load2}             # grasp at PS2
+    - {at: ps1, height: 0.85, dwell: 2.0, grasp: load1}      # grasp at PS1
+    - {at: ps1, height: 1.10, move: 2.0}                     # lift
+    - {at: w1, height: 1.10, move: 12.0}                     # leave PS1 heading -30 deg
+    - {at: ds, height: 1.10, move: 5.0}                      # enter DS heading +30 deg
+    - {at: ds, height: 0.85, move: 2.0, dwell: 2.0, release: load1}  # deposit
+    - {at: ds, height: 1.10, move: 2.0}
+    - {at: w2, height: 1.10, move: 12.0}                     # leave DS heading -150 deg
+    - {at: ps2, height: 1.10, move: 5.0}                     # enter PS2 heading 150 deg
+    - {at: ps2, height: 0.85, move: 2.0, dwell: 2.0, grasp: load2}   # grasp at PS2
     - {at: ps2, height: 1.10, move: 2.0}
-    - {at: ds, height: 1.10, move: 16.0, yaw_deg: 15}                          # carry to DS
-    - {at: ds, height: 0.90, move: 2.0, dwell: 1.0, yaw_deg: 15, release: load2}  # stack on load1
+    - {at: w2, height: 1.10, move: 5.0}                      # leave PS2 heading -30 deg
+    - {at: ds, height: 1.10, move: 12.0}                     # enter DS heading +30 deg
+    - {at: ds, height: 0.90, move: 2.0, dwell: 1.0, release: load2}  # stack on load1
 
 operator:
   start: bs1
@@ -142,7 +156,7 @@ operator:
     - {walk_to: [-0.5, 4.8], speed: 0.8}   # steps towards the oncoming load (scaling)
     - {pause: 4.0}
     - {walk_to: bs1, speed: 0.8}
-    - {pause: 20.0}
+    - {pause: 16.0}
     - {walk_to: bs2, speed: 1.2}           # crosses the second carry's path (impedance)
     - {pause: 3.0}
     - {walk_to: [5.0, -5.0], speed: 1.0}   # leaves the area of the carries

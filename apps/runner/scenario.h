@@ -27,7 +27,7 @@ class ScenarioError : public std::runtime_error {
 };
 
 struct StationConfig {
-  enum class Kind { kPicking, kDepositing, kOperatorBase };
+  enum class Kind { kPicking, kDepositing, kOperatorBase, kWaypoint };  // base and waypoint: no solid
   std::string name;
   Kind kind = Kind::kPicking;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // on the floor, m

@@ -254,7 +254,8 @@ struct Loader {
         if (kind == "picking") st.kind = StationConfig::Kind::kPicking;
         else if (kind == "depositing") st.kind = StationConfig::Kind::kDepositing;
         else if (kind == "operator_base") st.kind = StationConfig::Kind::kOperatorBase;
-        else r.Problem("kind", "must be one of picking, depositing, operator_base; got '" + kind + "'");
+        else if (kind == "waypoint") st.kind = StationConfig::Kind::kWaypoint;
+        else r.Problem("kind", "must be one of picking, depositing, operator_base, waypoint; got '" + kind + "'");
       }
       if (r.Vector("position", 2, &v, true)) st.position = Eigen::Vector3d(v(0), v(1), 0.0);
       if (!st.name.empty()) {

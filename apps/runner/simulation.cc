@@ -143,7 +143,7 @@ CellSimulation::CellSimulation(const ScenarioConfig& config, std::uint64_t seed,
     spec.floor_size = config.floor_size;
     spec.floor_mesh = config.mesh_dir + "/cell/floor.obj";
     for (const auto& st : config.stations) {
-      if (st.kind == StationConfig::Kind::kOperatorBase) continue;  // a floor marking, not a solid
+      if (st.kind == StationConfig::Kind::kOperatorBase || st.kind == StationConfig::Kind::kWaypoint) continue;
       twin::StationSpec s;
       s.name = st.name;
       s.mesh = config.mesh_dir + "/cell/station.obj";
