@@ -36,10 +36,12 @@ std::string WriteScenario(const std::string& name, const std::string& text) {
   return p.string();
 }
 
+// The paper scenario with its asset paths made absolute, to be written elsewhere.
 std::string PaperWithAbsoluteUrdf() {
-  return testing::Replace(testing::ReadFile(testing::SourcePath("scenarios/paper.yaml")),
-                          "../assets/worker/smart5six_worker.urdf",
-                          testing::SourcePath("assets/worker/smart5six_worker.urdf"));
+  std::string y = testing::Replace(testing::ReadFile(testing::SourcePath("scenarios/paper.yaml")),
+                                   "../assets/worker/smart5six_worker.urdf",
+                                   testing::SourcePath("assets/worker/smart5six_worker.urdf"));
+  return testing::Replace(y, "meshes: ../assets/meshes", "meshes: " + testing::SourcePath("assets/meshes"));
 }
 
 TEST(Cli, UsageErrorsExitWithStatus2) {
@@ -80,6 +82,7 @@ TEST(Cli, RunWritesOutputsAndValidatePasses) {
 TEST(Cli, ADivergingRunLeavesNoCompleteLookingOutputs) {
   std::string y = PaperWithAbsoluteUrdf();
   y = testing::Replace(y, "time_step: 0.001", "time_step: 0.01");
+  y = testing::Replace(y, "period: 0.001", "period: 0.01");
   y = testing::Replace(y, "k_o: 20.0", "k_o: 100000.0");  // explicit Euler far past its stability limit
   const auto path = WriteScenario("diverging.yaml", y);
   const fs::path out = fs::temp_directory_path() / "safecell_cli_diverging";

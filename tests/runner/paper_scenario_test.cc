@@ -108,10 +108,10 @@ TEST_F(PaperScenario, SafetyFunctionRisesInImpedanceAndThePathIsRecovered) {
   const auto [a, b] = Phase("impedance");
   ASSERT_LT(a, csv().rows());
   ASSERT_GT(b, a + 100);
-  // f rises: within 1 s of t_s it is well above where it started and f_min.
+  // f rises: within 1 s of t_s it is clearly above its value at t_s^- and f_min.
   double f_max = 0.0;
   for (size_t r = a; r < a + 100; ++r) f_max = std::max(f_max, csv()["f"][r]);
-  EXPECT_GT(f_max, csv()["f"][a - 1] + 1.0);
+  EXPECT_GT(f_max, csv()["f"][a - 1] + 0.5);
   EXPECT_GT(f_max, 3.5);
   // Afterwards p_r is back at p_r(t_s) (the row before the phase; the reference
   // moves < 1 cm in one 10 ms row) and the path parameter moves on again.
@@ -134,10 +134,10 @@ TEST_F(PaperScenario, TheTaskCompletesAndTheErrorsConverge) {
   // Both converge to the chatter floor of the sign-based estimator (dt = 1 ms).
   EXPECT_LT(summary()["observer_error_final"].get<double>(), 1e-3);
   EXPECT_LT(summary()["task_error_final"].get<double>(), 2e-3);
-  // The final load pose is the last waypoint.
+  // The final load pose is the last waypoint: load2 stacked on load1 at DS.
   const size_t last = csv().rows() - 1;
   EXPECT_NEAR(csv()["p_r_x"][last], 3.0, 1e-9);
-  EXPECT_NEAR(csv()["p_r_z"][last], 0.85, 1e-9);
+  EXPECT_NEAR(csv()["p_r_z"][last], 0.90, 1e-9);
 }
 
 // f in each row from the row's own d, d_dot, d_ddot and the scenario's

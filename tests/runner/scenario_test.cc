@@ -41,7 +41,11 @@ TEST(Scenario, ThePaperScenarioIsValid) {
   EXPECT_EQ(c.controller.safety.f_min, 3.5);
   EXPECT_EQ(c.controller.safety.f.g2, 0.5);
   EXPECT_EQ(c.controller.safety.impedance.D(1, 1), 6.5);
-  EXPECT_EQ(c.waypoints.size(), 10u);
+  EXPECT_EQ(c.waypoints.size(), 13u);
+  EXPECT_EQ(c.loads.size(), 2u);
+  EXPECT_EQ(c.waypoints[0].grasp, "load1");
+  EXPECT_DOUBLE_EQ(c.stature, 1.75);
+  EXPECT_TRUE(c.world_enabled);
   EXPECT_EQ(c.watchers.size(), 2u);
   EXPECT_TRUE(std::filesystem::exists(c.urdf_path));
 }
