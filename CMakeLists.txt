@@ -51,6 +51,9 @@ add_library(safecell_warnings INTERFACE)
 target_compile_options(safecell_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
   -Woverloaded-virtual -Wdouble-promotion
+  # GCC 12 reports false positives inside Eigen's SSE code (dangling pointers
+  # to temporaries, maybe-uninitialized fixed-size members): kept as warnings.
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-error=dangling-pointer -Wno-error=maybe-uninitialized>
   $<$<BOOL:${SAFECELL_WERROR}>:-Werror>)
 
 # safecell_module(NAME DIR SOURCES... [DEPS ...]): one library per module,

@@ -142,7 +142,7 @@ void SafetyLayer::Step(double t, const OperatorEstimate& op, double dt, EventSin
   status_.bound_hi = S.hi;
 
   double ds_ddot = 0.0;
-  if (mode_ == SafetyMode::kNominal && c.A2 <= params_.f_min) {
+  if (mode_ == SafetyMode::kNominal && c.A2 <= params_.f_min && params_.enabled) {
     Transition(SafetyMode::kScaling, t,
                Fmt("nominal step gives f = %.3f <= f_min = %.3f (d = %.3f m, d_dot = %.3f m/s)", c.A2,
                    params_.f_min, c.d, c.d_dot),

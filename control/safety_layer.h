@@ -28,6 +28,7 @@ enum class SafetyMode { kNominal, kScaling, kImpedance };
 const char* ToString(SafetyMode mode);
 
 struct SafetyLayerParams {
+  bool enabled = true;         // false: always NOMINAL (for showing what the layer prevents)
   SafetyFunctionParams f;
   double f_min = 3.5;
   double k_d = 4.5;            // 1/s

@@ -28,10 +28,16 @@ safecell_test(control_test
   LIBS safecell_control)
 
 safecell_test(twin_test
+  twin/cell_world_test.cc
   twin/euler_zyx_test.cc
+  twin/human_avatar_test.cc
+  twin/mesh_test.cc
+  twin/robot_geometry_test.cc
   twin/robot_model_test.cc
   twin/operator_script_test.cc
   LIBS safecell_twin)
+target_compile_definitions(twin_test PRIVATE SAFECELL_GENERATOR="$<TARGET_FILE:generate_meshes>")
+add_dependencies(twin_test generate_meshes)
 
 safecell_test(runner_test
   runner/scenario_test.cc

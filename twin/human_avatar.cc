@@ -9,7 +9,7 @@ namespace safecell::twin {
 
 namespace {
 
-constexpr double kSpeedEps = 0.01;  // m/s: regularizes the cadence at rest
+constexpr double kSpeedEps = 1e-4;  // m/s: regularizes the cadence at rest
 
 Eigen::Isometry3d MakePose(const Eigen::Vector3d& p, const Eigen::Matrix3d& R) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();

@@ -401,6 +401,14 @@ struct Loader {
     if (!n) return;
     MapReader m(n, path, &problems);
     auto& s = cfg.controller.safety;
+    YAML::Node en = m.Child("enabled", false);
+    if (en) {
+      try {
+        s.enabled = en.as<bool>();
+      } catch (const YAML::Exception&) {
+        m.Problem("enabled", "must be true or false, got " + MapReader::Describe(en));
+      }
+    }
     if (m.Number("f_min", &s.f_min, true) && s.f_min < 0.0) {
       std::ostringstream os;
       os << "must be >= 0 (the paper requires 0 <= f_min), got " << s.f_min;

@@ -1,0 +1,121 @@
+// Contacts on hand-made cases: a body part driven into a link or the load
+// is reported (with the link, the part and the depth), a 1 cm gap is not.
+#include "twin/cell_world.h"
+
+#include <gtest/gtest.h>
+
+#include "twin/shape_builder.h"
+
+namespace safecell::twin {
+namespace {
+
+const std::string kRoot = SAFECELL_SOURCE_DIR;
+
+class CellWorldTest : public ::testing::Test {
+ protected:
+  CellWorldTest() : model(RobotModel::FromUrdfFile(kRoot + "/assets/worker/smart5six_worker.urdf")) {
+    spec.floor_mesh = kRoot + "/assets/meshes/cell/floor.obj";
+    spec.human_mesh_dir = kRoot + "/assets/meshes/human";
+    StationSpec ps;
+    ps.name = "ps1";
+    ps.mesh = kRoot + "/assets/meshes/cell/station.obj";
+    ps.X_WS = Translation(10, 0, 0);
+    spec.stations = {ps};
+    spec.loads = {{"load1", kRoot + "/assets/meshes/cell/load.obj", Translation(0, 10, 0.85)}};
+    world = std::make_unique<CellWorld>(model, std::vector<std::string>{"wo1", "wo2"}, spec);
+    // Robot 1 at the origin, arm upright; robot 2 far away.
+    auto ws = model.MakeWorkspace();
+    std::vector<Eigen::Isometry3d> X;
+    model.CalcLinkPoses(Eigen::VectorXd::Zero(8), ws.get(), &X);
+    world->SetRobotLinkPoses(0, X);
+    Eigen::VectorXd q2 = Eigen::VectorXd::Zero(8);
+    q2(0) = -6.0;
+    model.CalcLinkPoses(q2, ws.get(), &X);
+    world->SetRobotLinkPoses(1, X);
+    for (auto& p : far) p = Translation(0, -20, 0);
+  }
+  // Every part far away but `part`, posed at X.
+  HumanPose Only(HumanPart part, const Eigen::Isometry3d& X) {
+    HumanPose pose = far;
+    pose[static_cast<size_t>(part)] = X;
+    return pose;
+  }
+  std::string Name(int body) const { return world->bodies()[static_cast<size_t>(body)].name; }
+
+  RobotModel model;
+  WorldSpec spec;
+  std::unique_ptr<CellWorld> world;
+  HumanPose far;
+};
+
+TEST_F(CellWorldTest, BuildsOneBodyPerLinkPartStationAndLoad) {
+  // floor + 1 station + 1 load + 2 robots x 9 links + 16 body parts.
+  EXPECT_EQ(world->bodies().size(), 1u + 1u + 1u + 18u + 16u);
+  world->SetHumanPose(far);
+  for (const auto& c : world->DetectContacts()) ADD_FAILURE() << c.kind << ": " << Name(c.body_a) << " " << Name(c.body_b);
+}
+
+// The hand (a box of half extents 0.045 x 0.015 x 0.0945 m below its frame)
+// beside the AGV's chassis (its side face at x = 0.45 m, 0.12 .. 0.50 m high).
+TEST_F(CellWorldTest, AHandDrivenIntoTheBaseIsReportedAGapOfOneCentimetreIsNot) {
+  auto hand_at = [&](double gap) {
+    return Only(HumanPart::kHandR, Translation(0.45 + 0.045 + gap, 0.0, 0.31 + 0.0945));
+  };
+  world->SetHumanPose(hand_at(0.01));
+  EXPECT_TRUE(world->DetectContacts().empty());
+  world->SetHumanPose(hand_at(-0.01));
+  const auto& c = world->DetectContacts();
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c[0].kind, "robot-human");
+  const std::string pair = Name(c[0].body_a) + " " + Name(c[0].body_b);
+  EXPECT_NE(pair.find("wo1/base_link"), std::string::npos) << pair;
+  EXPECT_NE(pair.find("hand_r"), std::string::npos) << pair;
+  EXPECT_NEAR(c[0].depth, 0.01 + 2 * spec.margin, 2e-3);  // the overlap of the margin-inflated hulls
+}
+
+// The load plate's top face is its frame's z = 0.
+TEST_F(CellWorldTest, AHandOnTheLoadIsALoadHumanContact) {
+  const Eigen::Isometry3d X_load = Translation(0, 10, 0.85);
+  auto hand_above = [&](double gap) { return Only(HumanPart::kHandL, Translation(0, 10, 0.85 + 0.189 + gap)); };
+  world->SetHumanPose(hand_above(0.01));
+  EXPECT_TRUE(world->DetectContacts().empty());
+  world->SetHumanPose(hand_above(-0.005));
+  const auto& c = world->DetectContacts();
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c[0].kind, "load-human");
+  (void)X_load;
+}
+
+TEST_F(CellWorldTest, RobotsTouchingEachOtherAndAStation) {
+  auto ws = model.MakeWorkspace();
+  std::vector<Eigen::Isometry3d> X;
+  Eigen::VectorXd q2 = Eigen::VectorXd::Zero(8);
+  q2(0) = 0.89;  // chassis 0.9 m long: 1 cm overlap with robot 1's
+  model.CalcLinkPoses(q2, ws.get(), &X);
+  world->SetRobotLinkPoses(1, X);
+  world->SetHumanPose(far);
+  auto c = world->DetectContacts();
+  ASSERT_FALSE(c.empty());
+  EXPECT_EQ(c[0].kind, "robot-robot");
+  q2(0) = 10.0 - 0.2 - 0.45 + 0.01;  // robot 2's chassis into the station's pedestal
+  model.CalcLinkPoses(q2, ws.get(), &X);
+  world->SetRobotLinkPoses(1, X);
+  c = world->DetectContacts();
+  ASSERT_FALSE(c.empty());
+  EXPECT_EQ(c[0].kind, "robot-station");
+}
+
+TEST_F(CellWorldTest, AMissingLinkMeshNamesTheFileAndTheLink) {
+  WorldSpec bad = spec;
+  bad.human_mesh_dir = "/nonexistent/human";
+  try {
+    CellWorld w(model, {"wo1"}, bad);
+    FAIL();
+  } catch (const MeshError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/human/pelvis.obj"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("body part 'pelvis'"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace safecell::twin

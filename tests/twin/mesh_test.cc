@@ -1,0 +1,101 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+
+#include "twin/mesh_io.h"
+#include "twin/shape_builder.h"
+
+namespace safecell::twin {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path TempDir() {
+  const fs::path d = fs::temp_directory_path() / ("safecell_mesh_test_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+
+// Closed, outward, and close to the analytic volume (a 24-gon cylinder has
+// sin(2 pi / 24) / (2 pi / 24) = 0.989 of the round one's volume).
+TEST(Shapes, ClosedOutwardSolidsOfTheRightVolume) {
+  const TriangleMesh box = MakeBox("b", Eigen::Vector3d(0.1, 0.2, 0.3), Translation(1, 2, 3));
+  EXPECT_NEAR(SignedVolume(box), 0.2 * 0.4 * 0.6, 1e-12);
+  const TriangleMesh cyl = MakeCylinder("c", Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.3, 0.4, 0), 0.1, 0.1, 24);
+  const double polygon = 0.5 * 24 * std::sin(2 * M_PI / 24) * 0.01;  // area of the 24-gon
+  EXPECT_NEAR(SignedVolume(cyl), polygon * 0.5, 1e-12);
+  const TriangleMesh cap = MakeCapsule("k", Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0, 0, -0.4), 0.05, 20, 5);
+  const double round_cap = M_PI * 0.05 * 0.05 * 0.4 + 4.0 / 3.0 * M_PI * std::pow(0.05, 3);
+  EXPECT_GT(SignedVolume(cap), 0.93 * round_cap);
+  EXPECT_LT(SignedVolume(cap), round_cap);
+  const TriangleMesh ell = MakeEllipsoid("e", Eigen::Vector3d(0.1, 0.2, 0.3), Eigen::Isometry3d::Identity(), 20, 12);
+  EXPECT_GT(SignedVolume(ell), 0.93 * 4.0 / 3.0 * M_PI * 0.006);
+  EXPECT_LT(SignedVolume(ell), 4.0 / 3.0 * M_PI * 0.006);
+  const TriangleMesh prism = MakePrism("p", {{0, 0}, {1, 0}, {0, 1}}, -0.05, 0.0, Eigen::Isometry3d::Identity());
+  EXPECT_NEAR(SignedVolume(prism), 0.5 * 0.05, 1e-12);
+}
+
+// The same parts through each format and back: assimp's unit and up-axis
+// conventions differ per format; what safecell loads must be what it wrote.
+TEST(MeshIo, EveryFormatRoundTripsTheBoundingBox) {
+  const TriangleMesh a = MakeBox("a", Eigen::Vector3d(0.1, 0.2, 0.3), Translation(0.5, -0.2, 1.0));
+  const TriangleMesh b = MakeCylinder("b", Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0, 0, 0.7), 0.05, 0.05, 16);
+  MeshSet expected;
+  expected.parts = {a, b};
+  const Eigen::AlignedBox3d box = expected.BoundingBox();
+  for (const char* ext : {".obj", ".stl", ".dae", ".glb"}) {
+    const std::string path = (TempDir() / (std::string("roundtrip") + ext)).string();
+    WriteMeshes(path, {{a, Eigen::Vector3d(1, 0, 0)}, {b, Eigen::Vector3d(0, 1, 0)}});
+    const MeshSet m = LoadMeshSet(path, "a test part");
+    EXPECT_TRUE(m.BoundingBox().min().isApprox(box.min(), 1e-5)) << ext << ": " << m.BoundingBox().min().transpose();
+    EXPECT_TRUE(m.BoundingBox().max().isApprox(box.max(), 1e-5)) << ext << ": " << m.BoundingBox().max().transpose();
+    EXPECT_NEAR(m.Volume(), expected.Volume(), 1e-6) << ext;
+    if (std::string(ext) != ".stl") {
+      EXPECT_EQ(m.parts.size(), 2u) << ext;  // STL has one solid
+    }
+  }
+}
+
+// ---- Bad meshes: each message names the file and the owner ----
+
+std::string LoadError(const std::string& text, const std::string& name) {
+  const std::string path = (TempDir() / name).string();
+  if (!text.empty()) std::ofstream(path) << text;
+  try {
+    LoadMeshSet(path, "link 'forearm'");
+  } catch (const MeshError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(path), std::string::npos) << msg;
+    EXPECT_NE(msg.find("link 'forearm'"), std::string::npos) << msg;
+    return msg;
+  }
+  ADD_FAILURE() << name << " loaded";
+  return "";
+}
+
+TEST(BadMesh, MissingFile) { EXPECT_NE(LoadError("", "missing.obj").find("does not exist"), std::string::npos); }
+
+TEST(BadMesh, UnreadableFile) {
+  EXPECT_NE(LoadError("this is not a mesh\x01\x02", "garbage.stl").find("could not be read"), std::string::npos);
+}
+
+TEST(BadMesh, EmptyMesh) {
+  const std::string msg = LoadError("v 0 0 0\nv 1 0 0\nv 0 1 0\n", "empty.obj");
+  EXPECT_TRUE(msg.find("no triangles") != std::string::npos || msg.find("could not be read") != std::string::npos)
+      << msg;
+}
+
+TEST(BadMesh, NonFiniteVertex) {
+  EXPECT_NE(LoadError("v nan 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 3 4\nf 1 4 2\nf 2 4 3\n", "nan.obj")
+                .find("not finite"),
+            std::string::npos);
+}
+
+TEST(BadMesh, ZeroVolume) {
+  EXPECT_NE(LoadError("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "flat.obj").find("no volume"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace safecell::twin
