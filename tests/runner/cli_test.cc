@@ -77,6 +77,17 @@ TEST(Cli, RunWritesOutputsAndValidatePasses) {
   EXPECT_NE(testing::ReadFile((out / "summary.json").string()).find("\"seed\": 3"), std::string::npos);
 }
 
+TEST(Cli, SnapshotExportsThePosedCell) {
+  const fs::path out = fs::temp_directory_path() / ("safecell_cli_snapshot_" + std::to_string(getpid()) + ".glb");
+  const Result r = RunCli("snapshot " + testing::SourcePath("scenarios/paper.yaml") + " --time 8 --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("49 bodies"), std::string::npos) << r.output;  // floor, 3 stations, 2 loads, 27 links, 16 parts
+  EXPECT_GT(fs::file_size(out), 10000u);
+  EXPECT_EQ(RunCli("snapshot " + testing::SourcePath("scenarios/paper.yaml") + " --time 8").status, 2);
+  EXPECT_EQ(RunCli("snapshot " + testing::SourcePath("scenarios/paper.yaml") + " --time 500 --out " + out.string()).status, 2);
+  fs::remove(out);
+}
+
 // A run that dies leaves nothing that looks complete: earlier outputs are
 // removed first, and this run's files stay *.part.
 TEST(Cli, ADivergingRunLeavesNoCompleteLookingOutputs) {

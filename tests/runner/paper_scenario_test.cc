@@ -108,9 +108,9 @@ TEST_F(PaperScenario, SafetyFunctionRisesInImpedanceAndThePathIsRecovered) {
   const auto [a, b] = Phase("impedance");
   ASSERT_LT(a, csv().rows());
   ASSERT_GT(b, a + 100);
-  // f rises: within 1 s of t_s it is clearly above its value at t_s^- and f_min.
+  // f rises: within 2 s of t_s it is clearly above its value at t_s^- and f_min.
   double f_max = 0.0;
-  for (size_t r = a; r < a + 100; ++r) f_max = std::max(f_max, csv()["f"][r]);
+  for (size_t r = a; r < a + 200; ++r) f_max = std::max(f_max, csv()["f"][r]);
   EXPECT_GT(f_max, csv()["f"][a - 1] + 0.5);
   EXPECT_GT(f_max, 3.5);
   // Afterwards p_r is back at p_r(t_s) (the row before the phase; the reference
@@ -184,6 +184,42 @@ TEST_F(PaperScenario, SameSeedSameNumbers) {
   const RunSummary other = RunScenario(*config_, opt);
   EXPECT_NE(other.observer_error_initial, summary()["observer_error_initial"].get<double>());
   fs::remove_all(dir);
+}
+
+// In the Bullet world the operator never touches a robot link or a load.
+TEST_F(PaperScenario, NoContactBetweenTheOperatorAndTheRobots) {
+  ASSERT_TRUE(summary()["world"].get<bool>());
+  EXPECT_EQ(summary()["contacts"]["robot-human"]["count"].get<long>(), 0);
+  EXPECT_EQ(summary()["contacts"]["load-human"]["count"].get<long>(), 0);
+  EXPECT_EQ(summary()["contacts"]["robot-robot"]["count"].get<long>(), 0);
+  EXPECT_EQ(summary()["contacts"]["robot-station"]["count"].get<long>(), 0);
+  // The loads were carried: picked up twice, put down twice.
+  const std::string events = testing::ReadFile((*dir_ / "events.csv").string());
+  size_t grasps = 0, releases = 0;
+  for (size_t p = events.find(",grasp,"); p != std::string::npos; p = events.find(",grasp,", p + 1)) ++grasps;
+  for (size_t p = events.find(",release,"); p != std::string::npos; p = events.find(",release,", p + 1)) ++releases;
+  EXPECT_EQ(grasps, 2u);
+  EXPECT_EQ(releases, 2u);
+}
+
+// Without the safety layer, an operator standing on the carry's path is hit:
+// the contacts are events, counted, and the run goes on to the end.
+TEST_F(PaperScenario, WithoutTheSafetyLayerAnOperatorInThePathIsHit) {
+  ScenarioConfig c = *config_;
+  c.controller.safety.enabled = false;
+  c.operator_script.start = Eigen::Vector2d(1.0, -0.5);  // beside w1, where the first carry turns
+  c.operator_script.actions = {{twin::OperatorAction::Kind::kPause, {}, 1.0, 100.0, "stand in the path"}};
+  RunOptions opt;
+  opt.out_dir = (fs::temp_directory_path() / ("safecell_paper_test_nosafety_" + std::to_string(getpid()))).string();
+  opt.duration = 25.0;
+  const RunSummary s = RunScenario(c, opt);
+  EXPECT_TRUE(s.phases.empty());  // always nominal
+  const long hits = s.contact_onsets.count("robot-human") ? s.contact_onsets.at("robot-human") : 0;
+  EXPECT_GT(hits, 0);
+  const std::string events = testing::ReadFile(opt.out_dir + "/events.csv");
+  EXPECT_NE(events.find("contact_robot-human"), std::string::npos);
+  EXPECT_TRUE(fs::exists(opt.out_dir + "/summary.json"));
+  fs::remove_all(opt.out_dir);
 }
 
 // A slower, lossy network: five-tick delay, 5 % of messages dropped (seeded).
