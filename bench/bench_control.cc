@@ -4,6 +4,8 @@
 //   BM_Kinematics*        one robot's FK + J + J_dot q_dot (fast path, KDL)
 //   BM_SimulationTick     one tick of scenarios/paper.yaml (kinematics,
 //                         control, integration), no logging
+//   BM_WorldTick/T        one world tick (poses + Bullet collision detection)
+//                         of the paper cell at its state at t = T s
 //   BM_PaperScenario      the whole paper scenario with its outputs; reports
 //                         real_time_factor and peak RSS
 #include <benchmark/benchmark.h>
@@ -147,6 +149,24 @@ void BM_SimulationTick(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_SimulationTick)->Unit(benchmark::kMicrosecond);
+
+// One world tick of the paper cell (all link, load and body-part poses, then
+// Bullet's collision detection), at a few states of the run.
+void BM_WorldTick(benchmark::State& state) {
+  const auto config = runner::LoadScenario(Source("scenarios/paper.yaml"));
+  control::NullEventSink events;
+  runner::CellSimulation sim(config, config.seed, &events);
+  const double t_state = static_cast<double>(state.range(0));
+  while (sim.time() < t_state) {
+    sim.Evaluate();
+    sim.Advance();
+  }
+  sim.Evaluate();
+  for (auto _ : state) sim.UpdateWorld();
+  state.counters["bodies"] = static_cast<double>(sim.world()->bodies().size());
+  state.counters["t_s"] = t_state;
+}
+BENCHMARK(BM_WorldTick)->Arg(1)->Arg(8)->Arg(36)->Unit(benchmark::kMicrosecond);
 
 void BM_PaperScenario(benchmark::State& state) {
   const auto config = runner::LoadScenario(Source("scenarios/paper.yaml"));

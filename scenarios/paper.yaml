@@ -149,6 +149,8 @@ task:
 
 operator:
   start: bs1
+  gestures:                  # the right hand reaches for a point (a shelf at BS1)
+    - {reach: [1.1, 5.4, 1.45], at: 20.0, duration: 3.0}
   stature: 1.75           # m: 50th-percentile adult (twin/human_body.h); chest point at 1.31 m
   ramp_time: 0.8          # s to reach walking speed
   script:

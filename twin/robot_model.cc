@@ -32,6 +32,8 @@ struct KinematicsWorkspace::Impl {
   KDL::Jacobian J;
   // Per movable joint, world frame: axis and origin (fast path).
   std::vector<Eigen::Vector3d> z, o;
+  // Per segment: the link frames of the last CalcEndEffectorKinematics.
+  std::vector<Eigen::Isometry3d> X_WL;
 };
 
 KinematicsWorkspace::KinematicsWorkspace(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -233,6 +235,10 @@ int RobotModel::num_base_joints() const { return impl_->num_base_joints; }
 const std::vector<LinkGeometry>& RobotModel::link_geometry() const { return impl_->geometry; }
 int RobotModel::num_segments() const { return static_cast<int>(impl_->chain.getNrOfSegments()); }
 
+const std::vector<Eigen::Isometry3d>& RobotModel::EvalLinkPoses(const KinematicsWorkspace& ws) const {
+  return ws.impl_->X_WL;
+}
+
 void RobotModel::CalcLinkPoses(const Eigen::VectorXd& q, KinematicsWorkspace* /*ws*/,
                                std::vector<Eigen::Isometry3d>* X_WL) const {
   X_WL->resize(impl_->chain.getNrOfSegments());
@@ -285,18 +291,26 @@ void RobotModel::CalcEndEffectorKinematics(const Eigen::VectorXd& q, const Eigen
   // origin of every joint, and the tool pose.
   KDL::Frame X_WF = KDL::Frame::Identity();
   int j = 0;
-  for (const KDL::Segment& seg : impl_->chain.segments) {
+  ws->X_WL.resize(impl_->chain.segments.size());
+  for (size_t s = 0; s < impl_->chain.segments.size(); ++s) {
+    const KDL::Segment& seg = impl_->chain.segments[s];
     const KDL::Joint& joint = seg.getJoint();
     if (joint.getType() == KDL::Joint::None) {
       X_WF = X_WF * seg.getFrameToTip();
-      continue;
+    } else {
+      const KDL::Vector z_W = X_WF.M * joint.JointAxis();
+      const KDL::Vector o_W = X_WF * joint.JointOrigin();
+      ws->z[static_cast<size_t>(j)] = Eigen::Vector3d(z_W.x(), z_W.y(), z_W.z());
+      ws->o[static_cast<size_t>(j)] = Eigen::Vector3d(o_W.x(), o_W.y(), o_W.z());
+      X_WF = X_WF * seg.pose(q(j));
+      ++j;
     }
-    const KDL::Vector z_W = X_WF.M * joint.JointAxis();
-    const KDL::Vector o_W = X_WF * joint.JointOrigin();
-    ws->z[static_cast<size_t>(j)] = Eigen::Vector3d(z_W.x(), z_W.y(), z_W.z());
-    ws->o[static_cast<size_t>(j)] = Eigen::Vector3d(o_W.x(), o_W.y(), o_W.z());
-    X_WF = X_WF * seg.pose(q(j));
-    ++j;
+    Eigen::Isometry3d& X = ws->X_WL[s];
+    X.setIdentity();
+    for (int r = 0; r < 3; ++r) {
+      X.translation()(r) = X_WF.p(r);
+      for (int c2 = 0; c2 < 3; ++c2) X.linear()(r, c2) = X_WF.M(r, c2);
+    }
   }
   Eigen::Isometry3d& X_WE = out->X_WE;
   X_WE.setIdentity();

@@ -115,6 +115,9 @@ class RobotModel {
   // The world pose of every chain segment's tip frame (the link frames), in
   // chain order: (num_segments).
   void CalcLinkPoses(const Eigen::VectorXd& q, KinematicsWorkspace* ws, std::vector<Eigen::Isometry3d>* X_WL) const;
+  // The link frames computed by the last CalcEndEffectorKinematics on `ws`
+  // (no recomputation).
+  const std::vector<Eigen::Isometry3d>& EvalLinkPoses(const KinematicsWorkspace& ws) const;
 
   // Fresh per-robot buffers (KDL solvers are stateful): one per robot/thread.
   std::unique_ptr<KinematicsWorkspace> MakeWorkspace() const;

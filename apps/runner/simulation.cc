@@ -190,10 +190,7 @@ void CellSimulation::Evaluate() {
   }
   controller_->Step(tick_, t, dt_, sensors_, op_estimate_, &y_, events_);
   UpdateLoads(t);
-  if (world_ && tick_ % world_every_ == 0) {
-    PoseWorld();
-    DetectContacts(t);
-  }
+  if (world_ && tick_ % world_every_ == 0) UpdateWorld();
   for (size_t i = 0; i < y_.size(); ++i) {
     if (!y_[i].allFinite()) {
       throw SimulationError(Fmt("t = %.3f s: worker %zu's joint acceleration is not finite; the controller diverged "
@@ -274,12 +271,18 @@ void CellSimulation::UpdateLoads(double t) {
 
 void CellSimulation::PoseWorld() {
   if (!world_) return;
+  // The link frames of this tick's kinematics (Evaluate computed them at q).
   for (size_t i = 0; i < robots_.size(); ++i) {
-    robot_model_->CalcLinkPoses(robots_[i].q, workspaces_[i].get(), &link_poses_);
-    world_->SetRobotLinkPoses(static_cast<int>(i), link_poses_);
+    world_->SetRobotLinkPoses(static_cast<int>(i), robot_model_->EvalLinkPoses(*workspaces_[i]));
   }
   for (size_t l = 0; l < X_W_loads_.size(); ++l) world_->SetLoadPose(static_cast<int>(l), X_W_loads_[l]);
   world_->SetHumanPose(avatar_->Pose(time()));
+}
+
+void CellSimulation::UpdateWorld() {
+  if (!world_) return;
+  PoseWorld();
+  DetectContacts(time());
 }
 
 void CellSimulation::DetectContacts(double t) {

@@ -75,6 +75,8 @@ class CellSimulation {
   const std::map<std::string, long>& contact_ticks() const { return contact_ticks_; }
   // Poses every world body at time() (robots, loads, avatar), without detecting contacts.
   void PoseWorld();
+  // One world tick: PoseWorld() and contact detection (events, counts).
+  void UpdateWorld();
   double TaskError() const;                      // ||sigma_r - sigma||
   double ObserverError() const;                  // ||x_tilde*||
   long limit_hits() const { return limit_hits_; }
@@ -119,7 +121,6 @@ class CellSimulation {
   long world_every_ = 1;
   std::map<std::pair<int, int>, double> contact_last_;  // pair -> last time in contact
   std::map<std::string, long> contact_onsets_, contact_ticks_;
-  std::vector<Eigen::Isometry3d> link_poses_;
 };
 
 }  // namespace safecell::runner

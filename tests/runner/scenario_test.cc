@@ -110,6 +110,14 @@ TEST(Scenario, NotYaml) {
   EXPECT_NE(p[0].find("line"), std::string::npos) << p[0];
 }
 
+TEST(Scenario, TheCellsSections) {
+  ExpectOneProblem(Replace(Paper(), "grasp: load1}", "grasp: load9}"), "task.waypoints[0].grasp", "not one of task.loads");
+  ExpectOneProblem(Replace(Paper(), "stature: 1.75", "stature: 3.0"), "operator.stature", "[1.0, 2.2]");
+  ExpectOneProblem(Replace(Paper(), "margin: 0.001", "margin: 0.04"), "world.margin", "(0, 0.01]");
+  ExpectOneProblem(Replace(Paper(), "meshes: ../assets/meshes", "meshes: ../assets/nothing"), "cell.meshes", "does not exist");
+  ExpectOneProblem(Replace(Paper(), "kind: depositing", "kind: conveyor"), "cell.stations[2].kind", "must be one of");
+}
+
 TEST(Scenario, EveryProblemIsReportedAtOnce) {
   std::string y = Paper();
   y = Replace(y, "k_sigma: 10.0", "k_sigma: -1");

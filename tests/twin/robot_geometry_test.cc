@@ -9,6 +9,7 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "twin/cell_world.h"
 #include "twin/mesh_io.h"
 #include "twin/robot_model.h"
 
@@ -89,9 +90,15 @@ TEST(RobotGeometry, MeshFramesAgreeWithTheKinematics) {
     EXPECT_TRUE(inside("elbow", origin("elbow"))) << trial;
     EXPECT_TRUE(inside("wrist", origin("wrist"))) << trial;          // joint 5: the wrist centre
     EXPECT_TRUE(inside("tool", origin("tool"))) << trial;            // the TCP at the gripper pads
-    // The tool link's frame is the FK tool frame.
+    // The tool link's frame is the FK tool frame, and the link frames cached
+    // by the fast kinematics are the same.
     const Eigen::Isometry3d X_WE = model.CalcEndEffectorPose(q, ws.get());
     EXPECT_TRUE(origin("tool").isApprox(X_WE.translation(), 1e-12));
+    EndEffectorKinematics k;
+    model.CalcEndEffectorKinematics(q, Eigen::VectorXd::Zero(8), Eigen::Vector3d::Zero(), ws.get(), &k);
+    const auto& cached = model.EvalLinkPoses(*ws);
+    ASSERT_EQ(cached.size(), X.size());
+    for (size_t s = 0; s < X.size(); ++s) EXPECT_TRUE(cached[s].isApprox(X[s], 1e-12)) << s;
   }
 }
 
@@ -117,6 +124,38 @@ TEST(RobotGeometry, CommittedMeshesAreTheGeneratorsOutput) {
   }
   EXPECT_EQ(files, 9u + 3u + 16u);
   fs::remove_all(out);
+}
+
+// A URDF whose link names a mesh that is not there: the world cannot be
+// built, and the message names the mesh file and the link.
+TEST(RobotGeometry, AMissingLinkMeshNamesTheFileAndTheLink) {
+  std::ifstream in(kUrdf);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  const std::string from = "../meshes/worker/forearm.obj";
+  for (size_t p = text.find(from); p != std::string::npos; p = text.find(from, p + 1)) {
+    text.replace(p, from.size(), "../meshes/worker/no_forearm.obj");
+  }
+  const fs::path urdf = fs::path(SAFECELL_SOURCE_DIR) / "assets" / "worker" /
+                        ("missing_mesh_" + std::to_string(::getpid()) + ".urdf");
+  std::ofstream(urdf) << text;
+  const RobotModel model = RobotModel::FromUrdfFile(urdf.string());
+  WorldSpec spec;
+  const std::string root = SAFECELL_SOURCE_DIR;
+  spec.floor_mesh = root + "/assets/meshes/cell/floor.obj";
+  spec.human_mesh_dir = root + "/assets/meshes/human";
+  std::string msg;
+  try {
+    CellWorld world(model, {"wo1"}, spec);
+  } catch (const MeshError& e) {
+    msg = e.what();
+  }
+  fs::remove(urdf);
+  EXPECT_NE(msg.find(urdf.string()), std::string::npos) << msg;
+  EXPECT_NE(msg.find("no_forearm.obj"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("link 'forearm'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("does not exist"), std::string::npos) << msg;
 }
 
 TEST(RobotGeometry, PackageUrlsResolveAgainstAnAncestorFolder) {
