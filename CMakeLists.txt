@@ -22,6 +22,7 @@ find_package(orocos_kdl REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(assimp REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d imgcodecs videoio)
 # Bullet in double precision (Debian ships both builds; the float64 config
 # names the -float64 libraries and BT_USE_DOUBLE_PRECISION).
 find_package(Bullet REQUIRED CONFIG CONFIGS BulletConfig-float64.cmake)
@@ -51,9 +52,6 @@ add_library(safecell_warnings INTERFACE)
 target_compile_options(safecell_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
   -Woverloaded-virtual -Wdouble-promotion
-  # GCC 12 reports false positives inside Eigen's SSE code (dangling pointers
-  # to temporaries, maybe-uninitialized fixed-size members): kept as warnings.
-  $<$<CXX_COMPILER_ID:GNU>:-Wno-error=dangling-pointer -Wno-error=maybe-uninitialized>
   $<$<BOOL:${SAFECELL_WERROR}>:-Werror>)
 
 # safecell_module(NAME DIR SOURCES... [DEPS ...]): one library per module,

@@ -10,6 +10,7 @@ packages=(
   liborocos-kdl-dev      # twin/: chain kinematics (FK, Jacobians, J_dot q_dot)
   libbullet-dev          # twin/: the collision world
   libassimp-dev          # twin/: meshes in, scene snapshots out
+  libopencv-dev          # perception/: camera model, detection, video
   libyaml-cpp-dev        # twin/: scenario files
   nlohmann-json3-dev     # twin/: summary.json
   libgtest-dev           # tests/

@@ -44,7 +44,8 @@ MeshSet MakeHumanPartMesh(HumanPart part, const HumanBodyDims& d) {
       add(MakeEllipsoid("abdomen", Eigen::Vector3d(0.11, 0.155, 0.11) * s, Translation(0, 0, 0.20 * s)));
       break;
     case HumanPart::kChest:
-      add(MakeEllipsoid("chest", Eigen::Vector3d(0.12, 0.18, 0.15) * s, Translation(0, 0, d.chest_z + 0.02 * s)));
+      // Centred on the chest point: the vest's image centroid is what the watchers measure.
+      add(MakeEllipsoid("chest", Eigen::Vector3d(0.12, 0.18, 0.15) * s, Translation(0, 0, d.chest_z)));
       break;
     case HumanPart::kHead:
       add(MakeCylinder("neck", Eigen::Vector3d(0, 0, d.shoulder_z - 0.02 * s),
@@ -85,7 +86,6 @@ MeshSet MakeHumanPartMesh(HumanPart part, const HumanBodyDims& d) {
 
 Eigen::Vector3d HumanPartColor(HumanPart part) {
   switch (part) {
-    case HumanPart::kAbdomen:
     case HumanPart::kChest:
       return Eigen::Vector3d(1.0, 0.45, 0.0);  // high-visibility orange vest
     case HumanPart::kHead:

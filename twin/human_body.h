@@ -55,7 +55,7 @@ struct HumanBodyDims {
 
 // The part's surface in its own frame (closed convex pieces).
 MeshSet MakeHumanPartMesh(HumanPart part, const HumanBodyDims& dims);
-// Display colour: a high-visibility orange vest on abdomen and chest.
+// Display colour: a high-visibility orange vest on the chest (the upper torso).
 Eigen::Vector3d HumanPartColor(HumanPart part);
 
 }  // namespace safecell::twin

@@ -77,7 +77,9 @@ TEST(HumanAvatar, ReachingBringsTheRightHandToTheTarget) {
   c.actions = {{OperatorAction::Kind::kPause, {}, 1.0, 10.0, "stand"}};
   const Eigen::Vector3d target(1.2, 4.8, 1.2);
   const HumanAvatar avatar(c, 1.75, {{2.0, 3.0, target}});
-  auto hand = [&](double t) { return avatar.Pose(t)[static_cast<size_t>(HumanPart::kHandR)].translation(); };
+  auto hand = [&](double t) -> Eigen::Vector3d {
+    return avatar.Pose(t)[static_cast<size_t>(HumanPart::kHandR)].translation();
+  };
   const double before = (hand(1.0) - target).norm(), during = (hand(3.5) - target).norm();
   EXPECT_LT(during, before - 0.2);
   EXPECT_NEAR((hand(6.0) - target).norm(), before, 1e-9);  // back after the gesture
