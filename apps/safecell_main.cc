@@ -4,6 +4,7 @@
 // Exit status: 0 success, 1 the run failed, 2 bad input (usage, scenario, model).
 
 #include <cstdio>
+#include <cmath>
 #include <cstdlib>
 #include <iostream>
 #include <string>
@@ -20,7 +21,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage:\n"
-    "  safecell run SCENARIO --out DIR [--seed N] [--duration T]\n"
+    "  safecell run SCENARIO --out DIR [--seed N] [--duration T] [--perception ideal|watchers]\n"
     "      runs SCENARIO (YAML) headless and writes DIR/timeseries.csv, DIR/events.csv,\n"
     "      DIR/summary.json (summary.json last: a run is complete when it exists)\n"
     "  safecell snapshot SCENARIO --time T --out FILE\n"
@@ -68,6 +69,10 @@ int Run(const std::vector<std::string>& args) {
       std::uint64_t seed = 0;
       if (!v || !ParseU64(*v, &seed)) return Usage("--seed needs a non-negative integer");
       opt.seed = seed;
+    } else if (a == "--perception") {
+      const std::string* v = value("--perception");
+      if (!v || (*v != "ideal" && *v != "watchers")) return Usage("--perception needs 'ideal' or 'watchers'");
+      opt.perception = *v;
     } else if (a == "--duration") {
       const std::string* v = value("--duration");
       double d = 0.0;
@@ -108,6 +113,13 @@ int Run(const std::vector<std::string>& args) {
       std::printf(" %s %ld", kind, it == s.contact_onsets.end() ? 0L : it->second);
     }
     std::printf("\n");
+  }
+  if (s.perception.mode == "watchers") {
+    const double n = std::max<long>(s.perception.valid_ticks, 1);
+    std::printf("  perception (watchers): position RMSE %.3f m (max %.3f), velocity RMSE %.3f m/s, mean latency %.3f s, "
+                "lost %.2f s\n",
+                std::sqrt(s.perception.position_sq / n), s.perception.max_position_error,
+                std::sqrt(s.perception.velocity_sq / n), s.perception.age_sum / n, s.perception.lost_s);
   }
   std::printf("  outputs: %s/{timeseries.csv,events.csv,summary.json}\n", opt.out_dir.c_str());
   return 0;

@@ -8,6 +8,7 @@
 namespace safecell::control {
 
 struct OperatorEstimate {
+  bool valid = true;                      // false: the operator is lost (no recent detection)
   double t_capture = 0.0;                 // s, time the estimate refers to
   Eigen::Vector3d p_WO = Eigen::Vector3d::Zero();    // chest position, world
   Eigen::Vector3d v_WO = Eigen::Vector3d::Zero();    // m/s

@@ -83,7 +83,21 @@ void SafetyLayer::StepImpedance(double dt, const ImpedanceOutput& out) {
   AdvanceImpedance(out, dt, &imp_);
 }
 
-void SafetyLayer::Step(double t, const OperatorEstimate& op, double dt, EventSink* events) {
+void SafetyLayer::Step(double t, const OperatorEstimate& op_in, double dt, EventSink* events) {
+  // A lost operator: remember it, use the last position known.
+  const bool lost = !op_in.valid;
+  if (lost != lost_ && events) {
+    events->Emit(t, lost ? "operator_lost" : "operator_found",
+                 lost ? "no valid operator estimate: braking to a stop on the path" : "operator estimate valid again");
+  }
+  lost_ = lost;
+  if (!lost) {
+    last_valid_ = op_in;
+    have_valid_ = true;
+  }
+  OperatorEstimate op = lost ? last_valid_ : op_in;
+  if (lost && !have_valid_) op.p_WO = Eigen::Vector3d(1e3, 1e3, 0.0);  // never seen: nothing to avoid, but stop
+  if (lost) op.v_WO = op.a_WO = Eigen::Vector3d::Zero();
   const double s_f = path_.final_s();
   const double s_n = std::min(t, s_f);
   const double s_n_dot = t < s_f ? 1.0 : 0.0;
@@ -99,7 +113,7 @@ void SafetyLayer::Step(double t, const OperatorEstimate& op, double dt, EventSin
   // IMPEDANCE: follow the impedance model until the return conditions hold.
   if (mode_ == SafetyMode::kImpedance) {
     const ImpedanceOutput out = CalcImpedance(params_.impedance, fp, imp_, op);
-    const bool force_off = out.beta1 == 0.0;
+    const bool force_off = out.beta1 == 0.0 && !lost;
     if (force_off && imp_.dp.norm() <= params_.impedance.return_tol_p &&
         imp_.dp_dot.norm() <= params_.impedance.return_tol_v) {
       Transition(SafetyMode::kScaling, t,
@@ -118,7 +132,7 @@ void SafetyLayer::Step(double t, const OperatorEstimate& op, double dt, EventSin
   }
 
   // SCALING with Ds back at zero: return to NOMINAL if the nominal step is safe.
-  if (mode_ == SafetyMode::kScaling && std::abs(s_r_ - s_n) <= params_.ds_return_tol &&
+  if (mode_ == SafetyMode::kScaling && !lost && std::abs(s_r_ - s_n) <= params_.ds_return_tol &&
       std::abs(s_r_dot_ - s_n_dot) <= params_.ds_return_tol) {
     const ScalingCoefficients c = CalcScalingCoefficients(fp, EvalPath(s_n), s_n_dot, s_n_ddot, op);
     if (c.A2 > params_.f_min) {
@@ -142,6 +156,9 @@ void SafetyLayer::Step(double t, const OperatorEstimate& op, double dt, EventSin
   status_.bound_hi = S.hi;
 
   double ds_ddot = 0.0;
+  if (mode_ == SafetyMode::kNominal && lost && params_.enabled) {
+    Transition(SafetyMode::kScaling, t, "operator lost: stopping on the path", events);
+  }
   if (mode_ == SafetyMode::kNominal && c.A2 <= params_.f_min && params_.enabled) {
     Transition(SafetyMode::kScaling, t,
                Fmt("nominal step gives f = %.3f <= f_min = %.3f (d = %.3f m, d_dot = %.3f m/s)", c.A2,
@@ -158,7 +175,8 @@ void SafetyLayer::Step(double t, const OperatorEstimate& op, double dt, EventSin
     const double catch_up = CalcCatchUpBound(pc, s_r_dot_, dt) - s_n_ddot;
     const double ds = s_r_ - s_n, ds_dot = s_r_dot_ - s_n_dot;
     const double recovery = -params_.k_d * ds_dot - params_.k_p * ds;
-    const ScalingDecision dec = DecideScaling(c, S, hard, catch_up, recovery, params_.f_min, params_.f_tol);
+    ScalingDecision dec = DecideScaling(c, S, hard, catch_up, recovery, params_.f_min, params_.f_tol);
+    if (lost) dec = ScalingDecision{true, hard.lo};  // brake as hard as allowed, then hold
     ds_ddot = dec.ds_ddot;
     if (!dec.feasible) {
       const std::string which =

@@ -12,6 +12,10 @@
 //   IMPEDANCE -> SCALING    f_r = 0 (beta1 = 0) and |Dp|, |Dp'| within
 //                           return tolerances: p_r snaps (by < tol) back to
 //                           p_r(t_s), s_r resumes where it stopped
+// A lost operator (estimate not valid) is treated conservatively: on the
+// path the leader brakes to a stop as hard as the constraints allow and
+// stays stopped until the operator is seen again; in IMPEDANCE it keeps
+// avoiding the last known position and does not return to the path.
 // Every transition is reported to the EventSink with its time and cause.
 
 #include <string>
@@ -77,6 +81,8 @@ class SafetyLayer {
   const ReferencePath& path_;
   SafetyLayerParams params_;
   SafetyMode mode_ = SafetyMode::kNominal;
+  bool lost_ = false, have_valid_ = false;
+  OperatorEstimate last_valid_;
   double s_r_ = 0.0, s_r_dot_ = 0.0;
   ImpedanceState imp_;
   Vector sigma_frozen_;  // sigma_r(t_s): orientation and formation held in IMPEDANCE

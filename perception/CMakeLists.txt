@@ -1,5 +1,14 @@
-# perception/: what the leader learns of the operator. For now the ideal
-# observer; the camera watchers plug in behind the same interface.
+# perception/: what the leader learns of the operator: the ideal observer and
+# the camera watchers (own z-buffer renderer, OpenCV camera model, detection,
+# fusion, Kalman tracking).
 safecell_module(safecell_perception
-  SOURCES operator_observer.cc
-  PUBLIC_DEPS safecell_control safecell_twin)
+  SOURCES
+    camera_model.cc
+    chest_tracker.cc
+    image_noise.cc
+    operator_observer.cc
+    renderer.cc
+    vest_detector.cc
+    watcher_observer.cc
+  PUBLIC_DEPS safecell_control safecell_twin opencv_core
+  PRIVATE_DEPS opencv_imgproc opencv_calib3d)

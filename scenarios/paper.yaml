@@ -164,13 +164,18 @@ operator:
     - {walk_to: [5.0, -5.0], speed: 1.0}   # leaves the area of the carries
 
 perception:
-  mode: ideal
+  mode: ideal             # the truth (the issue-2/3 results); `--perception watchers` uses the cameras
+  latency: 0.05           # s, processing + network, from capture to the leader
+  lost_after: 0.5         # s without a detection: the operator is lost, the leader stops the task
+  noise: {read: 2.0, shot: 4.0, exposure: 1.0, motion_blur_px: 0}
 
 world:                    # the Bullet collision world
   enabled: true
   margin: 0.001           # m, collision margin of every convex hull (Bullet's default 0.04 m would inflate them by 4 cm)
   period: 0.001           # s, contacts are detected every tick
 
-watchers:
-  - {name: wa1, position: [-6.5, 4.5, 3.5], look_at: [0.0, 0.0, 1.0]}
-  - {name: wa2, position: [6.5, -4.5, 3.5], look_at: [0.0, 0.0, 1.0]}
+watchers:                 # cameras high at two corners of the cell, 640 x 480 at 30 Hz
+  - {name: wa1, position: [-7.5, 5.5, 3.5], look_at: [0.0, 0.0, 0.8], resolution: [640, 480], fov_y_deg: 55,
+     fps: 30, distortion: [-0.08, 0.02, 0.0, 0.0, 0.0]}
+  - {name: wa2, position: [7.5, -5.5, 3.5], look_at: [0.0, 0.0, 0.8], resolution: [640, 480], fov_y_deg: 55,
+     fps: 30, distortion: [-0.08, 0.02, 0.0, 0.0, 0.0]}

@@ -68,7 +68,16 @@ const char* const kColumns =
     "t,state,s_n,s_r,ds,ds_dot,ds_ddot,f,d,d_dot,d_ddot,p_r_x,p_r_y,p_r_z,p_n_x,p_n_y,p_n_z,p_o_x,p_o_y,p_o_z,"
     "task_error,observer_error,f_min,s_r_dot,A1,A2,bound_lo,bound_hi,f_r_x,f_r_y,f_r_z,beta1,beta2,"
     "p_c_x,p_c_y,p_c_z,v_o_x,v_o_y,v_o_z,a_o_x,a_o_y,a_o_z,sigma_min_min,damped_workers,estimator_error,"
-    "estimator_rate_error";
+    "estimator_rate_error,p_o_true_x,p_o_true_y,p_o_true_z,v_o_true_x,v_o_true_y,v_o_true_z,a_o_true_x,a_o_true_y,"
+    "a_o_true_z,operator_valid,estimate_age";
+
+std::string Header(const CellSimulation& sim) {
+  std::string h = kColumns;
+  if (sim.watchers()) {
+    for (int i = 0; i < sim.watchers()->num_cameras(); ++i) h += ",det_" + sim.watchers()->camera(i).config().name;
+  }
+  return h;
+}
 
 void WriteRow(std::ofstream& out, const CellSimulation& sim) {
   const auto& st = sim.controller().safety().status();
@@ -96,7 +105,7 @@ void WriteRow(std::ofstream& out, const CellSimulation& sim) {
   std::snprintf(buf, sizeof(buf),
                 "%.3f,%s,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,"
                 "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,"
-                "%.9g,%.9g,%.9g,%.9g,%d,%.9g,%.9g\n",
+                "%.9g,%.9g,%.9g,%.9g,%d,%.9g,%.9g",
                 sim.time(), control::ToString(st.mode), st.s_n, st.s_r, st.ds, st.ds_dot, st.ds_ddot, st.f, st.d,
                 st.d_dot, st.d_ddot, st.p_r.x(), st.p_r.y(), st.p_r.z(), st.p_n.x(), st.p_n.y(), st.p_n.z(),
                 op.p_WO.x(), op.p_WO.y(), op.p_WO.z(), sim.TaskError(), sim.ObserverError(),
@@ -104,6 +113,15 @@ void WriteRow(std::ofstream& out, const CellSimulation& sim) {
                 st.f_r.z(), st.beta1, st.beta2, p_c.x(), p_c.y(), p_c.z(), op.v_WO.x(), op.v_WO.y(), op.v_WO.z(),
                 op.a_WO.x(), op.a_WO.y(), op.a_WO.z(), sigma_min, damped, std::sqrt(ez), std::sqrt(ew));
   out << buf;
+  const auto& tr = sim.operator_truth();
+  std::snprintf(buf, sizeof(buf), ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%.9g", tr.p_WC.x(), tr.p_WC.y(),
+                tr.p_WC.z(), tr.v_WC.x(), tr.v_WC.y(), tr.v_WC.z(), tr.a_WC.x(), tr.a_WC.y(), tr.a_WC.z(),
+                op.valid ? 1 : 0, sim.time() - op.t_capture);
+  out << buf;
+  if (sim.watchers()) {
+    for (int i = 0; i < sim.watchers()->num_cameras(); ++i) out << ',' << (sim.watchers()->detected(i) ? 1 : 0);
+  }
+  out << '\n';
 }
 
 nlohmann::json ToJson(const RunSummary& s) {
@@ -142,6 +160,21 @@ nlohmann::json ToJson(const RunSummary& s) {
                       {"ticks", ti == s.contact_ticks.end() ? 0 : ti->second}};
   }
   j["contacts"] = contacts;
+  const auto& p = s.perception;
+  const double n = std::max<long>(p.valid_ticks, 1);
+  nlohmann::json per = {{"mode", p.mode},
+                        {"position_rmse_m", std::sqrt(p.position_sq / n)},
+                        {"velocity_rmse_m_s", std::sqrt(p.velocity_sq / n)},
+                        {"acceleration_rmse_m_s2", std::sqrt(p.acceleration_sq / n)},
+                        {"max_position_error_m", p.max_position_error},
+                        {"mean_latency_s", p.age_sum / n},
+                        {"time_lost_s", p.lost_s}};
+  nlohmann::json rates = nlohmann::json::object();
+  for (const auto& [name, rate] : p.detection_rate) rates[name] = rate;
+  per["detection_rate"] = rates;
+  per["fused_two_views"] = p.fused_two;
+  per["fused_one_view"] = p.fused_one;
+  j["perception"] = per;
   j["ticks"] = s.ticks;
   j["wall_time_s"] = s.wall_time_s;
   j["real_time_factor"] = s.real_time_factor;
@@ -153,6 +186,7 @@ nlohmann::json ToJson(const RunSummary& s) {
 RunSummary RunScenario(const ScenarioConfig& config_in, const RunOptions& options) {
   ScenarioConfig config = config_in;
   if (options.duration) config.duration = *options.duration;
+  if (options.perception) config.perception.mode = *options.perception;
   const std::uint64_t seed = options.seed.value_or(config.seed);
   if (!(config.duration > 0.0)) throw ScenarioError(config.source, {"--duration: must be > 0 s"});
 
@@ -181,7 +215,7 @@ RunSummary RunScenario(const ScenarioConfig& config_in, const RunOptions& option
   const bool tty = options.progress && isatty(STDERR_FILENO);
   auto last_progress = wall0;
   bool progress_shown = false;
-  ts.out() << kColumns << '\n';
+  ts.out() << Header(sim) << '\n';
 
   control::SafetyMode prev_mode = control::SafetyMode::kNominal;
   for (long k = 0; k <= n_ticks; ++k) {
@@ -200,6 +234,21 @@ RunSummary RunScenario(const ScenarioConfig& config_in, const RunOptions& option
       s.worst_scaling_undershoot = std::max(s.worst_scaling_undershoot, s.f_min - st.f);
     }
     s.min_operator_distance = std::min(s.min_operator_distance, st.d);
+    {
+      const auto& est = sim.operator_estimate();
+      const auto& tru = sim.operator_truth();
+      if (est.valid) {
+        const double ep = (est.p_WO - tru.p_WC).squaredNorm();
+        s.perception.position_sq += ep;
+        s.perception.velocity_sq += (est.v_WO - tru.v_WC).squaredNorm();
+        s.perception.acceleration_sq += (est.a_WO - tru.a_WC).squaredNorm();
+        s.perception.max_position_error = std::max(s.perception.max_position_error, std::sqrt(ep));
+        s.perception.age_sum += t - est.t_capture;
+        ++s.perception.valid_ticks;
+      } else {
+        s.perception.lost_s += config.time_step;
+      }
+    }
     const double task_error = sim.TaskError();
     if (k == 0) s.observer_error_initial = sim.ObserverError();
     s.task_error_max = std::max(s.task_error_max, task_error);
@@ -236,6 +285,18 @@ RunSummary RunScenario(const ScenarioConfig& config_in, const RunOptions& option
   s.contact_onsets = sim.contact_onsets();
   s.contact_ticks = sim.contact_ticks();
   s.world_enabled = sim.world() != nullptr;
+  s.perception.mode = sim.watchers() ? "watchers" : "ideal";
+  if (sim.watchers()) {
+    const auto& ws = sim.watchers()->stats();
+    for (int i = 0; i < sim.watchers()->num_cameras(); ++i) {
+      s.perception.detection_rate[sim.watchers()->camera(i).config().name] =
+          ws.frames[static_cast<size_t>(i)] > 0
+              ? static_cast<double>(ws.detections[static_cast<size_t>(i)]) / ws.frames[static_cast<size_t>(i)]
+              : 0.0;
+    }
+    s.perception.fused_two = ws.fused_two;
+    s.perception.fused_one = ws.fused_one;
+  }
   s.damping_events = events.count("damping_on");
   s.messages_dropped = sim.controller().bus().dropped();
   s.messages_delivered = sim.controller().bus().delivered();

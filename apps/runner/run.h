@@ -23,6 +23,7 @@ struct RunOptions {
   std::optional<std::uint64_t> seed;    // overrides the scenario's
   std::optional<double> duration;       // overrides the scenario's, s
   bool progress = false;                // progress line on stderr
+  std::optional<std::string> perception; // "ideal" or "watchers": overrides the scenario's
 };
 
 struct PhaseRecord {
@@ -50,6 +51,12 @@ struct RunSummary {
   std::map<std::string, long> contact_onsets;  // by kind: robot-human, load-human, ...
   std::map<std::string, long> contact_ticks;   // ticks spent in contact, by kind
   bool world_enabled = false;
+  struct Perception {
+    std::string mode;
+    double position_sq = 0, velocity_sq = 0, acceleration_sq = 0, max_position_error = 0, age_sum = 0, lost_s = 0;
+    long valid_ticks = 0, fused_two = 0, fused_one = 0;
+    std::map<std::string, double> detection_rate;  // per watcher: frames with a detection / frames
+  } perception;
   double wall_time_s = 0.0, real_time_factor = 0.0;
   long ticks = 0;
 };

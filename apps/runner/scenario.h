@@ -60,6 +60,18 @@ struct WatcherConfig {
   std::string name;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   Eigen::Vector3d look_at = Eigen::Vector3d::Zero();
+  int width = 640, height = 480;
+  double fov_y_deg = 60.0;
+  double fps = 30.0;
+  Eigen::Matrix<double, 5, 1> distortion = Eigen::Matrix<double, 5, 1>::Zero();  // k1 k2 p1 p2 k3
+};
+
+struct PerceptionConfig {
+  std::string mode = "watchers";  // or "ideal"
+  double latency = 0.05;          // s
+  double lost_after = 0.5;        // s
+  double read_noise = 2.0, shot_noise = 4.0, exposure = 1.0;  // DN, DN at full scale, gain
+  int motion_blur_px = 0;
 };
 
 struct ScenarioConfig {
@@ -94,7 +106,7 @@ struct ScenarioConfig {
   bool world_enabled = true;   // the Bullet world (contacts); off: kinematics only
   double world_margin = 0.001; // m, Bullet collision margin of every hull
   double world_period = 0.001; // s, how often contacts are detected
-  std::string perception_mode = "ideal";
+  PerceptionConfig perception;
   std::vector<WatcherConfig> watchers;
 };
 

@@ -228,6 +228,17 @@ struct Loader {
       w.String("name", &wc.name, true);
       if (w.Vector("position", 3, &v, true)) wc.position = V3(v);
       if (w.Vector("look_at", 3, &v, true)) wc.look_at = V3(v);
+      if (w.Vector("resolution", 2, &v, false)) {
+        wc.width = static_cast<int>(v(0));
+        wc.height = static_cast<int>(v(1));
+        if (wc.width < 16 || wc.height < 16 || wc.width > 4096 || wc.height > 4096)
+          w.Problem("resolution", "must be [width, height] in 16..4096 px");
+      }
+      if (w.Number("fov_y_deg", &wc.fov_y_deg, false) && !(wc.fov_y_deg > 5.0 && wc.fov_y_deg < 150.0))
+        w.Problem("fov_y_deg", "must be in (5, 150) degrees");
+      Positive(w, "fps", &wc.fps, false);
+      if (w.Vector("distortion", 5, &v, false)) wc.distortion = v;
+      if ((wc.look_at - wc.position).norm() < 1e-6) w.Problem("look_at", "must differ from position");
       cfg.watchers.push_back(wc);
     });
   }
@@ -584,8 +595,23 @@ struct Loader {
   void Perception(const YAML::Node& n, const std::string& path) {
     if (!n) return;
     MapReader m(n, path, &problems);
-    if (m.String("mode", &cfg.perception_mode, true) && cfg.perception_mode != "ideal") {
-      m.Problem("mode", "must be 'ideal' (the camera watchers are not built yet), got '" + cfg.perception_mode + "'");
+    auto& p = cfg.perception;
+    if (m.String("mode", &p.mode, true) && p.mode != "ideal" && p.mode != "watchers") {
+      m.Problem("mode", "must be 'watchers' (camera estimates) or 'ideal' (ground truth), got '" + p.mode + "'");
+    }
+    if (m.Number("latency", &p.latency, false) && p.latency < 0.0) m.Problem("latency", "must be >= 0 (s)");
+    Positive(m, "lost_after", &p.lost_after, false);
+    YAML::Node nz = m.Child("noise", false);
+    if (nz) {
+      MapReader r(nz, m.PathOf("noise"), &problems);
+      if (r.Number("read", &p.read_noise, false) && p.read_noise < 0.0) r.Problem("read", "must be >= 0 (DN)");
+      if (r.Number("shot", &p.shot_noise, false) && p.shot_noise < 0.0) r.Problem("shot", "must be >= 0 (DN)");
+      Positive(r, "exposure", &p.exposure, false);
+      long blur = 0;
+      if (r.Integer("motion_blur_px", &blur, false)) {
+        if (blur < 0 || blur > 50) r.Problem("motion_blur_px", "must be in 0..50");
+        p.motion_blur_px = static_cast<int>(blur);
+      }
     }
   }
 };
@@ -615,6 +641,10 @@ void ValidateScenario(const ScenarioConfig& c, std::vector<std::string>* problem
   }
   if (c.waypoints.size() < 2) add("task.waypoints: need at least 2 waypoints, got " + std::to_string(c.waypoints.size()));
   if (c.world_enabled && c.world_period < c.time_step) add("world.period: must be >= time_step");
+  if (c.perception.mode == "watchers" && !c.world_enabled)
+    add("perception.mode: the watchers render the world: set world.enabled: true, or use mode: ideal");
+  if (c.perception.mode == "watchers" && c.watchers.empty())
+    add("watchers: perception.mode 'watchers' needs at least one watcher camera");
 }
 
 ScenarioConfig LoadScenarioFromString(const std::string& yaml, const std::string& source, const std::string& base_dir) {

@@ -115,7 +115,7 @@ CellSimulation::CellSimulation(const ScenarioConfig& config, std::uint64_t seed,
 
   operator_script_ = std::make_unique<twin::OperatorScript>(config.operator_script);
   avatar_ = std::make_unique<twin::HumanAvatar>(config.operator_script, config.stature, config.gestures);
-  observer_ = std::make_unique<perception::IdealObserver>();
+  observer_ = std::make_unique<perception::IdealObserver>();  // replaced by the watchers below
   sensors_.resize(static_cast<size_t>(n_workers));
 
   // Loads: where they start, and when the formation picks them up or puts them down.
@@ -160,6 +160,35 @@ CellSimulation::CellSimulation(const ScenarioConfig& config, std::uint64_t seed,
     world_ = std::make_unique<twin::CellWorld>(*robot_model_, names, spec);
     world_every_ = std::max(1L, std::lround(config.world_period / config.time_step));
   }
+
+  // Perception: the watchers' cameras, or the truth.
+  if (config.perception.mode == "watchers") {
+    if (!world_) throw ScenarioError(config.source, {"perception.mode: 'watchers' needs world.enabled: true"});
+    perception::WatcherParams wp;
+    for (const auto& w : config.watchers) {
+      perception::CameraConfig cam;
+      cam.name = w.name;
+      cam.position = w.position;
+      cam.look_at = w.look_at;
+      cam.width = w.width;
+      cam.height = w.height;
+      cam.fov_y_rad = w.fov_y_deg * M_PI / 180.0;
+      cam.fps = w.fps;
+      cam.distortion = w.distortion;
+      wp.cameras.push_back(cam);
+    }
+    wp.latency = config.perception.latency;
+    wp.lost_after = config.perception.lost_after;
+    wp.noise.read_noise = config.perception.read_noise;
+    wp.noise.shot_noise = config.perception.shot_noise;
+    wp.noise.exposure = config.perception.exposure;
+    wp.noise.motion_blur_px = config.perception.motion_blur_px;
+    wp.chest_height_prior = avatar_->dims().hip_height + avatar_->dims().chest_z;
+    wp.seed = seed ^ 0x5bd1e995ULL;
+    auto w = std::make_unique<perception::WatcherObserver>(*world_, wp);
+    watchers_ = w.get();
+    observer_ = std::move(w);
+  }
 }
 
 CellSimulation::~CellSimulation() = default;
@@ -167,7 +196,6 @@ CellSimulation::~CellSimulation() = default;
 void CellSimulation::Evaluate() {
   const double t = time();
   op_truth_ = avatar_->Chest(t);
-  op_estimate_ = observer_->Observe(t, op_truth_);
 
   for (size_t i = 0; i < robots_.size(); ++i) {
     RobotState& r = robots_[i];
@@ -188,9 +216,14 @@ void CellSimulation::Evaluate() {
     }
     r.near_chart_singularity = near;
   }
-  controller_->Step(tick_, t, dt_, sensors_, op_estimate_, &y_, events_);
   UpdateLoads(t);
-  if (world_ && tick_ % world_every_ == 0) UpdateWorld();
+
+  // The world at t (the watchers render it), then what the leader learns.
+  const bool world_tick = world_ && tick_ % world_every_ == 0;
+  if (world_ && (world_tick || watchers_)) PoseWorld();
+  op_estimate_ = observer_->Observe(t, op_truth_);
+
+  controller_->Step(tick_, t, dt_, sensors_, op_estimate_, &y_, events_);
   for (size_t i = 0; i < y_.size(); ++i) {
     if (!y_[i].allFinite()) {
       throw SimulationError(Fmt("t = %.3f s: worker %zu's joint acceleration is not finite; the controller diverged "
@@ -198,6 +231,7 @@ void CellSimulation::Evaluate() {
                                 t, i + 1, config_.source.c_str()));
     }
   }
+  if (world_tick) DetectContacts(t);
 }
 
 void CellSimulation::Advance() {

@@ -13,6 +13,7 @@
 #include "control/cell_controller.h"
 #include "control/load_transport_path.h"
 #include "perception/operator_observer.h"
+#include "perception/watcher_observer.h"
 #include "runner/scenario.h"
 #include "twin/cell_world.h"
 #include "twin/human_avatar.h"
@@ -70,6 +71,7 @@ class CellSimulation {
   const Eigen::VectorXd& x() const { return x_; }  // true stacked poses (Np)
   const twin::HumanAvatar& avatar() const { return *avatar_; }
   const twin::CellWorld* world() const { return world_.get(); }  // null when world.enabled is false
+  perception::WatcherObserver* watchers() const { return watchers_; }  // null in ideal mode
   // Onsets of contacts by kind ("robot-human", ...), and ticks spent in contact.
   const std::map<std::string, long>& contact_onsets() const { return contact_onsets_; }
   const std::map<std::string, long>& contact_ticks() const { return contact_ticks_; }
@@ -94,6 +96,7 @@ class CellSimulation {
   std::unique_ptr<control::CellController> controller_;
   std::unique_ptr<twin::OperatorScript> operator_script_;
   std::unique_ptr<perception::OperatorObserver> observer_;
+  perception::WatcherObserver* watchers_ = nullptr;  // observer_, when it is the watchers
   std::vector<RobotState> robots_;
   std::vector<control::AgentSensors> sensors_;
   std::vector<Eigen::VectorXd> y_;

@@ -1,0 +1,138 @@
+#include "perception/renderer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace safecell::perception {
+
+namespace {
+
+// The part of triangle (a, b, c) (camera frame) in front of z = near, as a
+// polygon of up to 4 vertices (Sutherland-Hodgman against one plane).
+int ClipNear(const Eigen::Vector3d in[3], double near, Eigen::Vector3d out[4]) {
+  int n = 0;
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector3d& p = in[i];
+    const Eigen::Vector3d& q = in[(i + 1) % 3];
+    const bool p_in = p.z() > near, q_in = q.z() > near;
+    if (p_in) out[n++] = p;
+    if (p_in != q_in) out[n++] = p + (q - p) * ((near - p.z()) / (q.z() - p.z()));
+  }
+  return n;
+}
+
+}  // namespace
+
+void Renderer::Raster(const Eigen::Vector2d uv[3], const double z[3], const cv::Vec3b& color, uint16_t instance,
+                      RenderedImage* out) const {
+  const int W = out->bgr.cols, H = out->bgr.rows;
+  const double area = (uv[1] - uv[0]).x() * (uv[2] - uv[0]).y() - (uv[1] - uv[0]).y() * (uv[2] - uv[0]).x();
+  if (std::abs(area) < 1e-12 || !std::isfinite(area)) return;
+  const int x0 = std::max(0, static_cast<int>(std::floor(std::min({uv[0].x(), uv[1].x(), uv[2].x()}))));
+  const int x1 = std::min(W - 1, static_cast<int>(std::ceil(std::max({uv[0].x(), uv[1].x(), uv[2].x()}))));
+  const int y0 = std::max(0, static_cast<int>(std::floor(std::min({uv[0].y(), uv[1].y(), uv[2].y()}))));
+  const int y1 = std::min(H - 1, static_cast<int>(std::ceil(std::max({uv[0].y(), uv[1].y(), uv[2].y()}))));
+  if (x0 > x1 || y0 > y1) return;
+  const double inv_area = 1.0 / area;
+  const double iz0 = 1.0 / z[0], iz1 = 1.0 / z[1], iz2 = 1.0 / z[2];
+  // Edge function e_k(p) = cross(v_{k+2} - v_{k+1}, p - v_{k+1}) / area: the barycentric weight of v_k.
+  auto edge = [&](int a, int b, double px, double py) {
+    return ((uv[b].x() - uv[a].x()) * (py - uv[a].y()) - (uv[b].y() - uv[a].y()) * (px - uv[a].x())) * inv_area;
+  };
+  for (int y = y0; y <= y1; ++y) {
+    const double py = y + 0.5;
+    auto* bgr = out->bgr.ptr<cv::Vec3b>(y);
+    auto* depth = out->depth.ptr<float>(y);
+    auto* inst = out->instance.ptr<uint16_t>(y);
+    for (int x = x0; x <= x1; ++x) {
+      const double px = x + 0.5;
+      const double w0 = edge(1, 2, px, py), w1 = edge(2, 0, px, py), w2 = edge(0, 1, px, py);
+      if (w0 < 0.0 || w1 < 0.0 || w2 < 0.0) continue;
+      const float zz = static_cast<float>(1.0 / (w0 * iz0 + w1 * iz1 + w2 * iz2));
+      if (zz >= depth[x]) continue;
+      depth[x] = zz;
+      bgr[x] = color;
+      inst[x] = instance;
+    }
+  }
+}
+
+RenderStats Renderer::Render(const CameraModel& camera, const std::vector<RenderItem>& items, RenderedImage* out) {
+  const int W = camera.config().width, H = camera.config().height;
+  out->bgr.create(H, W, CV_8UC3);
+  out->bgr.setTo(cv::Scalar(235, 235, 235));  // light background (walls, far away)
+  out->depth.create(H, W, CV_32FC1);
+  out->depth.setTo(std::numeric_limits<float>::infinity());
+  out->instance.create(H, W, CV_16UC1);
+  out->instance.setTo(0);
+  RenderStats stats;
+
+  // All vertices to the camera frame, then one projection for those in front.
+  p_C_.clear();
+  std::vector<size_t> base;  // first vertex of each (item, part)
+  for (const RenderItem& it : items) {
+    const Eigen::Isometry3d X_CB = camera.X_CW() * it.X_WB;
+    for (const auto& part : it.mesh->parts) {
+      base.push_back(p_C_.size());
+      for (const auto& v : part.vertices) p_C_.push_back(X_CB * v);
+    }
+  }
+  std::vector<Eigen::Vector3d> front;
+  std::vector<size_t> front_index(p_C_.size(), static_cast<size_t>(-1));
+  for (size_t i = 0; i < p_C_.size(); ++i) {
+    if (p_C_[i].z() > near_) {
+      front_index[i] = front.size();
+      front.push_back(p_C_[i]);
+    }
+  }
+  camera.ProjectCamera(front, &uv_);
+
+  const Eigen::Vector3d light_W = Eigen::Vector3d(0.3, 0.5, 0.8).normalized();
+  size_t k = 0;
+  for (const RenderItem& it : items) {
+    for (const auto& part : it.mesh->parts) {
+      const size_t b = base[k++];
+      for (const auto& t : part.triangles) {
+        ++stats.triangles_in;
+        const size_t i0 = b + static_cast<size_t>(t(0)), i1 = b + static_cast<size_t>(t(1)),
+                     i2 = b + static_cast<size_t>(t(2));
+        const Eigen::Vector3d tri[3] = {p_C_[i0], p_C_[i1], p_C_[i2]};
+        // Back faces (closed meshes): the camera sees the inside.
+        const Eigen::Vector3d n_C = (tri[1] - tri[0]).cross(tri[2] - tri[0]);
+        if (n_C.dot(tri[0]) >= 0.0) continue;
+        // Flat shading in the world frame.
+        const Eigen::Vector3d n_W = (camera.X_WC().linear() * n_C).normalized();
+        const double shade = 0.35 + 0.65 * std::max(0.0, n_W.dot(light_W));
+        const cv::Vec3b color(static_cast<uchar>(std::clamp(255.0 * it.rgb.z() * shade, 0.0, 255.0)),
+                              static_cast<uchar>(std::clamp(255.0 * it.rgb.y() * shade, 0.0, 255.0)),
+                              static_cast<uchar>(std::clamp(255.0 * it.rgb.x() * shade, 0.0, 255.0)));
+        const uint16_t inst = static_cast<uint16_t>(it.instance);
+        const int n_front = (tri[0].z() > near_) + (tri[1].z() > near_) + (tri[2].z() > near_);
+        if (n_front == 0) continue;
+        if (n_front == 3) {
+          const Eigen::Vector2d uv[3] = {uv_[front_index[i0]], uv_[front_index[i1]], uv_[front_index[i2]]};
+          const double z[3] = {tri[0].z(), tri[1].z(), tri[2].z()};
+          Raster(uv, z, color, inst, out);
+          ++stats.triangles_drawn;
+          continue;
+        }
+        // Crosses the near plane: clip, project the new polygon, fan it.
+        Eigen::Vector3d poly[4];
+        const int n = ClipNear(tri, near_, poly);
+        std::vector<Eigen::Vector2d> puv;
+        camera.ProjectCamera(std::vector<Eigen::Vector3d>(poly, poly + n), &puv);
+        for (int f = 1; f + 1 < n; ++f) {
+          const Eigen::Vector2d uv[3] = {puv[0], puv[static_cast<size_t>(f)], puv[static_cast<size_t>(f + 1)]};
+          const double z[3] = {poly[0].z(), poly[f].z(), poly[f + 1].z()};
+          Raster(uv, z, color, inst, out);
+        }
+        ++stats.clipped;
+        ++stats.triangles_drawn;
+      }
+    }
+  }
+  return stats;
+}
+
+}  // namespace safecell::perception

@@ -1,0 +1,48 @@
+#pragma once
+// A compact z-buffer rasterizer (no OpenGL: headless and deterministic
+// always, and fast enough at 640 x 480): world meshes -> an RGB image with
+// flat Lambert shading and per-object colours, a depth image and an instance
+// mask. Vertices are projected once per frame through the camera's OpenCV
+// distortion model; triangles are filled linearly between their projected
+// corners, depth interpolated as 1/z (perspective-correct); triangles that
+// cross the near plane are clipped in the camera frame.
+
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "perception/camera_model.h"
+#include "twin/mesh.h"
+
+namespace safecell::perception {
+
+struct RenderItem {
+  const twin::MeshSet* mesh = nullptr;  // in the body frame
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d rgb = Eigen::Vector3d::Constant(0.7);  // in [0, 1]
+  int instance = 0;  // > 0, written to the mask
+};
+
+struct RenderedImage {
+  cv::Mat bgr;       // CV_8UC3
+  cv::Mat depth;     // CV_32FC1, m along the optical axis; +inf where nothing
+  cv::Mat instance;  // CV_16UC1, 0 where nothing
+};
+
+struct RenderStats {
+  long triangles_in = 0, triangles_drawn = 0, clipped = 0;
+};
+
+class Renderer {
+ public:
+  explicit Renderer(double near_m = 0.05) : near_(near_m) {}
+  RenderStats Render(const CameraModel& camera, const std::vector<RenderItem>& items, RenderedImage* out);
+
+ private:
+  void Raster(const Eigen::Vector2d uv[3], const double z[3], const cv::Vec3b& color, uint16_t instance,
+              RenderedImage* out) const;
+  double near_;
+  std::vector<Eigen::Vector3d> p_C_;  // scratch: all vertices in the camera frame
+  std::vector<Eigen::Vector2d> uv_;
+};
+
+}  // namespace safecell::perception

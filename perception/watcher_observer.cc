@@ -1,0 +1,120 @@
+#include "perception/watcher_observer.h"
+
+#include <cmath>
+
+namespace safecell::perception {
+
+WatcherObserver::WatcherObserver(const twin::CellWorld& world, const WatcherParams& params)
+    : world_(world), params_(params), noise_(params.noise, params.seed), detector_(params.detector),
+      tracker_(params.tracker) {
+  for (const auto& c : params.cameras) cameras_.emplace_back(c);
+  next_frame_.assign(cameras_.size(), 0.0);
+  frame_index_.assign(cameras_.size(), 0);
+  last_detection_.resize(cameras_.size());
+  stats_.frames.assign(cameras_.size(), 0);
+  stats_.detections.assign(cameras_.size(), 0);
+  delivered_.valid = false;
+}
+
+void WatcherObserver::RenderView(int i, bool noisy, long frame, RenderedImage* out) {
+  items_.clear();
+  const auto& bodies = world_.bodies();
+  for (size_t b = 0; b < bodies.size(); ++b) {
+    items_.push_back({&bodies[b].mesh, bodies[b].X_WB, bodies[b].rgb, static_cast<int>(b) + 1});
+  }
+  renderer_.Render(cameras_[static_cast<size_t>(i)], items_, out);
+  if (noisy) noise_.Apply(frame * 16 + i, &out->bgr);
+}
+
+bool WatcherObserver::Fuse(const std::vector<VestDetection>& det, Eigen::Vector3d* p_W, Eigen::Matrix3d* R) const {
+  std::vector<int> seen;
+  for (size_t i = 0; i < det.size(); ++i)
+    if (det[i].found) seen.push_back(static_cast<int>(i));
+  if (seen.empty()) return false;
+  if (seen.size() >= 2) {
+    // Midpoint of the common perpendicular of the two undistorted rays.
+    const CameraModel& a = cameras_[static_cast<size_t>(seen[0])];
+    const CameraModel& b = cameras_[static_cast<size_t>(seen[1])];
+    const Eigen::Vector3d oa = a.X_WC().translation(), ob = b.X_WC().translation();
+    const Eigen::Vector3d da = a.PixelRay_W(det[static_cast<size_t>(seen[0])].uv);
+    const Eigen::Vector3d db = b.PixelRay_W(det[static_cast<size_t>(seen[1])].uv);
+    const Eigen::Vector3d w = oa - ob;
+    const double A = da.dot(da), B = da.dot(db), C = db.dot(db), D = da.dot(w), E = db.dot(w);
+    const double den = A * C - B * B;
+    if (std::abs(den) > 1e-9) {
+      const double sa = (B * E - C * D) / den, sb = (A * E - B * D) / den;
+      *p_W = 0.5 * ((oa + sa * da) + (ob + sb * db));
+      *R = params_.two_view_std * params_.two_view_std * Eigen::Matrix3d::Identity();
+      return true;
+    }
+  }
+  // One view: the ray meets the horizontal plane of the chest-height prior.
+  const CameraModel& c = cameras_[static_cast<size_t>(seen[0])];
+  const Eigen::Vector3d o = c.X_WC().translation(), d = c.PixelRay_W(det[static_cast<size_t>(seen[0])].uv);
+  if (std::abs(d.z()) < 1e-6) return false;
+  const double s = (params_.chest_height_prior - o.z()) / d.z();
+  if (s <= 0.0) return false;
+  *p_W = o + s * d;
+  *R = params_.one_view_std * params_.one_view_std * Eigen::Matrix3d::Identity();
+  return true;
+}
+
+control::OperatorEstimate WatcherObserver::Observe(double t, const twin::OperatorState& /*truth*/) {
+  // Frames due now: render, noise, detect.
+  bool any_frame = false;
+  std::vector<VestDetection> det(cameras_.size());
+  for (size_t i = 0; i < cameras_.size(); ++i) {
+    if (t + 1e-9 < next_frame_[i]) continue;
+    any_frame = true;
+    RenderView(static_cast<int>(i), true, frame_index_[i], &image_);
+    det[i] = detector_.Detect(image_.bgr);
+    last_detection_[i] = det[i];
+    ++stats_.frames[i];
+    stats_.detections[i] += det[i].found;
+    ++frame_index_[i];
+    next_frame_[i] += 1.0 / cameras_[i].config().fps;
+  }
+  if (any_frame) {
+    Eigen::Vector3d p;
+    Eigen::Matrix3d R;
+    if (Fuse(det, &p, &R)) {
+      tracker_.Update(t, p, R);
+      last_detection_time_ = t;
+      int n = 0;
+      for (const auto& d : det) n += d.found;
+      (n >= 2 ? stats_.fused_two : stats_.fused_one) += 1;
+    }
+    if (tracker_.initialized()) {
+      Pending pend;
+      pend.arrival = t + params_.latency;
+      pend.estimate.t_capture = t;
+      Eigen::Matrix<double, 9, 1> x;
+      Eigen::Matrix<double, 9, 9> P;
+      tracker_.PredictTo(t, &x, &P);
+      pend.estimate.p_WO = x.head<3>();
+      pend.estimate.v_WO = x.segment<3>(3);
+      pend.estimate.a_WO = x.tail<3>();
+      pend.estimate.position_cov = P.block<3, 3>(0, 0);
+      pend.estimate.valid = t - last_detection_time_ <= params_.lost_after;
+      queue_.push_back(pend);
+    }
+  }
+  // Deliver what has arrived; the leader gets the newest, extrapolated to t.
+  while (!queue_.empty() && queue_.front().arrival <= t + 1e-12) {
+    delivered_ = queue_.front().estimate;
+    have_delivered_ = true;
+    queue_.pop_front();
+  }
+  control::OperatorEstimate out = delivered_;
+  if (!have_delivered_) {
+    out.valid = false;
+    return out;
+  }
+  const double dt = t - delivered_.t_capture;
+  out.p_WO = delivered_.p_WO + delivered_.v_WO * dt + 0.5 * delivered_.a_WO * dt * dt;
+  out.v_WO = delivered_.v_WO + delivered_.a_WO * dt;
+  out.valid = delivered_.valid && (t - last_detection_time_ <= params_.lost_after + params_.latency);
+  return out;
+}
+
+}  // namespace safecell::perception
