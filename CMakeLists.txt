@@ -22,6 +22,7 @@ find_package(orocos_kdl REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(assimp REQUIRED)
+find_package(Threads REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d imgcodecs videoio)
 # Bullet in double precision (Debian ships both builds; the float64 config
 # names the -float64 libraries and BT_USE_DOUBLE_PRECISION).

@@ -168,6 +168,46 @@ void BM_WorldTick(benchmark::State& state) {
 }
 BENCHMARK(BM_WorldTick)->Arg(1)->Arg(8)->Arg(36)->Unit(benchmark::kMicrosecond);
 
+// The watchers: one 640 x 480 frame of the paper cell at t = 8 s (render,
+// then render + noise), and detection + fusion of the two views.
+std::unique_ptr<runner::CellSimulation> WatcherCell(double t) {
+  auto config = runner::LoadScenario(Source("scenarios/paper.yaml"));
+  config.perception.mode = "watchers";
+  static control::NullEventSink events;
+  auto sim = std::make_unique<runner::CellSimulation>(config, config.seed, &events);
+  while (sim->time() < t) {
+    sim->Evaluate();
+    sim->Advance();
+  }
+  sim->Evaluate();
+  return sim;
+}
+
+void BM_RenderFrame(benchmark::State& state) {
+  auto sim = WatcherCell(8.0);
+  perception::RenderedImage img;
+  const bool noisy = state.range(0) != 0;
+  long frame = 0;
+  for (auto _ : state) sim->watchers()->RenderView(0, noisy, frame++, &img);
+  state.counters["noise"] = noisy;
+}
+BENCHMARK(BM_RenderFrame)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+void BM_DetectAndFuse(benchmark::State& state) {
+  auto sim = WatcherCell(8.0);
+  perception::RenderedImage a, b;
+  sim->watchers()->RenderView(0, true, 0, &a);
+  sim->watchers()->RenderView(1, true, 0, &b);
+  perception::VestDetector detector;
+  Eigen::Vector3d p;
+  Eigen::Matrix3d R;
+  for (auto _ : state) {
+    std::vector<perception::VestDetection> det = {detector.Detect(a.bgr), detector.Detect(b.bgr)};
+    benchmark::DoNotOptimize(sim->watchers()->Fuse(det, &p, &R));
+  }
+}
+BENCHMARK(BM_DetectAndFuse)->Unit(benchmark::kMillisecond);
+
 void BM_PaperScenario(benchmark::State& state) {
   const auto config = runner::LoadScenario(Source("scenarios/paper.yaml"));
   const auto dir = std::filesystem::temp_directory_path() / "safecell_bench_paper";

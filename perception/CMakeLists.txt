@@ -5,10 +5,11 @@ safecell_module(safecell_perception
   SOURCES
     camera_model.cc
     chest_tracker.cc
+    fusion.cc
     image_noise.cc
     operator_observer.cc
     renderer.cc
     vest_detector.cc
     watcher_observer.cc
   PUBLIC_DEPS safecell_control safecell_twin opencv_core
-  PRIVATE_DEPS opencv_imgproc opencv_calib3d)
+  PRIVATE_DEPS opencv_imgproc opencv_calib3d Threads::Threads)

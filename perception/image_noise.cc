@@ -18,17 +18,23 @@ void ImageNoise::Apply(long frame_index, cv::Mat* bgr) const {
   if (params_.motion_blur_px > 1) cv::blur(*bgr, *bgr, cv::Size(params_.motion_blur_px, 1));
   std::mt19937_64 rng(seed_ ^ (0x9e3779b97f4a7c15ULL * static_cast<std::uint64_t>(frame_index + 1)));
   const size_t mask = pool_.size() - 1;
-  size_t idx = rng() & mask;
-  const size_t stride = (rng() | 1u) & mask;  // odd: visits the whole pool
-  const double g = params_.exposure, r2 = params_.read_noise * params_.read_noise;
-  const double s2 = params_.shot_noise * params_.shot_noise / 255.0;
+  size_t idx = rng() & mask;  // this frame's offset into the pool, read sequentially
+  // Mean and std of every input level: I -> g I, sqrt(read^2 + shot^2 g I / 255).
+  float mean[256], sigma[256];
+  for (int v = 0; v < 256; ++v) {
+    const double i = params_.exposure * v;
+    mean[v] = static_cast<float>(i);
+    sigma[v] = static_cast<float>(std::sqrt(params_.read_noise * params_.read_noise +
+                                            params_.shot_noise * params_.shot_noise * i / 255.0));
+  }
+  const float* pool = pool_.data();
   for (int y = 0; y < bgr->rows; ++y) {
     auto* row = bgr->ptr<uchar>(y);
-    for (int x = 0; x < bgr->cols * 3; ++x) {
-      const double i = g * row[x];
-      const double sigma = std::sqrt(r2 + s2 * i);
-      idx = (idx + stride) & mask;
-      row[x] = static_cast<uchar>(std::clamp(std::lround(i + sigma * static_cast<double>(pool_[idx])), 0L, 255L));
+    const int n = bgr->cols * 3;
+    for (int x = 0; x < n; ++x) {
+      const uchar v = row[x];
+      row[x] = cv::saturate_cast<uchar>(mean[v] + sigma[v] * pool[idx]);
+      idx = (idx + 1) & mask;
     }
   }
 }

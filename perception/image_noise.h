@@ -2,8 +2,9 @@
 // Image formation after rendering: exposure, seeded sensor noise (read noise
 // and signal-dependent shot noise), optional horizontal motion blur.
 // Deterministic: a frame's noise depends on (seed, frame index) only. The
-// Gaussian samples come from a pool drawn once from the seed, read at a
-// per-frame offset and stride: cheap enough for 60 frames per simulated second.
+// Gaussian samples come from a pool of 2^20 drawn once from the seed, read
+// sequentially from a per-frame offset: cheap enough for 60 frames per
+// simulated second.
 
 #include <cstdint>
 #include <opencv2/core.hpp>

@@ -36,20 +36,32 @@ void Renderer::Raster(const Eigen::Vector2d uv[3], const double z[3], const cv::
   if (x0 > x1 || y0 > y1) return;
   const double inv_area = 1.0 / area;
   const double iz0 = 1.0 / z[0], iz1 = 1.0 / z[1], iz2 = 1.0 / z[2];
-  // Edge function e_k(p) = cross(v_{k+2} - v_{k+1}, p - v_{k+1}) / area: the barycentric weight of v_k.
-  auto edge = [&](int a, int b, double px, double py) {
-    return ((uv[b].x() - uv[a].x()) * (py - uv[a].y()) - (uv[b].y() - uv[a].y()) * (px - uv[a].x())) * inv_area;
+  // Barycentric weights as affine functions of the pixel centre, stepped
+  // incrementally along each row: w_k(x, y) = a_k x + b_k y + c_k.
+  auto coeffs = [&](int i, int j, double* a, double* b, double* c) {
+    // Weight of the vertex opposite edge (i, j): cross(v_j - v_i, p - v_i) / area.
+    *a = -(uv[j].y() - uv[i].y()) * inv_area;
+    *b = (uv[j].x() - uv[i].x()) * inv_area;
+    *c = -(*a * uv[i].x() + *b * uv[i].y());
   };
+  double a0, b0, c0, a1, b1, c1, a2, b2, c2;
+  coeffs(1, 2, &a0, &b0, &c0);
+  coeffs(2, 0, &a1, &b1, &c1);
+  coeffs(0, 1, &a2, &b2, &c2);
+  // 1/z is affine in the pixel too.
+  const double az = a0 * iz0 + a1 * iz1 + a2 * iz2, bz = b0 * iz0 + b1 * iz1 + b2 * iz2,
+               cz = c0 * iz0 + c1 * iz1 + c2 * iz2;
+  constexpr double kEps = -1e-12;  // pixel centres on an edge belong to both triangles
   for (int y = y0; y <= y1; ++y) {
-    const double py = y + 0.5;
+    const double py = y, px0 = x0;  // OpenCV convention: pixel (x, y) is centred at integer coordinates
+    double w0 = a0 * px0 + b0 * py + c0, w1 = a1 * px0 + b1 * py + c1, w2 = a2 * px0 + b2 * py + c2;
+    double iz = az * px0 + bz * py + cz;
     auto* bgr = out->bgr.ptr<cv::Vec3b>(y);
     auto* depth = out->depth.ptr<float>(y);
     auto* inst = out->instance.ptr<uint16_t>(y);
-    for (int x = x0; x <= x1; ++x) {
-      const double px = x + 0.5;
-      const double w0 = edge(1, 2, px, py), w1 = edge(2, 0, px, py), w2 = edge(0, 1, px, py);
-      if (w0 < 0.0 || w1 < 0.0 || w2 < 0.0) continue;
-      const float zz = static_cast<float>(1.0 / (w0 * iz0 + w1 * iz1 + w2 * iz2));
+    for (int x = x0; x <= x1; ++x, w0 += a0, w1 += a1, w2 += a2, iz += az) {
+      if (w0 < kEps || w1 < kEps || w2 < kEps) continue;
+      const float zz = static_cast<float>(1.0 / iz);
       if (zz >= depth[x]) continue;
       depth[x] = zz;
       bgr[x] = color;

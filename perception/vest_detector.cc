@@ -5,9 +5,18 @@
 namespace safecell::perception {
 
 VestDetection VestDetector::Detect(const cv::Mat& bgr) const {
-  cv::Mat hsv, mask;
-  cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);
-  cv::inRange(hsv, cv::Scalar(params_.h_lo, params_.s_lo, params_.v_lo), cv::Scalar(params_.h_hi, 255, 255), mask);
+  cv::Mat mask(bgr.rows, bgr.cols, CV_8UC1);
+  // Ratios in 1/256 steps, integer arithmetic.
+  const int g_lo = static_cast<int>(params_.g_lo * 256), g_hi = static_cast<int>(params_.g_hi * 256);
+  const int b_hi = static_cast<int>(params_.b_hi * 256);
+  for (int y = 0; y < bgr.rows; ++y) {
+    const auto* p = bgr.ptr<cv::Vec3b>(y);
+    auto* m = mask.ptr<uchar>(y);
+    for (int x = 0; x < bgr.cols; ++x) {
+      const int b = p[x][0], g = p[x][1], r = p[x][2];
+      m[x] = (r >= params_.r_min && 256 * g >= g_lo * r && 256 * g <= g_hi * r && 256 * b <= b_hi * r) ? 255 : 0;
+    }
+  }
   const cv::Mat k = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(params_.open_px, params_.open_px));
   cv::morphologyEx(mask, mask, cv::MORPH_OPEN, k);
   cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, k);

@@ -1,8 +1,10 @@
 #pragma once
 // Finds the operator in an image from its pixels only: the high-visibility
-// vest's colour in HSV, cleaned up morphologically, connected components,
-// the largest plausible blob; its centroid is the chest pixel. An occluded
-// vest gives a smaller blob (reported as partial) or none.
+// vest's colour (a hue test on the BGR channels in one pass: an orange
+// pixel has a bright red, a green at 25-70 % of it and almost no blue),
+// cleaned up morphologically, connected components, the largest plausible
+// blob; its centroid is the chest pixel. An occluded vest gives a smaller
+// blob or none.
 
 #include <opencv2/core.hpp>
 
@@ -11,8 +13,10 @@
 namespace safecell::perception {
 
 struct VestDetectorParams {
-  // OpenCV HSV: H in [0, 180). The vest is RGB (1.0, 0.45, 0.0): H ~ 13.
-  int h_lo = 5, h_hi = 22, s_lo = 150, v_lo = 60;
+  // The vest is RGB (1.0, 0.45, 0.0), shaded: G / R ~ 0.45, B / R ~ 0.
+  int r_min = 60;                       // dark pixels carry no hue
+  double g_lo = 0.25, g_hi = 0.70;      // G / R
+  double b_hi = 0.30;                   // B / R
   int min_area_px = 25;  // smaller blobs are noise or a sliver of vest
   int open_px = 3;       // morphological opening (removes speckle), then closing
 };

@@ -1,6 +1,9 @@
 #include "perception/watcher_observer.h"
 
+#include "perception/fusion.h"
+
 #include <cmath>
+#include <thread>
 
 namespace safecell::perception {
 
@@ -8,6 +11,8 @@ WatcherObserver::WatcherObserver(const twin::CellWorld& world, const WatcherPara
     : world_(world), params_(params), noise_(params.noise, params.seed), detector_(params.detector),
       tracker_(params.tracker) {
   for (const auto& c : params.cameras) cameras_.emplace_back(c);
+  renderers_.resize(cameras_.size());
+  images_.resize(cameras_.size());
   next_frame_.assign(cameras_.size(), 0.0);
   frame_index_.assign(cameras_.size(), 0);
   last_detection_.resize(cameras_.size());
@@ -16,14 +21,22 @@ WatcherObserver::WatcherObserver(const twin::CellWorld& world, const WatcherPara
   delivered_.valid = false;
 }
 
-void WatcherObserver::RenderView(int i, bool noisy, long frame, RenderedImage* out) {
+void WatcherObserver::BuildItems() {
   items_.clear();
   const auto& bodies = world_.bodies();
   for (size_t b = 0; b < bodies.size(); ++b) {
     items_.push_back({&bodies[b].mesh, bodies[b].X_WB, bodies[b].rgb, static_cast<int>(b) + 1});
   }
-  renderer_.Render(cameras_[static_cast<size_t>(i)], items_, out);
+}
+
+void WatcherObserver::RenderInto(int i, bool noisy, long frame, RenderedImage* out) {
+  renderers_[static_cast<size_t>(i)].Render(cameras_[static_cast<size_t>(i)], items_, out);
   if (noisy) noise_.Apply(frame * 16 + i, &out->bgr);
+}
+
+void WatcherObserver::RenderView(int i, bool noisy, long frame, RenderedImage* out) {
+  BuildItems();
+  RenderInto(i, noisy, frame, out);
 }
 
 bool WatcherObserver::Fuse(const std::vector<VestDetection>& det, Eigen::Vector3d* p_W, Eigen::Matrix3d* R) const {
@@ -31,48 +44,47 @@ bool WatcherObserver::Fuse(const std::vector<VestDetection>& det, Eigen::Vector3
   for (size_t i = 0; i < det.size(); ++i)
     if (det[i].found) seen.push_back(static_cast<int>(i));
   if (seen.empty()) return false;
-  if (seen.size() >= 2) {
-    // Midpoint of the common perpendicular of the two undistorted rays.
-    const CameraModel& a = cameras_[static_cast<size_t>(seen[0])];
-    const CameraModel& b = cameras_[static_cast<size_t>(seen[1])];
-    const Eigen::Vector3d oa = a.X_WC().translation(), ob = b.X_WC().translation();
-    const Eigen::Vector3d da = a.PixelRay_W(det[static_cast<size_t>(seen[0])].uv);
-    const Eigen::Vector3d db = b.PixelRay_W(det[static_cast<size_t>(seen[1])].uv);
-    const Eigen::Vector3d w = oa - ob;
-    const double A = da.dot(da), B = da.dot(db), C = db.dot(db), D = da.dot(w), E = db.dot(w);
-    const double den = A * C - B * B;
-    if (std::abs(den) > 1e-9) {
-      const double sa = (B * E - C * D) / den, sb = (A * E - B * D) / den;
-      *p_W = 0.5 * ((oa + sa * da) + (ob + sb * db));
-      *R = params_.two_view_std * params_.two_view_std * Eigen::Matrix3d::Identity();
-      return true;
-    }
+  if (seen.size() >= 2 &&
+      TriangulateMidpoint(cameras_[static_cast<size_t>(seen[0])], det[static_cast<size_t>(seen[0])].uv,
+                          cameras_[static_cast<size_t>(seen[1])], det[static_cast<size_t>(seen[1])].uv, p_W)) {
+    *R = params_.two_view_std * params_.two_view_std * Eigen::Matrix3d::Identity();
+    return true;
   }
-  // One view: the ray meets the horizontal plane of the chest-height prior.
-  const CameraModel& c = cameras_[static_cast<size_t>(seen[0])];
-  const Eigen::Vector3d o = c.X_WC().translation(), d = c.PixelRay_W(det[static_cast<size_t>(seen[0])].uv);
-  if (std::abs(d.z()) < 1e-6) return false;
-  const double s = (params_.chest_height_prior - o.z()) / d.z();
-  if (s <= 0.0) return false;
-  *p_W = o + s * d;
+  if (!IntersectHeight(cameras_[static_cast<size_t>(seen[0])], det[static_cast<size_t>(seen[0])].uv,
+                       params_.chest_height_prior, p_W)) {
+    return false;
+  }
   *R = params_.one_view_std * params_.one_view_std * Eigen::Matrix3d::Identity();
   return true;
 }
 
 control::OperatorEstimate WatcherObserver::Observe(double t, const twin::OperatorState& /*truth*/) {
-  // Frames due now: render, noise, detect.
-  bool any_frame = false;
-  std::vector<VestDetection> det(cameras_.size());
+  // Frames due now: render, noise, detect (the cameras in parallel).
+  std::vector<int> due;
   for (size_t i = 0; i < cameras_.size(); ++i) {
-    if (t + 1e-9 < next_frame_[i]) continue;
-    any_frame = true;
-    RenderView(static_cast<int>(i), true, frame_index_[i], &image_);
-    det[i] = detector_.Detect(image_.bgr);
-    last_detection_[i] = det[i];
-    ++stats_.frames[i];
-    stats_.detections[i] += det[i].found;
-    ++frame_index_[i];
-    next_frame_[i] += 1.0 / cameras_[i].config().fps;
+    if (t + 1e-9 >= next_frame_[i]) due.push_back(static_cast<int>(i));
+  }
+  const bool any_frame = !due.empty();
+  std::vector<VestDetection> det(cameras_.size());
+  if (any_frame) {
+    BuildItems();
+    auto work = [&](int i) {
+      const size_t k = static_cast<size_t>(i);
+      RenderInto(i, true, frame_index_[k], &images_[k]);
+      det[k] = detector_.Detect(images_[k].bgr);
+    };
+    std::vector<std::thread> threads;
+    for (size_t n = 1; n < due.size(); ++n) threads.emplace_back(work, due[n]);
+    work(due[0]);
+    for (auto& th : threads) th.join();
+    for (int i : due) {
+      const size_t k = static_cast<size_t>(i);
+      last_detection_[k] = det[k];
+      ++stats_.frames[k];
+      stats_.detections[k] += det[k].found;
+      ++frame_index_[k];
+      next_frame_[k] += 1.0 / cameras_[k].config().fps;
+    }
   }
   if (any_frame) {
     Eigen::Vector3d p;

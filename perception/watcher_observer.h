@@ -7,6 +7,9 @@
 // Every estimate carries its capture time and reaches the leader `latency`
 // later, extrapolated to the leader's time by the filter's model. With no
 // detection for `lost_after` the estimate is declared lost (valid = false).
+// Cameras due at the same tick render and detect in parallel (one thread
+// each beyond the first); each has its own buffers, so results do not
+// depend on the scheduling.
 
 #include <deque>
 #include <memory>
@@ -72,7 +75,8 @@ class WatcherObserver final : public OperatorObserver {
   const twin::CellWorld& world_;
   WatcherParams params_;
   std::vector<CameraModel> cameras_;
-  Renderer renderer_;
+  std::vector<Renderer> renderers_;  // one per camera: cameras render in parallel
+  std::vector<RenderedImage> images_;
   ImageNoise noise_;
   VestDetector detector_;
   ChestTracker tracker_;
@@ -84,8 +88,9 @@ class WatcherObserver final : public OperatorObserver {
   std::deque<Pending> queue_;
   control::OperatorEstimate delivered_;
   bool have_delivered_ = false;
-  RenderedImage image_;
   WatcherStats stats_;
+  void BuildItems();
+  void RenderInto(int i, bool noisy, long frame, RenderedImage* out);
 };
 
 }  // namespace safecell::perception

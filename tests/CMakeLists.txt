@@ -39,6 +39,10 @@ safecell_test(twin_test
 target_compile_definitions(twin_test PRIVATE SAFECELL_GENERATOR="$<TARGET_FILE:generate_meshes>")
 add_dependencies(twin_test generate_meshes)
 
+safecell_test(perception_test
+  perception/perception_test.cc
+  LIBS safecell_perception opencv_imgproc opencv_calib3d)
+
 safecell_test(runner_test
   runner/scenario_test.cc
   runner/paper_scenario_test.cc

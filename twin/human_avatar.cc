@@ -177,7 +177,7 @@ HumanPose HumanAvatar::Pose(double t) const {
     const Eigen::Vector3d shoulder_W = X_WP * Eigen::Vector3d(0, ys, d.shoulder_z);
     const double flex = side == 0 ? swing : -swing;            // forward swing of the upper arm
     const double elbow = 0.15 + 0.25 * b.amp + 0.3 * std::max(flex, 0.0);  // slight bend, more when forward
-    Eigen::Matrix3d R_upper = R_yaw * Ry(-flex) * Rx(side == 0 ? 0.08 : -0.08);
+    Eigen::Matrix3d R_upper = R_yaw * Ry(-flex) * Rx(side == 0 ? 0.22 : -0.22);  // arms hang clear of the vest
     Eigen::Matrix3d R_fore = R_upper * Ry(-elbow);
     if (side == 1 && reach_w > 0.0) {
       // A straight arm aimed at the target, blended in by reach_w.

@@ -22,7 +22,7 @@ HumanBodyDims HumanBodyDims::FromStature(double H) {
   d.foot_width = 0.055 * H;
   d.hip_half_width = 0.5 * 0.191 * H * 0.55;  // hip joint centres lie inside the hip breadth
   d.shoulder_z = (0.818 - 0.530) * H;
-  d.shoulder_half_width = 0.5 * 0.259 * H * 0.85;  // shoulder joint centres inside the biacromial breadth
+  d.shoulder_half_width = 0.5 * 0.259 * H * 0.9;  // shoulder joint centres inside the biacromial breadth
   d.upper_arm = 0.186 * H;
   d.forearm = 0.146 * H;
   d.hand = 0.108 * H;
@@ -41,14 +41,14 @@ MeshSet MakeHumanPartMesh(HumanPart part, const HumanBodyDims& d) {
       add(MakeEllipsoid("pelvis", Eigen::Vector3d(0.11, 0.17, 0.10) * s, Translation(0, 0, 0.02 * s)));
       break;
     case HumanPart::kAbdomen:
-      add(MakeEllipsoid("abdomen", Eigen::Vector3d(0.11, 0.155, 0.11) * s, Translation(0, 0, 0.20 * s)));
+      add(MakeEllipsoid("abdomen", Eigen::Vector3d(0.10, 0.135, 0.09) * s, Translation(0, 0, 0.17 * s)));
       break;
     case HumanPart::kChest:
       // Centred on the chest point: the vest's image centroid is what the watchers measure.
-      add(MakeEllipsoid("chest", Eigen::Vector3d(0.12, 0.18, 0.15) * s, Translation(0, 0, d.chest_z)));
+      add(MakeEllipsoid("chest", Eigen::Vector3d(0.115, 0.145, 0.12) * s, Translation(0, 0, d.chest_z)));
       break;
     case HumanPart::kHead:
-      add(MakeCylinder("neck", Eigen::Vector3d(0, 0, d.shoulder_z - 0.02 * s),
+      add(MakeCylinder("neck", Eigen::Vector3d(0, 0, d.shoulder_z + 0.01 * s),
                        Eigen::Vector3d(0, 0, d.head_z - 0.08 * s), 0.055 * s, 0.05 * s, 16));
       add(MakeEllipsoid("head", Eigen::Vector3d(0.10, 0.08, 0.115) * s, Translation(0.01 * s, 0, d.head_z)));
       break;

@@ -1,0 +1,31 @@
+#include "perception/fusion.h"
+
+#include <cmath>
+
+namespace safecell::perception {
+
+bool TriangulateMidpoint(const CameraModel& a, const Eigen::Vector2d& uv_a, const CameraModel& b,
+                         const Eigen::Vector2d& uv_b, Eigen::Vector3d* p_W, double* gap) {
+  const Eigen::Vector3d oa = a.X_WC().translation(), ob = b.X_WC().translation();
+  const Eigen::Vector3d da = a.PixelRay_W(uv_a), db = b.PixelRay_W(uv_b);
+  const Eigen::Vector3d w = oa - ob;
+  const double A = da.dot(da), B = da.dot(db), C = db.dot(db), D = da.dot(w), E = db.dot(w);
+  const double den = A * C - B * B;
+  if (std::abs(den) < 1e-9) return false;
+  const double sa = (B * E - C * D) / den, sb = (A * E - B * D) / den;
+  const Eigen::Vector3d pa = oa + sa * da, pb = ob + sb * db;
+  *p_W = 0.5 * (pa + pb);
+  if (gap) *gap = (pa - pb).norm();
+  return sa > 0.0 && sb > 0.0;
+}
+
+bool IntersectHeight(const CameraModel& c, const Eigen::Vector2d& uv, double height, Eigen::Vector3d* p_W) {
+  const Eigen::Vector3d o = c.X_WC().translation(), d = c.PixelRay_W(uv);
+  if (std::abs(d.z()) < 1e-6) return false;
+  const double s = (height - o.z()) / d.z();
+  if (s <= 0.0) return false;
+  *p_W = o + s * d;
+  return true;
+}
+
+}  // namespace safecell::perception

@@ -1,0 +1,235 @@
+// The watchers' pieces: projection, rasterization, occlusion, triangulation,
+// tracking, determinism.
+#include <gtest/gtest.h>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+#include <random>
+
+#include "perception/camera_model.h"
+#include "perception/chest_tracker.h"
+#include "perception/fusion.h"
+#include "perception/image_noise.h"
+#include "perception/renderer.h"
+#include "perception/vest_detector.h"
+#include "twin/human_avatar.h"
+#include "twin/mesh_io.h"
+#include "twin/shape_builder.h"
+
+namespace safecell::perception {
+namespace {
+
+const std::string kMeshes = std::string(SAFECELL_SOURCE_DIR) + "/assets/meshes/";
+
+CameraConfig PaperCamera(const Eigen::Vector3d& p, const Eigen::Vector3d& look) {
+  CameraConfig c;
+  c.name = "cam";
+  c.position = p;
+  c.look_at = look;
+  c.fov_y_rad = 55.0 * M_PI / 180.0;
+  c.distortion << -0.08, 0.02, 0.001, -0.0005, 0.0;
+  return c;
+}
+
+// Our projection (pose convention + distortion) against OpenCV's with rvec/tvec.
+TEST(CameraModel, ProjectionIsOpenCvsWithDistortion) {
+  const CameraModel cam(PaperCamera(Eigen::Vector3d(-7.5, 5.5, 3.5), Eigen::Vector3d(0, 0, 0.8)));
+  const Eigen::Matrix3d R = cam.X_CW().linear();
+  cv::Mat rvec;
+  cv::Rodrigues(cv::Matx33d(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2)), rvec);
+  const Eigen::Vector3d t = cam.X_CW().translation();
+  const cv::Matx33d K(cam.fx(), 0, cam.cx(), 0, cam.fy(), cam.cy(), 0, 0, 1);
+  const auto& d = cam.config().distortion;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  for (int i = 0; i < 50; ++i) {
+    const Eigen::Vector3d p(u(rng), u(rng), 1.0 + 0.3 * u(rng));
+    std::vector<cv::Point2d> img;
+    cv::projectPoints(std::vector<cv::Point3d>{cv::Point3d(p.x(), p.y(), p.z())}, rvec, cv::Vec3d(t.x(), t.y(), t.z()),
+                      K, cv::Matx<double, 1, 5>(d(0), d(1), d(2), d(3), d(4)), img);
+    const Eigen::Vector2d uv = cam.ProjectWorld(p);
+    EXPECT_NEAR(uv.x(), img[0].x, 1e-9);
+    EXPECT_NEAR(uv.y(), img[0].y, 1e-9);
+    // And back: the undistorted ray through the pixel passes through p.
+    const Eigen::Vector3d ray = cam.PixelRay_W(uv), o = cam.X_WC().translation();
+    EXPECT_LT(((p - o) - (p - o).dot(ray) * ray).norm(), 1e-6) << i;
+  }
+  // The camera looks at its target: it projects to the principal point.
+  EXPECT_LT((cam.ProjectWorld(Eigen::Vector3d(0, 0, 0.8)) - Eigen::Vector2d(320, 240)).norm(), 1e-9);
+}
+
+// A unit cube 5 m in front of an undistorted camera covers the area of its
+// projected silhouette, within a one-pixel band along the silhouette's border.
+TEST(Renderer, AUnitCubeCoversItsAnalyticArea) {
+  CameraConfig c;
+  c.position = Eigen::Vector3d(0, 0, 0);
+  c.look_at = Eigen::Vector3d(1, 0, 0);
+  const CameraModel cam(c);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() << 5.0, 0.3, -0.2;
+  X.linear() = (Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()))
+                   .toRotationMatrix();
+  twin::MeshSet cube;
+  cube.parts.push_back(twin::MakeBox("cube", Eigen::Vector3d::Constant(0.5), Eigen::Isometry3d::Identity()));
+  Renderer r;
+  RenderedImage img;
+  r.Render(cam, {{&cube, X, Eigen::Vector3d(1, 0, 0), 7}}, &img);
+  const int covered = cv::countNonZero(img.instance == 7);
+  std::vector<cv::Point2f> corners, hull;
+  for (const auto& v : cube.parts[0].vertices) {
+    const Eigen::Vector2d uv = cam.ProjectWorld(X * v);
+    corners.emplace_back(static_cast<float>(uv.x()), static_cast<float>(uv.y()));
+  }
+  cv::convexHull(corners, hull);
+  const double area = cv::contourArea(hull), perimeter = cv::arcLength(hull, true);
+  EXPECT_GT(area, 5000.0);
+  EXPECT_NEAR(covered, area, perimeter * 1.0) << "area " << area << ", perimeter " << perimeter;
+  // Depth: the nearest face is at ~4.4-4.6 m.
+  double lo, hi;
+  cv::minMaxLoc(img.depth, &lo, &hi, nullptr, nullptr, img.instance == 7);
+  EXPECT_GT(lo, 4.0);
+  EXPECT_LT(hi, 6.0);
+}
+
+// Rendering a standing operator for a pair of cameras.
+struct OperatorScene {
+  explicit OperatorScene(const Eigen::Vector2d& at) {
+    twin::OperatorScriptConfig s;
+    s.start = at;
+    s.chest_height = 1.31;
+    s.actions = {{twin::OperatorAction::Kind::kPause, {}, 1.0, 5.0, "stand"}};
+    avatar = std::make_unique<twin::HumanAvatar>(s, 1.75);
+    pose = avatar->Pose(1.0);
+    for (int i = 0; i < twin::kNumHumanParts; ++i) {
+      const auto part = static_cast<twin::HumanPart>(i);
+      meshes.push_back(twin::LoadMeshSet(kMeshes + "human/" + twin::ToString(part) + ".obj", twin::ToString(part)));
+    }
+    floor = twin::LoadMeshSet(kMeshes + "cell/floor.obj", "floor");
+    for (auto& p : floor.parts)
+      for (auto& v : p.vertices) v = v.cwiseProduct(Eigen::Vector3d(16, 12, 1));
+  }
+  std::vector<RenderItem> Items() const {
+    std::vector<RenderItem> items{{&floor, Eigen::Isometry3d::Identity(), Eigen::Vector3d(0.75, 0.75, 0.72), 1}};
+    for (int i = 0; i < twin::kNumHumanParts; ++i) {
+      items.push_back({&meshes[static_cast<size_t>(i)], pose[static_cast<size_t>(i)],
+                       twin::HumanPartColor(static_cast<twin::HumanPart>(i)), 10 + i});
+    }
+    return items;
+  }
+  Eigen::Vector3d chest() const { return avatar->Chest(1.0).p_WC; }
+  std::unique_ptr<twin::HumanAvatar> avatar;
+  twin::HumanPose pose;
+  std::vector<twin::MeshSet> meshes;
+  twin::MeshSet floor;
+};
+
+// Noise-free images of a standing operator at 12 points over 8 x 5 m, where
+// both cameras see her: `chest_only` renders the vest alone (the pipeline:
+// rasterization, detection, undistortion, triangulation); otherwise the
+// whole body, whose arms hide part of the vest from oblique views.
+double WorstTriangulationError(bool chest_only) {
+  const CameraModel a(PaperCamera(Eigen::Vector3d(-7.5, 5.5, 3.5), Eigen::Vector3d(0, 0, 0.8)));
+  const CameraModel b(PaperCamera(Eigen::Vector3d(7.5, -5.5, 3.5), Eigen::Vector3d(0, 0, 0.8)));
+  Renderer r;
+  VestDetector det;
+  RenderedImage ia, ib;
+  double worst = 0.0;
+  for (double x : {-4.0, -1.5, 1.0, 3.5}) {
+    for (double y : {-2.5, 0.0, 2.5}) {
+      const OperatorScene scene(Eigen::Vector2d(x, y));
+      std::vector<RenderItem> items = scene.Items();
+      if (chest_only) items = {items[0], items[1 + static_cast<int>(twin::HumanPart::kChest)]};
+      r.Render(a, items, &ia);
+      r.Render(b, items, &ib);
+      const VestDetection da = det.Detect(ia.bgr), db = det.Detect(ib.bgr);
+      EXPECT_TRUE(da.found && db.found) << x << ", " << y;
+      Eigen::Vector3d p;
+      EXPECT_TRUE(TriangulateMidpoint(a, da.uv, b, db.uv, &p));
+      worst = std::max(worst, (p - scene.chest()).norm());
+    }
+  }
+  return worst;
+}
+
+TEST(Watchers, NoiseFreeTwoViewTriangulationIsWithinOneCentimetreAcrossTheCell) {
+  const double worst = WorstTriangulationError(true);
+  std::printf("worst triangulation error, vest alone: %.4f m\n", worst);
+  EXPECT_LT(worst, 0.01);
+}
+
+TEST(Watchers, SelfOcclusionByTheArmsBiasesTheChestByAFewCentimetres) {
+  const double worst = WorstTriangulationError(false);
+  std::printf("worst triangulation error, whole body: %.4f m\n", worst);
+  EXPECT_LT(worst, 0.04);
+}
+
+// A robot link (the AGV chassis) between a camera and the operator hides
+// the vest from that camera.
+TEST(Watchers, ALinkBetweenCameraAndOperatorRemovesTheDetection) {
+  CameraConfig c;
+  c.position = Eigen::Vector3d(-5, 0, 0.9);
+  c.look_at = Eigen::Vector3d(0, 0, 1.1);
+  const CameraModel cam(c);
+  const OperatorScene scene(Eigen::Vector2d(0, 0));
+  const twin::MeshSet chassis = twin::LoadMeshSet(kMeshes + "worker/base_link.obj", "base_link");
+  Renderer r;
+  VestDetector det;
+  RenderedImage img;
+  r.Render(cam, scene.Items(), &img);
+  EXPECT_TRUE(det.Detect(img.bgr).found);
+  auto items = scene.Items();
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() << -2.5, 0.0, 0.85;  // the chassis (0.9 x 0.7 x 0.38 m) at chest height, in the line of sight
+  items.push_back({&chassis, X, Eigen::Vector3d(0.35, 0.37, 0.40), 99});
+  r.Render(cam, items, &img);
+  EXPECT_FALSE(det.Detect(img.bgr).found);
+}
+
+TEST(Watchers, TheSameSeedGivesTheSameImages) {
+  const CameraModel cam(PaperCamera(Eigen::Vector3d(-7.5, 5.5, 3.5), Eigen::Vector3d(0, 0, 0.8)));
+  const OperatorScene scene(Eigen::Vector2d(1, 1));
+  Renderer r;
+  RenderedImage a, b;
+  r.Render(cam, scene.Items(), &a);
+  r.Render(cam, scene.Items(), &b);
+  const ImageNoise n1({}, 42), n2({}, 42), n3({}, 43);
+  n1.Apply(5, &a.bgr);
+  n2.Apply(5, &b.bgr);
+  EXPECT_EQ(cv::norm(a.bgr, b.bgr, cv::NORM_INF), 0.0);
+  r.Render(cam, scene.Items(), &b);
+  n3.Apply(5, &b.bgr);
+  EXPECT_GT(cv::norm(a.bgr, b.bgr, cv::NORM_L1), 1000.0);
+}
+
+// The filter on a known trajectory (walking at 1.3 m/s with a 1.5 cm bob at
+// 1.7 Hz) with 1 cm measurement noise per axis at 30 Hz.
+TEST(ChestTracker, TracksAWalkingTrajectory) {
+  ChestTracker tracker;
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> n(0.0, 0.01);
+  auto truth = [](double t, Eigen::Vector3d* p, Eigen::Vector3d* v) {
+    *p = Eigen::Vector3d(1.2 * t + 0.3 * std::sin(t), 0.5 * t, 1.31 + 0.015 * std::cos(2 * M_PI * 1.7 * t));
+    *v = Eigen::Vector3d(1.2 + 0.3 * std::cos(t), 0.5, -0.015 * 2 * M_PI * 1.7 * std::sin(2 * M_PI * 1.7 * t));
+  };
+  double sq_p = 0.0, sq_v = 0.0;
+  int count = 0;
+  for (int k = 0; k < 300; ++k) {
+    const double t = k / 30.0;
+    Eigen::Vector3d p, v;
+    truth(t, &p, &v);
+    tracker.Update(t, p + Eigen::Vector3d(n(rng), n(rng), n(rng)), 0.0001 * Eigen::Matrix3d::Identity());
+    if (t > 2.0) {
+      sq_p += (tracker.x().head<3>() - p).squaredNorm();
+      sq_v += (tracker.x().segment<3>(3) - v).squaredNorm();
+      ++count;
+    }
+  }
+  std::printf("tracker RMSE: position %.4f m, velocity %.4f m/s\n", std::sqrt(sq_p / count), std::sqrt(sq_v / count));
+  // Stated accuracy: below the raw measurement error (1 cm x sqrt(3) = 1.7 cm
+  // per point), and a velocity good to 0.25 m/s despite the bob.
+  EXPECT_LT(std::sqrt(sq_p / count), 0.015);
+  EXPECT_LT(std::sqrt(sq_v / count), 0.25);
+}
+
+}  // namespace
+}  // namespace safecell::perception
