@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "runner/render.h"
 #include "runner/run.h"
 #include "runner/scenario.h"
 #include "runner/simulation.h"
@@ -26,6 +27,9 @@ constexpr const char* kUsage =
     "      DIR/summary.json (summary.json last: a run is complete when it exists)\n"
     "  safecell snapshot SCENARIO --time T --out FILE\n"
     "      exports the posed cell at time T (s) as FILE: .glb (glTF 2.0), .gltf, .obj or .dae\n"
+    "  safecell render SCENARIO --out DIR --times T1,T2,... [--video]\n"
+    "      writes each watcher's image at those times (and mask, depth, detection overlay);\n"
+    "      --video also writes each watcher's whole run as DIR/NAME.avi\n"
     "  safecell validate SCENARIO\n"
     "      checks SCENARIO and lists every problem with its field path\n";
 
@@ -149,6 +153,42 @@ int Snapshot(const std::vector<std::string>& args) {
   return 0;
 }
 
+int Render(const std::vector<std::string>& args) {
+  std::string scenario;
+  safecell::runner::RenderRequest req;
+  for (size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--out" && i + 1 < args.size()) {
+      req.out_dir = args[++i];
+    } else if (args[i] == "--times" && i + 1 < args.size()) {
+      std::string list = args[++i];
+      size_t start = 0;
+      while (start <= list.size()) {
+        const size_t comma = list.find(',', start);
+        double t = 0.0;
+        if (!ParseDouble(list.substr(start, comma - start), &t)) return Usage("--times needs numbers separated by commas");
+        req.times.push_back(t);
+        if (comma == std::string::npos) break;
+        start = comma + 1;
+      }
+    } else if (args[i] == "--video") {
+      req.video = true;
+    } else if (!args[i].empty() && args[i][0] == '-') {
+      return Usage("unknown option '" + args[i] + "'");
+    } else if (scenario.empty()) {
+      scenario = args[i];
+    } else {
+      return Usage("more than one scenario given");
+    }
+  }
+  if (scenario.empty() || req.out_dir.empty() || (req.times.empty() && !req.video)) {
+    return Usage("render needs SCENARIO, --out DIR and --times T1,T2,... (or --video)");
+  }
+  const auto config = safecell::runner::LoadScenario(scenario);
+  const auto files = safecell::runner::RenderWatchers(config, req);
+  std::printf("safecell: wrote %zu files to %s\n", files.size(), req.out_dir.c_str());
+  return 0;
+}
+
 int Validate(const std::vector<std::string>& args) {
   if (args.size() != 1) return Usage("validate needs exactly one SCENARIO file");
   const auto config = safecell::runner::LoadScenario(args[0]);
@@ -174,6 +214,7 @@ int main(int argc, char** argv) {
     if (cmd == "run") return Run(args);
     if (cmd == "validate") return Validate(args);
     if (cmd == "snapshot") return Snapshot(args);
+    if (cmd == "render") return Render(args);
     return Usage("unknown command '" + cmd + "'");
   } catch (const safecell::runner::ScenarioError& e) {
     std::cerr << "safecell: " << e.what() << "\n";

@@ -88,6 +88,20 @@ TEST(Cli, SnapshotExportsThePosedCell) {
   fs::remove(out);
 }
 
+TEST(Cli, RenderWritesEachWatchersImages) {
+  const fs::path out = fs::temp_directory_path() / ("safecell_cli_render_" + std::to_string(getpid()));
+  fs::remove_all(out);
+  const Result r = RunCli("render " + testing::SourcePath("scenarios/paper.yaml") + " --out " + out.string() + " --times 1,2");
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const char* cam : {"wa1", "wa2"}) {
+    for (const char* kind : {"", "_mask", "_depth", "_overlay"}) {
+      EXPECT_TRUE(fs::exists(out / (std::string(cam) + "_t1.00" + kind + ".png"))) << cam << kind;
+    }
+  }
+  EXPECT_EQ(RunCli("render " + testing::SourcePath("scenarios/paper.yaml") + " --out " + out.string()).status, 2);
+  fs::remove_all(out);
+}
+
 // A run that dies leaves nothing that looks complete: earlier outputs are
 // removed first, and this run's files stay *.part.
 TEST(Cli, ADivergingRunLeavesNoCompleteLookingOutputs) {

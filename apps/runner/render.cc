@@ -1,0 +1,131 @@
+#include "runner/render.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "runner/simulation.h"
+
+namespace safecell::runner {
+
+namespace {
+
+cv::Mat MaskImage(const cv::Mat& instance) {
+  cv::Mat out(instance.size(), CV_8UC3);
+  for (int y = 0; y < instance.rows; ++y) {
+    for (int x = 0; x < instance.cols; ++x) {
+      const unsigned id = instance.at<uint16_t>(y, x);
+      // A fixed pseudo-random colour per instance (0: black).
+      const unsigned h = id * 2654435761u;
+      out.at<cv::Vec3b>(y, x) = id == 0 ? cv::Vec3b(0, 0, 0) : cv::Vec3b(h & 255, (h >> 8) & 255, (h >> 16) & 255);
+    }
+  }
+  return out;
+}
+
+cv::Mat DepthImage(const cv::Mat& depth) {
+  cv::Mat out(depth.size(), CV_8UC1);
+  for (int y = 0; y < depth.rows; ++y) {
+    for (int x = 0; x < depth.cols; ++x) {
+      const double z = static_cast<double>(depth.at<float>(y, x));
+      out.at<uchar>(y, x) = std::isfinite(z) ? cv::saturate_cast<uchar>(255.0 * (1.0 - (z - 1.0) / 20.0)) : 0;
+    }
+  }
+  return out;
+}
+
+cv::Mat Overlay(const cv::Mat& bgr, const perception::VestDetection& d, const std::string& label) {
+  cv::Mat out = bgr.clone();
+  if (d.found) {
+    const cv::Point c(static_cast<int>(std::lround(d.uv.x())), static_cast<int>(std::lround(d.uv.y())));
+    cv::drawMarker(out, c, cv::Scalar(0, 0, 255), cv::MARKER_CROSS, 24, 2);
+    cv::circle(out, c, static_cast<int>(std::sqrt(d.area_px / M_PI)) + 6, cv::Scalar(0, 0, 255), 2);
+  }
+  cv::putText(out, label + (d.found ? "" : "  NO DETECTION"), cv::Point(10, 24), cv::FONT_HERSHEY_SIMPLEX, 0.6,
+              cv::Scalar(20, 20, 20), 2);
+  return out;
+}
+
+void Write(const std::string& path, const cv::Mat& img, std::vector<std::string>* written) {
+  if (!cv::imwrite(path, img)) throw std::runtime_error("cannot write '" + path + "'");
+  written->push_back(path);
+}
+
+}  // namespace
+
+std::vector<std::string> RenderWatchers(const ScenarioConfig& config_in, const RenderRequest& req) {
+  ScenarioConfig config = config_in;
+  config.world_enabled = true;
+  config.perception.mode = "watchers";
+  if (config.watchers.empty()) throw ScenarioError(config.source, {"watchers: the scenario has no watcher camera"});
+  std::vector<double> times = req.times;
+  std::sort(times.begin(), times.end());
+  for (double t : times) {
+    if (!(t >= 0.0 && t <= config.duration)) {
+      throw ScenarioError(config.source, {"--times: " + std::to_string(t) + " is outside [0, duration]"});
+    }
+  }
+  std::filesystem::create_directories(req.out_dir);
+  control::NullEventSink events;
+  CellSimulation sim(config, config.seed, &events);
+  perception::WatcherObserver& w = *sim.watchers();
+  perception::VestDetector detector;
+  std::vector<std::string> written;
+
+  std::vector<cv::VideoWriter> videos;
+  std::vector<double> next_video_frame;
+  if (req.video) {
+    for (int i = 0; i < w.num_cameras(); ++i) {
+      const auto& c = w.camera(i).config();
+      const std::string path = req.out_dir + "/" + c.name + ".avi";
+      videos.emplace_back(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), c.fps, cv::Size(c.width, c.height));
+      if (!videos.back().isOpened()) throw std::runtime_error("cannot open a video writer for '" + path + "'");
+      written.push_back(path);
+      next_video_frame.push_back(0.0);
+    }
+  }
+  const double t_end = req.video ? (req.video_duration >= 0.0 ? req.video_duration : config.duration)
+                                 : (times.empty() ? 0.0 : times.back());
+  size_t next = 0;
+  perception::RenderedImage img;
+  long frame = 0;
+  while (true) {
+    sim.Evaluate();
+    const double t = sim.time();
+    sim.PoseWorld();
+    while (next < times.size() && t + 0.5 * sim.dt() >= times[next]) {
+      for (int i = 0; i < w.num_cameras(); ++i) {
+        w.RenderView(i, true, frame, &img);
+        const auto d = detector.Detect(img.bgr);
+        char stem[256];
+        std::snprintf(stem, sizeof(stem), "%s/%s_t%.2f", req.out_dir.c_str(), w.camera(i).config().name.c_str(),
+                      times[next]);
+        char label[128];
+        std::snprintf(label, sizeof(label), "%s  t = %.2f s", w.camera(i).config().name.c_str(), t);
+        Write(std::string(stem) + ".png", img.bgr, &written);
+        Write(std::string(stem) + "_mask.png", MaskImage(img.instance), &written);
+        Write(std::string(stem) + "_depth.png", DepthImage(img.depth), &written);
+        Write(std::string(stem) + "_overlay.png", Overlay(img.bgr, d, label), &written);
+      }
+      ++next;
+    }
+    for (size_t i = 0; i < videos.size(); ++i) {
+      if (t + 1e-9 < next_video_frame[i]) continue;
+      w.RenderView(static_cast<int>(i), true, frame, &img);
+      char label[128];
+      std::snprintf(label, sizeof(label), "%s  t = %.2f s", w.camera(static_cast<int>(i)).config().name.c_str(), t);
+      videos[i].write(Overlay(img.bgr, detector.Detect(img.bgr), label));
+      next_video_frame[i] += 1.0 / w.camera(static_cast<int>(i)).config().fps;
+    }
+    ++frame;
+    if (t >= t_end - 1e-9) break;
+    sim.Advance();
+  }
+  return written;
+}
+
+}  // namespace safecell::runner

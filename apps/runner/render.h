@@ -1,0 +1,25 @@
+#pragma once
+// `safecell render`: what the watchers see. For each requested time, each
+// watcher's image (with its sensor noise) as NAME_tT.png, plus debug images:
+// the ground-truth instance mask (_mask), the depth (_depth, near = bright)
+// and the detection drawn on the image (_overlay). With `video`, each
+// watcher's whole run as NAME.avi (MJPG) at its frame rate.
+
+#include <string>
+#include <vector>
+
+#include "runner/scenario.h"
+
+namespace safecell::runner {
+
+struct RenderRequest {
+  std::string out_dir;
+  std::vector<double> times;  // s
+  bool video = false;
+  double video_duration = -1.0;  // s of the run to record; < 0: the scenario's duration
+};
+
+// Returns the files written.
+std::vector<std::string> RenderWatchers(const ScenarioConfig& config, const RenderRequest& request);
+
+}  // namespace safecell::runner
