@@ -7,6 +7,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <map>
+#include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -54,47 +57,59 @@ bool ParseDouble(const std::string& s, double* out) {
   return !s.empty() && end && *end == '\0';
 }
 
-int Run(const std::vector<std::string>& args) {
+// A command line: one SCENARIO and options, `valued` ones taking a value.
+struct Args {
   std::string scenario;
-  safecell::runner::RunOptions opt;
+  std::map<std::string, std::string> values;
+  std::set<std::string> switches;
+};
+
+// Returns "" or what is wrong with the command line.
+std::string ParseArgs(const std::vector<std::string>& args, const std::set<std::string>& valued,
+                      const std::set<std::string>& switches, Args* out) {
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
-    auto value = [&](const char* flag) -> const std::string* {
-      if (i + 1 >= args.size()) return nullptr;
-      (void)flag;
-      return &args[++i];
-    };
-    if (a == "--out") {
-      const std::string* v = value("--out");
-      if (!v) return Usage("--out needs a folder");
-      opt.out_dir = *v;
-    } else if (a == "--seed") {
-      const std::string* v = value("--seed");
-      std::uint64_t seed = 0;
-      if (!v || !ParseU64(*v, &seed)) return Usage("--seed needs a non-negative integer");
-      opt.seed = seed;
-    } else if (a == "--perception") {
-      const std::string* v = value("--perception");
-      if (!v || (*v != "ideal" && *v != "watchers")) return Usage("--perception needs 'ideal' or 'watchers'");
-      opt.perception = *v;
-    } else if (a == "--duration") {
-      const std::string* v = value("--duration");
-      double d = 0.0;
-      if (!v || !ParseDouble(*v, &d) || !(d > 0.0)) return Usage("--duration needs a positive number of seconds");
-      opt.duration = d;
+    if (valued.count(a)) {
+      if (i + 1 >= args.size()) return a + " needs a value";
+      out->values[a] = args[++i];
+    } else if (switches.count(a)) {
+      out->switches.insert(a);
     } else if (!a.empty() && a[0] == '-') {
-      return Usage("unknown option '" + a + "'");
-    } else if (scenario.empty()) {
-      scenario = a;
+      return "unknown option '" + a + "'";
+    } else if (out->scenario.empty()) {
+      out->scenario = a;
     } else {
-      return Usage("more than one scenario given ('" + scenario + "', '" + a + "')");
+      return "more than one scenario given ('" + out->scenario + "', '" + a + "')";
     }
   }
-  if (scenario.empty()) return Usage("run needs a SCENARIO file");
-  if (opt.out_dir.empty()) return Usage("run needs --out DIR");
+  return out->scenario.empty() ? "a SCENARIO file is needed" : "";
+}
+
+int Run(const std::vector<std::string>& args) {
+  Args a;
+  const std::string problem = ParseArgs(args, {"--out", "--seed", "--duration", "--perception"}, {}, &a);
+  if (!problem.empty()) return Usage("run: " + problem);
+  safecell::runner::RunOptions opt;
+  if (!a.values.count("--out")) return Usage("run needs --out DIR");
+  opt.out_dir = a.values["--out"];
+  if (a.values.count("--seed")) {
+    std::uint64_t seed = 0;
+    if (!ParseU64(a.values["--seed"], &seed)) return Usage("--seed needs a non-negative integer");
+    opt.seed = seed;
+  }
+  if (a.values.count("--duration")) {
+    double d = 0.0;
+    if (!ParseDouble(a.values["--duration"], &d) || !(d > 0.0)) return Usage("--duration needs a positive number of seconds");
+    opt.duration = d;
+  }
+  if (a.values.count("--perception")) {
+    const std::string& p = a.values["--perception"];
+    if (p != "ideal" && p != "watchers") return Usage("--perception needs 'ideal' or 'watchers'");
+    opt.perception = p;
+  }
   opt.progress = true;
 
-  const auto config = safecell::runner::LoadScenario(scenario);
+  const auto config = safecell::runner::LoadScenario(a.scenario);
   const auto s = safecell::runner::RunScenario(config, opt);
   std::printf("safecell: ran '%s' (seed %llu) for %.2f s simulated in %.2f s wall (%.0fx real time)\n",
               s.scenario.c_str(), static_cast<unsigned long long>(s.seed), s.duration_s, s.wall_time_s,
@@ -130,22 +145,16 @@ int Run(const std::vector<std::string>& args) {
 }
 
 int Snapshot(const std::vector<std::string>& args) {
-  std::string scenario, out;
+  Args a;
+  const std::string problem = ParseArgs(args, {"--time", "--out"}, {}, &a);
+  if (!problem.empty()) return Usage("snapshot: " + problem);
   double time = -1.0;
-  for (size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--time" && i + 1 < args.size()) {
-      if (!ParseDouble(args[++i], &time) || time < 0.0) return Usage("--time needs a non-negative number of seconds");
-    } else if (args[i] == "--out" && i + 1 < args.size()) {
-      out = args[++i];
-    } else if (!args[i].empty() && args[i][0] == '-') {
-      return Usage("unknown option '" + args[i] + "'");
-    } else if (scenario.empty()) {
-      scenario = args[i];
-    } else {
-      return Usage("more than one scenario given");
-    }
+  if (!a.values.count("--time") || !ParseDouble(a.values["--time"], &time) || time < 0.0) {
+    return Usage("snapshot needs --time T, a non-negative number of seconds");
   }
-  if (scenario.empty() || out.empty() || time < 0.0) return Usage("snapshot needs SCENARIO, --time T and --out FILE");
+  if (!a.values.count("--out")) return Usage("snapshot needs --out FILE");
+  const std::string out = a.values["--out"];
+  const std::string scenario = a.scenario;
   const auto config = safecell::runner::LoadScenario(scenario);
   const auto info = safecell::runner::WriteSnapshot(config, time, out);
   std::printf("safecell: wrote %s: the cell at t = %.3f s, %d bodies, %ld triangles\n", out.c_str(), info.time,
@@ -154,35 +163,23 @@ int Snapshot(const std::vector<std::string>& args) {
 }
 
 int Render(const std::vector<std::string>& args) {
-  std::string scenario;
+  Args a;
+  const std::string problem = ParseArgs(args, {"--out", "--times"}, {"--video"}, &a);
+  if (!problem.empty()) return Usage("render: " + problem);
   safecell::runner::RenderRequest req;
-  for (size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--out" && i + 1 < args.size()) {
-      req.out_dir = args[++i];
-    } else if (args[i] == "--times" && i + 1 < args.size()) {
-      std::string list = args[++i];
-      size_t start = 0;
-      while (start <= list.size()) {
-        const size_t comma = list.find(',', start);
-        double t = 0.0;
-        if (!ParseDouble(list.substr(start, comma - start), &t)) return Usage("--times needs numbers separated by commas");
-        req.times.push_back(t);
-        if (comma == std::string::npos) break;
-        start = comma + 1;
-      }
-    } else if (args[i] == "--video") {
-      req.video = true;
-    } else if (!args[i].empty() && args[i][0] == '-') {
-      return Usage("unknown option '" + args[i] + "'");
-    } else if (scenario.empty()) {
-      scenario = args[i];
-    } else {
-      return Usage("more than one scenario given");
+  req.video = a.switches.count("--video") > 0;
+  if (!a.values.count("--out")) return Usage("render needs --out DIR");
+  req.out_dir = a.values["--out"];
+  if (a.values.count("--times")) {
+    std::stringstream list(a.values["--times"]);
+    for (std::string item; std::getline(list, item, ',');) {
+      double t = 0.0;
+      if (!ParseDouble(item, &t)) return Usage("--times needs numbers separated by commas");
+      req.times.push_back(t);
     }
   }
-  if (scenario.empty() || req.out_dir.empty() || (req.times.empty() && !req.video)) {
-    return Usage("render needs SCENARIO, --out DIR and --times T1,T2,... (or --video)");
-  }
+  if (req.times.empty() && !req.video) return Usage("render needs --times T1,T2,... or --video");
+  const std::string scenario = a.scenario;
   const auto config = safecell::runner::LoadScenario(scenario);
   const auto files = safecell::runner::RenderWatchers(config, req);
   std::printf("safecell: wrote %zu files to %s\n", files.size(), req.out_dir.c_str());

@@ -69,22 +69,6 @@ class KinematicsWorkspace {
  private:
   friend class RobotModel;
 
-// A link's geometry as the URDF gives it (meshes only; primitives are not
-// used by safecell's assets). Paths are resolved: relative to the URDF's
-// folder, or package://NAME/REST against the nearest ancestor folder NAME.
-struct LinkGeometry {
-  std::string link;
-  int segment = -1;  // index of the chain segment whose tip frame is this link
-  std::string visual_mesh, collision_mesh;  // empty if none
-  Eigen::Vector3d visual_scale = Eigen::Vector3d::Ones(), collision_scale = Eigen::Vector3d::Ones();
-  Eigen::Isometry3d X_LV = Eigen::Isometry3d::Identity();  // visual origin in the link frame
-  Eigen::Isometry3d X_LC = Eigen::Isometry3d::Identity();  // collision origin in the link frame
-  Eigen::Vector4d rgba = Eigen::Vector4d(0.7, 0.7, 0.7, 1.0);
-};
-
-// Resolves a URDF mesh filename as described above; throws ModelError naming
-// the URDF and the link when a package:// folder cannot be found.
-std::string ResolveMeshPath(const std::string& filename, const std::string& urdf_path, const std::string& link);
   struct Impl;
   explicit KinematicsWorkspace(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;

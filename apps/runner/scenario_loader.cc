@@ -117,6 +117,18 @@ class MapReader {
     *out = c.as<std::string>();
     return true;
   }
+  bool Bool(const std::string& key, bool* out, bool required) {
+    YAML::Node c = Child(key, required);
+    if (!c) return false;
+    try {
+      if (!c.IsScalar()) throw YAML::Exception(YAML::Mark(), "");
+      *out = c.as<bool>();
+      return true;
+    } catch (const YAML::Exception&) {
+      problems_->push_back(PathOf(key) + ": must be true or false, got " + Describe(c));
+      return false;
+    }
+  }
   // A fixed-size list of numbers.
   bool Vector(const std::string& key, int size, Eigen::VectorXd* out, bool required) {
     YAML::Node c = Child(key, required);
@@ -412,14 +424,7 @@ struct Loader {
     if (!n) return;
     MapReader m(n, path, &problems);
     auto& s = cfg.controller.safety;
-    YAML::Node en = m.Child("enabled", false);
-    if (en) {
-      try {
-        s.enabled = en.as<bool>();
-      } catch (const YAML::Exception&) {
-        m.Problem("enabled", "must be true or false, got " + MapReader::Describe(en));
-      }
-    }
+    m.Bool("enabled", &s.enabled, false);
     if (m.Number("f_min", &s.f_min, true) && s.f_min < 0.0) {
       std::ostringstream os;
       os << "must be >= 0 (the paper requires 0 <= f_min), got " << s.f_min;
@@ -578,14 +583,7 @@ struct Loader {
   void World(const YAML::Node& n, const std::string& path) {
     if (!n) return;
     MapReader m(n, path, &problems);
-    YAML::Node en = m.Child("enabled", false);
-    if (en) {
-      try {
-        cfg.world_enabled = en.as<bool>();
-      } catch (const YAML::Exception&) {
-        m.Problem("enabled", "must be true or false, got " + MapReader::Describe(en));
-      }
-    }
+    m.Bool("enabled", &cfg.world_enabled, false);
     if (m.Number("margin", &cfg.world_margin, false) && !(cfg.world_margin > 0.0 && cfg.world_margin <= 0.01)) {
       m.Problem("margin", "must be in (0, 0.01] m: Bullet inflates every hull by it");
     }
