@@ -18,6 +18,7 @@
 #include "runner/scenario.h"
 #include "runner/simulation.h"
 #include "runner/snapshot.h"
+#include "twin/cell_world.h"
 #include "twin/mesh.h"
 #include "twin/robot_model.h"
 
@@ -127,7 +128,7 @@ int Run(const std::vector<std::string>& args) {
               s.gain_condition.lambda_L, s.gain_condition.satisfied ? "" : ": not satisfied (sufficient only)");
   if (s.world_enabled) {
     std::printf("  contacts:");
-    for (const char* kind : {"robot-human", "load-human", "robot-robot", "robot-station", "robot-load", "human-station"}) {
+    for (const char* kind : safecell::twin::kContactKinds) {
       const auto it = s.contact_onsets.find(kind);
       std::printf(" %s %ld", kind, it == s.contact_onsets.end() ? 0L : it->second);
     }

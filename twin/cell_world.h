@@ -41,6 +41,10 @@ struct WorldBody {
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
 };
 
+// Every kind of contact the world reports, in the order summaries list them.
+inline constexpr const char* kContactKinds[] = {"robot-human",   "load-human", "robot-robot",
+                                                "robot-station", "robot-load", "human-station"};
+
 struct Contact {
   std::string kind;  // "robot-human", ...
   int body_a = -1, body_b = -1;

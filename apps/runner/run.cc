@@ -153,7 +153,7 @@ nlohmann::json ToJson(const RunSummary& s) {
   j["min_operator_distance_m"] = s.min_operator_distance;
   j["world"] = s.world_enabled;
   nlohmann::json contacts = nlohmann::json::object();
-  for (const char* kind : {"robot-human", "load-human", "robot-robot", "robot-station", "robot-load", "human-station"}) {
+  for (const char* kind : twin::kContactKinds) {
     const auto on = s.contact_onsets.find(kind);
     const auto ti = s.contact_ticks.find(kind);
     contacts[kind] = {{"count", on == s.contact_onsets.end() ? 0 : on->second},
