@@ -20,6 +20,7 @@
 #include "runner/run.h"
 #include "runner/scenario.h"
 #include "runner/simulation.h"
+#include <opencv2/core.hpp>
 #include "twin/robot_model.h"
 
 #ifndef SAFECELL_SOURCE_DIR
@@ -201,12 +202,18 @@ void BM_DetectAndFuse(benchmark::State& state) {
   perception::VestDetector detector;
   Eigen::Vector3d p;
   Eigen::Matrix3d R;
+  // Arg 0: search the whole images; 1: a 240 px window around the last detection.
+  const bool windowed = state.range(0) != 0;
+  const auto first_a = detector.Detect(a.bgr), first_b = detector.Detect(b.bgr);
+  const cv::Rect wa(static_cast<int>(first_a.uv.x()) - 120, static_cast<int>(first_a.uv.y()) - 120, 240, 240);
+  const cv::Rect wb(static_cast<int>(first_b.uv.x()) - 120, static_cast<int>(first_b.uv.y()) - 120, 240, 240);
   for (auto _ : state) {
-    std::vector<perception::VestDetection> det = {detector.Detect(a.bgr), detector.Detect(b.bgr)};
+    std::vector<perception::VestDetection> det = {detector.Detect(a.bgr, windowed ? &wa : nullptr),
+                                                  detector.Detect(b.bgr, windowed ? &wb : nullptr)};
     benchmark::DoNotOptimize(sim->watchers()->Fuse(det, &p, &R));
   }
 }
-BENCHMARK(BM_DetectAndFuse)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DetectAndFuse)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_PaperScenario(benchmark::State& state) {
   const auto config = runner::LoadScenario(Source("scenarios/paper.yaml"));

@@ -70,14 +70,21 @@ void Renderer::Raster(const Eigen::Vector2d uv[3], const double z[3], const cv::
   }
 }
 
-RenderStats Renderer::Render(const CameraModel& camera, const std::vector<RenderItem>& items, RenderedImage* out) {
+RenderStats Renderer::Render(const CameraModel& camera, const std::vector<RenderItem>& items, RenderedImage* out,
+                             const RenderedImage* background) {
   const int W = camera.config().width, H = camera.config().height;
-  out->bgr.create(H, W, CV_8UC3);
-  out->bgr.setTo(cv::Scalar(235, 235, 235));  // light background (walls, far away)
-  out->depth.create(H, W, CV_32FC1);
-  out->depth.setTo(std::numeric_limits<float>::infinity());
-  out->instance.create(H, W, CV_16UC1);
-  out->instance.setTo(0);
+  if (background) {
+    background->bgr.copyTo(out->bgr);
+    background->depth.copyTo(out->depth);
+    background->instance.copyTo(out->instance);
+  } else {
+    out->bgr.create(H, W, CV_8UC3);
+    out->bgr.setTo(cv::Scalar(235, 235, 235));  // light background (walls, far away)
+    out->depth.create(H, W, CV_32FC1);
+    out->depth.setTo(std::numeric_limits<float>::infinity());
+    out->instance.create(H, W, CV_16UC1);
+    out->instance.setTo(0);
+  }
   RenderStats stats;
 
   // All vertices to the camera frame, then one projection for those in front.

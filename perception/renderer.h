@@ -35,7 +35,11 @@ struct RenderStats {
 class Renderer {
  public:
   explicit Renderer(double near_m = 0.05) : near_(near_m) {}
-  RenderStats Render(const CameraModel& camera, const std::vector<RenderItem>& items, RenderedImage* out);
+  // Draws `items` over `background` (a previous render of the static part of
+  // the scene with the same camera: its colour, depth and mask are kept), or
+  // over an empty scene when `background` is null.
+  RenderStats Render(const CameraModel& camera, const std::vector<RenderItem>& items, RenderedImage* out,
+                     const RenderedImage* background = nullptr);
 
  private:
   void Raster(const Eigen::Vector2d uv[3], const double z[3], const cv::Vec3b& color, uint16_t instance,

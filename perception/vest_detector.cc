@@ -4,7 +4,10 @@
 
 namespace safecell::perception {
 
-VestDetection VestDetector::Detect(const cv::Mat& bgr) const {
+VestDetection VestDetector::Detect(const cv::Mat& image, const cv::Rect* window) const {
+  const cv::Rect roi = window ? (*window & cv::Rect(0, 0, image.cols, image.rows)) : cv::Rect(0, 0, image.cols, image.rows);
+  if (roi.empty()) return VestDetection{};
+  const cv::Mat bgr = image(roi);
   cv::Mat mask(bgr.rows, bgr.cols, CV_8UC1);
   // Ratios in 1/256 steps, integer arithmetic.
   const int g_lo = static_cast<int>(params_.g_lo * 256), g_hi = static_cast<int>(params_.g_hi * 256);
@@ -30,7 +33,7 @@ VestDetection VestDetector::Detect(const cv::Mat& bgr) const {
     if (area > d.area_px) {
       d.found = true;
       d.area_px = area;
-      d.uv = Eigen::Vector2d(centroids.at<double>(i, 0), centroids.at<double>(i, 1));
+      d.uv = Eigen::Vector2d(centroids.at<double>(i, 0) + roi.x, centroids.at<double>(i, 1) + roi.y);
     }
   }
   return d;

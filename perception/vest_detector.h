@@ -31,7 +31,9 @@ struct VestDetection {
 class VestDetector {
  public:
   explicit VestDetector(const VestDetectorParams& params = {}) : params_(params) {}
-  VestDetection Detect(const cv::Mat& bgr) const;
+  // Searches the whole image, or only `window` (clipped to the image) when
+  // given: a watcher looks first where it saw the vest last.
+  VestDetection Detect(const cv::Mat& bgr, const cv::Rect* window = nullptr) const;
 
  private:
   VestDetectorParams params_;

@@ -13,6 +13,8 @@ WatcherObserver::WatcherObserver(const twin::CellWorld& world, const WatcherPara
   for (const auto& c : params.cameras) cameras_.emplace_back(c);
   renderers_.resize(cameras_.size());
   images_.resize(cameras_.size());
+  backgrounds_.resize(cameras_.size());
+  have_background_.assign(cameras_.size(), false);
   next_frame_.assign(cameras_.size(), 0.0);
   frame_index_.assign(cameras_.size(), 0);
   last_detection_.resize(cameras_.size());
@@ -23,14 +25,21 @@ WatcherObserver::WatcherObserver(const twin::CellWorld& world, const WatcherPara
 
 void WatcherObserver::BuildItems() {
   items_.clear();
+  static_items_.clear();
   const auto& bodies = world_.bodies();
   for (size_t b = 0; b < bodies.size(); ++b) {
-    items_.push_back({&bodies[b].mesh, bodies[b].X_WB, bodies[b].rgb, static_cast<int>(b) + 1});
+    const bool fixed = bodies[b].kind == twin::BodyKind::kFloor || bodies[b].kind == twin::BodyKind::kStation;
+    (fixed ? static_items_ : items_).push_back({&bodies[b].mesh, bodies[b].X_WB, bodies[b].rgb, static_cast<int>(b) + 1});
   }
 }
 
 void WatcherObserver::RenderInto(int i, bool noisy, long frame, RenderedImage* out) {
-  renderers_[static_cast<size_t>(i)].Render(cameras_[static_cast<size_t>(i)], items_, out);
+  const size_t k = static_cast<size_t>(i);
+  if (!have_background_[k]) {
+    renderers_[k].Render(cameras_[k], static_items_, &backgrounds_[k]);
+    have_background_[k] = true;
+  }
+  renderers_[k].Render(cameras_[k], items_, out, &backgrounds_[k]);
   if (noisy) noise_.Apply(frame * 16 + i, &out->bgr);
 }
 
@@ -71,7 +80,13 @@ control::OperatorEstimate WatcherObserver::Observe(double t, const twin::Operato
     auto work = [&](int i) {
       const size_t k = static_cast<size_t>(i);
       RenderInto(i, true, frame_index_[k], &images_[k]);
-      det[k] = detector_.Detect(images_[k].bgr);
+      // Look around the last detection first (a 240 px window), then everywhere.
+      if (last_detection_[k].found) {
+        const cv::Rect window(static_cast<int>(last_detection_[k].uv.x()) - 120,
+                              static_cast<int>(last_detection_[k].uv.y()) - 120, 240, 240);
+        det[k] = detector_.Detect(images_[k].bgr, &window);
+      }
+      if (!det[k].found) det[k] = detector_.Detect(images_[k].bgr);
     };
     std::vector<std::thread> threads;
     for (size_t n = 1; n < due.size(); ++n) threads.emplace_back(work, due[n]);

@@ -77,6 +77,11 @@ class WatcherObserver final : public OperatorObserver {
   std::vector<CameraModel> cameras_;
   std::vector<Renderer> renderers_;  // one per camera: cameras render in parallel
   std::vector<RenderedImage> images_;
+  // The floor and the stations never move: rendered once per camera, then
+  // every frame draws the moving bodies over them.
+  std::vector<RenderItem> static_items_;
+  std::vector<RenderedImage> backgrounds_;
+  std::vector<bool> have_background_;
   ImageNoise noise_;
   VestDetector detector_;
   ChestTracker tracker_;
