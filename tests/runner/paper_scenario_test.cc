@@ -222,6 +222,29 @@ TEST_F(PaperScenario, WithoutTheSafetyLayerAnOperatorInThePathIsHit) {
   fs::remove_all(opt.out_dir);
 }
 
+// With the watchers the leader gets the cameras' estimate: errors within
+// the target, both cameras detecting, the truth and the belief side by side.
+TEST_F(PaperScenario, WatchersEstimateTheOperatorWithinFiveCentimetres) {
+  RunOptions opt;
+  opt.out_dir = (fs::temp_directory_path() / ("safecell_paper_test_watchers_" + std::to_string(getpid()))).string();
+  opt.duration = 12.0;
+  opt.perception = "watchers";
+  const RunSummary s = RunScenario(*config_, opt);
+  const auto j = nlohmann::json::parse(testing::ReadFile(opt.out_dir + "/summary.json"))["perception"];
+  EXPECT_EQ(j["mode"], "watchers");
+  EXPECT_LT(j["position_rmse_m"].get<double>(), 0.05);
+  EXPECT_GT(j["detection_rate"]["wa1"].get<double>(), 0.9);
+  EXPECT_GT(j["detection_rate"]["wa2"].get<double>(), 0.9);
+  EXPECT_NEAR(j["mean_latency_s"].get<double>(), 0.05 + 0.5 / 30.0, 0.01);  // latency + half a frame
+  EXPECT_LT(j["time_lost_s"].get<double>(), 0.1);  // only until the first estimate arrives
+  const Csv ts = testing::ReadCsv(opt.out_dir + "/timeseries.csv");
+  for (const char* c : {"p_o_true_x", "det_wa1", "det_wa2", "operator_valid"}) {
+    EXPECT_NE(std::find(ts.header.begin(), ts.header.end(), c), ts.header.end()) << c;
+  }
+  EXPECT_EQ(s.phases.front().state, "scaling");  // stopped while the operator is not yet seen
+  fs::remove_all(opt.out_dir);
+}
+
 // A slower, lossy network: five-tick delay, 5 % of messages dropped (seeded).
 TEST_F(PaperScenario, ToleratesDelayAndDrops) {
   ScenarioConfig c = *config_;
