@@ -16,7 +16,7 @@
 #    0 |          `.                  DS (3, 0)
 #   -1 |             `.  w1 (1.56, -0.83) /
 #   -2 |  PS2 (-3, -1.8)  w2 (-1.56, -2.63)
-#   -5 |                           BS2 (2.5, -4.6)     (5, -5) <- she leaves
+#   -5 |                             BS2 (1.5, -4.8)     (6.5, -5) <- she leaves
 #      +-------------------------------------------------------> x
 #        -8      -4       0       4       8
 #
@@ -34,16 +34,20 @@
 #   down to f_min and the leader slows the task down along the path; she
 #   steps back, and the leader catches up (bounded by scaling.max_rate and
 #   max_accel).
-# - Impedance (about 36-46 s): at 30 s she walks from BS1 to BS2, across the
-#   path back from DS. The load cannot back away along the path (no reverse
-#   motion, and the path acceleration is bounded), so the leader leaves the
-#   path on the impedance model and returns to p_r(t_s) once she has gone
-#   by; a second scaling phase then catches up the delay.
+# - Impedance (about 58-69 s): at 53 s she walks from BS1 to BS2, across
+#   the last carry (w2 -> DS) right in front of the load. She sets off more
+#   than 7 m away, so her acceleration does not trip the safety layer early;
+#   the crossing does. The load cannot back away along the path (no reverse
+#   motion), so the leader leaves the path on the impedance model and
+#   returns to p_r(t_s) once she has gone by (beta1 releases beyond
+#   d(t_s) + Delta_d: she walks on, away from the carries); a scaling phase
+#   then catches up the delay. The same phases appear with the watchers and
+#   with ideal perception.
 # In the world (Bullet) the run reports no contact between the operator and
 # any robot link or load.
 scenario: paper
 seed: 7
-duration: 90.0        # s simulated
+duration: 100.0        # s simulated
 time_step: 0.001      # s, control and integration step (1 kHz)
 log_period: 0.01      # s, one timeseries row every 10 ms
 
@@ -55,7 +59,7 @@ cell:
     - {name: ps2, kind: picking, position: [-3.0, -1.8]}
     - {name: ds, kind: depositing, position: [3.0, 0.0]}
     - {name: bs1, kind: operator_base, position: [0.5, 4.8]}
-    - {name: bs2, kind: operator_base, position: [2.5, -4.6]}
+    - {name: bs2, kind: operator_base, position: [1.5, -4.8]}
     - {name: w1, kind: waypoint, position: [1.559, -0.830]}   # path corners (no solid)
     - {name: w2, kind: waypoint, position: [-1.559, -2.630]}
 
@@ -158,13 +162,13 @@ operator:
     - {walk_to: [-0.5, 4.8], speed: 0.8}   # steps towards the oncoming load (scaling)
     - {pause: 4.0}
     - {walk_to: bs1, speed: 0.8}
-    - {pause: 16.0}
+    - {pause: 39.0}
     - {walk_to: bs2, speed: 1.2}           # crosses the second carry's path (impedance)
     - {pause: 3.0}
-    - {walk_to: [5.0, -5.0], speed: 1.0}   # leaves the area of the carries
+    - {walk_to: [6.5, -5.0], speed: 1.0}   # leaves the area of the carries
 
 perception:
-  mode: ideal             # the truth (the issue-2/3 results); `--perception watchers` uses the cameras
+  mode: watchers          # the leader uses the cameras' estimate; --perception ideal gives it the truth
   latency: 0.05           # s, processing + network, from capture to the leader
   lost_after: 0.5         # s without a detection: the operator is lost, the leader stops the task
   noise: {read: 2.0, shot: 4.0, exposure: 1.0, motion_blur_px: 0}

@@ -22,6 +22,9 @@ class PaperScenario : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     config_ = new ScenarioConfig(LoadScenario(testing::SourcePath("scenarios/paper.yaml")));
+    // The method's regressions run on the truth (ideal perception); the
+    // watchers have their own tests below.
+    config_->perception.mode = "ideal";
     dir_ = new fs::path(fs::temp_directory_path() / ("safecell_paper_test_" + std::to_string(getpid())));
     fs::remove_all(*dir_);
     RunOptions opt;
@@ -72,7 +75,7 @@ TEST_F(PaperScenario, OutputsAreCompleteAndNamedAsDocumented) {
                         "observer_error_final", "gain_condition", "wall_time_s", "real_time_factor"}) {
     EXPECT_TRUE(summary().contains(k)) << k;
   }
-  EXPECT_EQ(csv().rows(), 9001u);  // 90 s every 10 ms, both ends included
+  EXPECT_EQ(csv().rows(), 10001u);  // 100 s every 10 ms, both ends included
   EXPECT_FALSE(summary()["gain_condition"]["satisfied"].get<bool>());  // the paper's gains: (15) not met
 }
 
@@ -242,6 +245,34 @@ TEST_F(PaperScenario, WatchersEstimateTheOperatorWithinFiveCentimetres) {
     EXPECT_NE(std::find(ts.header.begin(), ts.header.end(), c), ts.header.end()) << c;
   }
   EXPECT_EQ(s.phases.front().state, "scaling");  // stopped while the operator is not yet seen
+  fs::remove_all(opt.out_dir);
+}
+
+// The default: the leader sees the operator through the watchers, and the
+// paper's results still hold: a scaling phase while she steps towards the
+// load, later an impedance phase when she crosses, the task completed, no
+// contact, position RMSE under 5 cm.
+TEST_F(PaperScenario, WithTheWatchersThePhasesAndTheTaskStillHold) {
+  ScenarioConfig c = *config_;
+  c.perception.mode = "watchers";
+  RunOptions opt;
+  opt.out_dir = (fs::temp_directory_path() / ("safecell_paper_test_watchers_full_" + std::to_string(getpid()))).string();
+  const RunSummary s = RunScenario(c, opt);
+  // Phases after the first second (until the first estimate arrives the
+  // operator is unknown and the leader holds the task).
+  double t_scaling = -1.0, t_impedance = -1.0;
+  for (const auto& p : s.phases) {
+    if (p.t_start < 1.0) continue;
+    if (p.state == "scaling" && t_scaling < 0.0) t_scaling = p.t_start;
+    if (p.state == "impedance" && t_impedance < 0.0) t_impedance = p.t_start;
+  }
+  EXPECT_GT(t_scaling, 0.0);
+  EXPECT_GT(t_impedance, t_scaling);
+  EXPECT_TRUE(s.task_completed);
+  EXPECT_EQ(s.contact_onsets.count("robot-human") ? s.contact_onsets.at("robot-human") : 0, 0);
+  const double rmse = std::sqrt(s.perception.position_sq / std::max<long>(s.perception.valid_ticks, 1));
+  EXPECT_LT(rmse, 0.05);
+  std::printf("watchers: position RMSE %.4f m, max %.4f m\n", rmse, s.perception.max_position_error);
   fs::remove_all(opt.out_dir);
 }
 
