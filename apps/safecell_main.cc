@@ -31,9 +31,9 @@ constexpr const char* kUsage =
     "      DIR/summary.json (summary.json last: a run is complete when it exists)\n"
     "  safecell snapshot SCENARIO --time T --out FILE\n"
     "      exports the posed cell at time T (s) as FILE: .glb (glTF 2.0), .gltf, .obj or .dae\n"
-    "  safecell render SCENARIO --out DIR --times T1,T2,... [--video]\n"
+    "  safecell render SCENARIO --out DIR --times T1,T2,... [--video [--duration T]]\n"
     "      writes each watcher's image at those times (and mask, depth, detection overlay);\n"
-    "      --video also writes each watcher's whole run as DIR/NAME.avi\n"
+    "      --video also writes each watcher's run (or its first T s) as DIR/NAME.avi\n"
     "  safecell validate SCENARIO\n"
     "      checks SCENARIO and lists every problem with its field path\n";
 
@@ -165,7 +165,7 @@ int Snapshot(const std::vector<std::string>& args) {
 
 int Render(const std::vector<std::string>& args) {
   Args a;
-  const std::string problem = ParseArgs(args, {"--out", "--times"}, {"--video"}, &a);
+  const std::string problem = ParseArgs(args, {"--out", "--times", "--duration"}, {"--video"}, &a);
   if (!problem.empty()) return Usage("render: " + problem);
   safecell::runner::RenderRequest req;
   req.video = a.switches.count("--video") > 0;
@@ -178,6 +178,10 @@ int Render(const std::vector<std::string>& args) {
       if (!ParseDouble(item, &t)) return Usage("--times needs numbers separated by commas");
       req.times.push_back(t);
     }
+  }
+  if (a.values.count("--duration") &&
+      (!ParseDouble(a.values["--duration"], &req.video_duration) || !(req.video_duration > 0.0))) {
+    return Usage("--duration needs a positive number of seconds (how much of the run --video records)");
   }
   if (req.times.empty() && !req.video) return Usage("render needs --times T1,T2,... or --video");
   const std::string scenario = a.scenario;

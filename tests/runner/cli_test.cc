@@ -99,6 +99,12 @@ TEST(Cli, RenderWritesEachWatchersImages) {
     }
   }
   EXPECT_EQ(RunCli("render " + testing::SourcePath("scenarios/paper.yaml") + " --out " + out.string()).status, 2);
+  // One second of video per watcher (30 frames, MJPG).
+  const Result v = RunCli("render " + testing::SourcePath("scenarios/paper.yaml") + " --out " + out.string() +
+                          " --video --duration 1");
+  ASSERT_EQ(v.status, 0) << v.output;
+  EXPECT_GT(fs::file_size(out / "wa1.avi"), 10000u);
+  EXPECT_GT(fs::file_size(out / "wa2.avi"), 10000u);
   fs::remove_all(out);
 }
 
