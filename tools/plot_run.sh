@@ -17,12 +17,15 @@ sc(s) = (strcol(2) eq s) ? 1 : NaN
 set output '$dir/safety.png'
 set multiplot layout 4,1 title 'safety function, distance, scaling, reference (S: scaling shaded light, I: impedance dark)'
 set ylabel 'f'
+set yrange [0:15]  # before the first operator estimate f is meaningless (the operator is far/unknown)
 plot '$ts' using 1:(sc("scaling")*6) with filledcurves y1=0 lc rgb '#e0ecff' notitle, \
      '' using 1:(sc("impedance")*6) with filledcurves y1=0 lc rgb '#ffe0e0' notitle, \
      '' using 1:8 with lines lw 2 title 'f', '' using 1:23 with lines dt 2 lw 2 title 'f_min'
 set ylabel 'd [m], d_dot, d_ddot'
+set yrange [-5:15]
 plot '$ts' using 1:9 with lines lw 2 title 'd', '' using 1:10 with lines title 'd\_dot', '' using 1:11 with lines title 'd\_ddot'
 set ylabel 'Ds [s], Ds_dot'
+set autoscale y
 plot '$ts' using 1:(strcol(2) eq "impedance" ? NaN : col(5)) with lines lw 2 title 'Ds', \
      '' using 1:(strcol(2) eq "impedance" ? NaN : col(6)) with lines title 'Ds\_dot'
 set ylabel 'position [m]'
