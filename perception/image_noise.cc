@@ -14,11 +14,15 @@ ImageNoise::ImageNoise(const NoiseParams& params, std::uint64_t seed) : params_(
   for (auto& v : pool_) v = n(rng);
 }
 
-void ImageNoise::Apply(long frame_index, cv::Mat* bgr) const {
-  if (params_.motion_blur_px > 1) cv::blur(*bgr, *bgr, cv::Size(params_.motion_blur_px, 1));
+void ImageNoise::Apply(long frame_index, cv::Mat* bgr, const cv::Rect* region) const {
+  const cv::Rect all(0, 0, bgr->cols, bgr->rows);
+  const cv::Rect r = region ? (*region & all) : all;
+  if (r.empty()) return;
+  // Motion blur mixes neighbours: only meaningful over the whole image.
+  if (params_.motion_blur_px > 1 && !region) cv::blur(*bgr, *bgr, cv::Size(params_.motion_blur_px, 1));
   std::mt19937_64 rng(seed_ ^ (0x9e3779b97f4a7c15ULL * static_cast<std::uint64_t>(frame_index + 1)));
   const size_t mask = pool_.size() - 1;
-  size_t idx = rng() & mask;  // this frame's offset into the pool, read sequentially
+  const size_t offset = rng() & mask;  // this frame's offset into the pool
   // Mean and std of every input level: I -> g I, sqrt(read^2 + shot^2 g I / 255).
   float mean[256], sigma[256];
   for (int v = 0; v < 256; ++v) {
@@ -28,14 +32,30 @@ void ImageNoise::Apply(long frame_index, cv::Mat* bgr) const {
                                             params_.shot_noise * params_.shot_noise * i / 255.0));
   }
   const float* pool = pool_.data();
-  for (int y = 0; y < bgr->rows; ++y) {
+  for (int y = r.y; y < r.y + r.height; ++y) {
     auto* row = bgr->ptr<uchar>(y);
-    const int n = bgr->cols * 3;
-    for (int x = 0; x < n; ++x) {
+    size_t idx = offset + (static_cast<size_t>(y) * static_cast<size_t>(bgr->cols) + static_cast<size_t>(r.x)) * 3;
+    for (int x = 3 * r.x; x < 3 * (r.x + r.width); ++x, ++idx) {
       const uchar v = row[x];
-      row[x] = cv::saturate_cast<uchar>(mean[v] + sigma[v] * pool[idx]);
-      idx = (idx + 1) & mask;
+      row[x] = cv::saturate_cast<uchar>(mean[v] + sigma[v] * pool[idx & mask]);
     }
+  }
+}
+
+void ImageNoise::ApplyOutside(long frame_index, cv::Mat* bgr, const cv::Rect& done_in) const {
+  const cv::Rect all(0, 0, bgr->cols, bgr->rows);
+  const cv::Rect done = done_in & all;
+  if (done.empty()) {
+    Apply(frame_index, bgr);
+    return;
+  }
+  const cv::Rect parts[4] = {
+      cv::Rect(0, 0, all.width, done.y),                                              // above
+      cv::Rect(0, done.y + done.height, all.width, all.height - done.y - done.height),  // below
+      cv::Rect(0, done.y, done.x, done.height),                                         // left
+      cv::Rect(done.x + done.width, done.y, all.width - done.x - done.width, done.height)};  // right
+  for (const cv::Rect& p : parts) {
+    if (!p.empty()) Apply(frame_index, bgr, &p);
   }
 }
 

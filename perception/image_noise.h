@@ -3,8 +3,8 @@
 // and signal-dependent shot noise), optional horizontal motion blur.
 // Deterministic: a frame's noise depends on (seed, frame index) only. The
 // Gaussian samples come from a pool of 2^20 drawn once from the seed, read
-// sequentially from a per-frame offset: cheap enough for 60 frames per
-// simulated second.
+// at a per-frame offset plus the sub-pixel's index: cheap enough for 60
+// frames per simulated second.
 
 #include <cstdint>
 #include <opencv2/core.hpp>
@@ -22,8 +22,12 @@ struct NoiseParams {
 class ImageNoise {
  public:
   ImageNoise(const NoiseParams& params, std::uint64_t seed);
-  // In place on a CV_8UC3 image.
-  void Apply(long frame_index, cv::Mat* bgr) const;
+  // In place on a CV_8UC3 image: the whole image, or only `region`. A
+  // sub-pixel's noise depends on (seed, frame, its position) only, so noising
+  // a region now and the rest later gives the same image as one pass.
+  void Apply(long frame_index, cv::Mat* bgr, const cv::Rect* region = nullptr) const;
+  // Everything but `done` (which was noised already).
+  void ApplyOutside(long frame_index, cv::Mat* bgr, const cv::Rect& done) const;
 
  private:
   NoiseParams params_;

@@ -33,13 +33,17 @@ void WatcherObserver::BuildItems() {
   }
 }
 
-void WatcherObserver::RenderInto(int i, bool noisy, long frame, RenderedImage* out) {
+const RenderedImage* WatcherObserver::BackgroundOf(int i) {
   const size_t k = static_cast<size_t>(i);
   if (!have_background_[k]) {
     renderers_[k].Render(cameras_[k], static_items_, &backgrounds_[k]);
     have_background_[k] = true;
   }
-  renderers_[k].Render(cameras_[k], items_, out, &backgrounds_[k]);
+  return &backgrounds_[k];
+}
+
+void WatcherObserver::RenderInto(int i, bool noisy, long frame, RenderedImage* out) {
+  renderers_[static_cast<size_t>(i)].Render(cameras_[static_cast<size_t>(i)], items_, out, BackgroundOf(i));
   if (noisy) noise_.Apply(frame * 16 + i, &out->bgr);
 }
 
@@ -77,16 +81,30 @@ control::OperatorEstimate WatcherObserver::Observe(double t, const twin::Operato
   std::vector<VestDetection> det(cameras_.size());
   if (any_frame) {
     BuildItems();
+    for (int i : due) BackgroundOf(i);  // on this thread: the workers only read them
     auto work = [&](int i) {
       const size_t k = static_cast<size_t>(i);
-      RenderInto(i, true, frame_index_[k], &images_[k]);
-      // Look around the last detection first (a 240 px window), then everywhere.
-      if (last_detection_[k].found) {
-        const cv::Rect window(static_cast<int>(last_detection_[k].uv.x()) - 120,
-                              static_cast<int>(last_detection_[k].uv.y()) - 120, 240, 240);
+      // Render; noise and search first the window around the last detection,
+      // then (if the vest is not there) the rest of the image. Blur needs
+      // the whole image at once.
+      const long frame = frame_index_[k] * 16 + i;
+      renderers_[k].Render(cameras_[k], items_, &images_[k], BackgroundOf(i));
+      const bool windowed = last_detection_[k].found && params_.noise.motion_blur_px <= 1;
+      cv::Rect window;
+      if (windowed) {
+        window = cv::Rect(static_cast<int>(last_detection_[k].uv.x()) - 120,
+                          static_cast<int>(last_detection_[k].uv.y()) - 120, 240, 240);
+        noise_.Apply(frame, &images_[k].bgr, &window);
         det[k] = detector_.Detect(images_[k].bgr, &window);
       }
-      if (!det[k].found) det[k] = detector_.Detect(images_[k].bgr);
+      if (!det[k].found) {
+        if (windowed) {
+          noise_.ApplyOutside(frame, &images_[k].bgr, window);
+        } else {
+          noise_.Apply(frame, &images_[k].bgr);
+        }
+        det[k] = detector_.Detect(images_[k].bgr);
+      }
     };
     std::vector<std::thread> threads;
     for (size_t n = 1; n < due.size(); ++n) threads.emplace_back(work, due[n]);

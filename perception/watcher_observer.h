@@ -96,6 +96,9 @@ class WatcherObserver final : public OperatorObserver {
   WatcherStats stats_;
   void BuildItems();
   void RenderInto(int i, bool noisy, long frame, RenderedImage* out);
+  // The static part of camera i's view, rendered on first use. The cameras'
+  // backgrounds are made before the threads start (see Observe).
+  const RenderedImage* BackgroundOf(int i);
 };
 
 }  // namespace safecell::perception

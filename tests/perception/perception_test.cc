@@ -201,6 +201,18 @@ TEST(Watchers, TheSameSeedGivesTheSameImages) {
   EXPECT_GT(cv::norm(a.bgr, b.bgr, cv::NORM_L1), 1000.0);
 }
 
+// The watchers noise the search window first and the rest only if needed:
+// the image must be the same as when noised in one pass.
+TEST(Watchers, NoiseInPiecesEqualsNoiseInOnePass) {
+  cv::Mat a(480, 640, CV_8UC3, cv::Scalar(120, 60, 200)), b = a.clone();
+  const ImageNoise noise({}, 7);
+  noise.Apply(3, &a);
+  const cv::Rect window(500, -50, 240, 240);  // partly outside the image
+  noise.Apply(3, &b, &window);
+  noise.ApplyOutside(3, &b, window);
+  EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
+}
+
 // The filter on a known trajectory (walking at 1.3 m/s with a 1.5 cm bob at
 // 1.7 Hz) with 1 cm measurement noise per axis at 30 Hz.
 TEST(ChestTracker, TracksAWalkingTrajectory) {
