@@ -95,18 +95,22 @@ class MapReader {
     if (!c) return false;
     return ToNumber(c, PathOf(key), out, problems_);
   }
-  bool Integer(const std::string& key, long* out, bool required) {
+  // A scalar yaml-cpp converts to T; `what` names the type in the message.
+  template <typename T>
+  bool Scalar(const std::string& key, T* out, bool required, const char* what) {
     YAML::Node c = Child(key, required);
     if (!c) return false;
     try {
       if (!c.IsScalar()) throw YAML::Exception(YAML::Mark(), "");
-      *out = c.as<long>();
+      *out = c.as<T>();
       return true;
     } catch (const YAML::Exception&) {
-      problems_->push_back(PathOf(key) + ": must be an integer, got " + Describe(c));
+      problems_->push_back(PathOf(key) + ": must be " + what + ", got " + Describe(c));
       return false;
     }
   }
+  bool Integer(const std::string& key, long* out, bool required) { return Scalar(key, out, required, "an integer"); }
+  bool Bool(const std::string& key, bool* out, bool required) { return Scalar(key, out, required, "true or false"); }
   bool String(const std::string& key, std::string* out, bool required) {
     YAML::Node c = Child(key, required);
     if (!c) return false;
@@ -116,18 +120,6 @@ class MapReader {
     }
     *out = c.as<std::string>();
     return true;
-  }
-  bool Bool(const std::string& key, bool* out, bool required) {
-    YAML::Node c = Child(key, required);
-    if (!c) return false;
-    try {
-      if (!c.IsScalar()) throw YAML::Exception(YAML::Mark(), "");
-      *out = c.as<bool>();
-      return true;
-    } catch (const YAML::Exception&) {
-      problems_->push_back(PathOf(key) + ": must be true or false, got " + Describe(c));
-      return false;
-    }
   }
   // A fixed-size list of numbers.
   bool Vector(const std::string& key, int size, Eigen::VectorXd* out, bool required) {

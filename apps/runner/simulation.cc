@@ -113,7 +113,6 @@ CellSimulation::CellSimulation(const ScenarioConfig& config, std::uint64_t seed,
                       gc.satisfied ? "satisfied" : "NOT satisfied (the condition is sufficient only)"));
   }
 
-  operator_script_ = std::make_unique<twin::OperatorScript>(config.operator_script);
   avatar_ = std::make_unique<twin::HumanAvatar>(config.operator_script, config.stature, config.gestures);
   observer_ = std::make_unique<perception::IdealObserver>();  // replaced by the watchers below
   sensors_.resize(static_cast<size_t>(n_workers));

@@ -94,7 +94,6 @@ class CellSimulation {
   std::unique_ptr<control::CommGraph> graph_;
   std::unique_ptr<control::LoadTransportPath> path_;
   std::unique_ptr<control::CellController> controller_;
-  std::unique_ptr<twin::OperatorScript> operator_script_;
   std::unique_ptr<perception::OperatorObserver> observer_;
   perception::WatcherObserver* watchers_ = nullptr;  // observer_, when it is the watchers
   std::vector<RobotState> robots_;
