@@ -25,7 +25,7 @@ int ClipNear(const Eigen::Vector3d in[3], double near, Eigen::Vector3d out[4]) {
 }  // namespace
 
 void Renderer::Raster(const Eigen::Vector2d uv[3], const double z[3], const cv::Vec3b& color, uint16_t instance,
-                      RenderedImage* out) const {
+                      RenderedImage* out, bool with_mask) const {
   const int W = out->bgr.cols, H = out->bgr.rows;
   const double area = (uv[1] - uv[0]).x() * (uv[2] - uv[0]).y() - (uv[1] - uv[0]).y() * (uv[2] - uv[0]).x();
   if (std::abs(area) < 1e-12 || !std::isfinite(area)) return;
@@ -58,33 +58,36 @@ void Renderer::Raster(const Eigen::Vector2d uv[3], const double z[3], const cv::
     double iz = az * px0 + bz * py + cz;
     auto* bgr = out->bgr.ptr<cv::Vec3b>(y);
     auto* depth = out->depth.ptr<float>(y);
-    auto* inst = out->instance.ptr<uint16_t>(y);
+    auto* inst = with_mask ? out->instance.ptr<uint16_t>(y) : nullptr;
     for (int x = x0; x <= x1; ++x, w0 += a0, w1 += a1, w2 += a2, iz += az) {
       if (w0 < kEps || w1 < kEps || w2 < kEps) continue;
       const float zz = static_cast<float>(1.0 / iz);
       if (zz >= depth[x]) continue;
       depth[x] = zz;
       bgr[x] = color;
-      inst[x] = instance;
+      if (inst) inst[x] = instance;
     }
   }
 }
 
 RenderStats Renderer::Render(const CameraModel& camera, const std::vector<RenderItem>& items, RenderedImage* out,
-                             const RenderedImage* background) {
+                             const RenderedImage* background, bool with_mask) {
   const int W = camera.config().width, H = camera.config().height;
   if (background) {
     background->bgr.copyTo(out->bgr);
     background->depth.copyTo(out->depth);
-    background->instance.copyTo(out->instance);
+    if (with_mask) background->instance.copyTo(out->instance);
   } else {
     out->bgr.create(H, W, CV_8UC3);
     out->bgr.setTo(cv::Scalar(235, 235, 235));  // light background (walls, far away)
     out->depth.create(H, W, CV_32FC1);
     out->depth.setTo(std::numeric_limits<float>::infinity());
-    out->instance.create(H, W, CV_16UC1);
-    out->instance.setTo(0);
+    if (with_mask) {
+      out->instance.create(H, W, CV_16UC1);
+      out->instance.setTo(0);
+    }
   }
+  if (!with_mask) out->instance.release();
   RenderStats stats;
 
   // All vertices to the camera frame, then one projection for those in front.
@@ -132,7 +135,7 @@ RenderStats Renderer::Render(const CameraModel& camera, const std::vector<Render
         if (n_front == 3) {
           const Eigen::Vector2d uv[3] = {uv_[front_index[i0]], uv_[front_index[i1]], uv_[front_index[i2]]};
           const double z[3] = {tri[0].z(), tri[1].z(), tri[2].z()};
-          Raster(uv, z, color, inst, out);
+          Raster(uv, z, color, inst, out, with_mask);
           ++stats.triangles_drawn;
           continue;
         }
@@ -144,7 +147,7 @@ RenderStats Renderer::Render(const CameraModel& camera, const std::vector<Render
         for (int f = 1; f + 1 < n; ++f) {
           const Eigen::Vector2d uv[3] = {puv[0], puv[static_cast<size_t>(f)], puv[static_cast<size_t>(f + 1)]};
           const double z[3] = {poly[0].z(), poly[f].z(), poly[f + 1].z()};
-          Raster(uv, z, color, inst, out);
+          Raster(uv, z, color, inst, out, with_mask);
         }
         ++stats.clipped;
         ++stats.triangles_drawn;

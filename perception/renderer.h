@@ -38,12 +38,14 @@ class Renderer {
   // Draws `items` over `background` (a previous render of the static part of
   // the scene with the same camera: its colour, depth and mask are kept), or
   // over an empty scene when `background` is null.
+  // `with_mask` false leaves out->instance empty (the watchers' detection
+  // does not read it; it is for tests and debug images).
   RenderStats Render(const CameraModel& camera, const std::vector<RenderItem>& items, RenderedImage* out,
-                     const RenderedImage* background = nullptr);
+                     const RenderedImage* background = nullptr, bool with_mask = true);
 
  private:
   void Raster(const Eigen::Vector2d uv[3], const double z[3], const cv::Vec3b& color, uint16_t instance,
-              RenderedImage* out) const;
+              RenderedImage* out, bool with_mask) const;
   double near_;
   std::vector<Eigen::Vector3d> p_C_;  // scratch: all vertices in the camera frame
   std::vector<Eigen::Vector2d> uv_;

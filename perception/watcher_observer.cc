@@ -88,7 +88,7 @@ control::OperatorEstimate WatcherObserver::Observe(double t, const twin::Operato
       // then (if the vest is not there) the rest of the image. Blur needs
       // the whole image at once.
       const long frame = frame_index_[k] * 16 + i;
-      renderers_[k].Render(cameras_[k], items_, &images_[k], BackgroundOf(i));
+      renderers_[k].Render(cameras_[k], items_, &images_[k], BackgroundOf(i), /*with_mask=*/false);
       const bool windowed = last_detection_[k].found && params_.noise.motion_blur_px <= 1;
       cv::Rect window;
       if (windowed) {
