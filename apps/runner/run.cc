@@ -69,12 +69,13 @@ const char* const kColumns =
     "task_error,observer_error,f_min,s_r_dot,A1,A2,bound_lo,bound_hi,f_r_x,f_r_y,f_r_z,beta1,beta2,"
     "p_c_x,p_c_y,p_c_z,v_o_x,v_o_y,v_o_z,a_o_x,a_o_y,a_o_z,sigma_min_min,damped_workers,estimator_error,"
     "estimator_rate_error,p_o_true_x,p_o_true_y,p_o_true_z,v_o_true_x,v_o_true_y,v_o_true_z,a_o_true_x,a_o_true_y,"
-    "a_o_true_z,operator_valid,estimate_age";
+    "a_o_true_z,operator_valid,estimate_age,p_o_std";
 
 std::string Header(const CellSimulation& sim) {
   std::string h = kColumns;
   if (sim.watchers()) {
     for (int i = 0; i < sim.watchers()->num_cameras(); ++i) h += ",det_" + sim.watchers()->camera(i).config().name;
+    for (int i = 0; i < sim.watchers()->num_cameras(); ++i) h += ",vest_px_" + sim.watchers()->camera(i).config().name;
   }
   return h;
 }
@@ -114,12 +115,14 @@ void WriteRow(std::ofstream& out, const CellSimulation& sim) {
                 op.a_WO.x(), op.a_WO.y(), op.a_WO.z(), sigma_min, damped, std::sqrt(ez), std::sqrt(ew));
   out << buf;
   const auto& tr = sim.operator_truth();
-  std::snprintf(buf, sizeof(buf), ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%.9g", tr.p_WC.x(), tr.p_WC.y(),
-                tr.p_WC.z(), tr.v_WC.x(), tr.v_WC.y(), tr.v_WC.z(), tr.a_WC.x(), tr.a_WC.y(), tr.a_WC.z(),
-                op.valid ? 1 : 0, sim.time() - op.t_capture);
+  std::snprintf(buf, sizeof(buf), ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%.9g,%.9g", tr.p_WC.x(),
+                tr.p_WC.y(), tr.p_WC.z(), tr.v_WC.x(), tr.v_WC.y(), tr.v_WC.z(), tr.a_WC.x(), tr.a_WC.y(), tr.a_WC.z(),
+                op.valid ? 1 : 0, sim.time() - op.t_capture, std::sqrt(op.position_cov.trace()));
   out << buf;
   if (sim.watchers()) {
     for (int i = 0; i < sim.watchers()->num_cameras(); ++i) out << ',' << (sim.watchers()->detected(i) ? 1 : 0);
+    // The vest's blob in each camera's last frame: 0 when not seen, small when partly hidden.
+    for (int i = 0; i < sim.watchers()->num_cameras(); ++i) out << ',' << sim.watchers()->last_detection(i).area_px;
   }
   out << '\n';
 }

@@ -241,7 +241,7 @@ TEST_F(PaperScenario, WatchersEstimateTheOperatorWithinFiveCentimetres) {
   EXPECT_NEAR(j["mean_latency_s"].get<double>(), 0.05 + 0.5 / 30.0, 0.01);  // latency + half a frame
   EXPECT_LT(j["time_lost_s"].get<double>(), 0.1);  // only until the first estimate arrives
   const Csv ts = testing::ReadCsv(opt.out_dir + "/timeseries.csv");
-  for (const char* c : {"p_o_true_x", "det_wa1", "det_wa2", "operator_valid"}) {
+  for (const char* c : {"p_o_true_x", "det_wa1", "det_wa2", "vest_px_wa1", "operator_valid", "p_o_std"}) {
     EXPECT_NE(std::find(ts.header.begin(), ts.header.end(), c), ts.header.end()) << c;
   }
   EXPECT_EQ(s.phases.front().state, "scaling");  // stopped while the operator is not yet seen
