@@ -111,8 +111,15 @@ HumanAvatar::Body HumanAvatar::EvalBody(double t) const {
   return b;
 }
 
-OperatorState HumanAvatar::Chest(double t) const {
+OperatorState HumanAvatar::Chest(double t) const { return ChestOf(t, EvalBody(t)); }
+HumanPose HumanAvatar::Pose(double t) const { return PoseOf(t, EvalBody(t)); }
+void HumanAvatar::Sample(double t, OperatorState* chest, HumanPose* pose) const {
   const Body b = EvalBody(t);
+  *chest = ChestOf(t, b);
+  *pose = PoseOf(t, b);
+}
+
+OperatorState HumanAvatar::ChestOf(double t, const Body& b) const {
   OperatorState s = script_.At(t);
   // The chest point rides rigidly on the pelvis (no trunk tilt).
   s.p_WC << b.x.v, b.y.v, b.z.v + dims_.chest_z;
@@ -122,8 +129,7 @@ OperatorState HumanAvatar::Chest(double t) const {
   return s;
 }
 
-HumanPose HumanAvatar::Pose(double t) const {
-  const Body b = EvalBody(t);
+HumanPose HumanAvatar::PoseOf(double t, const Body& b) const {
   const HumanBodyDims& d = dims_;
   HumanPose X;
   const Eigen::Matrix3d R_yaw = Rz(b.yaw);

@@ -45,6 +45,8 @@ class HumanAvatar {
   // The chest point (the operator's position for the rest of the system).
   OperatorState Chest(double t) const;
   HumanPose Pose(double t) const;
+  // Both at once (one evaluation of the gait).
+  void Sample(double t, OperatorState* chest, HumanPose* pose) const;
   // Gait phase in strides at t (grows with distance walked).
   double Phase(double t) const;
   double StepLength(double speed) const;
@@ -53,6 +55,8 @@ class HumanAvatar {
   double PhaseRate(double speed) const;  // strides per second
   struct Body;                           // pelvis pose and gait state at t
   Body EvalBody(double t) const;
+  OperatorState ChestOf(double t, const Body& b) const;
+  HumanPose PoseOf(double t, const Body& b) const;
 
   OperatorScript script_;
   HumanBodyDims dims_;

@@ -194,7 +194,7 @@ CellSimulation::~CellSimulation() = default;
 
 void CellSimulation::Evaluate() {
   const double t = time();
-  op_truth_ = avatar_->Chest(t);
+  avatar_->Sample(t, &op_truth_, &human_pose_);  // the truth at t: the chest, and the body for the world
 
   for (size_t i = 0; i < robots_.size(); ++i) {
     RobotState& r = robots_[i];
@@ -309,7 +309,7 @@ void CellSimulation::PoseWorld() {
     world_->SetRobotLinkPoses(static_cast<int>(i), robot_model_->EvalLinkPoses(*workspaces_[i]));
   }
   for (size_t l = 0; l < X_W_loads_.size(); ++l) world_->SetLoadPose(static_cast<int>(l), X_W_loads_[l]);
-  world_->SetHumanPose(avatar_->Pose(time()));
+  world_->SetHumanPose(human_pose_);
 }
 
 void CellSimulation::UpdateWorld() {

@@ -75,7 +75,8 @@ class CellSimulation {
   // Onsets of contacts by kind ("robot-human", ...), and ticks spent in contact.
   const std::map<std::string, long>& contact_onsets() const { return contact_onsets_; }
   const std::map<std::string, long>& contact_ticks() const { return contact_ticks_; }
-  // Poses every world body at time() (robots, loads, avatar), without detecting contacts.
+  // Poses every world body at time() (robots, loads, avatar) as Evaluate()
+  // computed them, without detecting contacts.
   void PoseWorld();
   // One world tick: PoseWorld() and contact detection (events, counts).
   void UpdateWorld();
@@ -100,6 +101,7 @@ class CellSimulation {
   std::vector<control::AgentSensors> sensors_;
   std::vector<Eigen::VectorXd> y_;
   twin::OperatorState op_truth_;
+  twin::HumanPose human_pose_;  // the avatar at time(), from Evaluate
   control::OperatorEstimate op_estimate_;
   Eigen::VectorXd x_, sigma_;
   long limit_hits_ = 0;
