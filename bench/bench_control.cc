@@ -6,8 +6,9 @@
 //                         control, integration), no logging
 //   BM_WorldTick/T        one world tick (poses + Bullet collision detection)
 //                         of the paper cell at its state at t = T s
-//   BM_PaperScenario      the whole paper scenario with its outputs; reports
-//                         real_time_factor and peak RSS
+//   BM_PaperScenario/W    the whole paper scenario with its outputs (W = 1:
+//                         with the watchers); reports real_time_factor and peak RSS
+//   BM_RenderFrame, BM_DetectAndFuse   the watchers' frame costs
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
@@ -136,7 +137,8 @@ void BM_KinematicsKdlReference(benchmark::State& state) {
 BENCHMARK(BM_KinematicsKdlReference)->Unit(benchmark::kMicrosecond);
 
 void BM_SimulationTick(benchmark::State& state) {
-  const auto config = runner::LoadScenario(Source("scenarios/paper.yaml"));
+  auto config = runner::LoadScenario(Source("scenarios/paper.yaml"));
+  config.perception.mode = "ideal";  // the watchers have their own benchmarks
   control::NullEventSink events;
   auto sim = std::make_unique<runner::CellSimulation>(config, config.seed, &events);
   for (auto _ : state) {
@@ -154,7 +156,8 @@ BENCHMARK(BM_SimulationTick)->Unit(benchmark::kMicrosecond);
 // One world tick of the paper cell (all link, load and body-part poses, then
 // Bullet's collision detection), at a few states of the run.
 void BM_WorldTick(benchmark::State& state) {
-  const auto config = runner::LoadScenario(Source("scenarios/paper.yaml"));
+  auto config = runner::LoadScenario(Source("scenarios/paper.yaml"));
+  config.perception.mode = "ideal";
   control::NullEventSink events;
   runner::CellSimulation sim(config, config.seed, &events);
   const double t_state = static_cast<double>(state.range(0));
@@ -216,7 +219,8 @@ void BM_DetectAndFuse(benchmark::State& state) {
 BENCHMARK(BM_DetectAndFuse)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_PaperScenario(benchmark::State& state) {
-  const auto config = runner::LoadScenario(Source("scenarios/paper.yaml"));
+  auto config = runner::LoadScenario(Source("scenarios/paper.yaml"));
+  config.perception.mode = state.range(0) ? "watchers" : "ideal";
   const auto dir = std::filesystem::temp_directory_path() / "safecell_bench_paper";
   runner::RunSummary s;
   for (auto _ : state) {
@@ -230,8 +234,9 @@ void BM_PaperScenario(benchmark::State& state) {
   state.counters["real_time_factor"] = s.real_time_factor;
   state.counters["simulated_s"] = s.duration_s;
   state.counters["peak_rss_MB"] = static_cast<double>(ru.ru_maxrss) / 1024.0;
+  state.counters["watchers"] = static_cast<double>(state.range(0));
 }
-BENCHMARK(BM_PaperScenario)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_PaperScenario)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(2);
 
 }  // namespace
 

@@ -16,7 +16,7 @@ double SmallestEigenvalueSpd(const Eigen::Matrix<double, 6, 6>& A, Eigen::LLT<Ei
     if (!(norm > 0.0) || !std::isfinite(norm)) return 0.0;
     *v = u / norm;
     const double next = v->dot(A * (*v));  // Rayleigh quotient, >= lambda_min
-    const bool converged = std::abs(next - lambda) <= 1e-10 * std::abs(next);
+    const bool converged = std::abs(next - lambda) <= 1e-8 * std::abs(next);
     lambda = next;
     if (converged) break;
   }
