@@ -11,8 +11,8 @@ packages=(
   libbullet-dev          # twin/: the collision world
   libassimp-dev          # twin/: meshes in, scene snapshots out
   libopencv-dev          # perception/: camera model, detection, video
-  libyaml-cpp-dev        # twin/: scenario files
-  nlohmann-json3-dev     # twin/: summary.json
+  libyaml-cpp-dev        # apps/runner: scenario files
+  nlohmann-json3-dev     # apps/runner: summary.json
   libgtest-dev           # tests/
   libbenchmark-dev       # bench/
 )
