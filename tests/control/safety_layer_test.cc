@@ -155,5 +155,40 @@ TEST(SafetyLayer, LeavesThePathWhenScalingIsInfeasibleAndComesBack) {
   }
 }
 
+// The operator is lost for 3 s mid-carry: the leader brakes to a stop on
+// the path (as hard as the constraints allow), holds, and resumes (catching
+// up) once she is seen again; the transitions and the loss are logged.
+TEST(SafetyLayer, ALostOperatorStopsTheTaskUntilSeenAgain) {
+  LineCell cell;
+  RecordingSink sink;
+  auto op = [](double t) {
+    OperatorEstimate e = At(Vector3(0, 40, 1.3));
+    e.valid = !(t >= 8.0 && t < 11.0);
+    return e;
+  };
+  const auto ticks = cell.Run(op, 40.0, &sink);
+  double stopped_at = -1.0;
+  for (const auto& k : ticks) {
+    if (k.t >= 8.0 && k.t < 11.0) {
+      ASSERT_EQ(k.st.mode, SafetyMode::kScaling) << k.t;
+      if (k.st.s_r_dot == 0.0 && stopped_at < 0.0) stopped_at = k.t;
+    }
+    if (k.t > 9.0 && k.t < 11.0) {
+      ASSERT_EQ(k.st.s_r_dot, 0.0) << k.t;  // holds
+    }
+  }
+  EXPECT_GT(stopped_at, 8.0);
+  EXPECT_LT(stopped_at, 8.5);  // from ~0.9 1/s at max_path_accel 4: ~0.25 s
+  bool lost = false, found = false;
+  for (const auto& e : sink.events) {
+    lost |= e.kind == "operator_lost" && std::abs(e.t - 8.0) < 2e-3;
+    found |= e.kind == "operator_found" && std::abs(e.t - 11.0) < 2e-3;
+  }
+  EXPECT_TRUE(lost);
+  EXPECT_TRUE(found);
+  EXPECT_EQ(ticks.back().st.mode, SafetyMode::kNominal);  // caught up
+  EXPECT_NEAR(ticks.back().st.p_r.x(), 5.0, 1e-9);
+}
+
 }  // namespace
 }  // namespace safecell::control
