@@ -62,7 +62,13 @@ void SafetyLayer::EnterImpedance(double t, const std::string& cause, const Scali
   s_r_dot_ = 0.0;
 }
 
-void SafetyLayer::StepImpedance(double dt, const ImpedanceOutput& out) {
+void SafetyLayer::StepImpedance(double dt, double s_n, double s_n_dot, const ImpedanceOutput& out) {
+  // s_r is frozen where the path was left; Ds keeps falling behind s_n.
+  status_.mode = mode_;
+  status_.s_r = s_r_;
+  status_.ds = s_r_ - s_n;
+  status_.ds_dot = -s_n_dot;
+  status_.p_rs = imp_.p_rs;
   sigma_r_ = sigma_frozen_;
   sigma_r_.head<3>() = out.p_r;
   sigma_r_dot_.setZero();
@@ -122,11 +128,7 @@ void SafetyLayer::Step(double t, const OperatorEstimate& op_in, double dt, Event
                  events);
       s_r_dot_ = 0.0;
     } else {
-      status_.mode = mode_;
-      status_.s_r = s_r_;
-      status_.ds = s_r_ - s_n;
-      status_.ds_dot = -s_n_dot;
-      StepImpedance(dt, out);
+      StepImpedance(dt, s_n, s_n_dot, out);
       return;
     }
   }
@@ -175,8 +177,9 @@ void SafetyLayer::Step(double t, const OperatorEstimate& op_in, double dt, Event
     const double catch_up = CalcCatchUpBound(pc, s_r_dot_, dt) - s_n_ddot;
     const double ds = s_r_ - s_n, ds_dot = s_r_dot_ - s_n_dot;
     const double recovery = -params_.k_d * ds_dot - params_.k_p * ds;
-    ScalingDecision dec = DecideScaling(c, S, hard, catch_up, recovery, params_.f_min, params_.f_tol);
-    if (lost) dec = ScalingDecision{true, hard.lo};  // brake as hard as allowed, then hold
+    // A lost operator: brake as hard as the constraints allow, then hold.
+    const ScalingDecision dec = lost ? ScalingDecision{true, hard.lo}
+                                     : DecideScaling(c, S, hard, catch_up, recovery, params_.f_min, params_.f_tol);
     ds_ddot = dec.ds_ddot;
     if (!dec.feasible) {
       const std::string which =
@@ -187,12 +190,7 @@ void SafetyLayer::Step(double t, const OperatorEstimate& op_in, double dt, Event
                                       S.lo, s_r_, hard.hi)
                                 : Fmt("no Ds_ddot gives f >= f_min (A1 = %.3g, A2 = %.4f)", c.A1, c.A2));
       EnterImpedance(t, which + Fmt(" (d = %.3f m, d_dot = %.3f m/s)", c.d, c.d_dot), c, events);
-      status_.mode = mode_;
-      status_.s_r = s_r_;
-      status_.ds = s_r_ - s_n;
-      status_.ds_dot = -s_n_dot;
-      StepImpedance(dt, CalcImpedance(params_.impedance, fp, imp_, op));
-      status_.p_rs = imp_.p_rs;
+      StepImpedance(dt, s_n, s_n_dot, CalcImpedance(params_.impedance, fp, imp_, op));
       return;
     }
   }

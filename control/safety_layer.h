@@ -75,7 +75,7 @@ class SafetyLayer {
  private:
   void Transition(SafetyMode to, double t, const std::string& cause, EventSink* events);
   PathPoint EvalPath(double s);
-  void StepImpedance(double dt, const ImpedanceOutput& out);
+  void StepImpedance(double dt, double s_n, double s_n_dot, const ImpedanceOutput& out);
   void EnterImpedance(double t, const std::string& cause, const ScalingCoefficients& c, EventSink* events);
 
   const ReferencePath& path_;
