@@ -114,7 +114,6 @@ CellSimulation::CellSimulation(const ScenarioConfig& config, std::uint64_t seed,
   }
 
   avatar_ = std::make_unique<twin::HumanAvatar>(config.operator_script, config.stature, config.gestures);
-  observer_ = std::make_unique<perception::IdealObserver>();  // replaced by the watchers below
   sensors_.resize(static_cast<size_t>(n_workers));
 
   // Loads: where they start, and when the formation picks them up or puts them down.
@@ -187,6 +186,8 @@ CellSimulation::CellSimulation(const ScenarioConfig& config, std::uint64_t seed,
     auto w = std::make_unique<perception::WatcherObserver>(*world_, wp);
     watchers_ = w.get();
     observer_ = std::move(w);
+  } else {
+    observer_ = std::make_unique<perception::IdealObserver>();
   }
 }
 
@@ -283,11 +284,7 @@ void CellSimulation::UpdateLoads(double t) {
     const std::string& name = config_.loads[static_cast<size_t>(a.load)].name;
     if (a.grasp) {
       attached_load_ = a.load;
-      X_fit_load_ = Eigen::Isometry3d::Identity();
-      Eigen::Matrix3Xd tcp(3, grasp_points_.cols());
-      for (Eigen::Index i = 0; i < tcp.cols(); ++i) tcp.col(i) = x_.segment<3>(6 * i);
-      const Eigen::Isometry3d X_fit(Eigen::umeyama(grasp_points_, tcp, false));
-      X_fit_load_ = X_fit.inverse() * X_W_loads_[static_cast<size_t>(a.load)];
+      X_fit_load_ = FitGraspFrame().inverse() * X_W_loads_[static_cast<size_t>(a.load)];
       if (events_) events_->Emit(t, "grasp", Fmt("%s picked up (s_r = %.3f s)", name.c_str(), s_r));
     } else {
       if (attached_load_ == a.load) attached_load_ = -1;
@@ -295,11 +292,13 @@ void CellSimulation::UpdateLoads(double t) {
     }
   }
   // A carried load follows the grippers: the rigid fit of its grasp points to the TCPs.
-  if (attached_load_ >= 0) {
-    Eigen::Matrix3Xd tcp(3, grasp_points_.cols());
-    for (Eigen::Index i = 0; i < tcp.cols(); ++i) tcp.col(i) = x_.segment<3>(6 * i);
-    X_W_loads_[static_cast<size_t>(attached_load_)] = Eigen::Isometry3d(Eigen::umeyama(grasp_points_, tcp, false)) * X_fit_load_;
-  }
+  if (attached_load_ >= 0) X_W_loads_[static_cast<size_t>(attached_load_)] = FitGraspFrame() * X_fit_load_;
+}
+
+Eigen::Isometry3d CellSimulation::FitGraspFrame() const {
+  Eigen::Matrix3Xd tcp(3, grasp_points_.cols());
+  for (Eigen::Index i = 0; i < tcp.cols(); ++i) tcp.col(i) = x_.segment<3>(6 * i);
+  return Eigen::Isometry3d(Eigen::umeyama(grasp_points_, tcp, false));
 }
 
 void CellSimulation::PoseWorld() {

@@ -108,6 +108,8 @@ class CellSimulation {
 
   // The world: bodies, loads carried by the formation, contacts.
   void UpdateLoads(double t);
+  // The rigid transform that best maps the grasp points onto the TCPs.
+  Eigen::Isometry3d FitGraspFrame() const;
   void DetectContacts(double t);
   std::unique_ptr<twin::HumanAvatar> avatar_;
   std::unique_ptr<twin::CellWorld> world_;
