@@ -135,11 +135,10 @@ int Run(const std::vector<std::string>& args) {
     std::printf("\n");
   }
   if (s.perception.mode == "watchers") {
-    const double n = std::max<long>(s.perception.valid_ticks, 1);
     std::printf("  perception (watchers): position RMSE %.3f m (max %.3f), velocity RMSE %.3f m/s, mean latency %.3f s, "
                 "lost %.2f s\n",
-                std::sqrt(s.perception.position_sq / n), s.perception.max_position_error,
-                std::sqrt(s.perception.velocity_sq / n), s.perception.age_sum / n, s.perception.lost_s);
+                s.perception.position_rmse(), s.perception.max_position_error, s.perception.velocity_rmse(),
+                s.perception.mean_latency(), s.perception.lost_s);
   }
   std::printf("  outputs: %s/{timeseries.csv,events.csv,summary.json}\n", opt.out_dir.c_str());
   return 0;

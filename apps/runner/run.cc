@@ -164,13 +164,12 @@ nlohmann::json ToJson(const RunSummary& s) {
   }
   j["contacts"] = contacts;
   const auto& p = s.perception;
-  const double n = std::max<long>(p.valid_ticks, 1);
   nlohmann::json per = {{"mode", p.mode},
-                        {"position_rmse_m", std::sqrt(p.position_sq / n)},
-                        {"velocity_rmse_m_s", std::sqrt(p.velocity_sq / n)},
-                        {"acceleration_rmse_m_s2", std::sqrt(p.acceleration_sq / n)},
+                        {"position_rmse_m", p.position_rmse()},
+                        {"velocity_rmse_m_s", p.velocity_rmse()},
+                        {"acceleration_rmse_m_s2", p.acceleration_rmse()},
                         {"max_position_error_m", p.max_position_error},
-                        {"mean_latency_s", p.age_sum / n},
+                        {"mean_latency_s", p.mean_latency()},
                         {"time_lost_s", p.lost_s}};
   nlohmann::json rates = nlohmann::json::object();
   for (const auto& [name, rate] : p.detection_rate) rates[name] = rate;

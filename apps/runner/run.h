@@ -7,6 +7,8 @@
 // run has finished, summary.json last, so a run is complete exactly when
 // DIR/summary.json exists. Earlier outputs in DIR are removed at the start.
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -56,6 +58,12 @@ struct RunSummary {
     double position_sq = 0, velocity_sq = 0, acceleration_sq = 0, max_position_error = 0, age_sum = 0, lost_s = 0;
     long valid_ticks = 0, fused_two = 0, fused_one = 0;
     std::map<std::string, double> detection_rate;  // per watcher: frames with a detection / frames
+    // Over the ticks with a valid estimate.
+    double Mean(double sum) const { return sum / static_cast<double>(std::max<long>(valid_ticks, 1)); }
+    double position_rmse() const { return std::sqrt(Mean(position_sq)); }
+    double velocity_rmse() const { return std::sqrt(Mean(velocity_sq)); }
+    double acceleration_rmse() const { return std::sqrt(Mean(acceleration_sq)); }
+    double mean_latency() const { return Mean(age_sum); }
   } perception;
   double wall_time_s = 0.0, real_time_factor = 0.0;
   long ticks = 0;

@@ -270,7 +270,7 @@ TEST_F(PaperScenario, WithTheWatchersThePhasesAndTheTaskStillHold) {
   EXPECT_GT(t_impedance, t_scaling);
   EXPECT_TRUE(s.task_completed);
   EXPECT_EQ(s.contact_onsets.count("robot-human") ? s.contact_onsets.at("robot-human") : 0, 0);
-  const double rmse = std::sqrt(s.perception.position_sq / std::max<long>(s.perception.valid_ticks, 1));
+  const double rmse = s.perception.position_rmse();
   EXPECT_LT(rmse, 0.05);
   std::printf("watchers: position RMSE %.4f m, max %.4f m\n", rmse, s.perception.max_position_error);
   fs::remove_all(opt.out_dir);
