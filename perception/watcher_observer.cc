@@ -7,6 +7,11 @@
 
 namespace safecell::perception {
 
+namespace {
+// The noise of camera i's frame number `frame` (each camera its own stream).
+long NoiseFrame(long frame, int i) { return frame * 16 + i; }
+}  // namespace
+
 WatcherObserver::WatcherObserver(const twin::CellWorld& world, const WatcherParams& params)
     : world_(world), params_(params), noise_(params.noise, params.seed), detector_(params.detector),
       tracker_(params.tracker) {
@@ -44,7 +49,7 @@ const RenderedImage* WatcherObserver::BackgroundOf(int i) {
 
 void WatcherObserver::RenderInto(int i, bool noisy, long frame, RenderedImage* out) {
   renderers_[static_cast<size_t>(i)].Render(cameras_[static_cast<size_t>(i)], items_, out, BackgroundOf(i));
-  if (noisy) noise_.Apply(frame * 16 + i, &out->bgr);
+  if (noisy) noise_.Apply(NoiseFrame(frame, i), &out->bgr);
 }
 
 void WatcherObserver::RenderView(int i, bool noisy, long frame, RenderedImage* out) {
@@ -87,7 +92,7 @@ control::OperatorEstimate WatcherObserver::Observe(double t, const twin::Operato
       // Render; noise and search first the window around the last detection,
       // then (if the vest is not there) the rest of the image. Blur needs
       // the whole image at once.
-      const long frame = frame_index_[k] * 16 + i;
+      const long frame = NoiseFrame(frame_index_[k], i);
       renderers_[k].Render(cameras_[k], items_, &images_[k], BackgroundOf(i), /*with_mask=*/false);
       const bool windowed = last_detection_[k].found && params_.noise.motion_blur_px <= 1;
       cv::Rect window;
@@ -118,8 +123,8 @@ control::OperatorEstimate WatcherObserver::Observe(double t, const twin::Operato
       ++frame_index_[k];
       next_frame_[k] += 1.0 / cameras_[k].config().fps;
     }
-  }
-  if (any_frame) {
+
+    // Fuse this tick's views, update the filter, queue the estimate.
     Eigen::Vector3d p;
     Eigen::Matrix3d R;
     if (Fuse(det, &p, &R)) {
