@@ -80,7 +80,7 @@ std::string Header(const CellSimulation& sim) {
   return h;
 }
 
-void WriteRow(std::ofstream& out, const CellSimulation& sim) {
+void WriteRow(std::ofstream& out, const CellSimulation& sim, double task_error) {
   const auto& st = sim.controller().safety().status();
   const auto& op = sim.operator_estimate();
   Eigen::Vector3d p_c = Eigen::Vector3d::Zero();  // true centroid of the end-effectors
@@ -109,7 +109,7 @@ void WriteRow(std::ofstream& out, const CellSimulation& sim) {
                 "%.9g,%.9g,%.9g,%.9g,%d,%.9g,%.9g",
                 sim.time(), control::ToString(st.mode), st.s_n, st.s_r, st.ds, st.ds_dot, st.ds_ddot, st.f, st.d,
                 st.d_dot, st.d_ddot, st.p_r.x(), st.p_r.y(), st.p_r.z(), st.p_n.x(), st.p_n.y(), st.p_n.z(),
-                op.p_WO.x(), op.p_WO.y(), op.p_WO.z(), sim.TaskError(), sim.ObserverError(),
+                op.p_WO.x(), op.p_WO.y(), op.p_WO.z(), task_error, sim.ObserverError(),
                 sim.controller().safety().params().f_min, st.s_r_dot, st.A1, st.A2, bl, bh, st.f_r.x(), st.f_r.y(),
                 st.f_r.z(), st.beta1, st.beta2, p_c.x(), p_c.y(), p_c.z(), op.v_WO.x(), op.v_WO.y(), op.v_WO.z(),
                 op.a_WO.x(), op.a_WO.y(), op.a_WO.z(), sigma_min, damped, std::sqrt(ez), std::sqrt(ew));
@@ -258,7 +258,7 @@ RunSummary RunScenario(const ScenarioConfig& config_in, const RunOptions& option
         st.s_r >= sim.path().final_s() - 1e-9) {
       s.completion_time_s = t;
     }
-    if (k % log_every == 0) WriteRow(ts.out(), sim);
+    if (k % log_every == 0) WriteRow(ts.out(), sim, task_error);
     if (k == n_ticks) {
       s.task_error_final = task_error;
       s.observer_error_final = sim.ObserverError();
