@@ -38,6 +38,14 @@ if(NOT TARGET Bullet::Collision)
   target_link_libraries(Bullet::Collision INTERFACE ${SAFECELL_BulletCollision_LIBRARY} ${SAFECELL_LinearMath_LIBRARY})
 endif()
 
+# FCL 0.7 (clearances): Debian's config exports the target `fcl`, which
+# links libccd (target `ccd`, double precision) and octomap, found by it.
+find_package(fcl 0.7 REQUIRED)
+find_package(ccd REQUIRED)
+if(NOT TARGET fcl OR NOT TARGET ccd)
+  message(FATAL_ERROR "FCL's or libccd's CMake config did not define the targets fcl and ccd (install libfcl-dev libccd-dev)")
+endif()
+
 # orocos_kdl's Debian config exports variables only; wrap them in a target.
 if(NOT TARGET orocos_kdl::orocos_kdl)
   find_library(SAFECELL_KDL_LIBRARY NAMES ${orocos_kdl_LIBRARIES} REQUIRED)
@@ -68,6 +76,8 @@ endfunction()
 add_subdirectory(control)
 add_subdirectory(twin)
 add_subdirectory(perception)
+add_subdirectory(scenario)
+add_subdirectory(sim)
 add_subdirectory(apps)
 add_subdirectory(tools)
 

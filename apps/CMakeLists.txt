@@ -1,16 +1,14 @@
-# apps/runner: scenario loading (yaml-cpp), the simulation loop on one clock,
-# and the run's outputs. apps/safecell: the command-line program.
+# apps/runner: what turns a simulation into files (run, render, snapshot).
+# apps/safecell: the command-line program.
 add_library(safecell_runner STATIC
   runner/render.cc
   runner/run.cc
-  runner/scenario_loader.cc
-  runner/simulation.cc
   runner/snapshot.cc)
 add_library(safecell::safecell_runner ALIAS safecell_runner)
 target_include_directories(safecell_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(safecell_runner
-  PUBLIC safecell_control safecell_twin safecell_perception
-  PRIVATE yaml-cpp nlohmann_json::nlohmann_json opencv_imgproc opencv_imgcodecs opencv_videoio safecell_warnings)
+  PUBLIC safecell_sim safecell_scenario safecell_control safecell_twin safecell_perception
+  PRIVATE nlohmann_json::nlohmann_json opencv_imgproc opencv_imgcodecs opencv_videoio safecell_warnings)
 
 add_executable(safecell safecell_main.cc)
 target_link_libraries(safecell PRIVATE safecell_runner safecell_warnings)

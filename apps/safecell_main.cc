@@ -15,8 +15,8 @@
 
 #include "runner/render.h"
 #include "runner/run.h"
-#include "runner/scenario.h"
-#include "runner/simulation.h"
+#include "scenario/scenario.h"
+#include "sim/cell_simulation.h"
 #include "runner/snapshot.h"
 #include "twin/cell_world.h"
 #include "twin/mesh.h"
@@ -110,7 +110,7 @@ int Run(const std::vector<std::string>& args) {
   }
   opt.progress = true;
 
-  const auto config = safecell::runner::LoadScenario(a.scenario);
+  const auto config = safecell::scenario::LoadScenario(a.scenario);
   const auto s = safecell::runner::RunScenario(config, opt);
   std::printf("safecell: ran '%s' (seed %llu) for %.2f s simulated in %.2f s wall (%.0fx real time)\n",
               s.scenario.c_str(), static_cast<unsigned long long>(s.seed), s.duration_s, s.wall_time_s,
@@ -155,7 +155,7 @@ int Snapshot(const std::vector<std::string>& args) {
   if (!a.values.count("--out")) return Usage("snapshot needs --out FILE");
   const std::string out = a.values["--out"];
   const std::string scenario = a.scenario;
-  const auto config = safecell::runner::LoadScenario(scenario);
+  const auto config = safecell::scenario::LoadScenario(scenario);
   const auto info = safecell::runner::WriteSnapshot(config, time, out);
   std::printf("safecell: wrote %s: the cell at t = %.3f s, %d bodies, %ld triangles\n", out.c_str(), info.time,
               info.bodies, info.triangles);
@@ -184,7 +184,7 @@ int Render(const std::vector<std::string>& args) {
   }
   if (req.times.empty() && !req.video) return Usage("render needs --times T1,T2,... or --video");
   const std::string scenario = a.scenario;
-  const auto config = safecell::runner::LoadScenario(scenario);
+  const auto config = safecell::scenario::LoadScenario(scenario);
   const auto files = safecell::runner::RenderWatchers(config, req);
   std::printf("safecell: wrote %zu files to %s\n", files.size(), req.out_dir.c_str());
   return 0;
@@ -192,10 +192,10 @@ int Render(const std::vector<std::string>& args) {
 
 int Validate(const std::vector<std::string>& args) {
   if (args.size() != 1) return Usage("validate needs exactly one SCENARIO file");
-  const auto config = safecell::runner::LoadScenario(args[0]);
+  const auto config = safecell::scenario::LoadScenario(args[0]);
   // Building the cell checks what the YAML alone cannot (URDF, reachability).
   safecell::control::NullEventSink events;
-  safecell::runner::CellSimulation sim(config, config.seed, &events);
+  safecell::sim::CellSimulation sim(config, config.seed, &events);
   std::printf("safecell: '%s' is valid (%zu workers, %zu waypoints, nominal task %.2f s)\n", args[0].c_str(),
               config.workers.size(), config.waypoints.size(), sim.path().final_s());
   return 0;
@@ -217,7 +217,7 @@ int main(int argc, char** argv) {
     if (cmd == "snapshot") return Snapshot(args);
     if (cmd == "render") return Render(args);
     return Usage("unknown command '" + cmd + "'");
-  } catch (const safecell::runner::ScenarioError& e) {
+  } catch (const safecell::scenario::ScenarioError& e) {
     std::cerr << "safecell: " << e.what() << "\n";
     return 2;
   } catch (const safecell::twin::MeshError& e) {

@@ -19,8 +19,8 @@
 #include "control/cell_controller.h"
 #include "control/load_transport_path.h"
 #include "runner/run.h"
-#include "runner/scenario.h"
-#include "runner/simulation.h"
+#include "scenario/scenario.h"
+#include "sim/cell_simulation.h"
 #include <opencv2/core.hpp>
 #include "twin/robot_model.h"
 
@@ -137,16 +137,16 @@ void BM_KinematicsKdlReference(benchmark::State& state) {
 BENCHMARK(BM_KinematicsKdlReference)->Unit(benchmark::kMicrosecond);
 
 void BM_SimulationTick(benchmark::State& state) {
-  auto config = runner::LoadScenario(Source("scenarios/paper.yaml"));
+  auto config = scenario::LoadScenario(Source("scenarios/paper.yaml"));
   config.perception.mode = "ideal";  // the watchers have their own benchmarks
   control::NullEventSink events;
-  auto sim = std::make_unique<runner::CellSimulation>(config, config.seed, &events);
+  auto sim = std::make_unique<sim::CellSimulation>(config, config.seed, &events);
   for (auto _ : state) {
     sim->Evaluate();
     sim->Advance();
     if (sim->time() > config.duration) {
       state.PauseTiming();
-      sim = std::make_unique<runner::CellSimulation>(config, config.seed, &events);
+      sim = std::make_unique<sim::CellSimulation>(config, config.seed, &events);
       state.ResumeTiming();
     }
   }
@@ -156,10 +156,10 @@ BENCHMARK(BM_SimulationTick)->Unit(benchmark::kMicrosecond);
 // One world tick of the paper cell (all link, load and body-part poses, then
 // Bullet's collision detection), at a few states of the run.
 void BM_WorldTick(benchmark::State& state) {
-  auto config = runner::LoadScenario(Source("scenarios/paper.yaml"));
+  auto config = scenario::LoadScenario(Source("scenarios/paper.yaml"));
   config.perception.mode = "ideal";
   control::NullEventSink events;
-  runner::CellSimulation sim(config, config.seed, &events);
+  sim::CellSimulation sim(config, config.seed, &events);
   const double t_state = static_cast<double>(state.range(0));
   while (sim.time() < t_state) {
     sim.Evaluate();
@@ -174,11 +174,11 @@ BENCHMARK(BM_WorldTick)->Arg(1)->Arg(8)->Arg(36)->Unit(benchmark::kMicrosecond);
 
 // The watchers: one 640 x 480 frame of the paper cell at t = 8 s (render,
 // then render + noise), and detection + fusion of the two views.
-std::unique_ptr<runner::CellSimulation> WatcherCell(double t) {
-  auto config = runner::LoadScenario(Source("scenarios/paper.yaml"));
+std::unique_ptr<sim::CellSimulation> WatcherCell(double t) {
+  auto config = scenario::LoadScenario(Source("scenarios/paper.yaml"));
   config.perception.mode = "watchers";
   static control::NullEventSink events;
-  auto sim = std::make_unique<runner::CellSimulation>(config, config.seed, &events);
+  auto sim = std::make_unique<sim::CellSimulation>(config, config.seed, &events);
   while (sim->time() < t) {
     sim->Evaluate();
     sim->Advance();
@@ -219,7 +219,7 @@ void BM_DetectAndFuse(benchmark::State& state) {
 BENCHMARK(BM_DetectAndFuse)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_PaperScenario(benchmark::State& state) {
-  auto config = runner::LoadScenario(Source("scenarios/paper.yaml"));
+  auto config = scenario::LoadScenario(Source("scenarios/paper.yaml"));
   config.perception.mode = state.range(0) ? "watchers" : "ideal";
   const auto dir = std::filesystem::temp_directory_path() / "safecell_bench_paper";
   runner::RunSummary s;

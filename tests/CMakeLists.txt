@@ -43,8 +43,11 @@ safecell_test(perception_test
   perception/perception_test.cc
   LIBS safecell_perception opencv_imgproc opencv_calib3d)
 
+safecell_test(scenario_test
+  scenario/scenario_test.cc
+  LIBS safecell_scenario)
+
 safecell_test(runner_test
-  runner/scenario_test.cc
   runner/paper_scenario_test.cc
   runner/cli_test.cc
   LIBS safecell_runner nlohmann_json::nlohmann_json)

@@ -8,13 +8,16 @@ packages=(
   libeigen3-dev          # control/, twin/ linear algebra
   liburdfdom-dev         # twin/: URDF parsing
   liborocos-kdl-dev      # twin/: chain kinematics (FK, Jacobians, J_dot q_dot)
-  libbullet-dev          # twin/: the collision world
+  libbullet-dev          # twin/: the collision world, the clearance cross-check
+  libfcl-dev libccd-dev  # twin/: the clearance reference (FCL with libccd's GJK)
   libassimp-dev          # twin/: meshes in, scene snapshots out
   libopencv-dev          # perception/: camera model, detection, video
   libyaml-cpp-dev        # apps/runner: scenario files
   nlohmann-json3-dev     # apps/runner: summary.json
   libgtest-dev           # tests/
   libbenchmark-dev       # bench/
+  gnuplot-nox            # validation/: the report's plots
+  chromium               # tests/: the report looked at as a person sees it (headless screenshot)
 )
 
 missing=()

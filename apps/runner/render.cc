@@ -8,7 +8,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "runner/simulation.h"
+#include "sim/cell_simulation.h"
 
 namespace safecell::runner {
 
@@ -57,21 +57,21 @@ void Write(const std::string& path, const cv::Mat& img, std::vector<std::string>
 
 }  // namespace
 
-std::vector<std::string> RenderWatchers(const ScenarioConfig& config_in, const RenderRequest& req) {
-  ScenarioConfig config = config_in;
+std::vector<std::string> RenderWatchers(const scenario::ScenarioConfig& config_in, const RenderRequest& req) {
+  scenario::ScenarioConfig config = config_in;
   config.world_enabled = true;
   config.perception.mode = "watchers";
-  if (config.watchers.empty()) throw ScenarioError(config.source, {"watchers: the scenario has no watcher camera"});
+  if (config.watchers.empty()) throw scenario::ScenarioError(config.source, {"watchers: the scenario has no watcher camera"});
   std::vector<double> times = req.times;
   std::sort(times.begin(), times.end());
   for (double t : times) {
     if (!(t >= 0.0 && t <= config.duration)) {
-      throw ScenarioError(config.source, {"--times: " + std::to_string(t) + " is outside [0, duration]"});
+      throw scenario::ScenarioError(config.source, {"--times: " + std::to_string(t) + " is outside [0, duration]"});
     }
   }
   std::filesystem::create_directories(req.out_dir);
   control::NullEventSink events;
-  CellSimulation sim(config, config.seed, &events);
+  sim::CellSimulation sim(config, config.seed, &events);
   perception::WatcherObserver& w = *sim.watchers();
   perception::VestDetector detector;
   std::vector<std::string> written;

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "runner/scenario.h"
+#include "scenario/scenario.h"
 
 namespace safecell::runner {
 
@@ -20,6 +20,6 @@ struct RenderRequest {
 };
 
 // Returns the files written.
-std::vector<std::string> RenderWatchers(const ScenarioConfig& config, const RenderRequest& request);
+std::vector<std::string> RenderWatchers(const scenario::ScenarioConfig& config, const RenderRequest& request);
 
 }  // namespace safecell::runner

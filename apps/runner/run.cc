@@ -11,7 +11,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "runner/simulation.h"
+#include "sim/cell_simulation.h"
 
 namespace safecell::runner {
 
@@ -71,7 +71,7 @@ const char* const kColumns =
     "estimator_rate_error,p_o_true_x,p_o_true_y,p_o_true_z,v_o_true_x,v_o_true_y,v_o_true_z,a_o_true_x,a_o_true_y,"
     "a_o_true_z,operator_valid,estimate_age,p_o_std";
 
-std::string Header(const CellSimulation& sim) {
+std::string Header(const sim::CellSimulation& sim) {
   std::string h = kColumns;
   if (sim.watchers()) {
     for (int i = 0; i < sim.watchers()->num_cameras(); ++i) h += ",det_" + sim.watchers()->camera(i).config().name;
@@ -80,7 +80,7 @@ std::string Header(const CellSimulation& sim) {
   return h;
 }
 
-void WriteRow(std::ofstream& out, const CellSimulation& sim, double task_error) {
+void WriteRow(std::ofstream& out, const sim::CellSimulation& sim, double task_error) {
   const auto& st = sim.controller().safety().status();
   const auto& op = sim.operator_estimate();
   Eigen::Vector3d p_c = Eigen::Vector3d::Zero();  // true centroid of the end-effectors
@@ -185,12 +185,12 @@ nlohmann::json ToJson(const RunSummary& s) {
 
 }  // namespace
 
-RunSummary RunScenario(const ScenarioConfig& config_in, const RunOptions& options) {
-  ScenarioConfig config = config_in;
+RunSummary RunScenario(const scenario::ScenarioConfig& config_in, const RunOptions& options) {
+  scenario::ScenarioConfig config = config_in;
   if (options.duration) config.duration = *options.duration;
   if (options.perception) config.perception.mode = *options.perception;
   const std::uint64_t seed = options.seed.value_or(config.seed);
-  if (!(config.duration > 0.0)) throw ScenarioError(config.source, {"--duration: must be > 0 s"});
+  if (!(config.duration > 0.0)) throw scenario::ScenarioError(config.source, {"--duration: must be > 0 s"});
 
   // Output folder: old outputs go first, so nothing stale looks complete.
   const fs::path dir(options.out_dir);
@@ -200,7 +200,7 @@ RunSummary RunScenario(const ScenarioConfig& config_in, const RunOptions& option
   CsvEventSink events(&ev.out());
 
   const auto wall0 = std::chrono::steady_clock::now();
-  CellSimulation sim(config, seed, &events);
+  sim::CellSimulation sim(config, seed, &events);
   RunSummary s;
   s.scenario = config.name;
   s.seed = seed;

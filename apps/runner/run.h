@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "control/graph.h"
-#include "runner/scenario.h"
+#include "scenario/scenario.h"
 
 namespace safecell::runner {
 
@@ -69,6 +69,6 @@ struct RunSummary {
   long ticks = 0;
 };
 
-RunSummary RunScenario(const ScenarioConfig& config, const RunOptions& options);
+RunSummary RunScenario(const scenario::ScenarioConfig& config, const RunOptions& options);
 
 }  // namespace safecell::runner

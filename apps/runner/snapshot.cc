@@ -3,19 +3,19 @@
 #include <cmath>
 #include <filesystem>
 
-#include "runner/simulation.h"
+#include "sim/cell_simulation.h"
 #include "twin/mesh_io.h"
 
 namespace safecell::runner {
 
-SnapshotInfo WriteSnapshot(const ScenarioConfig& config_in, double time, const std::string& out_path) {
-  ScenarioConfig config = config_in;
+SnapshotInfo WriteSnapshot(const scenario::ScenarioConfig& config_in, double time, const std::string& out_path) {
+  scenario::ScenarioConfig config = config_in;
   config.world_enabled = true;
   if (!(time >= 0.0 && time <= config.duration)) {
-    throw ScenarioError(config.source, {"--time: must be in [0, duration = " + std::to_string(config.duration) + "] s"});
+    throw scenario::ScenarioError(config.source, {"--time: must be in [0, duration = " + std::to_string(config.duration) + "] s"});
   }
   control::NullEventSink events;
-  CellSimulation sim(config, config.seed, &events);
+  sim::CellSimulation sim(config, config.seed, &events);
   const long ticks = std::lround(time / config.time_step);
   for (long k = 0; k < ticks; ++k) {
     sim.Evaluate();

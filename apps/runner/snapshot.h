@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "runner/scenario.h"
+#include "scenario/scenario.h"
 
 namespace safecell::runner {
 
@@ -16,6 +16,6 @@ struct SnapshotInfo {
 
 // Runs the scenario (world on) to `time` and writes every body of the world,
 // posed and coloured, to `out_path` (written as .part and renamed).
-SnapshotInfo WriteSnapshot(const ScenarioConfig& config, double time, const std::string& out_path);
+SnapshotInfo WriteSnapshot(const scenario::ScenarioConfig& config, double time, const std::string& out_path);
 
 }  // namespace safecell::runner

@@ -5,7 +5,7 @@
 
 #include <cstdlib>
 
-#include "test_util.h"
+#include "tests/test_util.h"
 
 namespace safecell::runner {
 namespace {

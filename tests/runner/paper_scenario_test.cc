@@ -9,8 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include "runner/run.h"
-#include "runner/scenario.h"
-#include "test_util.h"
+#include "scenario/scenario.h"
+#include "tests/test_util.h"
 
 namespace safecell::runner {
 namespace {
@@ -21,7 +21,7 @@ using testing::Csv;
 class PaperScenario : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    config_ = new ScenarioConfig(LoadScenario(testing::SourcePath("scenarios/paper.yaml")));
+    config_ = new scenario::ScenarioConfig(scenario::LoadScenario(testing::SourcePath("scenarios/paper.yaml")));
     // The method's regressions run on the truth (ideal perception); the
     // watchers have their own tests below.
     config_->perception.mode = "ideal";
@@ -52,12 +52,12 @@ class PaperScenario : public ::testing::Test {
     return {a, b};
   }
 
-  static ScenarioConfig* config_;
+  static scenario::ScenarioConfig* config_;
   static fs::path* dir_;
   static Csv* csv_;
   static nlohmann::json* summary_;
 };
-ScenarioConfig* PaperScenario::config_ = nullptr;
+scenario::ScenarioConfig* PaperScenario::config_ = nullptr;
 fs::path* PaperScenario::dir_ = nullptr;
 Csv* PaperScenario::csv_ = nullptr;
 nlohmann::json* PaperScenario::summary_ = nullptr;
@@ -208,7 +208,7 @@ TEST_F(PaperScenario, NoContactBetweenTheOperatorAndTheRobots) {
 // Without the safety layer, an operator standing on the carry's path is hit:
 // the contacts are events, counted, and the run goes on to the end.
 TEST_F(PaperScenario, WithoutTheSafetyLayerAnOperatorInThePathIsHit) {
-  ScenarioConfig c = *config_;
+  scenario::ScenarioConfig c = *config_;
   c.controller.safety.enabled = false;
   c.operator_script.start = Eigen::Vector2d(1.0, -0.5);  // beside w1, where the first carry turns
   c.operator_script.actions = {{twin::OperatorAction::Kind::kPause, {}, 1.0, 100.0, "stand in the path"}};
@@ -253,7 +253,7 @@ TEST_F(PaperScenario, WatchersEstimateTheOperatorWithinFiveCentimetres) {
 // load, later an impedance phase when she crosses, the task completed, no
 // contact, position RMSE under 5 cm.
 TEST_F(PaperScenario, WithTheWatchersThePhasesAndTheTaskStillHold) {
-  ScenarioConfig c = *config_;
+  scenario::ScenarioConfig c = *config_;
   c.perception.mode = "watchers";
   RunOptions opt;
   opt.out_dir = (fs::temp_directory_path() / ("safecell_paper_test_watchers_full_" + std::to_string(getpid()))).string();
@@ -278,7 +278,7 @@ TEST_F(PaperScenario, WithTheWatchersThePhasesAndTheTaskStillHold) {
 
 // A slower, lossy network: five-tick delay, 5 % of messages dropped (seeded).
 TEST_F(PaperScenario, ToleratesDelayAndDrops) {
-  ScenarioConfig c = *config_;
+  scenario::ScenarioConfig c = *config_;
   c.controller.bus.delay_ticks = 5;
   c.controller.bus.drop_probability = 0.05;
   RunOptions opt;

@@ -1,6 +1,7 @@
 #pragma once
 // A scenario: the whole cell as plain config structs, parsed from YAML by
-// scenario_loader.cc (yaml-cpp stays there) and validated as a whole.
+// scenario_loader.cc (yaml-cpp stays inside scenario/), with overrides
+// (scenario_overrides.cc), and validated as a whole (scenario_validation.cc).
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -13,7 +14,7 @@
 #include "twin/human_avatar.h"
 #include "twin/operator_script.h"
 
-namespace safecell::runner {
+namespace safecell::scenario {
 
 // Every problem found in a scenario, each with its field path; what() lists
 // them all, one per line.
@@ -110,14 +111,25 @@ struct ScenarioConfig {
   std::vector<WatcherConfig> watchers;
 };
 
-// Reads and validates `path`. Relative paths inside (the URDF) are resolved
+// One field set from outside the file: `path` in the scenario's own key
+// notation (`operator.script[5].speed`), `value` as YAML text (`1.4`, `[1, 2]`).
+struct FieldOverride {
+  std::string path, value;
+};
+// Parses "PATH=VALUE"; throws ScenarioError when there is no '='.
+FieldOverride ParseOverride(const std::string& text);
+
+// Reads and validates `path`, with `overrides` applied to its fields first
+// (each then checked as if the file said so; a wrong path names the keys
+// valid at that level). Relative paths inside (the URDF) are resolved
 // against the scenario's folder. Throws ScenarioError listing every problem.
-ScenarioConfig LoadScenario(const std::string& path);
+ScenarioConfig LoadScenario(const std::string& path, const std::vector<FieldOverride>& overrides = {});
 // Same, from YAML text; `source` names it in messages, `base_dir` resolves paths.
 ScenarioConfig LoadScenarioFromString(const std::string& yaml, const std::string& source,
-                                      const std::string& base_dir);
+                                      const std::string& base_dir,
+                                      const std::vector<FieldOverride>& overrides = {});
 
 // Semantic checks of a parsed (or hand-built) scenario; appends problems.
 void ValidateScenario(const ScenarioConfig& config, std::vector<std::string>* problems);
 
-}  // namespace safecell::runner
+}  // namespace safecell::scenario

@@ -1,5 +1,5 @@
 #pragma once
-// Helpers shared by the runner tests: the paper scenario's text, CSV reading.
+// Helpers shared by the tests: the paper scenario's text, CSV reading.
 
 #include <filesystem>
 #include <fstream>
@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace safecell::runner::testing {
+namespace safecell::testing {
 
 inline std::string SourcePath(const std::string& rel) { return std::string(SAFECELL_SOURCE_DIR) + "/" + rel; }
 
@@ -57,4 +57,4 @@ inline Csv ReadCsv(const std::string& path, const std::vector<std::string>& text
   return csv;
 }
 
-}  // namespace safecell::runner::testing
+}  // namespace safecell::testing

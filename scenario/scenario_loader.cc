@@ -1,5 +1,8 @@
 // YAML -> ScenarioConfig. Every problem is collected with its field path
 // and reported at once; nothing the user wrote wrong gets a silent default.
+// Over 400 lines for a reason: one Loader reads every section, one method a
+// section, because later sections resolve names the earlier ones defined
+// (stations, workers, loads); split across files they would share its state.
 
 #include <yaml-cpp/yaml.h>
 
@@ -12,190 +15,14 @@
 #include <sstream>
 
 #include "control/graph.h"
-#include "runner/scenario.h"
+#include "scenario/scenario.h"
+#include "scenario/yaml_reader.h"
 
-namespace safecell::runner {
+namespace safecell::scenario {
+
+using namespace internal;
 
 namespace {
-
-constexpr double kDeg = M_PI / 180.0;
-
-std::string JoinProblems(const std::string& source, const std::vector<std::string>& problems) {
-  std::ostringstream os;
-  os << "scenario '" << source << "': " << problems.size() << (problems.size() == 1 ? " problem" : " problems");
-  for (const auto& p : problems) os << "\n  - " << p;
-  return os.str();
-}
-
-std::string Join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
-std::string Index(const std::string& path, size_t i) { return path + "[" + std::to_string(i) + "]"; }
-
-const char* TypeName(const YAML::Node& n) {
-  switch (n.Type()) {
-    case YAML::NodeType::Map:
-      return "a mapping";
-    case YAML::NodeType::Sequence:
-      return "a list";
-    case YAML::NodeType::Scalar:
-      return "a scalar";
-    case YAML::NodeType::Null:
-      return "null";
-    default:
-      return "undefined";
-  }
-}
-
-// A mapping being read: tracks which keys were consumed so that unknown
-// keys (typos) are reported, and records problems with their paths.
-class MapReader {
- public:
-  MapReader(const YAML::Node& node, std::string path, std::vector<std::string>* problems)
-      : node_(node), path_(std::move(path)), problems_(problems) {
-    ok_ = node.IsMap();
-    if (!ok_) Problem("", std::string("must be a mapping of keys to values, got ") + TypeName(node));
-  }
-  ~MapReader() {
-    if (!ok_) return;
-    for (const auto& kv : node_) {
-      const std::string key = kv.first.as<std::string>();
-      if (!used_.count(key)) {
-        Problem(key, "unknown key; known keys here: " + Known() + " (check the spelling)");
-      }
-    }
-  }
-  MapReader(const MapReader&) = delete;
-  MapReader& operator=(const MapReader&) = delete;
-
-  bool ok() const { return ok_; }
-  const std::string& path() const { return path_; }
-  std::string PathOf(const std::string& key) const { return Join(path_, key); }
-  void Problem(const std::string& key, const std::string& msg) const {
-    problems_->push_back((key.empty() ? (path_.empty() ? std::string("(top level)") : path_) : PathOf(key)) + ": " +
-                         msg);
-  }
-
-  // Returns the child node if present (marks it known); records a problem if
-  // required and missing.
-  YAML::Node Child(const std::string& key, bool required) {
-    used_.insert(key);
-    known_.insert(key);
-    if (!ok_) return YAML::Node(YAML::NodeType::Undefined);
-    // Look up through a const node: operator[] on a mutable one inserts.
-    const YAML::Node& lookup = node_;
-    YAML::Node c = lookup[key];
-    if (!c.IsDefined() || c.IsNull()) {
-      if (required) Problem(key, "missing; this field is required");
-      return YAML::Node(YAML::NodeType::Undefined);
-    }
-    return c;
-  }
-
-  bool Number(const std::string& key, double* out, bool required) {
-    YAML::Node c = Child(key, required);
-    if (!c) return false;
-    return ToNumber(c, PathOf(key), out, problems_);
-  }
-  // A scalar yaml-cpp converts to T; `what` names the type in the message.
-  template <typename T>
-  bool Scalar(const std::string& key, T* out, bool required, const char* what) {
-    YAML::Node c = Child(key, required);
-    if (!c) return false;
-    try {
-      if (!c.IsScalar()) throw YAML::Exception(YAML::Mark(), "");
-      *out = c.as<T>();
-      return true;
-    } catch (const YAML::Exception&) {
-      problems_->push_back(PathOf(key) + ": must be " + what + ", got " + Describe(c));
-      return false;
-    }
-  }
-  bool Integer(const std::string& key, long* out, bool required) { return Scalar(key, out, required, "an integer"); }
-  bool Bool(const std::string& key, bool* out, bool required) { return Scalar(key, out, required, "true or false"); }
-  bool String(const std::string& key, std::string* out, bool required) {
-    YAML::Node c = Child(key, required);
-    if (!c) return false;
-    if (!c.IsScalar()) {
-      problems_->push_back(PathOf(key) + ": must be a string, got " + TypeName(c));
-      return false;
-    }
-    *out = c.as<std::string>();
-    return true;
-  }
-  // A fixed-size list of numbers.
-  bool Vector(const std::string& key, int size, Eigen::VectorXd* out, bool required) {
-    YAML::Node c = Child(key, required);
-    if (!c) return false;
-    return ToVector(c, PathOf(key), size, out, problems_);
-  }
-
-  static bool ToNumber(const YAML::Node& c, const std::string& path, double* out, std::vector<std::string>* problems) {
-    try {
-      if (!c.IsScalar()) throw YAML::Exception(YAML::Mark(), "");
-      const double v = c.as<double>();
-      if (!std::isfinite(v)) {
-        problems->push_back(path + ": must be a finite number, got " + c.as<std::string>());
-        return false;
-      }
-      *out = v;
-      return true;
-    } catch (const YAML::Exception&) {
-      problems->push_back(path + ": must be a number, got " + Describe(c));
-      return false;
-    }
-  }
-  static bool ToVector(const YAML::Node& c, const std::string& path, int size, Eigen::VectorXd* out,
-                       std::vector<std::string>* problems) {
-    if (!c.IsSequence() || (size >= 0 && static_cast<int>(c.size()) != size)) {
-      problems->push_back(path + ": must be a list of " + (size >= 0 ? std::to_string(size) : std::string("some")) +
-                          " numbers, got " + Describe(c));
-      return false;
-    }
-    out->resize(static_cast<Eigen::Index>(c.size()));
-    bool ok = true;
-    for (size_t i = 0; i < c.size(); ++i) {
-      double v = 0.0;
-      ok = ToNumber(c[i], Index(path, i), &v, problems) && ok;
-      (*out)(static_cast<Eigen::Index>(i)) = v;
-    }
-    return ok;
-  }
-  static std::string Describe(const YAML::Node& c) {
-    if (c.IsScalar()) return "'" + c.as<std::string>() + "'";
-    if (c.IsSequence()) return "a list of " + std::to_string(c.size());
-    return TypeName(c);
-  }
-
- private:
-  std::string Known() const {
-    std::string s;
-    for (const auto& k : known_) s += (s.empty() ? "" : ", ") + k;
-    return s;
-  }
-  YAML::Node node_;
-  std::string path_;
-  std::vector<std::string>* problems_;
-  std::set<std::string> used_, known_;
-  bool ok_ = false;
-};
-
-// Reads a key that must be declared before the destructor runs: all keys a
-// section knows are declared by calling Child/Number/... on every load.
-
-// A list at `key` whose items are read by `item`.
-void ForEach(MapReader& m, const std::string& key, bool required,
-             const std::function<void(const YAML::Node&, const std::string&)>& item) {
-  YAML::Node c = m.Child(key, required);
-  if (!c) return;
-  if (!c.IsSequence()) {
-    m.Problem(key, std::string("must be a list, got ") + TypeName(c));
-    return;
-  }
-  for (size_t i = 0; i < c.size(); ++i) item(c[i], Index(m.PathOf(key), i));
-}
-
-Eigen::Vector3d V3(const Eigen::VectorXd& v) {
-  return v.size() == 3 ? Eigen::Vector3d(v(0), v(1), v(2)) : Eigen::Vector3d::Zero();
-}
 
 struct Loader {
   std::vector<std::string> problems;
@@ -608,36 +435,8 @@ struct Loader {
 
 }  // namespace
 
-ScenarioError::ScenarioError(const std::string& source, std::vector<std::string> problems)
-    : std::runtime_error(JoinProblems(source, problems)), problems_(std::move(problems)) {}
-
-void ValidateScenario(const ScenarioConfig& c, std::vector<std::string>* problems) {
-  auto add = [&](const std::string& s) { problems->push_back(s); };
-  if (!(c.time_step > 0.0 && c.time_step <= 0.01)) add("time_step: must be in (0, 0.01] s, got " + std::to_string(c.time_step));
-  if (!(c.duration > 0.0)) add("duration: must be > 0 s, got " + std::to_string(c.duration));
-  if (!(c.log_period >= c.time_step)) add("log_period: must be >= time_step, got " + std::to_string(c.log_period));
-  if (c.workers.size() < 2) add("robots.workers: need at least 2 workers for a cooperative task, got " + std::to_string(c.workers.size()));
-  if (c.leader < 0 || c.leader >= static_cast<int>(c.workers.size())) add("graph.leader: must name one of the workers");
-  if (c.workers.size() >= 1) {
-    try {
-      const control::CommGraph g(static_cast<int>(c.workers.size()), c.edges);
-      if (!g.IsConnected()) {
-        add("graph.edges: the communication graph is not connected; every worker must be reachable from the leader "
-            "(add edges)");
-      }
-    } catch (const std::invalid_argument& e) {
-      add(std::string("graph.edges: ") + e.what());
-    }
-  }
-  if (c.waypoints.size() < 2) add("task.waypoints: need at least 2 waypoints, got " + std::to_string(c.waypoints.size()));
-  if (c.world_enabled && c.world_period < c.time_step) add("world.period: must be >= time_step");
-  if (c.perception.mode == "watchers" && !c.world_enabled)
-    add("perception.mode: the watchers render the world: set world.enabled: true, or use mode: ideal");
-  if (c.perception.mode == "watchers" && c.watchers.empty())
-    add("watchers: perception.mode 'watchers' needs at least one watcher camera");
-}
-
-ScenarioConfig LoadScenarioFromString(const std::string& yaml, const std::string& source, const std::string& base_dir) {
+ScenarioConfig LoadScenarioFromString(const std::string& yaml, const std::string& source, const std::string& base_dir,
+                                      const std::vector<FieldOverride>& overrides) {
   YAML::Node root;
   try {
     root = YAML::Load(yaml);
@@ -645,6 +444,9 @@ ScenarioConfig LoadScenarioFromString(const std::string& yaml, const std::string
     throw ScenarioError(source, {"line " + std::to_string(e.mark.line + 1) + ", column " +
                                  std::to_string(e.mark.column + 1) + ": not valid YAML (" + e.msg + ")"});
   }
+  std::vector<std::string> set_problems;
+  ApplyOverrides(root, overrides, &set_problems);
+  if (!set_problems.empty()) throw ScenarioError(source, set_problems);
   Loader loader;
   loader.base_dir = base_dir;
   loader.cfg.source = source;
@@ -656,7 +458,7 @@ ScenarioConfig LoadScenarioFromString(const std::string& yaml, const std::string
   return loader.cfg;
 }
 
-ScenarioConfig LoadScenario(const std::string& path) {
+ScenarioConfig LoadScenario(const std::string& path, const std::vector<FieldOverride>& overrides) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) {
@@ -666,7 +468,7 @@ ScenarioConfig LoadScenario(const std::string& path) {
   std::stringstream ss;
   ss << in.rdbuf();
   if (!in) throw ScenarioError(path, {"could not be read"});
-  return LoadScenarioFromString(ss.str(), path, fs::path(path).parent_path().string());
+  return LoadScenarioFromString(ss.str(), path, fs::path(path).parent_path().string(), overrides);
 }
 
-}  // namespace safecell::runner
+}  // namespace safecell::scenario

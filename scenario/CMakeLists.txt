@@ -1,0 +1,9 @@
+# scenario/: the config structs, the YAML loader (yaml-cpp stays here), the
+# overrides (--set) and the validation. Depends on nothing of the runner.
+safecell_module(safecell_scenario
+  SOURCES
+    scenario_loader.cc
+    scenario_overrides.cc
+    scenario_validation.cc
+  PUBLIC_DEPS safecell_control safecell_twin Eigen3::Eigen
+  PRIVATE_DEPS yaml-cpp)

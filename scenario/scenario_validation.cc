@@ -1,0 +1,42 @@
+// The semantic checks of a scenario (after parsing), and the error that
+// lists every problem at once.
+
+#include <string>
+#include <vector>
+
+#include "control/graph.h"
+#include "scenario/scenario.h"
+#include "scenario/yaml_reader.h"
+
+namespace safecell::scenario {
+
+ScenarioError::ScenarioError(const std::string& source, std::vector<std::string> problems)
+    : std::runtime_error(internal::JoinProblems(source, problems)), problems_(std::move(problems)) {}
+
+void ValidateScenario(const ScenarioConfig& c, std::vector<std::string>* problems) {
+  auto add = [&](const std::string& s) { problems->push_back(s); };
+  if (!(c.time_step > 0.0 && c.time_step <= 0.01)) add("time_step: must be in (0, 0.01] s, got " + std::to_string(c.time_step));
+  if (!(c.duration > 0.0)) add("duration: must be > 0 s, got " + std::to_string(c.duration));
+  if (!(c.log_period >= c.time_step)) add("log_period: must be >= time_step, got " + std::to_string(c.log_period));
+  if (c.workers.size() < 2) add("robots.workers: need at least 2 workers for a cooperative task, got " + std::to_string(c.workers.size()));
+  if (c.leader < 0 || c.leader >= static_cast<int>(c.workers.size())) add("graph.leader: must name one of the workers");
+  if (c.workers.size() >= 1) {
+    try {
+      const control::CommGraph g(static_cast<int>(c.workers.size()), c.edges);
+      if (!g.IsConnected()) {
+        add("graph.edges: the communication graph is not connected; every worker must be reachable from the leader "
+            "(add edges)");
+      }
+    } catch (const std::invalid_argument& e) {
+      add(std::string("graph.edges: ") + e.what());
+    }
+  }
+  if (c.waypoints.size() < 2) add("task.waypoints: need at least 2 waypoints, got " + std::to_string(c.waypoints.size()));
+  if (c.world_enabled && c.world_period < c.time_step) add("world.period: must be >= time_step");
+  if (c.perception.mode == "watchers" && !c.world_enabled)
+    add("perception.mode: the watchers render the world: set world.enabled: true, or use mode: ideal");
+  if (c.perception.mode == "watchers" && c.watchers.empty())
+    add("watchers: perception.mode 'watchers' needs at least one watcher camera");
+}
+
+}  // namespace safecell::scenario

@@ -1,0 +1,14 @@
+# sim/: the cell on one clock, one stage per file (docs/TICK.md).
+safecell_module(safecell_sim
+  SOURCES
+    cell_builder.cc
+    cell_model.cc
+    cell_simulation.cc
+    control_stage.cc
+    kinematics_stage.cc
+    load_stage.cc
+    operator_stage.cc
+    perception_stage.cc
+    plant_stage.cc
+    world_stage.cc
+  PUBLIC_DEPS safecell_scenario safecell_control safecell_twin safecell_perception Eigen3::Eigen)

@@ -1,0 +1,79 @@
+#include "sim/cell_simulation.h"
+
+#include "sim/cell_builder.h"
+#include "sim/format.h"
+
+namespace safecell::sim {
+
+CellSimulation::CellSimulation(const scenario::ScenarioConfig& config, std::uint64_t seed, control::EventSink* events)
+    : events_(events), model_(BuildCellModel(config)) {
+  clock_.dt = model_->dt;
+  kinematics_ = std::make_unique<KinematicsStage>(*model_);
+  robots_ = SolveStartConfigurations(*model_, kinematics_.get());
+  const AgentPriors priors = MakeAgentPriors(*model_, robots_, kinematics_->output().x, seed);
+  control_ = std::make_unique<ControlStage>(*model_, seed, priors.initial, priors.postures, priors.weights);
+  const control::GainCondition& gc = model_->gain_condition;
+  if (events_) {
+    events_->Emit(0.0, "gain_condition",
+                  Fmt("(15) k_sigma < k_o lambda_L / (2 N^2): lambda_L = %.4f, bound = %.4f, k_sigma = %.4f: %s",
+                      gc.lambda_L, gc.bound, gc.k_sigma,
+                      gc.satisfied ? "satisfied" : "NOT satisfied (the condition is sufficient only)"));
+  }
+  operator_ = std::make_unique<OperatorStage>(config);
+  loads_ = std::make_unique<LoadStage>(*model_);
+  if (config.world_enabled) world_ = std::make_unique<WorldStage>(*model_);
+  const auto& dims = operator_->avatar().dims();
+  perception_ = std::make_unique<PerceptionStage>(*model_, world_ ? &world_->world() : nullptr,
+                                                  dims.hip_height + dims.chest_z, seed);
+  plant_ = std::make_unique<PlantStage>(*model_);
+}
+
+CellSimulation::~CellSimulation() = default;
+
+// The tick, written once (shared/ARCHITECTURE.md's sketch; docs/TICK.md).
+void CellSimulation::Evaluate() {
+  const double t = clock_.time();
+  const bool contacts_due = world_ && clock_.Due(model_->world_every);
+  operator_->Run(t);                                                         // 1 operator (truth)
+  kinematics_->Run(t, robots_, events_);                                     // 2 kinematics (truth)
+  loads_->Run(t, control_->load_command(), kinematics_->output().x, events_); // 3 loads: last tick's command
+  if (world_ && (contacts_due || perception_->watchers())) PoseWorld();      // 4 world poses
+  perception_->Run(t, operator_->output().truth);                            // 5 perception (watchers' belief)
+  control_->Run(clock_, kinematics_->output().sensors, perception_->estimate(), events_);  // 6 control
+  if (contacts_due) world_->DetectContacts(t, events_);                      // 7 contacts (truth)
+}
+
+void CellSimulation::Advance() {
+  plant_->Run(clock_.time() + clock_.dt, control_->joint_accelerations(), &robots_, events_);  // 9 plant
+  ++clock_.tick;
+}
+
+void CellSimulation::PoseWorld() {
+  if (world_) world_->Pose(*kinematics_, loads_->X_W_loads(), operator_->output().body);
+}
+
+void CellSimulation::UpdateWorld() {
+  if (!world_) return;
+  PoseWorld();
+  world_->DetectContacts(time(), events_);
+}
+
+const std::map<std::string, long>& CellSimulation::contact_onsets() const {
+  static const std::map<std::string, long> kNone;
+  return world_ ? world_->contact_onsets() : kNone;
+}
+
+const std::map<std::string, long>& CellSimulation::contact_ticks() const {
+  static const std::map<std::string, long> kNone;
+  return world_ ? world_->contact_ticks() : kNone;
+}
+
+double CellSimulation::TaskError() const {
+  Eigen::VectorXd sigma;
+  model_->task->Apply(x(), &sigma);
+  return (controller().safety().sigma_r() - sigma).norm();
+}
+
+double CellSimulation::ObserverError() const { return controller().ObserverError(x()); }
+
+}  // namespace safecell::sim

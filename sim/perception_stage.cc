@@ -1,0 +1,43 @@
+#include "sim/perception_stage.h"
+
+#include <cmath>
+
+namespace safecell::sim {
+
+PerceptionStage::PerceptionStage(const CellModel& model, const twin::CellWorld* world, double chest_height_prior,
+                                 std::uint64_t seed) {
+  const scenario::ScenarioConfig& config = model.config;
+  if (config.perception.mode != "watchers") {
+    observer_ = std::make_unique<perception::IdealObserver>();
+    return;
+  }
+  if (!world) throw scenario::ScenarioError(config.source, {"perception.mode: 'watchers' needs world.enabled: true"});
+  perception::WatcherParams wp;
+  for (const auto& w : config.watchers) {
+    perception::CameraConfig cam;
+    cam.name = w.name;
+    cam.position = w.position;
+    cam.look_at = w.look_at;
+    cam.width = w.width;
+    cam.height = w.height;
+    cam.fov_y_rad = w.fov_y_deg * M_PI / 180.0;
+    cam.fps = w.fps;
+    cam.distortion = w.distortion;
+    wp.cameras.push_back(cam);
+  }
+  wp.latency = config.perception.latency;
+  wp.lost_after = config.perception.lost_after;
+  wp.noise.read_noise = config.perception.read_noise;
+  wp.noise.shot_noise = config.perception.shot_noise;
+  wp.noise.exposure = config.perception.exposure;
+  wp.noise.motion_blur_px = config.perception.motion_blur_px;
+  wp.chest_height_prior = chest_height_prior;
+  wp.seed = seed ^ 0x5bd1e995ULL;
+  auto w = std::make_unique<perception::WatcherObserver>(*world, wp);
+  watchers_ = w.get();
+  observer_ = std::move(w);
+}
+
+void PerceptionStage::Run(double t, const twin::OperatorState& truth) { estimate_ = observer_->Observe(t, truth); }
+
+}  // namespace safecell::sim

@@ -1,0 +1,51 @@
+#include "sim/plant_stage.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "sim/format.h"
+
+namespace safecell::sim {
+
+void PlantStage::Run(double t_next, const std::vector<Eigen::VectorXd>& y, std::vector<RobotState>* robots,
+                     control::EventSink* events) {
+  const double dt = model_.dt;
+  const auto& joints = model_.robot->joints();
+  for (size_t i = 0; i < robots->size(); ++i) {
+    RobotState& r = (*robots)[i];
+    r.q_dot += dt * y[i];
+    for (size_t j = 0; j < joints.size(); ++j) {
+      const auto jj = static_cast<Eigen::Index>(j);
+      const twin::JointInfo& info = joints[j];
+      // Velocity limit.
+      const bool v_hit = std::abs(r.q_dot(jj)) > info.velocity;
+      if (v_hit) r.q_dot(jj) = std::copysign(info.velocity, r.q_dot(jj));
+      if (v_hit && t_next - r.last_velocity_limit[j] > kRearm_s) {
+        ++limit_hits_;
+        if (events) {
+          events->Emit(t_next, "velocity_limit", Fmt("worker %zu joint %s at %.4f %s", i + 1, info.name.c_str(),
+                                                     r.q_dot(jj), info.prismatic ? "m/s" : "rad/s"));
+        }
+      }
+      if (v_hit) r.last_velocity_limit[j] = t_next;
+      // Position limit: stop at the limit.
+      double q_new = r.q(jj) + dt * r.q_dot(jj);
+      const bool p_hit = q_new < info.lower || q_new > info.upper;
+      if (p_hit) {
+        q_new = std::clamp(q_new, info.lower, info.upper);
+        r.q_dot(jj) = 0.0;
+      }
+      if (p_hit && t_next - r.last_position_limit[j] > kRearm_s) {
+        ++limit_hits_;
+        if (events) {
+          events->Emit(t_next, "position_limit",
+                       Fmt("worker %zu joint %s at %.4f %s", i + 1, info.name.c_str(), q_new, info.prismatic ? "m" : "rad"));
+        }
+      }
+      if (p_hit) r.last_position_limit[j] = t_next;
+      r.q(jj) = q_new;
+    }
+  }
+}
+
+}  // namespace safecell::sim
