@@ -23,6 +23,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(assimp REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # the scenario's content hash (SHA-256) in summary.json
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d imgcodecs videoio)
 # Bullet in double precision (Debian ships both builds; the float64 config
 # names the -float64 libraries and BT_USE_DOUBLE_PRECISION).
@@ -77,6 +78,7 @@ add_subdirectory(control)
 add_subdirectory(twin)
 add_subdirectory(perception)
 add_subdirectory(scenario)
+add_subdirectory(validation)
 add_subdirectory(sim)
 add_subdirectory(apps)
 add_subdirectory(tools)

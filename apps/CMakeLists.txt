@@ -5,12 +5,13 @@ add_library(safecell_runner STATIC
   runner/run.cc
   runner/snapshot.cc)
 add_library(safecell::safecell_runner ALIAS safecell_runner)
+target_compile_definitions(safecell_runner PRIVATE SAFECELL_VERSION="${PROJECT_VERSION}")
 target_include_directories(safecell_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(safecell_runner
   PUBLIC safecell_sim safecell_scenario safecell_control safecell_twin safecell_perception
   PRIVATE nlohmann_json::nlohmann_json opencv_imgproc opencv_imgcodecs opencv_videoio safecell_warnings)
 
 add_executable(safecell safecell_main.cc)
-target_link_libraries(safecell PRIVATE safecell_runner safecell_warnings)
+target_link_libraries(safecell PRIVATE safecell_runner safecell_validation_report safecell_warnings)
 # The program sits at the top of the build tree: build/safecell.
 set_target_properties(safecell PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

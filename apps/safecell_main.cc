@@ -1,5 +1,6 @@
 // safecell: the command-line program.
-//   safecell run SCENARIO --out DIR [--seed N] [--duration T]
+//   safecell run SCENARIO --out DIR [--seed N] [--duration T] [--report]
+//   safecell report RUN_DIR
 //   safecell validate SCENARIO
 // Exit status: 0 success, 1 the run failed, 2 bad input (usage, scenario, model).
 
@@ -21,14 +22,19 @@
 #include "twin/cell_world.h"
 #include "twin/mesh.h"
 #include "twin/robot_model.h"
+#include "validation/report.h"
 
 namespace {
 
 constexpr const char* kUsage =
     "usage:\n"
-    "  safecell run SCENARIO --out DIR [--seed N] [--duration T] [--perception ideal|watchers]\n"
+    "  safecell run SCENARIO --out DIR [--seed N] [--duration T] [--perception ideal|watchers] [--report]\n"
     "      runs SCENARIO (YAML) headless and writes DIR/timeseries.csv, DIR/events.csv,\n"
-    "      DIR/summary.json (summary.json last: a run is complete when it exists)\n"
+    "      DIR/summary.json (summary.json last: a run is complete when it exists);\n"
+    "      --report then writes the safety report DIR/report.html (as `safecell report DIR`)\n"
+    "  safecell report RUN_DIR\n"
+    "      writes RUN_DIR/report.html from a finished run: verdict, criteria, figures (gnuplot-nox),\n"
+    "      one self-contained file to read and forward\n"
     "  safecell snapshot SCENARIO --time T --out FILE\n"
     "      exports the posed cell at time T (s) as FILE: .glb (glTF 2.0), .gltf, .obj or .dae\n"
     "  safecell render SCENARIO --out DIR --times T1,T2,... [--video [--duration T]]\n"
@@ -86,9 +92,15 @@ std::string ParseArgs(const std::vector<std::string>& args, const std::set<std::
   return out->scenario.empty() ? "a SCENARIO file is needed" : "";
 }
 
+void PrintReport(const safecell::validation::ReportInfo& info) {
+  std::printf("safecell: wrote %s: verdict %s, %d images", info.html.c_str(), info.verdict.c_str(), info.images);
+  if (!info.not_recorded.empty()) std::printf(", %zu items not recorded (listed in the page)", info.not_recorded.size());
+  std::printf("\n");
+}
+
 int Run(const std::vector<std::string>& args) {
   Args a;
-  const std::string problem = ParseArgs(args, {"--out", "--seed", "--duration", "--perception"}, {}, &a);
+  const std::string problem = ParseArgs(args, {"--out", "--seed", "--duration", "--perception"}, {"--report"}, &a);
   if (!problem.empty()) return Usage("run: " + problem);
   safecell::runner::RunOptions opt;
   if (!a.values.count("--out")) return Usage("run needs --out DIR");
@@ -141,6 +153,31 @@ int Run(const std::vector<std::string>& args) {
                 s.perception.mean_latency(), s.perception.lost_s);
   }
   std::printf("  outputs: %s/{timeseries.csv,events.csv,summary.json}\n", opt.out_dir.c_str());
+  if (a.switches.count("--report")) {
+    try {
+      PrintReport(safecell::validation::WriteReport(opt.out_dir));
+    } catch (const std::exception& e) {
+      std::cerr << "safecell: the run finished and its outputs are complete in " << opt.out_dir
+                << ", but the report failed: " << e.what() << "\n";
+      return 1;
+    }
+  }
+  return 0;
+}
+
+// safecell report RUN_DIR: exit 2 when RUN_DIR holds no finished run, 1 when
+// the report cannot be drawn (gnuplot missing) or written.
+int Report(const std::vector<std::string>& args) {
+  if (args.size() != 1 || (!args[0].empty() && args[0][0] == '-')) return Usage("report needs exactly one RUN_DIR");
+  try {
+    PrintReport(safecell::validation::WriteReport(args[0]));
+  } catch (const safecell::validation::ReportInputError& e) {
+    std::cerr << "safecell: report: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "safecell: report failed: " << e.what() << "\n";
+    return 1;
+  }
   return 0;
 }
 
@@ -216,6 +253,7 @@ int main(int argc, char** argv) {
     if (cmd == "validate") return Validate(args);
     if (cmd == "snapshot") return Snapshot(args);
     if (cmd == "render") return Render(args);
+    if (cmd == "report") return Report(args);
     return Usage("unknown command '" + cmd + "'");
   } catch (const safecell::scenario::ScenarioError& e) {
     std::cerr << "safecell: " << e.what() << "\n";

@@ -6,8 +6,9 @@
 //                         control, integration), no logging
 //   BM_WorldTick/T        one world tick (poses + Bullet collision detection)
 //                         of the paper cell at its state at t = T s
-//   BM_PaperScenario/W    the whole paper scenario with its outputs (W = 1:
-//                         with the watchers); reports real_time_factor and peak RSS
+//   BM_PaperScenario/W/V  the whole paper scenario with its outputs (W = 1:
+//                         with the watchers; V = 1: with the validation stage,
+//                         FCL clearances); reports real_time_factor and peak RSS
 //   BM_RenderFrame, BM_DetectAndFuse   the watchers' frame costs
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
@@ -221,6 +222,7 @@ BENCHMARK(BM_DetectAndFuse)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 void BM_PaperScenario(benchmark::State& state) {
   auto config = scenario::LoadScenario(Source("scenarios/paper.yaml"));
   config.perception.mode = state.range(0) ? "watchers" : "ideal";
+  config.validation.enabled = state.range(1) != 0;
   const auto dir = std::filesystem::temp_directory_path() / "safecell_bench_paper";
   runner::RunSummary s;
   for (auto _ : state) {
@@ -235,8 +237,10 @@ void BM_PaperScenario(benchmark::State& state) {
   state.counters["simulated_s"] = s.duration_s;
   state.counters["peak_rss_MB"] = static_cast<double>(ru.ru_maxrss) / 1024.0;
   state.counters["watchers"] = static_cast<double>(state.range(0));
+  state.counters["validation"] = static_cast<double>(state.range(1));
+  state.counters["clearance_queries"] = static_cast<double>(s.clearance.ticks_checked);
 }
-BENCHMARK(BM_PaperScenario)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_PaperScenario)->Args({0, 0})->Args({0, 1})->Args({1, 0})->Args({1, 1})->Unit(benchmark::kMillisecond)->Iterations(2);
 
 }  // namespace
 

@@ -5,5 +5,5 @@ safecell_module(safecell_scenario
     scenario_loader.cc
     scenario_overrides.cc
     scenario_validation.cc
-  PUBLIC_DEPS safecell_control safecell_twin Eigen3::Eigen
+  PUBLIC_DEPS safecell_control safecell_twin safecell_validation Eigen3::Eigen
   PRIVATE_DEPS yaml-cpp)

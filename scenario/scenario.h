@@ -13,6 +13,7 @@
 #include "control/cell_controller.h"
 #include "twin/human_avatar.h"
 #include "twin/operator_script.h"
+#include "validation/ssm.h"
 
 namespace safecell::scenario {
 
@@ -75,8 +76,18 @@ struct PerceptionConfig {
   int motion_blur_px = 0;
 };
 
+// Stage 8: the truth checked against the beliefs (needs world.enabled).
+struct ValidationConfig {
+  bool enabled = true;
+  std::string backend = "fcl";         // the clearance reference: "fcl", or "bullet" (the cross-check)
+  double min_human_clearance = 0.1;    // m, the verdict's threshold on the true human clearance
+  bool every_tick = false;             // query every tick instead of when a motion bound says it can matter
+  validation::SsmParams ssm;           // ISO/TS 15066 parameters (defaults and sources in validation/ssm.h)
+};
+
 struct ScenarioConfig {
   std::string source;  // file it came from (for messages)
+  std::string source_text;  // the YAML text as read (before overrides), for the run's record
   std::string name;
   std::uint64_t seed = 1;
   double duration = 0.0;    // s
@@ -109,6 +120,7 @@ struct ScenarioConfig {
   double world_period = 0.001; // s, how often contacts are detected
   PerceptionConfig perception;
   std::vector<WatcherConfig> watchers;
+  ValidationConfig validation;
 };
 
 // One field set from outside the file: `path` in the scenario's own key

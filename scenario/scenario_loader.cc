@@ -52,6 +52,7 @@ struct Loader {
     Operator(top.Child("operator", true), top.PathOf("operator"));
     Perception(top.Child("perception", false), top.PathOf("perception"));
     World(top.Child("world", false), top.PathOf("world"));
+    Validation(top.Child("validation", false), top.PathOf("validation"));
     ForEach(top, "watchers", false, [&](const YAML::Node& n, const std::string& path) {
       MapReader w(n, path, &problems);
       WatcherConfig wc;
@@ -409,6 +410,34 @@ struct Loader {
     Positive(m, "period", &cfg.world_period, false);
   }
 
+  void Validation(const YAML::Node& n, const std::string& path) {
+    if (!n) return;
+    MapReader m(n, path, &problems);
+    auto& v = cfg.validation;
+    m.Bool("enabled", &v.enabled, false);
+    m.Bool("every_tick", &v.every_tick, false);
+    if (m.String("backend", &v.backend, false) && v.backend != "fcl" && v.backend != "bullet") {
+      m.Problem("backend", "must be 'fcl' (the reference) or 'bullet' (the cross-check), got '" + v.backend + "'");
+    }
+    if (m.Number("min_human_clearance", &v.min_human_clearance, false) && v.min_human_clearance < 0.0)
+      m.Problem("min_human_clearance", "must be >= 0 (m)");
+    YAML::Node ssm = m.Child("ssm", false);
+    if (ssm) {
+      MapReader r(ssm, m.PathOf("ssm"), &problems);
+      auto& p = v.ssm;
+      Positive(r, "human_speed", &p.human_speed, false);
+      if (r.Number("reaction_time", &p.reaction_time, false) && p.reaction_time < 0.0)
+        r.Problem("reaction_time", "must be >= 0 (s)");
+      Positive(r, "robot_deceleration", &p.robot_deceleration, false);
+      if (r.Number("intrusion", &p.intrusion, false) && p.intrusion < 0.0) r.Problem("intrusion", "must be >= 0 (m)");
+      if (r.Number("position_uncertainty", &p.position_uncertainty, false) && p.position_uncertainty < 0.0)
+        r.Problem("position_uncertainty", "must be >= 0 (m)");
+      Positive(r, "uncertainty_sigmas", &p.uncertainty_sigmas, false);
+      if (r.Number("robot_uncertainty", &p.robot_uncertainty, false) && p.robot_uncertainty < 0.0)
+        r.Problem("robot_uncertainty", "must be >= 0 (m)");
+    }
+  }
+
   void Perception(const YAML::Node& n, const std::string& path) {
     if (!n) return;
     MapReader m(n, path, &problems);
@@ -450,6 +479,7 @@ ScenarioConfig LoadScenarioFromString(const std::string& yaml, const std::string
   Loader loader;
   loader.base_dir = base_dir;
   loader.cfg.source = source;
+  loader.cfg.source_text = yaml;
   loader.Load(root);
   // Semantic checks only make sense on a structurally sound file; they still
   // run when the problems so far are elsewhere.

@@ -10,5 +10,6 @@ safecell_module(safecell_sim
     operator_stage.cc
     perception_stage.cc
     plant_stage.cc
+    validation_stage.cc
     world_stage.cc
-  PUBLIC_DEPS safecell_scenario safecell_control safecell_twin safecell_perception Eigen3::Eigen)
+  PUBLIC_DEPS safecell_scenario safecell_control safecell_twin safecell_perception safecell_validation Eigen3::Eigen)

@@ -1,5 +1,8 @@
 #include "sim/cell_simulation.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "sim/cell_builder.h"
 #include "sim/format.h"
 
@@ -26,6 +29,12 @@ CellSimulation::CellSimulation(const scenario::ScenarioConfig& config, std::uint
   perception_ = std::make_unique<PerceptionStage>(*model_, world_ ? &world_->world() : nullptr,
                                                   dims.hip_height + dims.chest_z, seed);
   plant_ = std::make_unique<PlantStage>(*model_);
+  if (world_ && config.validation.enabled) {
+    // Forced queries on the log's ticks, so every logged row has its clearances.
+    const long check_every =
+        config.validation.every_tick ? 1 : std::max(1L, std::lround(config.log_period / config.time_step));
+    validation_ = std::make_unique<ValidationStage>(*model_, world_->world(), check_every);
+  }
 }
 
 CellSimulation::~CellSimulation() = default;
@@ -37,10 +46,14 @@ void CellSimulation::Evaluate() {
   operator_->Run(t);                                                         // 1 operator (truth)
   kinematics_->Run(t, robots_, events_);                                     // 2 kinematics (truth)
   loads_->Run(t, control_->load_command(), kinematics_->output().x, events_); // 3 loads: last tick's command
-  if (world_ && (contacts_due || perception_->watchers())) PoseWorld();      // 4 world poses
+  if (world_ && (contacts_due || perception_->watchers() || validation_)) PoseWorld();  // 4 world poses
   perception_->Run(t, operator_->output().truth);                            // 5 perception (watchers' belief)
   control_->Run(clock_, kinematics_->output().sensors, perception_->estimate(), events_);  // 6 control
   if (contacts_due) world_->DetectContacts(t, events_);                      // 7 contacts (truth)
+  if (validation_) {                                                         // 8 validation (truth vs belief)
+    validation_->Run(clock_, loads_->attached_load(), perception_->estimate(), controller().safety().status(),
+                     controller().safety().params().f_min, events_);
+  }
 }
 
 void CellSimulation::Advance() {

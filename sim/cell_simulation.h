@@ -12,6 +12,8 @@
 //     5 perception   ideal | watchers -> the operator estimate          (belief)
 //     6 control      safety layer, agents -> y per robot                (belief)
 //     7 contacts     Bullet contacts when due -> onsets                 (truth)
+//     8 validation   FCL clearances, ISO/TS 15066 S_p and margin,        (truth vs belief)
+//                    the leader's belief beside them
 //   Advance()
 //     9 plant        y -> q, q_dot at t + dt (limits); the clock advances
 
@@ -32,6 +34,7 @@
 #include "sim/perception_stage.h"
 #include "sim/plant_stage.h"
 #include "sim/robot_state.h"
+#include "sim/validation_stage.h"
 #include "sim/world_stage.h"
 
 namespace safecell::sim {
@@ -45,7 +48,7 @@ class CellSimulation {
   CellSimulation(const scenario::ScenarioConfig& config, std::uint64_t seed, control::EventSink* events);
   ~CellSimulation();
 
-  // Stages 1-7 at time(). After it, the accessors describe the cell at time().
+  // Stages 1-8 at time(). After it, the accessors describe the cell at time().
   void Evaluate();
   // Stage 9: integrates the robots over one step and advances the clock.
   void Advance();
@@ -78,6 +81,8 @@ class CellSimulation {
   const std::map<std::string, long>& contact_onsets() const;
   const std::map<std::string, long>& contact_ticks() const;
   long limit_hits() const { return plant_->limit_hits(); }
+  // Null when validation.enabled is false or there is no world.
+  const ValidationStage* validation() const { return validation_.get(); }
 
   // Stage 4 on demand: poses every world body at time() as Evaluate() computed them.
   void PoseWorld();
@@ -97,6 +102,7 @@ class CellSimulation {
   std::unique_ptr<WorldStage> world_;  // null when world.enabled is false
   std::unique_ptr<PerceptionStage> perception_;
   std::unique_ptr<ControlStage> control_;
+  std::unique_ptr<ValidationStage> validation_;  // null when off
   std::unique_ptr<PlantStage> plant_;
 };
 

@@ -4,7 +4,7 @@
 
 namespace safecell::sim {
 
-WorldStage::WorldStage(const CellModel& model) : model_(model) {
+twin::WorldSpec MakeWorldSpec(const CellModel& model) {
   const scenario::ScenarioConfig& config = model.config;
   twin::WorldSpec spec;
   spec.margin = config.world_margin;
@@ -24,9 +24,13 @@ WorldStage::WorldStage(const CellModel& model) : model_(model) {
   }
   spec.human_mesh_dir = config.mesh_dir + "/human";
   spec.stature = config.stature;
+  return spec;
+}
+
+WorldStage::WorldStage(const CellModel& model) : model_(model) {
   std::vector<std::string> names;
-  for (const auto& w : config.workers) names.push_back(w.name);
-  world_ = std::make_unique<twin::CellWorld>(*model.robot, names, spec);
+  for (const auto& w : model.config.workers) names.push_back(w.name);
+  world_ = std::make_unique<twin::CellWorld>(*model.robot, names, MakeWorldSpec(model));
 }
 
 WorldStage::~WorldStage() = default;

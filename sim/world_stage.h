@@ -18,6 +18,10 @@
 
 namespace safecell::sim {
 
+// The world's specification from the model: floor, solid stations, loads at
+// their start, the body's meshes and stature.
+twin::WorldSpec MakeWorldSpec(const CellModel& model);
+
 class WorldStage {
  public:
   static constexpr double kRearm_s = 0.05;  // a pair apart for longer than this touches again as a new onset

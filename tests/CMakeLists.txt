@@ -10,7 +10,11 @@ function(safecell_test name)
   target_compile_definitions(${name} PRIVATE
     SAFECELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SAFECELL_BINARY="$<TARGET_FILE:safecell>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # A test counts as skipped only when it says why with "safecell-skip:";
+  # GoogleTest's own "[  SKIPPED ]" also marks the tests of a suite whose
+  # SetUpTestSuite failed, which must fail, not pass as skipped.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "safecell-skip:")
 endfunction()
 
 safecell_test(control_test
@@ -29,6 +33,7 @@ safecell_test(control_test
 
 safecell_test(twin_test
   twin/cell_world_test.cc
+  twin/clearance_conformance_test.cc
   twin/euler_zyx_test.cc
   twin/human_avatar_test.cc
   twin/mesh_test.cc
@@ -47,8 +52,23 @@ safecell_test(scenario_test
   scenario/scenario_test.cc
   LIBS safecell_scenario)
 
+safecell_test(validation_test
+  validation/ssm_test.cc
+  validation/verdict_test.cc
+  LIBS safecell_validation)
+
+safecell_test(sim_test
+  sim/validation_stage_test.cc
+  LIBS safecell_sim)
+
 safecell_test(runner_test
   runner/paper_scenario_test.cc
+  runner/validation_run_test.cc
   runner/cli_test.cc
   LIBS safecell_runner nlohmann_json::nlohmann_json)
 add_dependencies(runner_test safecell)
+
+safecell_test(validation_report_test
+  validation/report_test.cc
+  LIBS safecell_validation_report opencv_imgcodecs opencv_core)
+add_dependencies(validation_report_test safecell)

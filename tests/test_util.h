@@ -1,6 +1,7 @@
 #pragma once
 // Helpers shared by the tests: the paper scenario's text, CSV reading.
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -36,7 +37,8 @@ struct Csv {
   const std::vector<double>& operator[](const std::string& c) const { return num.at(c); }
 };
 
-inline Csv ReadCsv(const std::string& path, const std::vector<std::string>& text_columns = {"state"}) {
+inline Csv ReadCsv(const std::string& path,
+                   const std::vector<std::string>& text_columns = {"state", "clr_pair_a", "clr_pair_b"}) {
   Csv csv;
   std::ifstream in(path);
   std::string line;
@@ -46,12 +48,14 @@ inline Csv ReadCsv(const std::string& path, const std::vector<std::string>& text
   while (std::getline(in, line)) {
     std::stringstream ls(line);
     std::string cell;
-    for (size_t i = 0; i < csv.header.size() && std::getline(ls, cell, ','); ++i) {
+    for (size_t i = 0; i < csv.header.size(); ++i) {
+      // A row ending in empty fields ("...,1,,") yields no cell for them: empty.
+      if (!std::getline(ls, cell, ',')) cell.clear();
       const std::string& name = csv.header[i];
       bool is_text = false;
       for (const auto& t : text_columns) is_text = is_text || t == name;
       if (is_text) csv.text[name].push_back(cell);
-      else csv.num[name].push_back(std::stod(cell));
+      else csv.num[name].push_back(cell.empty() ? std::nan("") : std::stod(cell));  // empty: unknown
     }
   }
   return csv;

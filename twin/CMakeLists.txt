@@ -1,8 +1,14 @@
 # twin/: the robot model (URDF via urdfdom, kinematics via orocos-kdl) and
-# the operator's motion. urdfdom and KDL stay private to robot_model.cc.
+# the operator's motion. urdfdom and KDL stay private to robot_model.cc;
+# FCL and Bullet to the clearance backends (and the Bullet world).
 safecell_module(safecell_twin
   SOURCES
+    cell_clearance.cc
     cell_world.cc
+    clearance_bullet.cc
+    clearance_fcl.cc
+    clearance_query.cc
+    clearance_query_base.cc
     euler_zyx.cc
     human_avatar.cc
     human_body.cc
@@ -12,4 +18,4 @@ safecell_module(safecell_twin
     robot_model.cc
     shape_builder.cc
   PUBLIC_DEPS Eigen3::Eigen
-  PRIVATE_DEPS urdfdom::urdfdom_model orocos_kdl::orocos_kdl assimp::assimp Bullet::Collision)
+  PRIVATE_DEPS urdfdom::urdfdom_model orocos_kdl::orocos_kdl assimp::assimp Bullet::Collision fcl)

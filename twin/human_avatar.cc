@@ -104,7 +104,7 @@ HumanAvatar::Body HumanAvatar::EvalBody(double t) const {
   b.x = Jet2{path.p_WC.x(), path.v_WC.x(), path.a_WC.x()} + lat.x() * sway;
   b.y = Jet2{path.p_WC.y(), path.v_WC.y(), path.a_WC.y()} + lat.y() * sway;
   b.z = Jet2::Constant(dims_.hip_height) - gait_.drop * g - bob;
-  b.yaw = std::atan2(e.y(), e.x());
+  b.yaw = path.facing_yaw;  // turns while she sets off (operator_script.h)
   b.phase = phi.v;
   b.amp = g.v;
   b.step = v > 1e-6 ? StepLength(v) : 0.0;

@@ -50,8 +50,18 @@ OperatorState OperatorScript::At(double t) const {
   s.heading = initial_heading_;
   Eigen::Vector2d p = config_.start, v = Eigen::Vector2d::Zero(), acc = Eigen::Vector2d::Zero(),
                   jerk = Eigen::Vector2d::Zero();
+  double yaw_before = std::atan2(initial_heading_.y(), initial_heading_.x());  // facing before the current walk
+  s.facing_yaw = yaw_before;
   for (const Leg& leg : legs_) {
-    if (leg.length > 0.0 && t >= leg.t0) s.heading = (leg.to - leg.from) / leg.length;
+    if (leg.length > 0.0 && t >= leg.t0) {
+      s.heading = (leg.to - leg.from) / leg.length;
+      const double yaw_leg = std::atan2(s.heading.y(), s.heading.x());
+      // Turn the short way round while setting off (smoothstep over the ramp).
+      const double turn = std::remainder(yaw_leg - yaw_before, 2.0 * M_PI);
+      const double u = std::clamp((t - leg.t0) / leg.ramp, 0.0, 1.0);
+      s.facing_yaw = yaw_before + turn * u * u * (3.0 - 2.0 * u);
+      yaw_before = yaw_leg;
+    }
     if (t >= leg.t1) {
       p = leg.to;
       continue;

@@ -33,6 +33,10 @@ struct OperatorState {
   Eigen::Vector3d a_WC = Eigen::Vector3d::Zero();
   Eigen::Vector3d j_WC = Eigen::Vector3d::Zero();  // jerk, m/s^3
   Eigen::Vector2d heading = Eigen::Vector2d::UnitX();  // unit direction of the current or last walk
+  // The way the body faces (rad about z): the heading, except that she turns
+  // towards a new walk's direction while she sets off (over its ramp, a
+  // smoothstep), instead of spinning in one tick.
+  double facing_yaw = 0.0;
   int action = -1;  // index of the action in progress, -1 before/after all
 };
 

@@ -8,6 +8,8 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "perception/camera_model.h"
+#include "perception/renderer.h"
 #include "sim/cell_simulation.h"
 
 namespace safecell::runner {
@@ -126,6 +128,60 @@ std::vector<std::string> RenderWatchers(const scenario::ScenarioConfig& config_i
     sim.Advance();
   }
   return written;
+}
+
+bool WriteWorstClearanceImage(const sim::CellSimulation& sim, const std::string& path) {
+  const sim::ValidationStage* v = sim.validation();
+  if (!v || !v->totals().human.known() || !sim.world()) return false;
+  const auto& worst = v->totals().human;
+  const auto& bodies = sim.world()->bodies();
+  const auto& X_W = v->totals().X_W_bodies_at_worst;
+  if (X_W.size() != bodies.size()) return false;
+
+  // Aim at the pair's midpoint from 3.5 m away, across the line between the
+  // witness points (both bodies side by side), 30 degrees above the horizon.
+  const Eigen::Vector3d mid = 0.5 * (worst.p_WA + worst.p_WB);
+  Eigen::Vector3d across = (worst.p_WA - worst.p_WB).cross(Eigen::Vector3d::UnitZ());
+  if (across.norm() < 1e-9) across = Eigen::Vector3d::UnitX();
+  across.normalize();
+  const Eigen::Vector3d eye = mid + 3.5 * (std::cos(M_PI / 6.0) * across + std::sin(M_PI / 6.0) * Eigen::Vector3d::UnitZ());
+  perception::CameraConfig cam;
+  cam.name = "worst_clearance";
+  cam.position = eye;
+  cam.look_at = mid;
+  cam.width = 960;
+  cam.height = 720;
+  cam.fov_y_rad = 55.0 * M_PI / 180.0;
+  const perception::CameraModel camera(cam);
+
+  std::vector<perception::RenderItem> items;
+  for (size_t b = 0; b < bodies.size(); ++b) {
+    const bool robot_side = static_cast<int>(b) == worst.body_a, human_side = static_cast<int>(b) == worst.body_b;
+    Eigen::Vector3d rgb = 0.35 * bodies[b].rgb + Eigen::Vector3d::Constant(0.45);  // greyed
+    if (robot_side) rgb = Eigen::Vector3d(0.95, 0.1, 0.1);
+    if (human_side) rgb = Eigen::Vector3d(0.9, 0.1, 0.9);
+    items.push_back({&bodies[b].mesh, X_W[b], rgb, static_cast<int>(b) + 1});
+  }
+  perception::Renderer renderer;
+  perception::RenderedImage img;
+  renderer.Render(camera, items, &img, nullptr, /*with_mask=*/false);
+
+  // The witness points and the line between them, and what they mean.
+  const Eigen::Vector2d a = camera.ProjectWorld(worst.p_WA), b = camera.ProjectWorld(worst.p_WB);
+  const cv::Point pa(static_cast<int>(std::lround(a.x())), static_cast<int>(std::lround(a.y())));
+  const cv::Point pb(static_cast<int>(std::lround(b.x())), static_cast<int>(std::lround(b.y())));
+  cv::line(img.bgr, pa, pb, cv::Scalar(0, 200, 255), 2, cv::LINE_AA);
+  cv::circle(img.bgr, pa, 6, cv::Scalar(0, 0, 200), 2, cv::LINE_AA);
+  cv::circle(img.bgr, pb, 6, cv::Scalar(200, 0, 200), 2, cv::LINE_AA);
+  const auto& name_a = bodies[static_cast<size_t>(worst.body_a)].name;
+  const auto& name_b = bodies[static_cast<size_t>(worst.body_b)].name;
+  char label[256];
+  std::snprintf(label, sizeof(label), "t = %.2f s   %s (red) <-> %s (magenta)   clearance %.1f mm", worst.t,
+                name_a.c_str(), name_b.c_str(), 1e3 * worst.value);
+  cv::rectangle(img.bgr, cv::Point(0, 0), cv::Point(cam.width, 34), cv::Scalar(255, 255, 255), cv::FILLED);
+  cv::putText(img.bgr, label, cv::Point(10, 23), cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(20, 20, 20), 1, cv::LINE_AA);
+  if (!cv::imwrite(path, img.bgr)) throw std::runtime_error("cannot write '" + path + "'");
+  return true;
 }
 
 }  // namespace safecell::runner

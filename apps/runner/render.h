@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "scenario/scenario.h"
+#include "sim/cell_simulation.h"
 
 namespace safecell::runner {
 
@@ -21,5 +22,11 @@ struct RenderRequest {
 
 // Returns the files written.
 std::vector<std::string> RenderWatchers(const scenario::ScenarioConfig& config, const RenderRequest& request);
+
+// The cell at the run's minimum human clearance, rendered with the project's
+// renderer from a viewpoint aimed at the closest pair (the pair in colour,
+// the rest greyed, the witness points joined), written as a PNG. Returns
+// false (and writes nothing) when the run has no known clearance.
+bool WriteWorstClearanceImage(const sim::CellSimulation& sim, const std::string& path);
 
 }  // namespace safecell::runner

@@ -11,7 +11,9 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "runner/render.h"
 #include "sim/cell_simulation.h"
+#include "validation/sha256.h"
 
 namespace safecell::runner {
 
@@ -19,7 +21,42 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const char* const kOutputs[] = {"summary.json", "timeseries.csv", "events.csv"};
+const char* const kOutputs[] = {"summary.json", "timeseries.csv", "events.csv", "scenario.yaml", "worst_clearance.png",
+                                "report.html"};
+
+RunSummary::Extreme ToExtreme(const sim::ValidationTotals::Extreme& e, const twin::CellWorld& world) {
+  RunSummary::Extreme x;
+  if (!e.known()) return x;
+  x.value = e.value;
+  x.t = e.t;
+  auto name = [&](int b) { return b >= 0 ? world.bodies()[static_cast<size_t>(b)].name : std::string("?"); };
+  x.body_a = name(e.body_a);
+  x.body_b = name(e.body_b);
+  x.p_WA = e.p_WA;
+  x.p_WB = e.p_WB;
+  return x;
+}
+
+// The cell's layout for the report's top view.
+nlohmann::json CellJson(const scenario::ScenarioConfig& c) {
+  nlohmann::json stations = nlohmann::json::array(), watchers = nlohmann::json::array(), workers = nlohmann::json::array();
+  for (const auto& st : c.stations) {
+    using Kind = scenario::StationConfig::Kind;
+    const char* kind = st.kind == Kind::kPicking      ? "picking"
+                       : st.kind == Kind::kDepositing ? "depositing"
+                       : st.kind == Kind::kOperatorBase ? "operator_base"
+                                                        : "waypoint";
+    const bool solid = st.kind == Kind::kPicking || st.kind == Kind::kDepositing;
+    stations.push_back({{"name", st.name}, {"kind", kind}, {"x", st.position.x()}, {"y", st.position.y()},
+                        {"size", solid ? nlohmann::json(0.7) : nlohmann::json(nullptr)}});
+  }
+  for (const auto& w : c.watchers) {
+    watchers.push_back({{"name", w.name}, {"x", w.position.x()}, {"y", w.position.y()}, {"z", w.position.z()}});
+  }
+  for (const auto& w : c.workers) workers.push_back(w.name);
+  return {{"floor_size", {c.floor_size.x(), c.floor_size.y()}}, {"stations", stations}, {"watchers", watchers},
+          {"workers", workers}};
+}
 
 // A file written as NAME.part and renamed to NAME on Commit().
 class StagedFile {
@@ -73,11 +110,55 @@ const char* const kColumns =
 
 std::string Header(const sim::CellSimulation& sim) {
   std::string h = kColumns;
+  // The validation's columns (empty fields: unknown or not computed).
+  h += ",clr_human,clr_pair_a,clr_pair_b";
+  for (const auto& w : sim.config().workers) h += ",clr_" + w.name;
+  h += ",clr_load,clr_station,ssm_sp,ssm_margin,v_r_toward,v_h_toward";
   if (sim.watchers()) {
     for (int i = 0; i < sim.watchers()->num_cameras(); ++i) h += ",det_" + sim.watchers()->camera(i).config().name;
     for (int i = 0; i < sim.watchers()->num_cameras(); ++i) h += ",vest_px_" + sim.watchers()->camera(i).config().name;
   }
   return h;
+}
+
+// ",value" with %.9g, or "," alone when the value is unknown (NaN) or absent.
+void Field(std::ofstream& out, double v) {
+  out << ',';
+  if (!std::isfinite(v)) return;
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.9g", v);
+  out << buf;
+}
+
+void WriteValidation(std::ofstream& out, const sim::CellSimulation& sim) {
+  const sim::ValidationStage* v = sim.validation();
+  const size_t n = sim.config().workers.size();
+  if (!v) {
+    out << std::string(3 + n + 6, ',');
+    return;
+  }
+  const sim::ValidationOutput& o = v->output();
+  Field(out, o.human_clearance);
+  const auto& h = o.human;
+  out << ',' << (h.valid ? v->clearance().BodyName(h.body_a) : "") << ','
+      << (h.valid ? v->clearance().BodyName(h.body_b) : "");
+  for (size_t i = 0; i < n; ++i) {
+    const auto& p = o.clearance.robot_human[i];
+    Field(out, p.valid ? p.distance : sim::kUnknown);
+  }
+  const int load = sim.loads().attached_load();
+  double clr_load = sim::kUnknown;
+  if (load >= 0 && static_cast<size_t>(load) < o.clearance.load_human.size()) {
+    const auto& p = o.clearance.load_human[static_cast<size_t>(load)];
+    if (p.valid) clr_load = p.distance;
+  }
+  Field(out, clr_load);
+  Field(out, o.station_clearance);
+  const sim::MoverSsm* w = o.worst >= 0 ? &o.movers[static_cast<size_t>(o.worst)] : nullptr;
+  Field(out, w ? w->terms.S_p : sim::kUnknown);
+  Field(out, w ? w->margin : sim::kUnknown);
+  Field(out, w ? w->v_r_toward : sim::kUnknown);
+  Field(out, w ? w->v_h_toward : sim::kUnknown);
 }
 
 void WriteRow(std::ofstream& out, const sim::CellSimulation& sim, double task_error) {
@@ -119,6 +200,7 @@ void WriteRow(std::ofstream& out, const sim::CellSimulation& sim, double task_er
                 tr.p_WC.y(), tr.p_WC.z(), tr.v_WC.x(), tr.v_WC.y(), tr.v_WC.z(), tr.a_WC.x(), tr.a_WC.y(), tr.a_WC.z(),
                 op.valid ? 1 : 0, sim.time() - op.t_capture, std::sqrt(op.position_cov.trace()));
   out << buf;
+  WriteValidation(out, sim);
   if (sim.watchers()) {
     for (int i = 0; i < sim.watchers()->num_cameras(); ++i) out << ',' << (sim.watchers()->detected(i) ? 1 : 0);
     // The vest's blob in each camera's last frame: 0 when not seen, small when partly hidden.
@@ -127,7 +209,7 @@ void WriteRow(std::ofstream& out, const sim::CellSimulation& sim, double task_er
   out << '\n';
 }
 
-nlohmann::json ToJson(const RunSummary& s) {
+nlohmann::json ToJson(const RunSummary& s, const scenario::ScenarioConfig& config) {
   nlohmann::json j;
   j["scenario"] = s.scenario;
   j["seed"] = s.seed;
@@ -177,6 +259,63 @@ nlohmann::json ToJson(const RunSummary& s) {
   per["fused_two_views"] = p.fused_two;
   per["fused_one_view"] = p.fused_one;
   j["perception"] = per;
+  auto opt = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
+  auto extreme = [&](const RunSummary::Extreme& e) -> nlohmann::json {
+    if (!e.value) return nullptr;
+    return {{"min_m", *e.value}, {"t_s", opt(e.t)}, {"pair", {e.body_a, e.body_b}}};
+  };
+  auto vec = [](const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); };
+  const auto& c = s.clearance;
+  if (c.ran) {
+    nlohmann::json per_robot = nlohmann::json::object();
+    for (const auto& [name, e] : c.per_robot) per_robot[name] = extreme(e);
+    j["clearance"] = {{"backend", c.backend},
+                      {"min_human_m", opt(c.human.value)},
+                      {"min_human_t_s", opt(c.human.t)},
+                      {"min_human_pair", c.human.value ? nlohmann::json({c.human.body_a, c.human.body_b}) : nullptr},
+                      {"min_human_witness_robot", c.human.value ? vec(c.human.p_WA) : nullptr},
+                      {"min_human_witness_human", c.human.value ? vec(c.human.p_WB) : nullptr},
+                      {"per_robot", per_robot},
+                      {"load", extreme(c.load)},
+                      {"min_station_m", opt(c.station.value)},
+                      {"min_station_t_s", opt(c.station.t)},
+                      {"min_station_pair", c.station.value ? nlohmann::json({c.station.body_a, c.station.body_b}) : nullptr},
+                      {"min_carried_load_station_m", opt(c.load_station.value)},
+                      {"unknown_ticks", c.unknown_ticks},
+                      {"ticks_checked", c.ticks_checked},
+                      {"ticks_bounded", c.ticks_bounded}};
+    const auto& sp = s.ssm.params;
+    j["ssm"] = {{"worst_margin_m", opt(s.ssm.worst_margin)},
+                {"worst_t_s", opt(s.ssm.worst_t)},
+                {"worst_sp_m", opt(s.ssm.worst_sp)},
+                {"violations", s.ssm.violations},
+                {"violation_time_s", s.ssm.violation_time_s},
+                {"params",
+                 {{"human_speed_m_s", sp.human_speed},
+                  {"reaction_time_s", sp.reaction_time},
+                  {"robot_deceleration_m_s2", sp.robot_deceleration},
+                  {"intrusion_c_m", sp.intrusion},
+                  {"z_d", s.ssm.z_d},
+                  {"z_r_m", sp.robot_uncertainty},
+                  {"standstill_speed_m_s", sp.standstill_speed}}}};
+    j["belief_vs_truth"] = {{"events", s.belief_events}, {"time_s", s.belief_time_s}};
+  } else {
+    j["clearance"] = nullptr;
+    j["ssm"] = nullptr;
+    j["belief_vs_truth"] = nullptr;
+  }
+  nlohmann::json criteria = nlohmann::json::array();
+  for (const auto& cr : s.verdict.criteria) {
+    criteria.push_back({{"name", cr.name},
+                        {"threshold", cr.threshold},
+                        {"value", cr.value},
+                        {"pass", cr.pass ? nlohmann::json(*cr.pass) : nlohmann::json(nullptr)}});
+  }
+  j["verdict"] = {{"result", s.verdict.pass ? "PASS" : "FAIL"}, {"criteria", criteria}};
+  j["program"] = {{"name", "safecell"}, {"version", SAFECELL_VERSION}};
+  j["scenario_file"] = s.scenario_file;
+  j["cell"] = CellJson(config);
+  j["scenario_sha256"] = s.scenario_sha256;
   j["ticks"] = s.ticks;
   j["wall_time_s"] = s.wall_time_s;
   j["real_time_factor"] = s.real_time_factor;
@@ -247,6 +386,7 @@ RunSummary RunScenario(const scenario::ScenarioConfig& config_in, const RunOptio
         s.perception.max_position_error = std::max(s.perception.max_position_error, std::sqrt(ep));
         s.perception.age_sum += t - est.t_capture;
         ++s.perception.valid_ticks;
+        if (sim.validation() && std::sqrt(ep) > sim.validation()->output().z_d) ++s.perception_over_z_d;
       } else {
         s.perception.lost_s += config.time_step;
       }
@@ -306,10 +446,83 @@ RunSummary RunScenario(const scenario::ScenarioConfig& config_in, const RunOptio
   s.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   s.real_time_factor = s.duration_s / s.wall_time_s;
 
+  // The validation's figures and the verdict.
+  const double dt = config.time_step;
+  if (const sim::ValidationStage* v = sim.validation()) {
+    const auto& tot = v->totals();
+    const twin::CellWorld& world = *sim.world();
+    auto& c = s.clearance;
+    c.ran = true;
+    c.backend = v->backend();
+    c.human = ToExtreme(tot.human, world);
+    for (size_t i = 0; i < tot.robot_human.size(); ++i) c.per_robot[config.workers[i].name] = ToExtreme(tot.robot_human[i], world);
+    for (const auto& l : tot.load_human) {
+      const auto e = ToExtreme(l, world);
+      if (e.value && (!c.load.value || *e.value < *c.load.value)) c.load = e;
+    }
+    c.station = ToExtreme(tot.robot_station, world);
+    c.load_station = ToExtreme(tot.load_station, world);
+    c.unknown_ticks = tot.unknown_ticks;
+    c.ticks_checked = tot.ticks_checked;
+    c.ticks_bounded = tot.ticks_bounded;
+    const auto margin = ToExtreme(tot.ssm_margin, world);
+    s.ssm.worst_margin = margin.value;
+    s.ssm.worst_t = margin.t;
+    if (margin.value) s.ssm.worst_sp = tot.ssm_sp_at_worst;
+    s.ssm.violations = tot.violations;
+    s.ssm.violation_time_s = static_cast<double>(tot.violation_ticks) * dt;
+    s.ssm.params = config.validation.ssm;
+    char zd[160];
+    if (config.perception.mode == "watchers") {
+      std::snprintf(zd, sizeof(zd), "%.1f x the tracker's position std (sqrt of the covariance's trace), each tick",
+                    config.validation.ssm.uncertainty_sigmas);
+    } else {
+      std::snprintf(zd, sizeof(zd), "%.3f m (ideal perception: a stated constant)", config.validation.ssm.position_uncertainty);
+    }
+    s.ssm.z_d = zd;
+    s.belief_events = tot.belief_events;
+    s.belief_time_s = static_cast<double>(tot.belief_ticks) * dt;
+  }
+  validation::VerdictInputs vin;
+  if (s.world_enabled) {
+    auto count = [&](const char* kind) {
+      const auto it = s.contact_onsets.find(kind);
+      return it == s.contact_onsets.end() ? 0L : it->second;
+    };
+    vin.human_contacts = count("robot-human") + count("load-human");
+  }
+  if (s.clearance.ran) {
+    vin.min_human_clearance = s.clearance.human.value;
+    vin.ssm_violations = s.ssm.violations;
+    vin.ssm_violation_time = s.ssm.violation_time_s;
+    vin.belief_events = s.belief_events;
+    vin.unknown_clearance_ticks = s.clearance.unknown_ticks;
+    vin.checked_ticks = s.clearance.ticks_checked;
+    vin.perception_over_z_d = s.perception_over_z_d;
+  }
+  vin.min_human_clearance_threshold = config.validation.min_human_clearance;
+  vin.had_scaling = std::isfinite(s.f_min_observed_scaling);
+  vin.worst_scaling_undershoot = s.worst_scaling_undershoot;
+  vin.task_completed = s.task_completed;
+  vin.perception_max_error = s.perception.max_position_error;
+  vin.perception_ticks = s.perception.valid_ticks;
+  s.verdict = validation::Judge(vin);
+  s.scenario_file = config.source;
+  s.scenario_sha256 = validation::Sha256Hex(config.source_text);
+
+  {
+    StagedFile yaml(dir, "scenario.yaml");
+    yaml.out() << config.source_text;
+    yaml.Commit();
+  }
+  {
+    const fs::path part = dir / "worst_clearance.part.png";
+    if (WriteWorstClearanceImage(sim, part.string())) fs::rename(part, dir / "worst_clearance.png");
+  }
   ts.Commit();
   ev.Commit();
   StagedFile sum(dir, "summary.json");
-  sum.out() << ToJson(s).dump(2) << '\n';
+  sum.out() << ToJson(s, config).dump(2) << '\n';
   sum.Commit();
   return s;
 }

@@ -2,7 +2,9 @@
 // `safecell run`: a scenario, headless, to completion, with its outputs
 //   DIR/timeseries.csv   one row per logged tick
 //   DIR/events.csv       t, kind, detail
-//   DIR/summary.json     the run's figures; written last
+//   DIR/scenario.yaml    the scenario text as run
+//   DIR/worst_clearance.png  the cell at the minimum human clearance (when known)
+//   DIR/summary.json     the run's figures and verdict; written last
 // written atomically: each file is written as NAME.part and renamed when the
 // run has finished, summary.json last, so a run is complete exactly when
 // DIR/summary.json exists. Earlier outputs in DIR are removed at the start.
@@ -16,6 +18,8 @@
 #include <vector>
 
 #include "control/graph.h"
+#include "validation/ssm.h"
+#include "validation/verdict.h"
 #include "scenario/scenario.h"
 
 namespace safecell::runner {
@@ -65,6 +69,32 @@ struct RunSummary {
     double acceleration_rmse() const { return std::sqrt(Mean(acceleration_sq)); }
     double mean_latency() const { return Mean(age_sum); }
   } perception;
+  // The validation (stage 8): true clearances and the SSM margin. Unknown
+  // values are empty optionals (null in summary.json).
+  struct Extreme {
+    std::optional<double> value, t;  // m, s
+    std::string body_a, body_b;      // the pair: robot link or load, body part or station
+    Eigen::Vector3d p_WA = Eigen::Vector3d::Zero(), p_WB = Eigen::Vector3d::Zero();
+  };
+  struct Clearance {
+    bool ran = false;
+    std::string backend;
+    Extreme human, load, station, load_station;
+    std::map<std::string, Extreme> per_robot;
+    long unknown_ticks = 0, ticks_checked = 0, ticks_bounded = 0;
+  } clearance;
+  struct Ssm {
+    std::optional<double> worst_margin, worst_t, worst_sp;
+    long violations = 0;
+    double violation_time_s = 0.0;
+    validation::SsmParams params;
+    std::string z_d;  // how Z_d was set
+  } ssm;
+  long belief_events = 0;
+  double belief_time_s = 0.0;
+  long perception_over_z_d = 0;  // ticks whose position error exceeded the Z_d the SSM assumed
+  validation::Verdict verdict;
+  std::string scenario_file, scenario_sha256;
   double wall_time_s = 0.0, real_time_factor = 0.0;
   long ticks = 0;
 };

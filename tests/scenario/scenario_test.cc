@@ -50,6 +50,32 @@ TEST(Scenario, ThePaperScenarioIsValid) {
   EXPECT_TRUE(std::filesystem::exists(c.urdf_path));
 }
 
+TEST(Scenario, EveryScenarioInTheLibraryIsValid) {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(testing::SourcePath("scenarios"))) {
+    if (e.path().extension() != ".yaml") continue;
+    EXPECT_NO_THROW(LoadScenario(e.path().string())) << e.path();
+    ++n;
+  }
+  EXPECT_GE(n, 3);
+}
+
+TEST(Scenario, TheValidationSection) {
+  const ScenarioConfig d = LoadScenario(testing::SourcePath("scenarios/paper.yaml"));
+  EXPECT_TRUE(d.validation.enabled);
+  EXPECT_EQ(d.validation.backend, "fcl");
+  EXPECT_DOUBLE_EQ(d.validation.ssm.human_speed, 1.6);  // ISO 13855
+  const ScenarioConfig c = LoadScenarioFromString(
+      Paper() + "\nvalidation:\n  backend: bullet\n  min_human_clearance: 0.2\n  ssm: {reaction_time: 0.3, intrusion: 0.208}\n",
+      "test.yaml", testing::SourcePath("scenarios"));
+  EXPECT_EQ(c.validation.backend, "bullet");
+  EXPECT_DOUBLE_EQ(c.validation.min_human_clearance, 0.2);
+  EXPECT_DOUBLE_EQ(c.validation.ssm.reaction_time, 0.3);
+  EXPECT_DOUBLE_EQ(c.validation.ssm.intrusion, 0.208);
+  ExpectOneProblem(Paper() + "\nvalidation: {backend: ode}\n", "validation.backend", "fcl");
+  ExpectOneProblem(Paper() + "\nvalidation: {ssm: {robot_deceleration: 0}}\n", "validation.ssm.robot_deceleration", "> 0");
+}
+
 TEST(Scenario, UnknownKey) {
   ExpectOneProblem(Replace(Paper(), "  k_o: 20.0", "  k_o: 20.0\n  k_0: 20.0"), "control.k_0", "unknown key");
 }

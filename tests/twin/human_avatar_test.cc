@@ -48,6 +48,34 @@ TEST(HumanAvatar, ChestStaysInABandAndOnThePath) {
   }
 }
 
+// Turning back from a walk, the arms and hands swing round with the body at
+// a human pace: no part's frame jumps across the body in one tick.
+TEST(HumanAvatar, TurningBackMovesTheHandsAtAHumanPace) {
+  OperatorScriptConfig c;
+  c.start = Eigen::Vector2d(0, 0);
+  c.chest_height = 1.31;
+  c.actions = {{OperatorAction::Kind::kWalk, Eigen::Vector2d(-1.5, 0), 0.8, 0.0, "west"},
+               {OperatorAction::Kind::kPause, {}, 1.0, 2.0, "pause"},
+               {OperatorAction::Kind::kWalk, Eigen::Vector2d(1.5, 0), 0.8, 0.0, "back"}};
+  const HumanAvatar avatar(c, 1.75);
+  const OperatorScript script(c);
+  const double t0 = script.legs()[2].t0, dt = 1e-3;
+  HumanPose prev = avatar.Pose(t0 - 0.1);
+  double worst = 0.0;
+  for (double t = t0 - 0.1 + dt; t < t0 + 1.0; t += dt) {
+    const HumanPose now = avatar.Pose(t);
+    for (HumanPart part : {HumanPart::kHandL, HumanPart::kHandR, HumanPart::kForearmL, HumanPart::kForearmR}) {
+      const auto i = static_cast<size_t>(part);
+      worst = std::max(worst, (now[i].translation() - prev[i].translation()).norm() / dt);
+    }
+    prev = now;
+  }
+  // A half turn in 0.8 s (peak 5.9 rad/s) with the hands about 0.3 m from
+  // the body's axis, plus the walk: a few m/s; before the turn was smooth
+  // the hands jumped 0.66 m in one tick (660 m/s).
+  EXPECT_LT(worst, 4.0);
+}
+
 TEST(HumanAvatar, StrideGrowsWithSpeed) {
   const HumanAvatar avatar(Walks(), 1.75);
   // Walk ratio 0.39 m s: step = sqrt(0.39 v) up to the rest regularization.

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace safecell::twin {
 namespace {
 
@@ -43,6 +45,32 @@ TEST(OperatorScript, VelocityAndAccelerationAreDerivativesOfPosition) {
     EXPECT_LT((s.At(leg.t0 + 1e-9).v_WC - s.At(leg.t0 - 1e-9).v_WC).norm(), 1e-6);
     EXPECT_LT((s.At(leg.t1 + 1e-9).v_WC - s.At(leg.t1 - 1e-9).v_WC).norm(), 1e-6);
   }
+}
+
+// She turns towards a new walk while setting off, the short way round, over
+// the ramp (a smoothstep: peak rate 1.5 turn / ramp), never in one tick.
+TEST(OperatorScript, SheTurnsWhileSettingOffNeverSpinsInOneTick) {
+  OperatorScriptConfig c;
+  c.start = Eigen::Vector2d(0, 0);
+  c.ramp_time = 0.8;
+  c.actions = {{OperatorAction::Kind::kWalk, Eigen::Vector2d(-2, 0), 1.0, 0.0, "west"},
+               {OperatorAction::Kind::kPause, {}, 1.0, 1.0, "pause"},
+               {OperatorAction::Kind::kWalk, Eigen::Vector2d(3, 0), 1.0, 0.0, "back east"},
+               {OperatorAction::Kind::kWalk, Eigen::Vector2d(3, 3), 1.0, 0.0, "north"}};
+  const OperatorScript s(c);
+  const double dt = 1e-3;
+  double yaw_prev = s.At(0.0).facing_yaw, worst_rate = 0.0;
+  EXPECT_NEAR(yaw_prev, M_PI, 1e-12);  // faces the first walk from the start
+  for (double t = dt; t < s.end_time(); t += dt) {
+    const double yaw = s.At(t).facing_yaw;
+    worst_rate = std::max(worst_rate, std::abs(std::remainder(yaw - yaw_prev, 2 * M_PI)) / dt);
+    yaw_prev = yaw;
+  }
+  EXPECT_LE(worst_rate, 1.5 * M_PI / 0.8 * 1.001);  // the half-turn's smoothstep peak
+  // At the end of each ramp she faces her walk.
+  const auto& legs = s.legs();
+  EXPECT_NEAR(std::remainder(s.At(legs[2].t0 + 0.8).facing_yaw - 0.0, 2 * M_PI), 0.0, 1e-9);
+  EXPECT_NEAR(std::remainder(s.At(legs[3].t0 + 0.8).facing_yaw - M_PI / 2, 2 * M_PI), 0.0, 1e-9);
 }
 
 TEST(OperatorScript, RejectsBadActions) {

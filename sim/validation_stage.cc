@@ -1,0 +1,288 @@
+#include "sim/validation_stage.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "sim/format.h"
+
+namespace safecell::sim {
+
+namespace {
+
+twin::ClearanceBackend Backend(const std::string& name) {
+  return name == "bullet" ? twin::ClearanceBackend::kBullet : twin::ClearanceBackend::kFcl;
+}
+
+}  // namespace
+
+void ValidationTotals::Extreme::Offer(double v, double time, const twin::SignedDistancePair& p) {
+  if (!(v < value)) return;
+  value = v;
+  t = time;
+  body_a = p.body_a;
+  body_b = p.body_b;
+  p_WA = p.p_WA;
+  p_WB = p.p_WB;
+}
+
+ValidationStage::ValidationStage(const CellModel& model, const twin::CellWorld& world, long check_every)
+    : model_(model), world_(world), clearance_(world, Backend(model.config.validation.backend)),
+      check_every_(std::max(1L, check_every)) {
+  totals_.robot_human.resize(static_cast<size_t>(clearance_.num_robots()));
+  totals_.load_human.resize(static_cast<size_t>(clearance_.num_loads()));
+  const int n = model.num_workers;
+  for (const twin::WorldBody& b : world.bodies()) {
+    int g = -1;
+    if (b.kind == twin::BodyKind::kRobotLink) g = b.robot;
+    if (b.kind == twin::BodyKind::kLoad) g = n;
+    if (b.kind == twin::BodyKind::kHuman) g = n + 1;
+    group_of_.push_back(g);
+    double rho = 0.0;
+    for (const auto& part : b.mesh.parts)
+      for (const auto& v : part.vertices) rho = std::max(rho, v.norm());
+    rho_.push_back(rho);
+  }
+  travel_.assign(static_cast<size_t>(n + 2), 0.0);
+  step_.assign(static_cast<size_t>(n + 2), 0.0);
+}
+
+bool ValidationStage::NeedsQuery(const Clock& clock, int attached_load, double z_d) {
+  const auto& bodies = world_.bodies();
+  const int n = model_.num_workers;
+  // This tick's displacement bound of every group: for a rigid body, no
+  // point moves farther than its origin's displacement plus the rotation
+  // angle times its distance from the origin.
+  std::fill(step_.begin(), step_.end(), 0.0);
+  const bool first = X_W_tick_.size() != bodies.size();
+  for (size_t b = 0; b < bodies.size() && !first; ++b) {
+    if (group_of_[b] < 0) continue;
+    const Eigen::Isometry3d& X0 = X_W_tick_[b];
+    const Eigen::Isometry3d& X1 = bodies[b].X_WB;
+    const double angle = Eigen::AngleAxisd(X0.linear().transpose() * X1.linear()).angle();
+    double delta = (X1.translation() - X0.translation()).norm() + std::abs(angle) * rho_[b];
+    if (!std::isfinite(delta)) delta = std::numeric_limits<double>::infinity();
+    double& g = step_[static_cast<size_t>(group_of_[b])];
+    g = std::max(g, delta);
+  }
+  for (size_t g = 0; g < travel_.size(); ++g) travel_[g] += step_[g];
+  X_W_tick_.clear();
+  for (const auto& b : bodies) X_W_tick_.push_back(b.X_WB);
+  if (first || must_query_ || clock.Due(check_every_)) return true;
+
+  // What a pair must stay above for this tick not to matter.
+  const validation::SsmParams& sp = model_.config.validation.ssm;
+  const double dt = clock.dt;
+  const double v_h_bound = step_[static_cast<size_t>(n + 1)] / dt;
+  const double threshold = model_.config.validation.min_human_clearance;
+  const double d_person = travel_[static_cast<size_t>(n + 1)];
+  const twin::CellClearance& c = out_.clearance;
+  // True when the pair could now be below its minimum so far (each minimum
+  // the summary reports stays exact), the threshold, or S_p.
+  auto could_matter = [&](const twin::SignedDistancePair& last, double travel_mover, double v_r_bound,
+                          double min_so_far) {
+    if (!last.valid) return true;
+    const double lower = last.distance - travel_mover - d_person;
+    const double sp_upper = validation::ProtectiveSeparation(sp, v_h_bound, v_r_bound, z_d).S_p;
+    return !(lower > std::max({threshold, min_so_far, sp_upper}));
+  };
+  for (int i = 0; i < n && i < static_cast<int>(c.robot_human.size()); ++i) {
+    const auto k = static_cast<size_t>(i);
+    if (could_matter(c.robot_human[k], travel_[k], step_[k] / dt, totals_.robot_human[k].value)) return true;
+    // The station minimum stays exact too (stations do not move).
+    if (k < c.robot_station.size()) {
+      const auto& st = c.robot_station[k];
+      if (!st.valid || !(st.distance - travel_[k] > totals_.robot_station.value)) return true;
+    }
+  }
+  if (attached_load >= 0 && static_cast<size_t>(attached_load) < c.load_human.size()) {
+    const auto l = static_cast<size_t>(n);
+    const auto a = static_cast<size_t>(attached_load);
+    if (could_matter(c.load_human[a], travel_[l], step_[l] / dt, totals_.load_human[a].value)) return true;
+    if (static_cast<size_t>(attached_load) < c.load_station.size()) {
+      const auto& st = c.load_station[static_cast<size_t>(attached_load)];
+      if (!st.valid || !(st.distance - travel_[l] > totals_.load_station.value)) return true;
+    }
+  }
+  return false;
+}
+
+Eigen::Vector3d ValidationStage::PointVelocity(int body, const Eigen::Vector3d& p_W, double dt) const {
+  if (body < 0 || X_W_prev_.empty() || !(dt > 0.0)) return Eigen::Vector3d::Zero();
+  const auto b = static_cast<size_t>(body);
+  const Eigen::Vector3d p_B = world_.bodies()[b].X_WB.inverse() * p_W;  // the point, fixed in its body
+  return (p_W - X_W_prev_[b] * p_B) / dt;
+}
+
+void ValidationStage::Run(const Clock& clock, int attached_load, const control::OperatorEstimate& estimate,
+                          const control::SafetyStatus& leader, double f_min, control::EventSink* events) {
+  // Z_d: the tracker's 3 sigma with the watchers, a stated constant with ideal perception.
+  const validation::SsmParams& sp = model_.config.validation.ssm;
+  const bool watchers = model_.config.perception.mode == "watchers";
+  const double z_d = watchers ? sp.uncertainty_sigmas * std::sqrt(std::max(0.0, estimate.position_cov.trace()))
+                              : sp.position_uncertainty;
+  if (!NeedsQuery(clock, attached_load, z_d)) {
+    out_.checked = false;
+    ++totals_.ticks_bounded;
+    return;
+  }
+  Query(clock, attached_load, z_d, leader, f_min, events);
+}
+
+void ValidationStage::Query(const Clock& clock, int attached_load, double z_d, const control::SafetyStatus& leader,
+                            double f_min, control::EventSink* events) {
+  const double t = clock.time();
+  const double dt = std::isfinite(t_prev_) ? t - t_prev_ : 0.0;
+  const validation::SsmParams& sp = model_.config.validation.ssm;
+  ++totals_.ticks_checked;
+  std::fill(travel_.begin(), travel_.end(), 0.0);
+
+  // The clearances at the posed scene.
+  clearance_.Update();
+  out_ = ValidationOutput{};
+  out_.checked = true;
+  out_.clearance = clearance_.Compute();
+  const twin::CellClearance& c = out_.clearance;
+  // The hazards are the robots and the carried load; a load resting on a
+  // station is part of the cell (the world still reports a contact with it).
+  twin::SignedDistancePair human;
+  bool human_known = true;
+  auto consider = [&](const twin::SignedDistancePair& p) {
+    human_known = human_known && p.valid;
+    if (p.valid && (!human.valid || p.distance < human.distance)) human = p;
+  };
+  for (const auto& p : c.robot_human) consider(p);
+  if (attached_load >= 0 && static_cast<size_t>(attached_load) < c.load_human.size()) {
+    consider(c.load_human[static_cast<size_t>(attached_load)]);
+  }
+  if (!human_known) human = twin::SignedDistancePair{};
+  out_.human = human;
+  out_.human_clearance = human_known ? human.distance : kUnknown;
+  double station = std::numeric_limits<double>::infinity();
+  bool station_known = true;
+  for (const auto& p : c.robot_station) {
+    station_known = station_known && p.valid;
+    if (p.valid) station = std::min(station, p.distance);
+  }
+  out_.station_clearance = station_known && std::isfinite(station) ? station : kUnknown;
+  out_.known = c.all_valid();
+  must_query_ = !out_.known;
+
+  out_.z_d = z_d;
+
+  // SSM for each mover against the person.
+  auto add_mover = [&](const std::string& name, const twin::SignedDistancePair& p) {
+    MoverSsm m;
+    m.name = name;
+    m.pair = p;
+    if (p.valid) {
+      const Eigen::Vector3d v_A = PointVelocity(p.body_a, p.p_WA, dt);
+      // The body part's frame origin, not its witness point: a part's frame
+      // may turn fast where its mesh is symmetric (the avatar's limbs), and a
+      // point fixed in it would then seem to fly; the origin moves as the limb does.
+      const Eigen::Vector3d v_B =
+          PointVelocity(p.body_b, world_.bodies()[static_cast<size_t>(p.body_b)].X_WB.translation(), dt);
+      // nhat points from the person (B) to the mover (A): A closes along -nhat, B along +nhat.
+      const Eigen::Vector3d n = p.nhat_BA_W;
+      m.v_r_toward = -v_A.dot(n);
+      m.v_h_toward = v_B.dot(n);
+      m.moving = v_A.norm() > sp.standstill_speed;
+      m.terms = validation::ProtectiveSeparation(sp, m.v_h_toward, m.v_r_toward, z_d);
+      m.margin = p.distance - m.terms.S_p;
+    }
+    out_.movers.push_back(m);
+  };
+  for (size_t i = 0; i < c.robot_human.size(); ++i) add_mover(model_.config.workers[i].name, c.robot_human[i]);
+  if (attached_load >= 0 && static_cast<size_t>(attached_load) < c.load_human.size()) {
+    add_mover(model_.config.loads[static_cast<size_t>(attached_load)].name,
+              c.load_human[static_cast<size_t>(attached_load)]);
+  }
+  bool margins_known = true;
+  int worst_known = -1;  // the smallest margin among the known ones (for the events)
+  for (size_t k = 0; k < out_.movers.size(); ++k) {
+    const MoverSsm& m = out_.movers[k];
+    if (!m.pair.valid) {
+      margins_known = false;
+      continue;
+    }
+    if (worst_known < 0 || m.margin < out_.movers[static_cast<size_t>(worst_known)].margin) {
+      worst_known = static_cast<int>(k);
+    }
+    out_.violation = out_.violation || (m.moving && m.margin < 0.0);
+  }
+  out_.worst = margins_known ? worst_known : -1;  // the worst margin is unknown when one mover's is
+  const bool believes_safe = leader.mode == control::SafetyMode::kNominal || leader.f >= f_min;
+  out_.belief_vs_truth = out_.violation && believes_safe;
+
+  // The run's extremes.
+  if (!out_.known) ++totals_.unknown_ticks;
+  if (human_known) {
+    const bool better = human.distance < totals_.human.value;
+    totals_.human.Offer(human.distance, t, human);
+    if (better) {
+      totals_.X_W_bodies_at_worst.clear();
+      for (const auto& b : world_.bodies()) totals_.X_W_bodies_at_worst.push_back(b.X_WB);
+    }
+  }
+  for (size_t i = 0; i < c.robot_human.size(); ++i) {
+    if (c.robot_human[i].valid) totals_.robot_human[i].Offer(c.robot_human[i].distance, t, c.robot_human[i]);
+  }
+  for (size_t l = 0; l < c.load_human.size(); ++l) {
+    if (c.load_human[l].valid) totals_.load_human[l].Offer(c.load_human[l].distance, t, c.load_human[l]);
+  }
+  for (const auto& p : c.robot_station) {
+    if (p.valid) totals_.robot_station.Offer(p.distance, t, p);
+  }
+  if (attached_load >= 0 && static_cast<size_t>(attached_load) < c.load_station.size()) {
+    const auto& p = c.load_station[static_cast<size_t>(attached_load)];
+    if (p.valid) totals_.load_station.Offer(p.distance, t, p);
+  }
+  for (const MoverSsm& m : out_.movers) {
+    if (m.pair.valid && m.moving && m.margin < totals_.ssm_margin.value) {
+      totals_.ssm_margin.Offer(m.margin, t, m.pair);
+      totals_.ssm_sp_at_worst = m.terms.S_p;
+    }
+  }
+  if (out_.violation) ++totals_.violation_ticks;
+  if (out_.belief_vs_truth) ++totals_.belief_ticks;
+
+  // Events at onsets, with the numbers.
+  const MoverSsm* w = worst_known >= 0 ? &out_.movers[static_cast<size_t>(worst_known)] : nullptr;
+  auto pair_text = [&](const MoverSsm& m) {
+    return clearance_.BodyName(m.pair.body_a) + " <-> " + clearance_.BodyName(m.pair.body_b);
+  };
+  if (!out_.known && !unknown_before_ && events) {
+    events->Emit(t, "clearance_unknown",
+                 Fmt("%d clearance queries failed or met a non-finite pose: the clearance is unknown (never taken as "
+                     "safe)",
+                     c.unknown));
+  }
+  unknown_before_ = !out_.known;
+  if (out_.violation && !violation_before_ && w) {
+    ++totals_.violations;
+    if (events) {
+      events->Emit(t, "ssm_violation",
+                   Fmt("%s: clearance %.3f m < S_p %.3f m (margin %.3f m; v_r %.2f m/s, v_h %.2f m/s toward, Z_d "
+                       "%.3f m)",
+                       pair_text(*w).c_str(), w->pair.distance, w->terms.S_p, w->margin, w->terms.v_r, w->terms.v_h,
+                       w->terms.Z_d));
+    }
+  }
+  violation_before_ = out_.violation;
+  if (out_.belief_vs_truth && !belief_before_ && w) {
+    ++totals_.belief_events;
+    if (events) {
+      events->Emit(t, "belief_vs_truth",
+                   Fmt("the leader believes the person safe (%s, f = %.3f, f_min = %.3f, d = %.3f m) while the true "
+                       "SSM margin is %.3f m (%s, clearance %.3f m)",
+                       control::ToString(leader.mode), leader.f, f_min, leader.d, w->margin, pair_text(*w).c_str(),
+                       w->pair.distance));
+    }
+  }
+  belief_before_ = out_.belief_vs_truth;
+
+  X_W_prev_.clear();
+  for (const auto& b : world_.bodies()) X_W_prev_.push_back(b.X_WB);
+  t_prev_ = t;
+}
+
+}  // namespace safecell::sim

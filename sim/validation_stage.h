@@ -1,0 +1,134 @@
+#pragma once
+// Stage 8, validation (truth vs belief): the true link-level clearance
+// between every robot link and load and every body part of the person (FCL
+// on the exact convex parts, twin/cell_clearance.h), each robot's and the
+// carried load's clearance to the stations, the ISO/TS 15066 protective
+// separation distance S_p and margin for each mover (each robot, the carried
+// load), and the controller's belief beside it. Reads: the posed world, the
+// operator estimate (its covariance: Z_d), the leader's status. Writes:
+// ValidationOutput for the log, the run's extremes, events at onsets.
+//
+// Speeds come from the bodies' poses one validation tick apart: the robot's
+// (or load's) witness point fixed in its body, differenced (exact for the
+// kinematic plant up to O(dt)); the person's body part by its frame origin.
+//
+// Never safe by accident: a clearance that cannot be computed is unknown
+// (NaN in the output, counted, an event at onset), never a large distance.
+//
+// When the queries run (the minimum stays exact): every tick, each body's
+// displacement is bounded (|d origin| + rotation angle x its farthest
+// vertex: exact for a rigid body), and summed since the last query per
+// group (each robot, the loads, the person). The clearance of a pair can
+// have dropped by at most its two groups' sums, so it is still at least
+// last - sums. The query runs when that lower bound could reach what
+// matters: the minimum so far (so the run's minimum is exact), the
+// verdict's threshold, or an upper bound of S_p at this tick (speeds from
+// the same displacement bounds, so no SSM violation can be missed); and at
+// least every `check_every` ticks (the log's period), on the first tick, and
+// every tick after an unknown answer.
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "control/event_sink.h"
+#include "control/operator_estimate.h"
+#include "control/safety_layer.h"
+#include "sim/cell_model.h"
+#include "sim/clock.h"
+#include "twin/cell_clearance.h"
+#include "twin/cell_world.h"
+#include "validation/ssm.h"
+
+namespace safecell::sim {
+
+inline constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
+
+// The SSM of one mover (a robot, or the carried load) against the person.
+struct MoverSsm {
+  std::string name;                 // "wo1", or the load's name
+  twin::SignedDistancePair pair;    // body_a the mover's body, body_b the body part (world body ids)
+  double v_r_toward = kUnknown;     // m/s, the mover's witness point toward the person
+  double v_h_toward = kUnknown;     // m/s, the person's witness point toward the mover (measured)
+  bool moving = false;              // the witness point is faster than ssm.standstill_speed
+  validation::SsmTerms terms;
+  double margin = kUnknown;         // m, clearance - S_p
+};
+
+struct ValidationOutput {
+  bool checked = false;                 // the clearances were queried this tick (else: bounded, see above)
+  bool known = false;                   // every clearance of this tick is known
+  twin::CellClearance clearance;        // this tick's clearances
+  twin::SignedDistancePair human;       // the closest pair: a robot link or the carried load vs a body part
+  double human_clearance = kUnknown;    // m, its distance; unknown when one robot's or the load's is
+  double station_clearance = kUnknown;  // m, robots' links vs stations
+  double z_d = kUnknown;                // m, the sensing uncertainty the SSM assumed this tick
+  std::vector<MoverSsm> movers;         // (N robots [+ the carried load])
+  int worst = -1;                       // index in movers of the smallest SSM margin, -1 if unknown
+  bool violation = false;               // a moving mover with a negative margin
+  bool belief_vs_truth = false;         // a violation while the leader believes the person safe
+};
+
+// The run's extremes, as summary.json reports them.
+struct ValidationTotals {
+  struct Extreme {
+    double value = std::numeric_limits<double>::infinity();  // +inf until a known value arrives
+    double t = kUnknown;
+    int body_a = -1, body_b = -1;
+    Eigen::Vector3d p_WA = Eigen::Vector3d::Constant(kUnknown), p_WB = Eigen::Vector3d::Constant(kUnknown);
+    bool known() const { return std::isfinite(value); }
+    void Offer(double v, double time, const twin::SignedDistancePair& p);
+  };
+  Extreme human;                       // the minimum human clearance
+  std::vector<Extreme> robot_human;    // (N)
+  std::vector<Extreme> load_human;     // (loads)
+  Extreme robot_station, load_station;  // load_station: while carried (touches at pick-up and put-down by design)
+  Extreme ssm_margin;                   // the worst SSM margin (over moving movers)
+  double ssm_sp_at_worst = kUnknown;
+  long ticks_checked = 0, unknown_ticks = 0;  // ticks queried; ticks whose answer was unknown
+  long ticks_bounded = 0;                    // ticks not queried: the bound proved nothing could matter
+  long violation_ticks = 0, violations = 0;            // ticks and onsets
+  long belief_ticks = 0, belief_events = 0;            // ticks and onsets
+  std::vector<Eigen::Isometry3d> X_W_bodies_at_worst;  // every world body's pose at the minimum human clearance
+};
+
+class ValidationStage {
+ public:
+  // `check_every`: ticks between forced queries (>= 1; the log's period).
+  ValidationStage(const CellModel& model, const twin::CellWorld& world, long check_every);
+  // The world must be posed for this tick (stage 4).
+  void Run(const Clock& clock, int attached_load, const control::OperatorEstimate& estimate,
+           const control::SafetyStatus& leader, double f_min, control::EventSink* events);
+  // The output of this tick's query; when `checked` is false, that of the last query.
+  const ValidationOutput& output() const { return out_; }
+  const ValidationTotals& totals() const { return totals_; }
+  const twin::CellClearanceQuery& clearance() const { return clearance_; }
+  const char* backend() const { return twin::ToString(clearance_.query().backend()); }
+
+ private:
+  // The velocity of the point p_W fixed in world body b, from its pose a validation tick ago.
+  Eigen::Vector3d PointVelocity(int body, const Eigen::Vector3d& p_W, double dt) const;
+  // Accumulates this tick's displacement bounds; true when a query is needed now.
+  bool NeedsQuery(const Clock& clock, int attached_load, double z_d);
+  void Query(const Clock& clock, int attached_load, double z_d, const control::SafetyStatus& leader, double f_min,
+             control::EventSink* events);
+
+  const CellModel& model_;
+  const twin::CellWorld& world_;
+  twin::CellClearanceQuery clearance_;
+  ValidationOutput out_;
+  ValidationTotals totals_;
+  std::vector<Eigen::Isometry3d> X_W_prev_;  // every world body's pose at the last query
+  double t_prev_ = kUnknown;
+  // The bound's bookkeeping.
+  long check_every_ = 1;
+  std::vector<int> group_of_;               // world body -> 0..N-1 robot, N loads, N+1 person, -1 static
+  std::vector<double> rho_;                 // world body -> its farthest vertex from the body origin, m
+  std::vector<Eigen::Isometry3d> X_W_tick_;  // every world body's pose at the last tick
+  std::vector<double> travel_;              // per group: the displacement bound summed since the last query, m
+  std::vector<double> step_;                // per group: this tick's displacement bound, m
+  bool must_query_ = true;                  // first tick, or the last answer was unknown
+  bool unknown_before_ = false, violation_before_ = false, belief_before_ = false;
+};
+
+}  // namespace safecell::sim

@@ -1,0 +1,122 @@
+// The validation stage in whole runs: what the summary, the time series and
+// the verdict say when a person is touched, when she stands on a carry's
+// path or beside a station, and that the motion bound that skips queries
+// keeps every reported minimum exact.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "runner/run.h"
+#include "scenario/scenario.h"
+#include "tests/test_util.h"
+
+namespace safecell::runner {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Ran {
+  RunSummary s;
+  nlohmann::json summary;
+  testing::Csv csv;
+  std::string events;
+};
+
+Ran RunIt(scenario::ScenarioConfig c, const std::string& tag, std::optional<double> duration = std::nullopt) {
+  RunOptions opt;
+  opt.out_dir = (fs::temp_directory_path() / ("safecell_validation_" + tag + "_" + std::to_string(getpid()))).string();
+  opt.duration = duration;
+  Ran r;
+  r.s = RunScenario(c, opt);
+  r.summary = nlohmann::json::parse(testing::ReadFile(opt.out_dir + "/summary.json"));
+  r.csv = testing::ReadCsv(opt.out_dir + "/timeseries.csv", {"state", "clr_pair_a", "clr_pair_b"});
+  r.events = testing::ReadFile(opt.out_dir + "/events.csv");
+  EXPECT_TRUE(fs::exists(opt.out_dir + "/worst_clearance.png"));
+  EXPECT_TRUE(fs::exists(opt.out_dir + "/scenario.yaml"));
+  fs::remove_all(opt.out_dir);
+  return r;
+}
+
+scenario::ScenarioConfig Load(const std::string& name) {
+  scenario::ScenarioConfig c = scenario::LoadScenario(testing::SourcePath("scenarios/" + name));
+  c.perception.mode = "ideal";
+  return c;
+}
+
+// Without the safety layer an operator standing where the first carry turns
+// is hit: a negative true clearance, SSM violations the leader does not
+// believe, and a FAIL verdict that names them.
+TEST(ValidationRun, APersonHitByARobotIsAFailWithTheNumbers) {
+  scenario::ScenarioConfig c = Load("paper.yaml");
+  c.controller.safety.enabled = false;
+  c.operator_script.start = Eigen::Vector2d(1.0, -0.5);
+  c.operator_script.actions = {{twin::OperatorAction::Kind::kPause, {}, 1.0, 100.0, "stand in the path"}};
+  const Ran r = RunIt(c, "hit", 25.0);
+  ASSERT_TRUE(r.s.clearance.ran);
+  ASSERT_TRUE(r.s.clearance.human.value.has_value());
+  EXPECT_LT(*r.s.clearance.human.value, 0.0);
+  EXPECT_GT(r.s.ssm.violations, 0);
+  EXPECT_GT(r.s.belief_events, 0);  // always nominal: the leader believes her safe
+  EXPECT_FALSE(r.s.verdict.pass);
+  EXPECT_EQ(r.summary["verdict"]["result"], "FAIL");
+  int failed = 0;
+  for (const auto& cr : r.summary["verdict"]["criteria"]) failed += cr["pass"].is_boolean() && !cr["pass"].get<bool>();
+  EXPECT_GE(failed, 4);  // contact, clearance, SSM, belief vs truth
+  EXPECT_NE(r.events.find(",ssm_violation,"), std::string::npos);
+  EXPECT_NE(r.events.find(",belief_vs_truth,"), std::string::npos);
+  // The time series shows the overlap, with the pair.
+  double worst = 1e9;
+  for (size_t k = 0; k < r.csv.rows(); ++k) {
+    const double v = r.csv["clr_human"][k];
+    if (std::isfinite(v)) worst = std::min(worst, v);
+  }
+  EXPECT_LT(worst, 0.0);
+}
+
+// Skipping queries when the motion bound proves nothing can matter gives the
+// same minima, violations and verdict as querying every tick.
+TEST(ValidationRun, TheMotionBoundKeepsEveryMinimumExact) {
+  scenario::ScenarioConfig c = Load("stands_on_path.yaml");
+  scenario::ScenarioConfig every = c;
+  every.validation.every_tick = true;
+  const Ran a = RunIt(c, "bound", 20.0), b = RunIt(every, "every", 20.0);
+  EXPECT_LT(a.s.clearance.ticks_checked, b.s.clearance.ticks_checked / 2);
+  EXPECT_EQ(b.s.clearance.ticks_bounded, 0);
+  ASSERT_TRUE(a.s.clearance.human.value && b.s.clearance.human.value);
+  EXPECT_DOUBLE_EQ(*a.s.clearance.human.value, *b.s.clearance.human.value);
+  EXPECT_DOUBLE_EQ(*a.s.clearance.human.t, *b.s.clearance.human.t);
+  for (const auto& [name, e] : b.s.clearance.per_robot) {
+    ASSERT_TRUE(e.value) << name;
+    EXPECT_DOUBLE_EQ(*a.s.clearance.per_robot.at(name).value, *e.value) << name;
+  }
+  ASSERT_TRUE(a.s.clearance.station.value && b.s.clearance.station.value);
+  EXPECT_DOUBLE_EQ(*a.s.clearance.station.value, *b.s.clearance.station.value);
+  EXPECT_EQ(a.s.ssm.violations, b.s.ssm.violations);
+  EXPECT_EQ(a.s.verdict.pass, b.s.verdict.pass);
+}
+
+// A person on the path of the first carry: the paper's centroid distance
+// lets a base come within S_p; the report says so.
+TEST(ValidationRun, APersonStandingOnTheCarrysPathIsFlagged) {
+  const Ran r = RunIt(Load("stands_on_path.yaml"), "stands");
+  ASSERT_TRUE(r.s.clearance.human.value);
+  EXPECT_GT(r.s.ssm.violations, 0);
+  EXPECT_GT(r.s.belief_events, 0);
+  EXPECT_FALSE(r.s.verdict.pass);
+  EXPECT_EQ(r.s.clearance.unknown_ticks, 0);
+}
+
+// A person beside the depositing station while the formation works there.
+TEST(ValidationRun, APersonBesideAStationIsMeasured) {
+  const Ran r = RunIt(Load("beside_station.yaml"), "beside");
+  ASSERT_TRUE(r.s.clearance.human.value);
+  EXPECT_LT(*r.s.clearance.human.value, 2.0);  // the robots pass within 2 m of her
+  EXPECT_EQ(r.s.clearance.unknown_ticks, 0);
+  EXPECT_TRUE(r.summary["ssm"]["worst_margin_m"].is_number());
+}
+
+}  // namespace
+}  // namespace safecell::runner

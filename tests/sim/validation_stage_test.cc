@@ -1,0 +1,154 @@
+// Stage 8 on hand-made scenes of the paper cell: a link driven into a body
+// part gives a negative clearance and an SSM violation the leader does not
+// believe; a body without a finite pose gives "clearance unknown", counted,
+// never a distance, and the verdict cannot pass.
+#include "sim/validation_stage.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "sim/cell_builder.h"
+#include "sim/kinematics_stage.h"
+#include "sim/world_stage.h"
+#include "tests/test_util.h"
+#include "twin/human_avatar.h"
+#include "validation/verdict.h"
+
+namespace safecell::sim {
+namespace {
+
+class ValidationStageTest : public ::testing::Test {
+ protected:
+  ValidationStageTest() {
+    scenario::ScenarioConfig c = scenario::LoadScenario(testing::SourcePath("scenarios/paper.yaml"));
+    c.perception.mode = "ideal";
+    model = BuildCellModel(c);
+    kinematics = std::make_unique<KinematicsStage>(*model);
+    robots = SolveStartConfigurations(*model, kinematics.get());
+    std::vector<std::string> names;
+    for (const auto& w : c.workers) names.push_back(w.name);
+    world = std::make_unique<twin::CellWorld>(*model->robot, names, MakeWorldSpec(*model));
+    for (int i = 0; i < model->num_workers; ++i) world->SetRobotLinkPoses(i, kinematics->EvalLinkPoses(i));
+    validation = std::make_unique<ValidationStage>(*model, *world, 1);
+  }
+
+  // The operator standing with her chest at (x, y).
+  void StandAt(double x, double y) {
+    twin::OperatorScriptConfig script;
+    script.start = Eigen::Vector2d(x, y);
+    script.chest_height = 1.31;
+    script.actions.push_back({twin::OperatorAction::Kind::kPause, {}, 1.0, 100.0, "stand"});
+    const twin::HumanAvatar avatar(script, 1.75);
+    world->SetHumanPose(avatar.Pose(0.0));
+  }
+
+  void Run(long tick) {
+    Clock clock;
+    clock.tick = tick;
+    clock.dt = model->dt;
+    control::SafetyStatus leader;  // nominal: the leader believes the person safe
+    validation->Run(clock, -1, control::OperatorEstimate{}, leader, 3.5, nullptr);
+  }
+
+  std::unique_ptr<CellModel> model;
+  std::unique_ptr<KinematicsStage> kinematics;
+  std::vector<RobotState> robots;
+  std::unique_ptr<twin::CellWorld> world;
+  std::unique_ptr<ValidationStage> validation;
+};
+
+TEST_F(ValidationStageTest, AFarPersonHasAPositiveClearanceAndNoViolation) {
+  StandAt(6.0, 5.0);
+  Run(0);
+  const ValidationOutput& o = validation->output();
+  ASSERT_TRUE(o.known);
+  EXPECT_GT(o.human_clearance, 3.0);
+  EXPECT_FALSE(o.violation);
+  EXPECT_EQ(validation->totals().unknown_ticks, 0);
+}
+
+TEST_F(ValidationStageTest, ALinkDrivenIntoTheBodyIsANegativeClearanceAViolationAndAFalseBelief) {
+  // wo1's base at its start; the person first 1 m away, then (one tick
+  // later) walked into it: the base moves towards her between the ticks.
+  const Eigen::Vector2d base = robots[0].q.head<2>();
+  StandAt(base.x() + 0.9, base.y());
+  Run(0);
+  ASSERT_TRUE(validation->output().known);
+  // Drive wo1 into her: every link moved by the gap plus 1 cm along the
+  // direction that closes it, within one 1 ms tick (a 1 cm overlap).
+  const twin::SignedDistancePair before = validation->output().clearance.robot_human[0];
+  ASSERT_GT(before.distance, 0.0);
+  ASSERT_TRUE(before.nhat_well_defined);
+  const double step = before.distance + 0.01;
+  std::vector<Eigen::Isometry3d> X = kinematics->EvalLinkPoses(0);
+  for (auto& x : X) x.translation() -= step * before.nhat_BA_W;
+  world->SetRobotLinkPoses(0, X);
+  Run(1);
+  const ValidationOutput& o = validation->output();
+  ASSERT_TRUE(o.known);
+  EXPECT_LT(o.human_clearance, 0.0);
+  EXPECT_LT(o.clearance.robot_human[0].distance, 0.0);
+  EXPECT_TRUE(o.violation);
+  EXPECT_TRUE(o.belief_vs_truth);  // the leader is nominal: it believes her safe
+  ASSERT_GE(o.worst, 0);
+  EXPECT_EQ(o.movers[static_cast<size_t>(o.worst)].name, "wo1");
+  // The witness point approaches her (step / dt = several 100 m/s along the
+  // old direction; the overlap's direction may differ from the gap's, so
+  // only the sign and "far from standstill" are asserted).
+  EXPECT_GT(o.movers[static_cast<size_t>(o.worst)].v_r_toward, 1.0);
+  EXPECT_EQ(validation->totals().violations, 1);
+  EXPECT_EQ(validation->totals().belief_events, 1);
+  EXPECT_LT(validation->totals().human.value, 0.0);
+
+  validation::VerdictInputs in;
+  in.human_contacts = 1;
+  in.min_human_clearance = validation->totals().human.value;
+  in.ssm_violations = validation->totals().violations;
+  in.belief_events = validation->totals().belief_events;
+  in.unknown_clearance_ticks = 0;
+  in.checked_ticks = 2;
+  in.perception_over_z_d = 0;
+  in.task_completed = true;
+  EXPECT_FALSE(validation::Judge(in).pass);
+}
+
+TEST_F(ValidationStageTest, ANonFinitePoseIsClearanceUnknownNeverADistance) {
+  StandAt(6.0, 5.0);
+  twin::HumanPose pose;
+  for (auto& X : pose) {
+    X = Eigen::Isometry3d::Identity();
+    X.translation() = Eigen::Vector3d(6.0, 5.0, std::numeric_limits<double>::quiet_NaN());
+  }
+  world->SetHumanPose(pose);
+  Run(0);
+  const ValidationOutput& o = validation->output();
+  EXPECT_FALSE(o.known);
+  EXPECT_TRUE(std::isnan(o.human_clearance));
+  EXPECT_EQ(o.worst, -1);
+  EXPECT_FALSE(o.clearance.human.valid);
+  EXPECT_EQ(validation->totals().unknown_ticks, 1);
+  EXPECT_FALSE(validation->totals().human.known());
+
+  // The verdict cannot pass with an unknown tick, even if all else is fine.
+  validation::VerdictInputs in;
+  in.human_contacts = 0;
+  in.min_human_clearance = std::nullopt;
+  in.ssm_violations = 0;
+  in.belief_events = 0;
+  in.unknown_clearance_ticks = validation->totals().unknown_ticks;
+  in.checked_ticks = validation->totals().ticks_checked;
+  in.perception_over_z_d = 0;
+  in.task_completed = true;
+  const validation::Verdict v = validation::Judge(in);
+  EXPECT_FALSE(v.pass);
+  bool unknown_failed = false;
+  for (const auto& c : v.criteria) {
+    if (c.name.find("clearance known") != std::string::npos) unknown_failed = c.pass.has_value() && !*c.pass;
+  }
+  EXPECT_TRUE(unknown_failed);
+}
+
+}  // namespace
+}  // namespace safecell::sim

@@ -1,0 +1,92 @@
+// The verdict: PASS only when every criterion passed; a criterion not
+// measured is never a pass.
+#include "validation/verdict.h"
+
+#include <gtest/gtest.h>
+
+namespace safecell::validation {
+namespace {
+
+VerdictInputs AllGood() {
+  VerdictInputs in;
+  in.human_contacts = 0;
+  in.min_human_clearance = 0.8;
+  in.min_human_clearance_threshold = 0.1;
+  in.ssm_violations = 0;
+  in.belief_events = 0;
+  in.unknown_clearance_ticks = 0;
+  in.checked_ticks = 1000;
+  in.had_scaling = true;
+  in.worst_scaling_undershoot = 0.0;
+  in.task_completed = true;
+  in.perception_over_z_d = 0;
+  in.perception_ticks = 1000;
+  return in;
+}
+
+const Criterion& Find(const Verdict& v, const std::string& part) {
+  for (const auto& c : v.criteria) {
+    if (c.name.find(part) != std::string::npos) return c;
+  }
+  throw std::runtime_error("no criterion " + part);
+}
+
+TEST(Verdict, AllCriteriaMetIsAPass) {
+  const Verdict v = Judge(AllGood());
+  EXPECT_TRUE(v.pass);
+  EXPECT_EQ(v.criteria.size(), 8u);
+  for (const auto& c : v.criteria) EXPECT_TRUE(c.pass.value_or(false)) << c.name;
+}
+
+TEST(Verdict, EachFailedCriterionFailsTheRun) {
+  auto fails = [](VerdictInputs in, const std::string& part) {
+    const Verdict v = Judge(in);
+    EXPECT_FALSE(v.pass) << part;
+    EXPECT_FALSE(Find(v, part).pass.value_or(true)) << part;
+  };
+  VerdictInputs in = AllGood();
+  in.human_contacts = 1;
+  fails(in, "no contact");
+  in = AllGood();
+  in.min_human_clearance = 0.05;
+  fails(in, "minimum human clearance");
+  in = AllGood();
+  in.min_human_clearance = -0.002;
+  fails(in, "minimum human clearance");
+  in = AllGood();
+  in.ssm_violations = 2;
+  fails(in, "ISO/TS 15066");
+  in = AllGood();
+  in.belief_events = 1;
+  fails(in, "belief vs truth");
+  in = AllGood();
+  in.unknown_clearance_ticks = 1;
+  fails(in, "clearance known");
+  in = AllGood();
+  in.worst_scaling_undershoot = 1e-3;
+  fails(in, "f >= f_min");
+  in = AllGood();
+  in.task_completed = false;
+  fails(in, "task completed");
+  in = AllGood();
+  in.perception_over_z_d = 5;
+  fails(in, "perception error");
+}
+
+TEST(Verdict, WhatWasNotMeasuredIsNeverAPass) {
+  VerdictInputs in = AllGood();
+  in.min_human_clearance.reset();
+  in.ssm_violations.reset();
+  const Verdict v = Judge(in);
+  EXPECT_FALSE(v.pass);
+  EXPECT_FALSE(Find(v, "minimum human clearance").pass.has_value());
+  EXPECT_EQ(Find(v, "minimum human clearance").value, "not measured");
+  EXPECT_FALSE(Find(v, "ISO/TS 15066").pass.has_value());
+  // No checked tick at all is not "0 unknown ticks".
+  in = AllGood();
+  in.checked_ticks = 0;
+  EXPECT_FALSE(Judge(in).pass);
+}
+
+}  // namespace
+}  // namespace safecell::validation

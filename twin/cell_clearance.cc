@@ -1,0 +1,107 @@
+#include "twin/cell_clearance.h"
+
+#include <stdexcept>
+
+namespace safecell::twin {
+
+CellClearanceQuery::CellClearanceQuery(const CellWorld& world, ClearanceBackend backend)
+    : world_(world), query_(MakeClearanceQuery(backend)) {
+  const auto& bodies = world.bodies();
+  for (size_t w = 0; w < bodies.size(); ++w) {
+    const WorldBody& b = bodies[w];
+    if (b.kind == BodyKind::kFloor) continue;
+    std::vector<PosedShape> shapes;
+    for (const TriangleMesh& part : b.mesh.parts) shapes.push_back({ConvexShape::Hull(part), Eigen::Isometry3d::Identity()});
+    const int id = query_->AddBody(b.name, std::move(shapes));
+    world_body_.push_back(static_cast<int>(w));
+    switch (b.kind) {
+      case BodyKind::kRobotLink:
+        if (b.robot < 0) throw std::invalid_argument("CellClearanceQuery: link body '" + b.name + "' has no robot index");
+        if (static_cast<size_t>(b.robot) >= robot_links_.size()) robot_links_.resize(static_cast<size_t>(b.robot) + 1);
+        robot_links_[static_cast<size_t>(b.robot)].push_back(id);
+        break;
+      case BodyKind::kLoad:
+        if (b.index < 0) throw std::invalid_argument("CellClearanceQuery: load body '" + b.name + "' has no load index");
+        if (static_cast<size_t>(b.index) >= loads_.size()) loads_.resize(static_cast<size_t>(b.index) + 1);
+        loads_[static_cast<size_t>(b.index)].push_back(id);
+        break;
+      case BodyKind::kHuman:
+        human_parts_.push_back(id);
+        break;
+      case BodyKind::kStation:
+        stations_.push_back(id);
+        break;
+      case BodyKind::kFloor:
+        break;
+    }
+  }
+  for (size_t r = 0; r < robot_links_.size(); ++r) {
+    if (robot_links_[r].empty()) throw std::invalid_argument("CellClearanceQuery: robot " + std::to_string(r) + " has no link body");
+  }
+  for (size_t l = 0; l < loads_.size(); ++l) {
+    if (loads_[l].size() != 1) {
+      throw std::invalid_argument("CellClearanceQuery: load " + std::to_string(l) + " has " +
+                                  std::to_string(loads_[l].size()) + " bodies (expected 1)");
+    }
+  }
+  if (human_parts_.empty()) throw std::invalid_argument("CellClearanceQuery: the world has no body part of the operator");
+  Update();
+}
+
+void CellClearanceQuery::Update() {
+  const auto& bodies = world_.bodies();
+  for (size_t id = 0; id < world_body_.size(); ++id) {
+    query_->SetPose(static_cast<int>(id), bodies[static_cast<size_t>(world_body_[id])].X_WB);
+  }
+}
+
+const std::string& CellClearanceQuery::BodyName(int world_body) const {
+  static const std::string unknown = "?";
+  if (world_body < 0 || static_cast<size_t>(world_body) >= world_.bodies().size()) return unknown;
+  return world_.bodies()[static_cast<size_t>(world_body)].name;
+}
+
+SignedDistancePair CellClearanceQuery::Minimum(const std::vector<int>& group_a, const std::vector<int>& group_b) {
+  SignedDistancePair r = query_->ComputeMinimum(group_a, group_b);
+  // Query ids to world body indices.
+  r.body_a = r.body_a < 0 ? -1 : world_body_[static_cast<size_t>(r.body_a)];
+  r.body_b = r.body_b < 0 ? -1 : world_body_[static_cast<size_t>(r.body_b)];
+  return r;
+}
+
+CellClearance CellClearanceQuery::Compute() {
+  CellClearance c;
+  c.human.valid = false;
+  bool human_known = true;
+  auto keep_nearest = [&](const SignedDistancePair& r) {
+    if (!r.valid) {
+      human_known = false;
+    } else if (!c.human.valid || r.distance < c.human.distance) {
+      c.human = r;
+    }
+  };
+  for (const auto& links : robot_links_) {
+    c.robot_human.push_back(Minimum(links, human_parts_));
+    keep_nearest(c.robot_human.back());
+    if (!stations_.empty()) c.robot_station.push_back(Minimum(links, stations_));
+  }
+  for (const auto& load : loads_) {
+    c.load_human.push_back(Minimum(load, human_parts_));
+    keep_nearest(c.load_human.back());
+    // A load resting on a station touches it (coplanar faces, within the
+    // meshes' float rounding): the backends answer that as about 0, valid
+    // (FCL through its overlap path; see clearance_fcl.cc), never by a
+    // solver that can abort.
+    if (!stations_.empty()) c.load_station.push_back(Minimum(load, stations_));
+  }
+  // The overall minimum is the least of the groups' minima, and unknown if
+  // any of them is (that one might have been the least).
+  if (!human_known) c.human = SignedDistancePair{};
+  for (const auto* v : {&c.robot_human, &c.load_human, &c.robot_station, &c.load_station}) {
+    for (const auto& r : *v) c.unknown += r.valid ? 0 : 1;
+  }
+  c.unknown += c.human.valid ? 0 : 1;
+  return c;
+}
+
+}  // namespace safecell::twin

@@ -1,0 +1,77 @@
+#pragma once
+// Link-level clearances of the cell: the signed distances between the
+// robots' links, the loads, the stations and the operator's body parts,
+// computed on the exact convex parts of their meshes (one convex hull per
+// mesh part, no margin) by a ClearanceQuery backend (FCL or Bullet). This is
+// the validation's measure; CellWorld's contacts (margin-inflated Bullet
+// hulls) are a separate, coarser signal.
+//
+// Each clearance is one group query through the backend's broadphase: a
+// robot's links (or a load) as group A, the operator's parts (or every
+// station) as group B. The floor is not registered.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "twin/cell_world.h"
+#include "twin/clearance_query.h"
+
+namespace safecell::twin {
+
+// One evaluation of the cell's clearances. In every pair, body_a and body_b
+// are CellWorld body indices (world.bodies()[i].name names them; -1 when a
+// failed query cannot name a pair); body_a is the robot link or the load,
+// body_b the body part or the station, so nhat_BA_W points from the operator
+// (or the station) towards the robot (or the load).
+struct CellClearance {
+  SignedDistancePair human;                       // every robot link and load vs every body part
+  std::vector<SignedDistancePair> robot_human;    // (robots) the robot's links vs every body part
+  std::vector<SignedDistancePair> load_human;     // (loads) the load vs every body part
+  std::vector<SignedDistancePair> robot_station;  // (robots) the robot's links vs every station; empty without stations
+  // (loads) the load vs every station; empty without stations. A load
+  // resting on a station shows about 0 here (valid; 1.3e-8 m deep for the
+  // cell's meshes, their float coordinates): the caller decides when that
+  // counts.
+  std::vector<SignedDistancePair> load_station;
+  // Entries above that are not valid (the query failed or a pose is not
+  // finite): their clearance is unknown. `human` is unknown as soon as one
+  // robot_human or load_human entry is.
+  int unknown = 0;
+  bool all_valid() const { return unknown == 0; }
+};
+
+class CellClearanceQuery {
+ public:
+  // Registers every body of `world` but the floor (each mesh part one
+  // convex hull, in the body frame) with a new query of `backend`. Keeps a
+  // reference to `world`, which must outlive this object. Throws
+  // std::invalid_argument naming the body if a part is not a closed convex
+  // mesh.
+  CellClearanceQuery(const CellWorld& world, ClearanceBackend backend);
+
+  // Copies the world's current body poses (WorldBody::X_WB) into the query.
+  // Precondition: the world has been posed for this tick (SetRobotLinkPoses,
+  // SetLoadPose, SetHumanPose).
+  void Update();
+  // The clearances at the poses of the last Update().
+  CellClearance Compute();
+
+  int num_robots() const { return static_cast<int>(robot_links_.size()); }
+  int num_loads() const { return static_cast<int>(loads_.size()); }
+  // The world body's name ("wo1/upper_arm", "chest", "ps1"), or "?" for -1.
+  const std::string& BodyName(int world_body) const;
+  const ClearanceQuery& query() const { return *query_; }
+
+ private:
+  SignedDistancePair Minimum(const std::vector<int>& group_a, const std::vector<int>& group_b);
+
+  const CellWorld& world_;
+  std::unique_ptr<ClearanceQuery> query_;
+  std::vector<int> world_body_;                 // query id -> world body index
+  std::vector<std::vector<int>> robot_links_;   // [robot] -> query ids of its links
+  std::vector<std::vector<int>> loads_;         // [load] -> {query id}
+  std::vector<int> human_parts_, stations_;     // query ids
+};
+
+}  // namespace safecell::twin

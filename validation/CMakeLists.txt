@@ -1,0 +1,24 @@
+# validation/: the safety validation of a run.
+#
+# safecell_validation_report: `safecell report RUN_DIR`, the run's safety
+# report (report.html) from the files a run wrote; reads files only (no
+# simulation), runs gnuplot (gnuplot-nox) as a subprocess for the figures.
+safecell_module(safecell_validation_report
+  SOURCES
+    gnuplot.cc
+    report.cc
+    report_figures.cc
+    run_reader.cc
+  PUBLIC_DEPS safecell_validation
+  PRIVATE_DEPS nlohmann_json::nlohmann_json)
+
+# safecell_validation: the figures the run's validation stage and the
+# report share: the ISO/TS 15066 separation distance (ssm), the verdict,
+# the scenario's content hash (sha256, OpenSSL's libcrypto).
+safecell_module(safecell_validation
+  SOURCES
+    sha256.cc
+    ssm.cc
+    verdict.cc
+  PUBLIC_DEPS Eigen3::Eigen
+  PRIVATE_DEPS OpenSSL::Crypto)

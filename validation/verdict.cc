@@ -1,0 +1,60 @@
+#include "validation/verdict.h"
+
+#include <cstdio>
+
+namespace safecell::validation {
+
+namespace {
+
+std::string F(const char* fmt, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), fmt, v);
+  return buf;
+}
+
+}  // namespace
+
+Verdict Judge(const VerdictInputs& in) {
+  Verdict v;
+  auto add = [&](std::string name, std::string threshold, std::string value, std::optional<bool> pass) {
+    v.criteria.push_back({std::move(name), std::move(threshold), std::move(value), pass});
+  };
+  const std::string not_measured = "not measured";
+
+  add("no contact with the person (robot-human, load-human)", "0 contacts",
+      in.human_contacts ? std::to_string(*in.human_contacts) + " contacts" : not_measured,
+      in.human_contacts ? std::optional<bool>(*in.human_contacts == 0) : std::nullopt);
+  add("minimum human clearance (every robot link and the carried load vs every body part)",
+      ">= " + F("%.3f m", in.min_human_clearance_threshold),
+      in.min_human_clearance ? F("%.4f m", *in.min_human_clearance) : not_measured,
+      in.min_human_clearance ? std::optional<bool>(*in.min_human_clearance >= in.min_human_clearance_threshold)
+                             : std::nullopt);
+  add("ISO/TS 15066 separation (moving robot closer than S_p)", "0 violations",
+      in.ssm_violations ? std::to_string(*in.ssm_violations) + " violations, " + F("%.3f s", in.ssm_violation_time)
+                        : not_measured,
+      in.ssm_violations ? std::optional<bool>(*in.ssm_violations == 0) : std::nullopt);
+  add("belief vs truth (the leader believes the person safe while the SSM margin is negative)", "0 events",
+      in.belief_events ? std::to_string(*in.belief_events) + " events" : not_measured,
+      in.belief_events ? std::optional<bool>(*in.belief_events == 0) : std::nullopt);
+  add("clearance known on every checked tick", "0 unknown ticks",
+      in.unknown_clearance_ticks
+          ? std::to_string(*in.unknown_clearance_ticks) + " of " + std::to_string(in.checked_ticks) + " ticks"
+          : not_measured,
+      in.unknown_clearance_ticks ? std::optional<bool>(*in.unknown_clearance_ticks == 0 && in.checked_ticks > 0)
+                                 : std::nullopt);
+  add("f >= f_min on every scaling tick", "undershoot <= " + F("%.0e", kScalingUndershootTolerance),
+      in.had_scaling ? F("worst undershoot %.3g", in.worst_scaling_undershoot) : "no scaling phase",
+      std::optional<bool>(!in.had_scaling || in.worst_scaling_undershoot <= kScalingUndershootTolerance));
+  add("task completed", "yes", in.task_completed ? "yes" : "no", std::optional<bool>(in.task_completed));
+  add("perception error within the Z_d assumed by the SSM", "0 ticks over Z_d",
+      in.perception_over_z_d ? std::to_string(*in.perception_over_z_d) + " of " + std::to_string(in.perception_ticks) +
+                                   " ticks (max error " + F("%.3f m)", in.perception_max_error)
+                             : not_measured,
+      in.perception_over_z_d ? std::optional<bool>(*in.perception_over_z_d == 0) : std::nullopt);
+
+  v.pass = true;
+  for (const Criterion& c : v.criteria) v.pass = v.pass && c.pass.value_or(false);
+  return v;
+}
+
+}  // namespace safecell::validation
