@@ -2,8 +2,9 @@
 //   BM_ControlTick/N      one control tick of the whole cell (N agents, ring
 //                         graph, leader safety layer), kinematics given
 //   BM_Kinematics*        one robot's FK + J + J_dot q_dot (fast path, KDL)
-//   BM_SimulationTick     one tick of scenarios/paper.yaml (kinematics,
-//                         control, integration), no logging
+//   BM_SimulationTick/V   one tick of scenarios/paper.yaml (kinematics,
+//                         control, world, integration; V = 1: with the
+//                         validation stage), no logging
 //   BM_WorldTick/T        one world tick (poses + Bullet collision detection)
 //                         of the paper cell at its state at t = T s
 //   BM_PaperScenario/W/V  the whole paper scenario with its outputs (W = 1:
@@ -140,6 +141,7 @@ BENCHMARK(BM_KinematicsKdlReference)->Unit(benchmark::kMicrosecond);
 void BM_SimulationTick(benchmark::State& state) {
   auto config = scenario::LoadScenario(Source("scenarios/paper.yaml"));
   config.perception.mode = "ideal";  // the watchers have their own benchmarks
+  config.validation.enabled = state.range(0) != 0;
   control::NullEventSink events;
   auto sim = std::make_unique<sim::CellSimulation>(config, config.seed, &events);
   for (auto _ : state) {
@@ -152,7 +154,7 @@ void BM_SimulationTick(benchmark::State& state) {
     }
   }
 }
-BENCHMARK(BM_SimulationTick)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SimulationTick)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 // One world tick of the paper cell (all link, load and body-part poses, then
 // Bullet's collision detection), at a few states of the run.

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -313,6 +314,7 @@ nlohmann::json ToJson(const RunSummary& s, const scenario::ScenarioConfig& confi
   }
   j["verdict"] = {{"result", s.verdict.pass ? "PASS" : "FAIL"}, {"criteria", criteria}};
   j["program"] = {{"name", "safecell"}, {"version", SAFECELL_VERSION}};
+  j["date"] = s.date;
   j["scenario_file"] = s.scenario_file;
   j["cell"] = CellJson(config);
   j["scenario_sha256"] = s.scenario_sha256;
@@ -508,6 +510,12 @@ RunSummary RunScenario(const scenario::ScenarioConfig& config_in, const RunOptio
   vin.perception_ticks = s.perception.valid_ticks;
   s.verdict = validation::Judge(vin);
   s.scenario_file = config.source;
+  {
+    const std::time_t now = std::time(nullptr);
+    char when[32];
+    std::strftime(when, sizeof(when), "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+    s.date = when;
+  }
   s.scenario_sha256 = validation::Sha256Hex(config.source_text);
 
   {

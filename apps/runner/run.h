@@ -95,6 +95,7 @@ struct RunSummary {
   long perception_over_z_d = 0;  // ticks whose position error exceeded the Z_d the SSM assumed
   validation::Verdict verdict;
   std::string scenario_file, scenario_sha256;
+  std::string date;  // when the run finished, UTC (ISO 8601)
   double wall_time_s = 0.0, real_time_factor = 0.0;
   long ticks = 0;
 };
