@@ -65,6 +65,7 @@ bool ValidationStage::NeedsQuery(const Clock& clock, int attached_load, double z
     g = std::max(g, delta);
   }
   for (size_t g = 0; g < travel_.size(); ++g) travel_[g] += step_[g];
+  X_W_prev_ = X_W_tick_;  // one tick ago: the speeds of this tick's query
   X_W_tick_.clear();
   for (const auto& b : bodies) X_W_tick_.push_back(b.X_WB);
   if (first || must_query_ || clock.Due(check_every_)) return true;
@@ -83,7 +84,9 @@ bool ValidationStage::NeedsQuery(const Clock& clock, int attached_load, double z
     if (!last.valid) return true;
     const double lower = last.distance - travel_mover - d_person;
     const double sp_upper = validation::ProtectiveSeparation(sp, v_h_bound, v_r_bound, z_d).S_p;
-    return !(lower > std::max({threshold, min_so_far, sp_upper}));
+    // ... and when its margin could be below the worst margin so far.
+    return !(lower > std::max({threshold, min_so_far, sp_upper})) ||
+           !(lower - sp_upper > totals_.ssm_margin.value);
   };
   for (int i = 0; i < n && i < static_cast<int>(c.robot_human.size()); ++i) {
     const auto k = static_cast<size_t>(i);
@@ -117,11 +120,25 @@ void ValidationStage::Run(const Clock& clock, int attached_load, const control::
                           const control::SafetyStatus& leader, double f_min, control::EventSink* events) {
   // Z_d: the tracker's 3 sigma with the watchers, a stated constant with ideal perception.
   const validation::SsmParams& sp = model_.config.validation.ssm;
+  // Never below the stated constant; while the person is not tracked (no
+  // estimate, or a covariance that is not finite), what she can walk in
+  // the time the watchers take to declare her lost is added.
   const bool watchers = model_.config.perception.mode == "watchers";
-  const double z_d = watchers ? sp.uncertainty_sigmas * std::sqrt(std::max(0.0, estimate.position_cov.trace()))
-                              : sp.position_uncertainty;
+  double z_d = sp.position_uncertainty;
+  if (watchers) {
+    const double trace = estimate.position_cov.trace();
+    if (estimate.valid && std::isfinite(trace)) {
+      z_d = std::max(z_d, sp.uncertainty_sigmas * std::sqrt(std::max(0.0, trace)));
+    } else {
+      z_d += sp.human_speed * model_.config.perception.lost_after;
+    }
+  }
   if (!NeedsQuery(clock, attached_load, z_d)) {
+    // The bound proved no violation this tick; the next one is a new onset.
     out_.checked = false;
+    out_.z_d = z_d;
+    out_.violation = out_.belief_vs_truth = false;
+    violation_before_ = belief_before_ = false;
     ++totals_.ticks_bounded;
     return;
   }
@@ -131,7 +148,7 @@ void ValidationStage::Run(const Clock& clock, int attached_load, const control::
 void ValidationStage::Query(const Clock& clock, int attached_load, double z_d, const control::SafetyStatus& leader,
                             double f_min, control::EventSink* events) {
   const double t = clock.time();
-  const double dt = std::isfinite(t_prev_) ? t - t_prev_ : 0.0;
+  const double dt = X_W_prev_.empty() ? 0.0 : clock.dt;  // speeds over the last tick (none on the first)
   const validation::SsmParams& sp = model_.config.validation.ssm;
   ++totals_.ticks_checked;
   std::fill(travel_.begin(), travel_.end(), 0.0);
@@ -226,8 +243,11 @@ void ValidationStage::Query(const Clock& clock, int attached_load, double z_d, c
   for (size_t i = 0; i < c.robot_human.size(); ++i) {
     if (c.robot_human[i].valid) totals_.robot_human[i].Offer(c.robot_human[i].distance, t, c.robot_human[i]);
   }
-  for (size_t l = 0; l < c.load_human.size(); ++l) {
-    if (c.load_human[l].valid) totals_.load_human[l].Offer(c.load_human[l].distance, t, c.load_human[l]);
+  // A load counts while carried (resting, it is part of the cell, and the
+  // bound does not watch it).
+  if (attached_load >= 0 && static_cast<size_t>(attached_load) < c.load_human.size()) {
+    const auto a = static_cast<size_t>(attached_load);
+    if (c.load_human[a].valid) totals_.load_human[a].Offer(c.load_human[a].distance, t, c.load_human[a]);
   }
   for (const auto& p : c.robot_station) {
     if (p.valid) totals_.robot_station.Offer(p.distance, t, p);
@@ -280,9 +300,6 @@ void ValidationStage::Query(const Clock& clock, int attached_load, double z_d, c
   }
   belief_before_ = out_.belief_vs_truth;
 
-  X_W_prev_.clear();
-  for (const auto& b : world_.bodies()) X_W_prev_.push_back(b.X_WB);
-  t_prev_ = t;
 }
 
 }  // namespace safecell::sim

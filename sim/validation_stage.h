@@ -118,8 +118,7 @@ class ValidationStage {
   twin::CellClearanceQuery clearance_;
   ValidationOutput out_;
   ValidationTotals totals_;
-  std::vector<Eigen::Isometry3d> X_W_prev_;  // every world body's pose at the last query
-  double t_prev_ = kUnknown;
+  std::vector<Eigen::Isometry3d> X_W_prev_;  // every world body's pose one tick ago (empty on the first)
   // The bound's bookkeeping.
   long check_every_ = 1;
   std::vector<int> group_of_;               // world body -> 0..N-1 robot, N loads, N+1 person, -1 static

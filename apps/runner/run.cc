@@ -374,7 +374,10 @@ RunSummary RunScenario(const scenario::ScenarioConfig& config_in, const RunOptio
     s.f_min_observed = std::min(s.f_min_observed, st.f);
     if (st.mode == control::SafetyMode::kScaling) {
       s.f_min_observed_scaling = std::min(s.f_min_observed_scaling, st.f);
-      s.worst_scaling_undershoot = std::max(s.worst_scaling_undershoot, s.f_min - st.f);
+      // A non-finite f while scaling is an unbounded undershoot, never a pass.
+      const double under = std::isfinite(st.f) ? s.f_min - st.f : std::numeric_limits<double>::infinity();
+      s.worst_scaling_undershoot = std::max(s.worst_scaling_undershoot, under);
+      s.had_scaling = true;
     }
     s.min_operator_distance = std::min(s.min_operator_distance, st.d);
     {
@@ -503,7 +506,7 @@ RunSummary RunScenario(const scenario::ScenarioConfig& config_in, const RunOptio
     vin.perception_over_z_d = s.perception_over_z_d;
   }
   vin.min_human_clearance_threshold = config.validation.min_human_clearance;
-  vin.had_scaling = std::isfinite(s.f_min_observed_scaling);
+  vin.had_scaling = s.had_scaling;
   vin.worst_scaling_undershoot = s.worst_scaling_undershoot;
   vin.task_completed = s.task_completed;
   vin.perception_max_error = s.perception.max_position_error;

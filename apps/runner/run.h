@@ -45,7 +45,8 @@ struct RunSummary {
   double f_min = 0.0;
   double f_min_observed = 0.0;             // over the whole run
   double f_min_observed_scaling = 0.0;     // over scaling ticks
-  double worst_scaling_undershoot = 0.0;   // max(f_min - f) over scaling ticks, >= 0
+  double worst_scaling_undershoot = 0.0;   // max(f_min - f) over scaling ticks, >= 0 (+inf for a non-finite f)
+  bool had_scaling = false;                // any scaling tick
   bool task_completed = false;
   double completion_time_s = -1.0;         // first t with s_r at the path's end; -1 if never
   double nominal_completion_time_s = 0.0;

@@ -83,7 +83,7 @@ TEST(ValidationRun, TheMotionBoundKeepsEveryMinimumExact) {
   scenario::ScenarioConfig every = c;
   every.validation.every_tick = true;
   const Ran a = RunIt(c, "bound", 20.0), b = RunIt(every, "every", 20.0);
-  EXPECT_LT(a.s.clearance.ticks_checked, b.s.clearance.ticks_checked / 2);
+  EXPECT_LT(a.s.clearance.ticks_checked, b.s.clearance.ticks_checked);
   EXPECT_EQ(b.s.clearance.ticks_bounded, 0);
   ASSERT_TRUE(a.s.clearance.human.value && b.s.clearance.human.value);
   EXPECT_DOUBLE_EQ(*a.s.clearance.human.value, *b.s.clearance.human.value);
@@ -95,6 +95,9 @@ TEST(ValidationRun, TheMotionBoundKeepsEveryMinimumExact) {
   ASSERT_TRUE(a.s.clearance.station.value && b.s.clearance.station.value);
   EXPECT_DOUBLE_EQ(*a.s.clearance.station.value, *b.s.clearance.station.value);
   EXPECT_EQ(a.s.ssm.violations, b.s.ssm.violations);
+  ASSERT_TRUE(a.s.ssm.worst_margin && b.s.ssm.worst_margin);
+  EXPECT_DOUBLE_EQ(*a.s.ssm.worst_margin, *b.s.ssm.worst_margin);
+  EXPECT_DOUBLE_EQ(a.s.ssm.violation_time_s, b.s.ssm.violation_time_s);
   EXPECT_EQ(a.s.verdict.pass, b.s.verdict.pass);
 }
 
