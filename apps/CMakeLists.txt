@@ -3,7 +3,8 @@
 add_library(safecell_runner STATIC
   runner/render.cc
   runner/run.cc
-  runner/snapshot.cc)
+  runner/snapshot.cc
+  runner/timeseries.cc)
 add_library(safecell::safecell_runner ALIAS safecell_runner)
 target_compile_definitions(safecell_runner PRIVATE SAFECELL_VERSION="${PROJECT_VERSION}")
 target_include_directories(safecell_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 namespace safecell::control {
 namespace {
@@ -102,7 +103,11 @@ void SafetyLayer::Step(double t, const OperatorEstimate& op_in, double dt, Event
     have_valid_ = true;
   }
   OperatorEstimate op = lost ? last_valid_ : op_in;
-  if (lost && !have_valid_) op.p_WO = Eigen::Vector3d(1e3, 1e3, 0.0);  // never seen: nothing to avoid, but stop
+  // Never seen: the computation below needs some point (the leader brakes
+  // whatever it says); what it yields about the operator is reported as
+  // unknown (NaN) at the end of the step.
+  const bool never_seen = lost && !have_valid_;
+  if (never_seen) op.p_WO = Eigen::Vector3d(1e3, 1e3, 0.0);
   if (lost) op.v_WO = op.a_WO = Eigen::Vector3d::Zero();
   const double s_f = path_.final_s();
   const double s_n = std::min(t, s_f);
@@ -216,6 +221,12 @@ void SafetyLayer::Step(double t, const OperatorEstimate& op_in, double dt, Event
                    (rd.squaredNorm() - c.d_dot * c.d_dot) / c.d;
   status_.f = c.a2 * status_.d_ddot + c.a1 * c.d_dot + fp.a0 * c.d;
   status_.p_r = pp.p;
+  if (never_seen) {
+    // Unknown, not the placeholder's values.
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    status_.f = status_.d = status_.d_dot = status_.d_ddot = nan;
+    status_.A1 = status_.A2 = status_.bound_lo = status_.bound_hi = nan;
+  }
 
   // Advance s_r (semi-implicit Euler, as the constraints assume).
   if (mode_ == SafetyMode::kScaling) {

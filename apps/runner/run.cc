@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "runner/render.h"
+#include "runner/timeseries.h"
 #include "sim/cell_simulation.h"
 #include "validation/sha256.h"
 
@@ -101,114 +102,6 @@ class CsvEventSink final : public control::EventSink {
   std::ofstream* out_;
   std::map<std::string, long> counts_;
 };
-
-const char* const kColumns =
-    "t,state,s_n,s_r,ds,ds_dot,ds_ddot,f,d,d_dot,d_ddot,p_r_x,p_r_y,p_r_z,p_n_x,p_n_y,p_n_z,p_o_x,p_o_y,p_o_z,"
-    "task_error,observer_error,f_min,s_r_dot,A1,A2,bound_lo,bound_hi,f_r_x,f_r_y,f_r_z,beta1,beta2,"
-    "p_c_x,p_c_y,p_c_z,v_o_x,v_o_y,v_o_z,a_o_x,a_o_y,a_o_z,sigma_min_min,damped_workers,estimator_error,"
-    "estimator_rate_error,p_o_true_x,p_o_true_y,p_o_true_z,v_o_true_x,v_o_true_y,v_o_true_z,a_o_true_x,a_o_true_y,"
-    "a_o_true_z,operator_valid,estimate_age,p_o_std";
-
-std::string Header(const sim::CellSimulation& sim) {
-  std::string h = kColumns;
-  // The validation's columns (empty fields: unknown or not computed).
-  h += ",clr_human,clr_pair_a,clr_pair_b";
-  for (const auto& w : sim.config().workers) h += ",clr_" + w.name;
-  h += ",clr_load,clr_station,ssm_sp,ssm_margin,v_r_toward,v_h_toward";
-  if (sim.watchers()) {
-    for (int i = 0; i < sim.watchers()->num_cameras(); ++i) h += ",det_" + sim.watchers()->camera(i).config().name;
-    for (int i = 0; i < sim.watchers()->num_cameras(); ++i) h += ",vest_px_" + sim.watchers()->camera(i).config().name;
-  }
-  return h;
-}
-
-// ",value" with %.9g, or "," alone when the value is unknown (NaN) or absent.
-void Field(std::ofstream& out, double v) {
-  out << ',';
-  if (!std::isfinite(v)) return;
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.9g", v);
-  out << buf;
-}
-
-void WriteValidation(std::ofstream& out, const sim::CellSimulation& sim) {
-  const sim::ValidationStage* v = sim.validation();
-  const size_t n = sim.config().workers.size();
-  if (!v) {
-    out << std::string(3 + n + 6, ',');
-    return;
-  }
-  const sim::ValidationOutput& o = v->output();
-  Field(out, o.human_clearance);
-  const auto& h = o.human;
-  out << ',' << (h.valid ? v->clearance().BodyName(h.body_a) : "") << ','
-      << (h.valid ? v->clearance().BodyName(h.body_b) : "");
-  for (size_t i = 0; i < n; ++i) {
-    const auto& p = o.clearance.robot_human[i];
-    Field(out, p.valid ? p.distance : sim::kUnknown);
-  }
-  const int load = sim.loads().attached_load();
-  double clr_load = sim::kUnknown;
-  if (load >= 0 && static_cast<size_t>(load) < o.clearance.load_human.size()) {
-    const auto& p = o.clearance.load_human[static_cast<size_t>(load)];
-    if (p.valid) clr_load = p.distance;
-  }
-  Field(out, clr_load);
-  Field(out, o.station_clearance);
-  const sim::MoverSsm* w = o.worst >= 0 ? &o.movers[static_cast<size_t>(o.worst)] : nullptr;
-  Field(out, w ? w->terms.S_p : sim::kUnknown);
-  Field(out, w ? w->margin : sim::kUnknown);
-  Field(out, w ? w->v_r_toward : sim::kUnknown);
-  Field(out, w ? w->v_h_toward : sim::kUnknown);
-}
-
-void WriteRow(std::ofstream& out, const sim::CellSimulation& sim, double task_error) {
-  const auto& st = sim.controller().safety().status();
-  const auto& op = sim.operator_estimate();
-  Eigen::Vector3d p_c = Eigen::Vector3d::Zero();  // true centroid of the end-effectors
-  double sigma_min = std::numeric_limits<double>::infinity();
-  int damped = 0;
-  for (int i = 0; i < sim.controller().num_workers(); ++i) {
-    p_c += sim.x().segment<3>(6 * i);
-    sigma_min = std::min(sigma_min, sim.controller().step_info(i).local.sigma_min);
-    damped += sim.controller().step_info(i).local.mu > 0.0;
-  }
-  p_c /= sim.controller().num_workers();
-  // The reference estimators' errors, all agents stacked: ||z_i - zeta_d||
-  // and ||w_i - zeta_dot_d||. The sign function chatters in discrete time
-  // (|w| ~ k1 dt per component): these columns show how much.
-  double ez = 0.0, ew = 0.0;
-  for (int i = 0; i < sim.controller().num_workers(); ++i) {
-    ez += (sim.controller().agent(i).state().z - sim.controller().zeta_d()).squaredNorm();
-    ew += (sim.controller().agent(i).state().w - sim.controller().zeta_dot_d()).squaredNorm();
-  }
-  char buf[1024];
-  const double bl = std::isfinite(st.bound_lo) ? st.bound_lo : std::copysign(1e300, st.bound_lo);
-  const double bh = std::isfinite(st.bound_hi) ? st.bound_hi : std::copysign(1e300, st.bound_hi);
-  std::snprintf(buf, sizeof(buf),
-                "%.3f,%s,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,"
-                "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,"
-                "%.9g,%.9g,%.9g,%.9g,%d,%.9g,%.9g",
-                sim.time(), control::ToString(st.mode), st.s_n, st.s_r, st.ds, st.ds_dot, st.ds_ddot, st.f, st.d,
-                st.d_dot, st.d_ddot, st.p_r.x(), st.p_r.y(), st.p_r.z(), st.p_n.x(), st.p_n.y(), st.p_n.z(),
-                op.p_WO.x(), op.p_WO.y(), op.p_WO.z(), task_error, sim.ObserverError(),
-                sim.controller().safety().params().f_min, st.s_r_dot, st.A1, st.A2, bl, bh, st.f_r.x(), st.f_r.y(),
-                st.f_r.z(), st.beta1, st.beta2, p_c.x(), p_c.y(), p_c.z(), op.v_WO.x(), op.v_WO.y(), op.v_WO.z(),
-                op.a_WO.x(), op.a_WO.y(), op.a_WO.z(), sigma_min, damped, std::sqrt(ez), std::sqrt(ew));
-  out << buf;
-  const auto& tr = sim.operator_truth();
-  std::snprintf(buf, sizeof(buf), ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%.9g,%.9g", tr.p_WC.x(),
-                tr.p_WC.y(), tr.p_WC.z(), tr.v_WC.x(), tr.v_WC.y(), tr.v_WC.z(), tr.a_WC.x(), tr.a_WC.y(), tr.a_WC.z(),
-                op.valid ? 1 : 0, sim.time() - op.t_capture, std::sqrt(op.position_cov.trace()));
-  out << buf;
-  WriteValidation(out, sim);
-  if (sim.watchers()) {
-    for (int i = 0; i < sim.watchers()->num_cameras(); ++i) out << ',' << (sim.watchers()->detected(i) ? 1 : 0);
-    // The vest's blob in each camera's last frame: 0 when not seen, small when partly hidden.
-    for (int i = 0; i < sim.watchers()->num_cameras(); ++i) out << ',' << sim.watchers()->last_detection(i).area_px;
-  }
-  out << '\n';
-}
 
 nlohmann::json ToJson(const RunSummary& s, const scenario::ScenarioConfig& config) {
   nlohmann::json j;
@@ -358,7 +251,7 @@ RunSummary RunScenario(const scenario::ScenarioConfig& config_in, const RunOptio
   const bool tty = options.progress && isatty(STDERR_FILENO);
   auto last_progress = wall0;
   bool progress_shown = false;
-  ts.out() << Header(sim) << '\n';
+  ts.out() << TimeseriesHeader(sim) << '\n';
 
   control::SafetyMode prev_mode = control::SafetyMode::kNominal;
   for (long k = 0; k <= n_ticks; ++k) {
@@ -372,9 +265,11 @@ RunSummary RunScenario(const scenario::ScenarioConfig& config_in, const RunOptio
       prev_mode = st.mode;
     }
     s.f_min_observed = std::min(s.f_min_observed, st.f);
-    if (st.mode == control::SafetyMode::kScaling) {
+    // Scaling ticks with an operator estimate (without one the leader brakes
+    // to a stop on the path and f says nothing). There, a non-finite f is an
+    // unbounded undershoot, never a pass.
+    if (st.mode == control::SafetyMode::kScaling && sim.operator_estimate().valid) {
       s.f_min_observed_scaling = std::min(s.f_min_observed_scaling, st.f);
-      // A non-finite f while scaling is an unbounded undershoot, never a pass.
       const double under = std::isfinite(st.f) ? s.f_min - st.f : std::numeric_limits<double>::infinity();
       s.worst_scaling_undershoot = std::max(s.worst_scaling_undershoot, under);
       s.had_scaling = true;
@@ -403,7 +298,7 @@ RunSummary RunScenario(const scenario::ScenarioConfig& config_in, const RunOptio
         st.s_r >= sim.path().final_s() - 1e-9) {
       s.completion_time_s = t;
     }
-    if (k % log_every == 0) WriteRow(ts.out(), sim, task_error);
+    if (k % log_every == 0) WriteTimeseriesRow(ts.out(), sim, task_error);
     if (k == n_ticks) {
       s.task_error_final = task_error;
       s.observer_error_final = sim.ObserverError();

@@ -121,5 +121,27 @@ TEST(ValidationRun, APersonBesideAStationIsMeasured) {
   EXPECT_TRUE(r.summary["ssm"]["worst_margin_m"].is_number());
 }
 
+// Before the first estimate arrives the operator is unknown: the logs say so
+// with empty fields, never with a placeholder position (it once read 1000 m
+// away: f = d = 1415) or a certain covariance; an unbounded scaling bound
+// is written as inf, not as 1e300.
+TEST(ValidationRun, AnUnknownOperatorIsAnEmptyFieldNotAStandIn) {
+  scenario::ScenarioConfig c = scenario::LoadScenario(testing::SourcePath("scenarios/paper.yaml"));
+  c.perception.mode = "watchers";
+  const Ran r = RunIt(c, "unknown_operator", 0.5);
+  size_t unknown_rows = 0;
+  for (size_t k = 0; k < r.csv.rows(); ++k) {
+    for (const auto& [name, col] : r.csv.num) EXPECT_FALSE(std::abs(col[k]) >= 1e299 && std::isfinite(col[k])) << name;
+    if (r.csv["operator_valid"][k] != 0.0) continue;
+    ++unknown_rows;
+    for (const char* col : {"f", "d", "d_dot", "p_o_x", "p_o_y", "v_o_x", "a_o_x", "p_o_std", "estimate_age"}) {
+      EXPECT_TRUE(std::isnan(r.csv[col][k])) << col << " at row " << k;
+    }
+  }
+  EXPECT_GT(unknown_rows, 0u);
+  EXPECT_LT(r.summary["min_operator_distance_m"].get<double>(), 100.0);
+  EXPECT_LT(r.summary["f_min_observed"].get<double>(), 100.0);
+}
+
 }  // namespace
 }  // namespace safecell::runner

@@ -1,0 +1,142 @@
+#include "runner/timeseries.h"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace safecell::runner {
+
+namespace {
+
+const char* const kColumns =
+    "t,state,s_n,s_r,ds,ds_dot,ds_ddot,f,d,d_dot,d_ddot,p_r_x,p_r_y,p_r_z,p_n_x,p_n_y,p_n_z,p_o_x,p_o_y,p_o_z,"
+    "task_error,observer_error,f_min,s_r_dot,A1,A2,bound_lo,bound_hi,f_r_x,f_r_y,f_r_z,beta1,beta2,"
+    "p_c_x,p_c_y,p_c_z,v_o_x,v_o_y,v_o_z,a_o_x,a_o_y,a_o_z,sigma_min_min,damped_workers,estimator_error,"
+    "estimator_rate_error,p_o_true_x,p_o_true_y,p_o_true_z,v_o_true_x,v_o_true_y,v_o_true_z,a_o_true_x,a_o_true_y,"
+    "a_o_true_z,operator_valid,estimate_age,p_o_std";
+
+constexpr double kUnknownField = std::numeric_limits<double>::quiet_NaN();
+
+// ",value" with %.9g; ",inf" / ",-inf" for an unbounded value (a scaling
+// bound); "," alone when the value is unknown (NaN).
+void Field(std::ostream& out, double v) {
+  out << ',';
+  if (std::isnan(v)) return;
+  if (std::isinf(v)) {
+    out << (v > 0 ? "inf" : "-inf");
+    return;
+  }
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.9g", v);
+  out << buf;
+}
+
+void WriteValidation(std::ostream& out, const sim::CellSimulation& sim) {
+  const sim::ValidationStage* v = sim.validation();
+  const size_t n = sim.config().workers.size();
+  if (!v) {
+    out << std::string(3 + n + 6, ',');
+    return;
+  }
+  const sim::ValidationOutput& o = v->output();
+  Field(out, o.human_clearance);
+  const auto& h = o.human;
+  out << ',' << (h.valid ? v->clearance().BodyName(h.body_a) : "") << ','
+      << (h.valid ? v->clearance().BodyName(h.body_b) : "");
+  for (size_t i = 0; i < n; ++i) {
+    const auto& p = o.clearance.robot_human[i];
+    Field(out, p.valid ? p.distance : sim::kUnknown);
+  }
+  const int load = sim.loads().attached_load();
+  double clr_load = sim::kUnknown;
+  if (load >= 0 && static_cast<size_t>(load) < o.clearance.load_human.size()) {
+    const auto& p = o.clearance.load_human[static_cast<size_t>(load)];
+    if (p.valid) clr_load = p.distance;
+  }
+  Field(out, clr_load);
+  Field(out, o.station_clearance);
+  const sim::MoverSsm* w = o.worst >= 0 ? &o.movers[static_cast<size_t>(o.worst)] : nullptr;
+  Field(out, w ? w->terms.S_p : sim::kUnknown);
+  Field(out, w ? w->margin : sim::kUnknown);
+  Field(out, w ? w->v_r_toward : sim::kUnknown);
+  Field(out, w ? w->v_h_toward : sim::kUnknown);
+}
+
+}  // namespace
+
+std::string TimeseriesHeader(const sim::CellSimulation& sim) {
+  std::string h = kColumns;
+  // The validation's columns (empty fields: unknown or not computed).
+  h += ",clr_human,clr_pair_a,clr_pair_b";
+  for (const auto& w : sim.config().workers) h += ",clr_" + w.name;
+  h += ",clr_load,clr_station,ssm_sp,ssm_margin,v_r_toward,v_h_toward";
+  if (sim.watchers()) {
+    for (int i = 0; i < sim.watchers()->num_cameras(); ++i) h += ",det_" + sim.watchers()->camera(i).config().name;
+    for (int i = 0; i < sim.watchers()->num_cameras(); ++i) h += ",vest_px_" + sim.watchers()->camera(i).config().name;
+  }
+  return h;
+}
+
+void WriteTimeseriesRow(std::ostream& out, const sim::CellSimulation& sim, double task_error) {
+  const auto& st = sim.controller().safety().status();
+  const auto& op = sim.operator_estimate();
+  Eigen::Vector3d p_c = Eigen::Vector3d::Zero();  // true centroid of the end-effectors
+  double sigma_min = std::numeric_limits<double>::infinity();
+  int damped = 0;
+  for (int i = 0; i < sim.controller().num_workers(); ++i) {
+    p_c += sim.x().segment<3>(6 * i);
+    sigma_min = std::min(sigma_min, sim.controller().step_info(i).local.sigma_min);
+    damped += sim.controller().step_info(i).local.mu > 0.0;
+  }
+  p_c /= sim.controller().num_workers();
+  // The reference estimators' errors, all agents stacked: ||z_i - zeta_d||
+  // and ||w_i - zeta_dot_d||. The sign function chatters in discrete time
+  // (|w| ~ k1 dt per component): these columns show how much.
+  double ez = 0.0, ew = 0.0;
+  for (int i = 0; i < sim.controller().num_workers(); ++i) {
+    ez += (sim.controller().agent(i).state().z - sim.controller().zeta_d()).squaredNorm();
+    ew += (sim.controller().agent(i).state().w - sim.controller().zeta_dot_d()).squaredNorm();
+  }
+  // What the leader was told of the operator: unknown while it had no estimate.
+  auto belief = [&](double v) { return op.valid ? v : kUnknownField; };
+  auto vec = [&](const Eigen::Vector3d& v, bool known) {
+    for (int k = 0; k < 3; ++k) Field(out, known ? v(k) : kUnknownField);
+  };
+  char t[32];
+  std::snprintf(t, sizeof(t), "%.3f", sim.time());
+  out << t << ',' << control::ToString(st.mode);
+  for (double v : {st.s_n, st.s_r, st.ds, st.ds_dot, st.ds_ddot, st.f, st.d, st.d_dot, st.d_ddot}) Field(out, v);
+  vec(st.p_r, true);
+  vec(st.p_n, true);
+  vec(op.p_WO, op.valid);
+  for (double v : {task_error, sim.ObserverError(), sim.controller().safety().params().f_min, st.s_r_dot, st.A1, st.A2,
+                   st.bound_lo, st.bound_hi}) {
+    Field(out, v);
+  }
+  vec(st.f_r, true);
+  Field(out, st.beta1);
+  Field(out, st.beta2);
+  vec(p_c, true);
+  vec(op.v_WO, op.valid);
+  vec(op.a_WO, op.valid);
+  Field(out, sigma_min);
+  out << ',' << damped;
+  Field(out, std::sqrt(ez));
+  Field(out, std::sqrt(ew));
+  const auto& tr = sim.operator_truth();
+  vec(tr.p_WC, true);
+  vec(tr.v_WC, true);
+  vec(tr.a_WC, true);
+  out << ',' << (op.valid ? 1 : 0);
+  Field(out, belief(sim.time() - op.t_capture));
+  Field(out, belief(std::sqrt(op.position_cov.trace())));
+  WriteValidation(out, sim);
+  if (sim.watchers()) {
+    for (int i = 0; i < sim.watchers()->num_cameras(); ++i) out << ',' << (sim.watchers()->detected(i) ? 1 : 0);
+    // The vest's blob in each camera's last frame: 0 when not seen, small when partly hidden.
+    for (int i = 0; i < sim.watchers()->num_cameras(); ++i) out << ',' << sim.watchers()->last_detection(i).area_px;
+  }
+  out << '\n';
+}
+
+}  // namespace safecell::runner
