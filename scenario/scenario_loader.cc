@@ -1,6 +1,6 @@
 // YAML -> ScenarioConfig. Every problem is collected with its field path
 // and reported at once; nothing the user wrote wrong gets a silent default.
-// Over 400 lines for a reason: one Loader reads every section, one method a
+// Over 450 lines for a reason: one Loader reads every section, one method a
 // section, because later sections resolve names the earlier ones defined
 // (stations, workers, loads); split across files they would share its state.
 

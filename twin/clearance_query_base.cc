@@ -1,3 +1,8 @@
+// The backends' shared base: the body registry with its input checks, the
+// checks every answer passes, and the broadphase. Over 450 lines for a
+// reason: the three work on the same private state (bodies, shapes,
+// bounding volumes, counters); split, each would need all of it.
+
 #include "twin/clearance_query_base.h"
 
 #include <algorithm>

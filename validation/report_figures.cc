@@ -1,3 +1,8 @@
+// The report's figures through gnuplot, one function a figure (the paper's
+// Figs. 6-10, clearance, SSM, positions, top view). Over 450 lines for a
+// reason: ten figures sharing one style, one data writer and one gap
+// convention; one file keeps them consistent.
+
 #include "validation/report_figures.h"
 
 #include <algorithm>
