@@ -1,7 +1,7 @@
 // `safecell report`: the page (provenance, verdict, plain-language
 // account, figures, measured figures, events, scenario text). Over 450
 // lines for a reason: one section a function, all writing one document
-// from one RunRecord; the figures are in report_figures.cc.
+// from one RunFolder; the figures are in report_figures.cc.
 
 #include "validation/report.h"
 
