@@ -5,47 +5,15 @@
 #include <gtest/gtest.h>
 
 #include "twin/shape_builder.h"
+#include "tests/twin/two_robot_cell.h"
 
 namespace safecell::twin {
 namespace {
 
-const std::string kRoot = SAFECELL_SOURCE_DIR;
 
-class CellWorldTest : public ::testing::Test {
+class CellWorldTest : public ::testing::Test, protected testing::TwoRobotCell {
  protected:
-  CellWorldTest() : model(RobotModel::FromUrdfFile(kRoot + "/assets/worker/smart5six_worker.urdf")) {
-    spec.floor_mesh = kRoot + "/assets/meshes/cell/floor.obj";
-    spec.human_mesh_dir = kRoot + "/assets/meshes/human";
-    StationSpec ps;
-    ps.name = "ps1";
-    ps.mesh = kRoot + "/assets/meshes/cell/station.obj";
-    ps.X_WS = Translation(10, 0, 0);
-    spec.stations = {ps};
-    spec.loads = {{"load1", kRoot + "/assets/meshes/cell/load.obj", Translation(0, 10, 0.85)}};
-    world = std::make_unique<CellWorld>(model, std::vector<std::string>{"wo1", "wo2"}, spec);
-    // Robot 1 at the origin, arm upright; robot 2 far away.
-    auto ws = model.MakeWorkspace();
-    std::vector<Eigen::Isometry3d> X;
-    model.CalcLinkPoses(Eigen::VectorXd::Zero(8), ws.get(), &X);
-    world->SetRobotLinkPoses(0, X);
-    Eigen::VectorXd q2 = Eigen::VectorXd::Zero(8);
-    q2(0) = -6.0;
-    model.CalcLinkPoses(q2, ws.get(), &X);
-    world->SetRobotLinkPoses(1, X);
-    for (auto& p : far) p = Translation(0, -20, 0);
-  }
-  // Every part far away but `part`, posed at X.
-  HumanPose Only(HumanPart part, const Eigen::Isometry3d& X) {
-    HumanPose pose = far;
-    pose[static_cast<size_t>(part)] = X;
-    return pose;
-  }
   std::string Name(int body) const { return world->bodies()[static_cast<size_t>(body)].name; }
-
-  RobotModel model;
-  WorldSpec spec;
-  std::unique_ptr<CellWorld> world;
-  HumanPose far;
 };
 
 TEST_F(CellWorldTest, BuildsOneBodyPerLinkPartStationAndLoad) {

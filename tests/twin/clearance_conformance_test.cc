@@ -44,6 +44,7 @@
 #include "twin/human_avatar.h"
 #include "twin/mesh_io.h"
 #include "twin/shape_builder.h"
+#include "tests/twin/two_robot_cell.h"
 
 namespace safecell::twin {
 namespace {
@@ -1430,36 +1431,9 @@ TEST(ClearanceFailures, AFailedPairThatCannotBeTheMinimumDoesNotSpoilIt) {
 
 // ---- The cell: both backends on the real meshes ----
 
-class CellClearanceTest : public ::testing::Test {
+class CellClearanceTest : public ::testing::Test, protected testing::TwoRobotCell {
  protected:
-  CellClearanceTest() : model(RobotModel::FromUrdfFile(kRoot + "/assets/worker/smart5six_worker.urdf")) {
-    spec.floor_mesh = kRoot + "/assets/meshes/cell/floor.obj";
-    spec.human_mesh_dir = kRoot + "/assets/meshes/human";
-    StationSpec ps;
-    ps.name = "ps1";
-    ps.mesh = kRoot + "/assets/meshes/cell/station.obj";
-    ps.X_WS = Translation(10, 0, 0);
-    spec.stations = {ps};
-    spec.loads = {{"load1", kRoot + "/assets/meshes/cell/load.obj", Translation(0, 10, 0.85)}};
-    world = std::make_unique<CellWorld>(model, std::vector<std::string>{"wo1", "wo2"}, spec);
-    PoseRobot(0, Eigen::VectorXd::Zero(8));
-    Eigen::VectorXd q2 = Eigen::VectorXd::Zero(8);
-    q2(0) = -6.0;
-    PoseRobot(1, q2);
-    for (auto& p : far) p = Translation(0, -20, 0);
-    world->SetHumanPose(far);
-  }
-  void PoseRobot(int robot, const Eigen::VectorXd& q) {
-    auto ws = model.MakeWorkspace();
-    std::vector<Isometry3d> X;
-    model.CalcLinkPoses(q, ws.get(), &X);
-    world->SetRobotLinkPoses(robot, X);
-  }
-  HumanPose Only(HumanPart part, const Isometry3d& X) {
-    HumanPose pose = far;
-    pose[static_cast<size_t>(part)] = X;
-    return pose;
-  }
+  CellClearanceTest() { world->SetHumanPose(far); }
   std::string Pair(const CellClearanceQuery& c, const SignedDistancePair& r) const {
     return c.BodyName(r.body_a) + " / " + c.BodyName(r.body_b);
   }
@@ -1472,10 +1446,6 @@ class CellClearanceTest : public ::testing::Test {
     return d;
   }
 
-  RobotModel model;
-  WorldSpec spec;
-  std::unique_ptr<CellWorld> world;
-  HumanPose far;
 };
 
 // The hand (a box, half extents 0.045 x 0.015 x 0.0945 m below its frame)
