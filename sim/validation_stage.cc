@@ -157,22 +157,12 @@ void ValidationStage::Query(const Clock& clock, int attached_load, double z_d, c
   clearance_.Update();
   out_ = ValidationOutput{};
   out_.checked = true;
-  out_.clearance = clearance_.Compute();
+  // The robots and the carried load (a load resting on a station is part of
+  // the cell, not a hazard; the world still reports a contact with it).
+  out_.clearance = clearance_.Compute(attached_load);
   const twin::CellClearance& c = out_.clearance;
-  // The hazards are the robots and the carried load; a load resting on a
-  // station is part of the cell (the world still reports a contact with it).
-  twin::SignedDistancePair human;
-  bool human_known = true;
-  auto consider = [&](const twin::SignedDistancePair& p) {
-    human_known = human_known && p.valid;
-    if (p.valid && (!human.valid || p.distance < human.distance)) human = p;
-  };
-  for (const auto& p : c.robot_human) consider(p);
-  if (attached_load >= 0 && static_cast<size_t>(attached_load) < c.load_human.size()) {
-    consider(c.load_human[static_cast<size_t>(attached_load)]);
-  }
-  if (!human_known) human = twin::SignedDistancePair{};
-  out_.human = human;
+  const twin::SignedDistancePair& human = c.human;
+  const bool human_known = human.valid;
   out_.human_clearance = human_known ? human.distance : kUnknown;
   double station = std::numeric_limits<double>::infinity();
   bool station_known = true;

@@ -58,9 +58,8 @@ struct MoverSsm {
 struct ValidationOutput {
   bool checked = false;                 // the clearances were queried this tick (else: bounded, see above)
   bool known = false;                   // every clearance of this tick is known
-  twin::CellClearance clearance;        // this tick's clearances
-  twin::SignedDistancePair human;       // the closest pair: a robot link or the carried load vs a body part
-  double human_clearance = kUnknown;    // m, its distance; unknown when one robot's or the load's is
+  twin::CellClearance clearance;        // this tick's clearances (loads: the carried one only)
+  double human_clearance = kUnknown;    // m, clearance.human's distance (robots and the carried load); NaN unknown
   double station_clearance = kUnknown;  // m, robots' links vs stations
   double z_d = kUnknown;                // m, the sensing uncertainty the SSM assumed this tick
   std::vector<MoverSsm> movers;         // (N robots [+ the carried load])

@@ -69,7 +69,7 @@ SignedDistancePair CellClearanceQuery::Minimum(const std::vector<int>& group_a, 
   return r;
 }
 
-CellClearance CellClearanceQuery::Compute() {
+CellClearance CellClearanceQuery::Compute(int only_load) {
   CellClearance c;
   c.human.valid = false;
   bool human_known = true;
@@ -85,20 +85,31 @@ CellClearance CellClearanceQuery::Compute() {
     keep_nearest(c.robot_human.back());
     if (!stations_.empty()) c.robot_station.push_back(Minimum(links, stations_));
   }
-  for (const auto& load : loads_) {
-    c.load_human.push_back(Minimum(load, human_parts_));
-    keep_nearest(c.load_human.back());
+  c.load_human.resize(loads_.size());
+  if (!stations_.empty()) c.load_station.resize(loads_.size());
+  c.load_computed.assign(loads_.size(), 0);
+  for (size_t l = 0; l < loads_.size(); ++l) {
+    if (only_load != kAllLoads && static_cast<int>(l) != only_load) continue;
+    const auto& load = loads_[l];
+    c.load_computed[l] = 1;
+    c.load_human[l] = Minimum(load, human_parts_);
+    keep_nearest(c.load_human[l]);
     // A load resting on a station touches it (coplanar faces, within the
     // meshes' float rounding): the backends answer that as about 0, valid
     // (FCL through its overlap path; see clearance_fcl.cc), never by a
     // solver that can abort.
-    if (!stations_.empty()) c.load_station.push_back(Minimum(load, stations_));
+    if (!stations_.empty()) c.load_station[l] = Minimum(load, stations_);
   }
   // The overall minimum is the least of the groups' minima, and unknown if
   // any of them is (that one might have been the least).
   if (!human_known) c.human = SignedDistancePair{};
-  for (const auto* v : {&c.robot_human, &c.load_human, &c.robot_station, &c.load_station}) {
+  for (const auto* v : {&c.robot_human, &c.robot_station}) {
     for (const auto& r : *v) c.unknown += r.valid ? 0 : 1;
+  }
+  for (size_t l = 0; l < loads_.size(); ++l) {
+    if (!c.load_computed[l]) continue;
+    c.unknown += c.load_human[l].valid ? 0 : 1;
+    if (l < c.load_station.size()) c.unknown += c.load_station[l].valid ? 0 : 1;
   }
   c.unknown += c.human.valid ? 0 : 1;
   return c;

@@ -25,7 +25,7 @@ namespace safecell::twin {
 // body_b the body part or the station, so nhat_BA_W points from the operator
 // (or the station) towards the robot (or the load).
 struct CellClearance {
-  SignedDistancePair human;                       // every robot link and load vs every body part
+  SignedDistancePair human;                       // every robot link and every computed load vs every body part
   std::vector<SignedDistancePair> robot_human;    // (robots) the robot's links vs every body part
   std::vector<SignedDistancePair> load_human;     // (loads) the load vs every body part
   std::vector<SignedDistancePair> robot_station;  // (robots) the robot's links vs every station; empty without stations
@@ -34,9 +34,12 @@ struct CellClearance {
   // cell's meshes, their float coordinates): the caller decides when that
   // counts.
   std::vector<SignedDistancePair> load_station;
-  // Entries above that are not valid (the query failed or a pose is not
-  // finite): their clearance is unknown. `human` is unknown as soon as one
-  // robot_human or load_human entry is.
+  // (loads) whether the load's entries were computed (Compute(only_load)
+  // leaves the others out: not valid, not computed, not unknown).
+  std::vector<char> load_computed;
+  // Computed entries above that are not valid (the query failed or a pose
+  // is not finite): their clearance is unknown. `human` is unknown as soon
+  // as one robot_human or computed load_human entry is.
   int unknown = 0;
   bool all_valid() const { return unknown == 0; }
 };
@@ -54,8 +57,11 @@ class CellClearanceQuery {
   // Precondition: the world has been posed for this tick (SetRobotLinkPoses,
   // SetLoadPose, SetHumanPose).
   void Update();
-  // The clearances at the poses of the last Update().
-  CellClearance Compute();
+  static constexpr int kAllLoads = -2;
+  // The clearances at the poses of the last Update(): every robot, and the
+  // loads: all of them (kAllLoads), only load `only_load`, or none (-1; a
+  // load resting on a station is part of the cell, not a hazard).
+  CellClearance Compute(int only_load = kAllLoads);
 
   int num_robots() const { return static_cast<int>(robot_links_.size()); }
   int num_loads() const { return static_cast<int>(loads_.size()); }

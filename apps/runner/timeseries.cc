@@ -40,7 +40,7 @@ void WriteValidation(std::ostream& out, const sim::CellSimulation& sim) {
   }
   const sim::ValidationOutput& o = v->output();
   Field(out, o.human_clearance);
-  const auto& h = o.human;
+  const auto& h = o.clearance.human;
   out << ',' << (h.valid ? v->clearance().BodyName(h.body_a) : "") << ','
       << (h.valid ? v->clearance().BodyName(h.body_b) : "");
   for (size_t i = 0; i < n; ++i) {
