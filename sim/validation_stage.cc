@@ -161,6 +161,8 @@ void ValidationStage::Query(const Clock& clock, int attached_load, double z_d, c
   // the cell, not a hazard; the world still reports a contact with it).
   out_.clearance = clearance_.Compute(attached_load);
   const twin::CellClearance& c = out_.clearance;
+  const bool carrying = attached_load >= 0 && static_cast<size_t>(attached_load) < c.load_human.size();
+  const auto load = static_cast<size_t>(std::max(attached_load, 0));
   const twin::SignedDistancePair& human = c.human;
   const bool human_known = human.valid;
   out_.human_clearance = human_known ? human.distance : kUnknown;
@@ -199,10 +201,7 @@ void ValidationStage::Query(const Clock& clock, int attached_load, double z_d, c
     out_.movers.push_back(m);
   };
   for (size_t i = 0; i < c.robot_human.size(); ++i) add_mover(model_.config.workers[i].name, c.robot_human[i]);
-  if (attached_load >= 0 && static_cast<size_t>(attached_load) < c.load_human.size()) {
-    add_mover(model_.config.loads[static_cast<size_t>(attached_load)].name,
-              c.load_human[static_cast<size_t>(attached_load)]);
-  }
+  if (carrying) add_mover(model_.config.loads[load].name, c.load_human[load]);
   bool margins_known = true;
   int worst_known = -1;  // the smallest margin among the known ones (for the events)
   for (size_t k = 0; k < out_.movers.size(); ++k) {
@@ -235,16 +234,12 @@ void ValidationStage::Query(const Clock& clock, int attached_load, double z_d, c
   }
   // A load counts while carried (resting, it is part of the cell, and the
   // bound does not watch it).
-  if (attached_load >= 0 && static_cast<size_t>(attached_load) < c.load_human.size()) {
-    const auto a = static_cast<size_t>(attached_load);
-    if (c.load_human[a].valid) totals_.load_human[a].Offer(c.load_human[a].distance, t, c.load_human[a]);
-  }
+  if (carrying && c.load_human[load].valid) totals_.load_human[load].Offer(c.load_human[load].distance, t, c.load_human[load]);
   for (const auto& p : c.robot_station) {
     if (p.valid) totals_.robot_station.Offer(p.distance, t, p);
   }
-  if (attached_load >= 0 && static_cast<size_t>(attached_load) < c.load_station.size()) {
-    const auto& p = c.load_station[static_cast<size_t>(attached_load)];
-    if (p.valid) totals_.load_station.Offer(p.distance, t, p);
+  if (carrying && load < c.load_station.size() && c.load_station[load].valid) {
+    totals_.load_station.Offer(c.load_station[load].distance, t, c.load_station[load]);
   }
   for (const MoverSsm& m : out_.movers) {
     if (m.pair.valid && m.moving && m.margin < totals_.ssm_margin.value) {
