@@ -50,8 +50,10 @@ ScalingDecision DecideScaling(const ScalingCoefficients& c, const DsBounds& safe
                               double catch_up_hi, double recovery, double f_min, double f_tol) {
   ScalingDecision out;
   const double lo = std::max(safety.lo, hard.lo);
-  // The catch-up limit yields to the safety lower bound.
-  const double hi = std::min({safety.hi, hard.hi, std::max(catch_up_hi, safety.lo)});
+  // The catch-up limit yields to the overall lower bound (safety and hard
+  // constraints): above max_rate it asks for braking, which must not make
+  // the interval empty (an empty one picked full acceleration).
+  const double hi = std::min({safety.hi, hard.hi, std::max(catch_up_hi, lo)});
   if (lo <= hi) {
     out.ds_ddot = std::clamp(recovery, lo, hi);
   } else {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
 
 namespace safecell::control {
@@ -76,6 +77,39 @@ TEST(TrajectoryScaling, InfeasibleWhenStoppedAndTheBoundAsksToGoBack) {
   // At rest on a dwell (A1 = 0) with f < f_min: nothing scaling can do.
   const ScalingCoefficients rest = Coeffs(0.0, 3.0);
   EXPECT_FALSE(DecideScaling(rest, CalcSafetyBounds(rest, 3.5), DsBounds{0.0, 4.0}, 0.5, 0.0, 3.5, 1e-9).feasible);
+}
+
+
+TEST(TrajectoryScaling, FasterThanMaxRateWithSafetySlackBrakesNotAccelerates) {
+  // Regression: the catch-up cap was intersected with the safety lower bound
+  // only. Running at s_r_dot = 2 (> max_rate 1.25) with safety slack
+  // (S.lo = -10 below hard.lo = -4), the cap (1.25 - 2)/dt = -750 and the
+  // interval [-4, -10] came out empty: the fallback picked hard.hi = +4,
+  // full acceleration. The cap yields to the overall lower bound: brake at -4.
+  const PathConstraints pc{100.0, 1.25, 0.5, 4.0};
+  const double dt = 1e-3;
+  const DsBounds hard = CalcHardConstraintBounds(pc, 5.0, 2.0, dt);
+  ASSERT_DOUBLE_EQ(hard.lo, -4.0);
+  const double catch_up = CalcCatchUpBound(pc, 2.0, dt);
+  ASSERT_LT(catch_up, hard.lo);
+  const ScalingCoefficients slack = Coeffs(2.0, 23.5);  // f = 2 Ds_ddot + 23.5 >= 3.5: S.lo = -10
+  const DsBounds S = CalcSafetyBounds(slack, 3.5);
+  ASSERT_DOUBLE_EQ(S.lo, -10.0);
+  const ScalingDecision d = DecideScaling(slack, S, hard, catch_up, 0.0, 3.5, 1e-9);
+  EXPECT_TRUE(d.feasible);
+  EXPECT_DOUBLE_EQ(d.ds_ddot, -4.0);
+  // Simulated over 2 s: s_r_dot comes down to max_rate and stays there.
+  double s = 5.0, s_dot = 2.0, max_s_dot = s_dot;
+  for (int k = 0; k < 2000; ++k) {
+    const DsBounds h = CalcHardConstraintBounds(pc, s, s_dot, dt);
+    const double cu = CalcCatchUpBound(pc, s_dot, dt);
+    const ScalingDecision dk = DecideScaling(slack, S, h, cu, 3.0, 3.5, 1e-9);
+    s_dot += dt * dk.ds_ddot;
+    s += dt * s_dot;
+    max_s_dot = std::max(max_s_dot, s_dot);
+  }
+  EXPECT_LE(max_s_dot, 2.0);
+  EXPECT_NEAR(s_dot, 1.25, 1e-9);
 }
 
 }  // namespace
