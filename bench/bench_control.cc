@@ -39,7 +39,7 @@ std::string Source(const std::string& rel) { return std::string(SAFECELL_SOURCE_
 // A ring of N workers around a load carried along x, with fixed synthetic
 // Jacobians (well conditioned) and end-effector poses on the nominal path.
 struct RingCell {
-  explicit RingCell(int n)
+  explicit RingCell(int n, control::SafetyMethod method = control::SafetyMethod::kPaper)
       : task(n), graph(n, RingEdges(n)), path(task, Waypoints(), Grasps(n)) {
     std::mt19937_64 rng(1);
     std::normal_distribution<double> g(0.0, 1.0);
@@ -65,8 +65,26 @@ struct RingCell {
     }
     control::CellControllerConfig cfg;
     cfg.gains.local.null_space_gain = 1.0;
+    cfg.method = method;
+    if (method == control::SafetyMethod::kProtective) {
+      // The paper cell's envelope shape: per worker a base disc 1.45 m out and
+      // an arm capsule to its grasp, plus the load; two stations and the floor.
+      std::vector<control::EnvelopePart> parts;
+      for (int i = 0; i < n; ++i) {
+        const double a = 2.0 * M_PI * i / n;
+        const Eigen::Vector2d u(std::cos(a), std::sin(a));
+        parts.push_back({"base", 1.45 * u, 1.45 * u, 0.55, 0.0, 1.2, false});
+        parts.push_back({"arm", 1.45 * u, 0.5 * u, 0.3, -0.2, 1.0, true});
+      }
+      parts.push_back({"load", Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), 0.65, -0.15, 0.1, true});
+      cfg.envelope = control::FormationEnvelope(parts);
+      for (double x : {-3.0, 3.0}) {
+        cfg.obstacles.boxes.push_back({Eigen::Vector2d(x, 0.0), Eigen::Vector2d(0.35, 0.35), 0.0, 0.8});
+        cfg.obstacles.names.push_back("station");
+      }
+    }
     controller = std::make_unique<control::CellController>(task, graph, path, cfg, init, postures, weights);
-    op.p_WO = Eigen::Vector3d(0.0, 4.0, 1.3);
+    op[0].p_WO = Eigen::Vector3d(0.0, 4.0, 1.3);
   }
   static std::vector<std::pair<int, int>> RingEdges(int n) {
     std::vector<std::pair<int, int>> e;
@@ -90,7 +108,7 @@ struct RingCell {
   control::LoadTransportPath path;
   std::vector<control::AgentSensors> sensors;
   std::unique_ptr<control::CellController> controller;
-  control::OperatorEstimate op;
+  std::vector<control::OperatorEstimate> op = std::vector<control::OperatorEstimate>(1);
 };
 
 void BM_ControlTick(benchmark::State& state) {
@@ -109,6 +127,25 @@ void BM_ControlTick(benchmark::State& state) {
   state.SetComplexityN(n);
 }
 BENCHMARK(BM_ControlTick)->Arg(3)->Arg(6)->Arg(12)->Arg(24)->Arg(48)->Unit(benchmark::kMicrosecond)->Complexity();
+
+// The same tick with the protective layer (safety.method: protective); the
+// person 4 m beside the path, so the rule is evaluated but does not bind.
+void BM_ControlTickProtective(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  RingCell cell(n, control::SafetyMethod::kProtective);
+  std::vector<Eigen::VectorXd> y;
+  control::NullEventSink events;
+  long tick = 0;
+  for (auto _ : state) {
+    const double t = 2.0 + 1e-3 * static_cast<double>(tick % 5000);
+    cell.op[0].t_capture = t;
+    cell.controller->Step(tick, t, 1e-3, cell.sensors, cell.op, &y, &events);
+    benchmark::DoNotOptimize(y.data());
+    ++tick;
+  }
+  state.counters["workers"] = n;
+}
+BENCHMARK(BM_ControlTickProtective)->Arg(3)->Arg(6)->Unit(benchmark::kMicrosecond);
 
 void BM_KinematicsFast(benchmark::State& state) {
   const auto model = twin::RobotModel::FromUrdfFile(Source("assets/worker/smart5six_worker.urdf"));

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -16,13 +17,16 @@ AgentMessage MakeInitialAgentState(const TaskFunction& task, const Vector& xh0, 
   return m;
 }
 
-CellController::CellController(const TaskFunction& task, const CommGraph& graph, const ReferencePath& path,
+CellController::CellController(const TaskFunction& task, const CommGraph& graph, const LoadTransportPath& path,
                                const CellControllerConfig& config, const std::vector<AgentMessage>& initial,
                                const std::vector<Vector>& q_posture, const std::vector<Vector>& posture_weight)
     : task_(task),
       graph_(graph),
       config_(config),
-      safety_(path, config.safety),
+      safety_(config.method == SafetyMethod::kProtective
+                  ? std::unique_ptr<SafetyGovernor>(
+                        std::make_unique<ProtectiveLayer>(path, config.safety, config.envelope, config.obstacles))
+                  : std::make_unique<SafetyLayer>(path, config.safety)),
       bus_(graph, config.bus, initial) {
   const int n = task.num_workers();
   if (graph.num_nodes() != n || static_cast<int>(initial.size()) != n || static_cast<int>(q_posture.size()) != n ||
@@ -49,12 +53,12 @@ CellController::CellController(const TaskFunction& task, const CommGraph& graph,
 }
 
 void CellController::Step(long tick, double t, double dt, const std::vector<AgentSensors>& sensors,
-                          const OperatorEstimate& op, std::vector<Vector>* y, EventSink* events) {
-  // The leader: safety layer -> sigma_r -> zeta_d, zeta_dot_d.
-  safety_.Step(t, op, dt, events);
+                          const std::vector<OperatorEstimate>& persons, std::vector<Vector>* y, EventSink* events) {
+  // The leader: safety governor -> sigma_r -> zeta_d, zeta_dot_d.
+  safety_->Step(t, persons, dt, events);
   const double k_sigma = config_.gains.observer.k_sigma;
-  zeta_d_ = safety_.sigma_r_dot() + k_sigma * safety_.sigma_r();
-  zeta_dot_d_ = safety_.sigma_r_ddot() + k_sigma * safety_.sigma_r_dot();
+  zeta_d_ = safety_->sigma_r_dot() + k_sigma * safety_->sigma_r();
+  zeta_dot_d_ = safety_->sigma_r_ddot() + k_sigma * safety_->sigma_r_dot();
 
   y->resize(agents_.size());
   for (size_t i = 0; i < agents_.size(); ++i) {

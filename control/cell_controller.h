@@ -9,9 +9,13 @@
 #include <vector>
 
 #include "control/event_sink.h"
+#include "control/formation_envelope.h"
 #include "control/graph.h"
+#include "control/load_transport_path.h"
 #include "control/message_bus.h"
 #include "control/reference_path.h"
+#include "control/protective_layer.h"
+#include "control/safety_governor.h"
 #include "control/safety_layer.h"
 #include "control/task_function.h"
 #include "control/worker_agent.h"
@@ -23,6 +27,9 @@ struct CellControllerConfig {
   BusParams bus;
   int leader = 0;  // 0-based worker index
   SafetyLayerParams safety;
+  SafetyMethod method = SafetyMethod::kPaper;
+  FormationEnvelope envelope;  // the protective layer's declared extent of the formation
+  CellObstacles obstacles;     // ... and the cell's static obstacles
 };
 
 // An agent's state at t0 from its prior estimate xh0 of the cell (Np):
@@ -32,16 +39,17 @@ AgentMessage MakeInitialAgentState(const TaskFunction& task, const Vector& xh0, 
 class CellController {
  public:
   // initial[i], q_posture[i], posture_weight[i] for each worker i.
-  CellController(const TaskFunction& task, const CommGraph& graph, const ReferencePath& path,
+  CellController(const TaskFunction& task, const CommGraph& graph, const LoadTransportPath& path,
                  const CellControllerConfig& config, const std::vector<AgentMessage>& initial,
                  const std::vector<Vector>& q_posture, const std::vector<Vector>& posture_weight);
 
   // Tick `tick` at time t: y[i] receives worker i's joint acceleration.
-  void Step(long tick, double t, double dt, const std::vector<AgentSensors>& sensors, const OperatorEstimate& op,
-            std::vector<Vector>* y, EventSink* events);
+  // `persons`: one estimate per tracked person.
+  void Step(long tick, double t, double dt, const std::vector<AgentSensors>& sensors,
+            const std::vector<OperatorEstimate>& persons, std::vector<Vector>* y, EventSink* events);
 
   int num_workers() const { return static_cast<int>(agents_.size()); }
-  const SafetyLayer& safety() const { return safety_; }
+  const SafetyGovernor& safety() const { return *safety_; }
   const WorkerAgent& agent(int i) const { return agents_[static_cast<size_t>(i)]; }
   const AgentStepInfo& step_info(int i) const { return info_[static_cast<size_t>(i)]; }
   const MessageBus& bus() const { return bus_; }
@@ -55,7 +63,7 @@ class CellController {
   const TaskFunction& task_;
   const CommGraph& graph_;
   CellControllerConfig config_;
-  SafetyLayer safety_;
+  std::unique_ptr<SafetyGovernor> safety_;
   std::vector<WorkerAgent> agents_;
   MessageBus bus_;
   std::vector<AgentStepInfo> info_;

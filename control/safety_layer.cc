@@ -24,6 +24,8 @@ const char* ToString(SafetyMode mode) {
       return "scaling";
     case SafetyMode::kImpedance:
       return "impedance";
+    case SafetyMode::kAvoidance:
+      return "avoidance";
   }
   return "?";
 }
@@ -87,7 +89,30 @@ void SafetyLayer::StepImpedance(double dt, double s_n, double s_n_dot, const Imp
   status_.A1 = status_.A2 = 0.0;
   status_.ds_ddot = 0.0;
   status_.s_r_ddot = 0.0;
+  status_.believes_safe = out.f >= params_.f_min;
   AdvanceImpedance(out, dt, &imp_);
+}
+
+void SafetyLayer::Step(double t, const std::vector<OperatorEstimate>& persons, double dt, EventSink* events) {
+  const OperatorEstimate* chosen = nullptr;
+  double best = std::numeric_limits<double>::infinity();
+  const Vector3 p_r = sigma_r_.head<3>();
+  for (const auto& p : persons) {
+    if (!p.valid) continue;
+    const double d = (p.p_WO - p_r).norm();
+    if (d < best) {
+      best = d;
+      chosen = &p;
+    }
+  }
+  if (!chosen && !persons.empty()) chosen = &persons.front();
+  if (chosen) {
+    Step(t, *chosen, dt, events);
+  } else {
+    OperatorEstimate none;
+    none.valid = false;
+    Step(t, none, dt, events);
+  }
 }
 
 void SafetyLayer::Step(double t, const OperatorEstimate& op_in, double dt, EventSink* events) {
@@ -221,6 +246,7 @@ void SafetyLayer::Step(double t, const OperatorEstimate& op_in, double dt, Event
                    (rd.squaredNorm() - c.d_dot * c.d_dot) / c.d;
   status_.f = c.a2 * status_.d_ddot + c.a1 * c.d_dot + fp.a0 * c.d;
   status_.p_r = pp.p;
+  status_.believes_safe = mode_ == SafetyMode::kNominal || status_.f >= params_.f_min;
   if (never_seen) {
     // Unknown, not the placeholder's values.
     const double nan = std::numeric_limits<double>::quiet_NaN();

@@ -24,12 +24,11 @@
 #include "control/impedance_avoidance.h"
 #include "control/operator_estimate.h"
 #include "control/reference_path.h"
+#include "control/safety_governor.h"
+#include "control/protective_params.h"
 #include "control/trajectory_scaling.h"
 
 namespace safecell::control {
-
-enum class SafetyMode { kNominal, kScaling, kImpedance };
-const char* ToString(SafetyMode mode);
 
 struct SafetyLayerParams {
   bool enabled = true;         // false: always NOMINAL (for showing what the layer prevents)
@@ -43,33 +42,25 @@ struct SafetyLayerParams {
   double ds_return_tol = 1e-3; // s and s/s: SCALING -> NOMINAL
   double f_tol = 1e-6;         // numerical slack on f >= f_min
   ImpedanceParams impedance;
+  ProtectiveParams protective;  // used by the protective layer only
 };
 
-// Everything the layer decided this tick, for logs and tests.
-struct SafetyStatus {
-  SafetyMode mode = SafetyMode::kNominal;
-  double s_n = 0.0, s_r = 0.0, s_r_dot = 0.0, s_r_ddot = 0.0;
-  double ds = 0.0, ds_dot = 0.0, ds_ddot = 0.0;
-  double f = 0.0, d = 0.0, d_dot = 0.0, d_ddot = 0.0;
-  double A1 = 0.0, A2 = 0.0;
-  double bound_lo = 0.0, bound_hi = 0.0;  // safety bounds (27)-(28) on Ds_ddot
-  Vector3 p_r = Vector3::Zero(), p_n = Vector3::Zero();
-  Vector3 f_r = Vector3::Zero();
-  double beta1 = 0.0, beta2 = 0.0;
-  Vector3 p_rs = Vector3::Zero();  // p_r(t_s) of the current/last impedance phase
-};
-
-class SafetyLayer {
+class SafetyLayer final : public SafetyGovernor {
  public:
   // The first three entries of the path's sigma are the centroid position.
   SafetyLayer(const ReferencePath& path, const SafetyLayerParams& params);
 
   void Step(double t, const OperatorEstimate& op, double dt, EventSink* events);
+  // The paper's law knows one operator: with several, it acts on the
+  // nearest valid one (by the centroid distance d), or on a lost one when
+  // none is valid.
+  void Step(double t, const std::vector<OperatorEstimate>& persons, double dt, EventSink* events) override;
 
-  const Vector& sigma_r() const { return sigma_r_; }
-  const Vector& sigma_r_dot() const { return sigma_r_dot_; }
-  const Vector& sigma_r_ddot() const { return sigma_r_ddot_; }
-  const SafetyStatus& status() const { return status_; }
+  const Vector& sigma_r() const override { return sigma_r_; }
+  const Vector& sigma_r_dot() const override { return sigma_r_dot_; }
+  const Vector& sigma_r_ddot() const override { return sigma_r_ddot_; }
+  const SafetyStatus& status() const override { return status_; }
+  double f_min() const override { return params_.f_min; }
   const SafetyLayerParams& params() const { return params_; }
 
  private:

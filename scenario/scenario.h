@@ -104,7 +104,10 @@ struct ScenarioConfig {
   std::vector<std::pair<int, int>> edges;  // 0-based worker indices
   int leader = 0;
 
-  control::CellControllerConfig controller;
+  control::CellControllerConfig controller;  // incl. safety.method (default protective)
+  double envelope_margin = 0.1;  // m: added to every part of the formation's declared envelope (tracking error)
+  double base_drift_margin = 0.35;  // m: added to each base disc: a base lags its grasp by up to 0.33 m at
+                                    // 1.25x nominal speed in the paper cell (tests/sim/formation_geometry_test.cc)
   double initial_error_position = 0.0;     // m, std of each agent's prior on x
   double initial_error_orientation = 0.0;  // rad
 

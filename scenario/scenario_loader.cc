@@ -209,6 +209,14 @@ struct Loader {
     }
   }
 
+  void NonNegative(MapReader& m, const std::string& key, double* out) {
+    if (m.Number(key, out, false) && !(*out >= 0.0)) {
+      std::ostringstream os;
+      os << "must be >= 0, got " << *out;
+      m.Problem(key, os.str());
+    }
+  }
+
   void Control(const YAML::Node& n, const std::string& path) {
     if (!n) return;
     MapReader m(n, path, &problems);
@@ -245,6 +253,44 @@ struct Loader {
     MapReader m(n, path, &problems);
     auto& s = cfg.controller.safety;
     m.Bool("enabled", &s.enabled, false);
+    std::string method = "protective";
+    if (m.String("method", &method, false)) {
+      if (method != "paper" && method != "protective") {
+        m.Problem("method", "must be 'paper' (the paper's law, eqs. (17)-(32)) or 'protective' (the default: "
+                            "the separation rule on the formation's extent), got '" + method + "'");
+      }
+    }
+    cfg.controller.method = method == "paper" ? control::SafetyMethod::kPaper : control::SafetyMethod::kProtective;
+    YAML::Node pr = m.Child("protective", false);
+    if (pr) {
+      MapReader r(pr, m.PathOf("protective"), &problems);
+      auto& p = s.protective;
+      if (r.Number("v_human", &p.separation.v_human, false) && !(p.separation.v_human >= 1.6))
+        r.Problem("v_human", "must be >= 1.6 m/s (ISO 13855's walking speed is the least speed the rule may assume)");
+      Positive(r, "t_reaction", &p.separation.t_reaction, false);
+      Positive(r, "brake_accel", &p.separation.brake_accel, false);
+      NonNegative(r, "intrusion", &p.separation.intrusion);
+      NonNegative(r, "body_radius", &p.body_radius);
+      NonNegative(r, "sigma_k", &p.sigma_k);
+      NonNegative(r, "z_d_min", &p.z_d_min);
+      NonNegative(r, "switch_margin", &p.switch_margin);
+      NonNegative(r, "release_margin", &p.release_margin);
+      NonNegative(r, "release_hold", &p.release_hold);
+      NonNegative(r, "release_horizon", &p.release_horizon);
+      Positive(r, "evade_speed", &p.evade_speed, false);
+      Positive(r, "evade_accel", &p.evade_accel, false);
+      Positive(r, "evade_gain", &p.evade_gain, false);
+      Positive(r, "response_time", &p.response_time, false);
+      Positive(r, "return_speed", &p.return_speed, false);
+      Positive(r, "return_gain", &p.return_gain, false);
+      Positive(r, "return_tol", &p.return_tol, false);
+      NonNegative(r, "obstacle_clearance", &p.obstacle_clearance);
+      Positive(r, "obstacle_rate", &p.obstacle_rate, false);
+      NonNegative(r, "envelope_margin", &cfg.envelope_margin);
+      NonNegative(r, "base_drift_margin", &cfg.base_drift_margin);
+      if (p.release_margin < p.switch_margin)
+        r.Problem("release_margin", "must be >= switch_margin (the hysteresis between leaving and returning to the path)");
+    }
     if (m.Number("f_min", &s.f_min, true) && s.f_min < 0.0) {
       std::ostringstream os;
       os << "must be >= 0 (the paper requires 0 <= f_min), got " << s.f_min;

@@ -1,6 +1,7 @@
 # A person stands close beside the depositing station while the formation
-# works at it (the paper's cell and method; only the operator's script
-# differs from paper.yaml).
+# works at it (the paper's cell; the protective layer,
+# safety.method's default; only the operator's script and the duration
+# differ from paper.yaml).
 #
 # She walks from BS1 to a spot 0.9 m north-east of DS's centre at 10 s and
 # stays there through the first deposit (23 s), the departure towards PS2
@@ -10,7 +11,7 @@
 # margin and any contact.
 scenario: beside_station
 seed: 7
-duration: 100.0        # s simulated
+duration: 150.0        # s simulated
 time_step: 0.001      # s, control and integration step (1 kHz)
 log_period: 0.01      # s, one timeseries row every 10 ms
 

@@ -1,5 +1,6 @@
-# A person walks up to a carry's path and stands on it (the paper's cell and
-# method; only the operator's script differs from paper.yaml).
+# A person walks up to a carry's path and stands on it (the paper's cell;
+# the protective layer, safety.method's default; only the operator's script
+# and the duration differ from paper.yaml).
 #
 # She leaves BS1 at 2 s and stands at (2.2, -0.4), on the first carry's
 # second leg (w1 -> DS), before the load gets there; at about 40 s she walks
@@ -10,7 +11,7 @@
 # true link-level clearance, the ISO/TS 15066 margin and any contact.
 scenario: stands_on_path
 seed: 7
-duration: 100.0        # s simulated
+duration: 150.0        # s simulated
 time_step: 0.001      # s, control and integration step (1 kHz)
 log_period: 0.01      # s, one timeseries row every 10 ms
 

@@ -14,7 +14,7 @@ CellSimulation::CellSimulation(const scenario::ScenarioConfig& config, std::uint
   kinematics_ = std::make_unique<KinematicsStage>(*model_);
   robots_ = SolveStartConfigurations(*model_, kinematics_.get());
   const AgentPriors priors = MakeAgentPriors(*model_, robots_, kinematics_->output().x, seed);
-  control_ = std::make_unique<ControlStage>(*model_, seed, priors.initial, priors.postures, priors.weights);
+  control_ = std::make_unique<ControlStage>(*model_, *kinematics_, seed, priors.initial, priors.postures, priors.weights);
   const control::GainCondition& gc = model_->gain_condition;
   if (events_) {
     events_->Emit(0.0, "gain_condition",
@@ -48,11 +48,12 @@ void CellSimulation::Evaluate() {
   loads_->Run(t, control_->load_command(), kinematics_->output().x, events_); // 3 loads: last tick's command
   if (world_ && (contacts_due || perception_->watchers() || validation_)) PoseWorld();  // 4 world poses
   perception_->Run(t, operator_->output().truth);                            // 5 perception (watchers' belief)
-  control_->Run(clock_, kinematics_->output().sensors, perception_->estimate(), events_);  // 6 control
+  persons_.assign(1, perception_->estimate());
+  control_->Run(clock_, kinematics_->output().sensors, persons_, events_);   // 6 control
   if (contacts_due) world_->DetectContacts(t, events_);                      // 7 contacts (truth)
   if (validation_) {                                                         // 8 validation (truth vs belief)
     validation_->Run(clock_, loads_->attached_load(), perception_->estimate(), controller().safety().status(),
-                     controller().safety().params().f_min, events_);
+                     controller().safety().f_min(), events_);
   }
 }
 

@@ -67,6 +67,7 @@ class CellSimulation {
 
   const std::vector<RobotState>& robots() const { return robots_; }
   const KinematicsOutput& kinematics() const { return kinematics_->output(); }
+  const KinematicsStage& kinematics_stage() const { return *kinematics_; }
   const Eigen::VectorXd& x() const { return kinematics_->output().x; }  // true stacked poses (Np)
   const OperatorOutput& operator_output() const { return operator_->output(); }
   const twin::OperatorState& operator_truth() const { return operator_->output().truth; }
@@ -96,6 +97,7 @@ class CellSimulation {
   std::unique_ptr<CellModel> model_;
   Clock clock_;
   std::vector<RobotState> robots_;  // the plant's state
+  std::vector<control::OperatorEstimate> persons_;  // what the leader is given each tick
   std::unique_ptr<OperatorStage> operator_;
   std::unique_ptr<KinematicsStage> kinematics_;
   std::unique_ptr<LoadStage> loads_;

@@ -1,14 +1,20 @@
 #include "sim/control_stage.h"
 
 #include "sim/format.h"
+#include "sim/formation_geometry.h"
 
 namespace safecell::sim {
 
-ControlStage::ControlStage(const CellModel& model, std::uint64_t seed, const std::vector<control::AgentMessage>& priors,
+ControlStage::ControlStage(const CellModel& model, const KinematicsStage& kinematics, std::uint64_t seed,
+                           const std::vector<control::AgentMessage>& priors,
                            const std::vector<Eigen::VectorXd>& postures,
                            const std::vector<Eigen::VectorXd>& posture_weights)
     : model_(model) {
   control::CellControllerConfig cc = model.config.controller;
+  if (cc.method == control::SafetyMethod::kProtective) {
+    cc.envelope = BuildFormationEnvelope(model, kinematics);
+    cc.obstacles = BuildCellObstacles(model);
+  }
   cc.leader = model.config.leader;
   cc.bus.seed = seed ^ 0x9e3779b97f4a7c15ULL;
   controller_ = std::make_unique<control::CellController>(*model.task, *model.graph, *model.path, cc, priors, postures,
@@ -16,9 +22,9 @@ ControlStage::ControlStage(const CellModel& model, std::uint64_t seed, const std
 }
 
 void ControlStage::Run(const Clock& clock, const std::vector<control::AgentSensors>& sensors,
-                       const control::OperatorEstimate& estimate, control::EventSink* events) {
+                       const std::vector<control::OperatorEstimate>& persons, control::EventSink* events) {
   const double t = clock.time();
-  controller_->Step(clock.tick, t, clock.dt, sensors, estimate, &y_, events);
+  controller_->Step(clock.tick, t, clock.dt, sensors, persons, &y_, events);
   for (size_t i = 0; i < y_.size(); ++i) {
     if (!y_[i].allFinite()) {
       throw SimulationError(Fmt("t = %.3f s: worker %zu's joint acceleration is not finite; the controller diverged "
@@ -30,7 +36,7 @@ void ControlStage::Run(const Clock& clock, const std::vector<control::AgentSenso
 
 LoadCommand ControlStage::load_command() const {
   const auto& st = controller_->safety().status();
-  return {st.s_r, st.mode == control::SafetyMode::kImpedance};
+  return {st.s_r, control::IsOffPath(st.mode)};
 }
 
 }  // namespace safecell::sim

@@ -12,16 +12,21 @@
 #include "control/cell_controller.h"
 #include "sim/cell_model.h"
 #include "sim/clock.h"
+#include "sim/kinematics_stage.h"
 #include "sim/load_stage.h"
 
 namespace safecell::sim {
 
 class ControlStage {
  public:
-  ControlStage(const CellModel& model, std::uint64_t seed, const std::vector<control::AgentMessage>& priors,
-               const std::vector<Eigen::VectorXd>& postures, const std::vector<Eigen::VectorXd>& posture_weights);
+  // `kinematics` holds the start configurations (the protective layer's
+  // declared envelope is measured there).
+  ControlStage(const CellModel& model, const KinematicsStage& kinematics, std::uint64_t seed,
+               const std::vector<control::AgentMessage>& priors, const std::vector<Eigen::VectorXd>& postures,
+               const std::vector<Eigen::VectorXd>& posture_weights);
+  // `persons`: one estimate per person in the cell.
   void Run(const Clock& clock, const std::vector<control::AgentSensors>& sensors,
-           const control::OperatorEstimate& estimate, control::EventSink* events);
+           const std::vector<control::OperatorEstimate>& persons, control::EventSink* events);
 
   const control::CellController& controller() const { return *controller_; }
   const std::vector<Eigen::VectorXd>& joint_accelerations() const { return y_; }  // (N) y_i

@@ -216,7 +216,7 @@ void ValidationStage::Query(const Clock& clock, int attached_load, double z_d, c
     out_.violation = out_.violation || (m.moving && m.margin < 0.0);
   }
   out_.worst = margins_known ? worst_known : -1;  // the worst margin is unknown when one mover's is
-  const bool believes_safe = leader.mode == control::SafetyMode::kNominal || leader.f >= f_min;
+  const bool believes_safe = leader.believes_safe;
   out_.belief_vs_truth = out_.violation && believes_safe;
 
   // The run's extremes.

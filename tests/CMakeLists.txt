@@ -58,6 +58,7 @@ safecell_test(validation_test
   LIBS safecell_validation)
 
 safecell_test(sim_test
+  sim/formation_geometry_test.cc
   sim/validation_stage_test.cc
   LIBS safecell_sim)
 

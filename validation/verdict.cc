@@ -42,9 +42,15 @@ Verdict Judge(const VerdictInputs& in) {
           : not_measured,
       in.unknown_clearance_ticks ? std::optional<bool>(*in.unknown_clearance_ticks == 0 && in.checked_ticks > 0)
                                  : std::nullopt);
-  add("f >= f_min on every scaling tick", "undershoot <= " + F("%.0e", kScalingUndershootTolerance),
-      in.had_scaling ? F("worst undershoot %.3g", in.worst_scaling_undershoot) : "no scaling phase",
-      std::optional<bool>(!in.had_scaling || in.worst_scaling_undershoot <= kScalingUndershootTolerance));
+  if (in.protective) {
+    add("the protective rule D >= S_p held while the formation moved on its path", "0 s short",
+        F("%.3f s short", in.rule_short_moving_s) + F(" (least margin %+.3f m)", in.rule_min_margin),
+        std::optional<bool>(in.rule_short_moving_s == 0.0));
+  } else {
+    add("f >= f_min on every scaling tick", "undershoot <= " + F("%.0e", kScalingUndershootTolerance),
+        in.had_scaling ? F("worst undershoot %.3g", in.worst_scaling_undershoot) : "no scaling phase",
+        std::optional<bool>(!in.had_scaling || in.worst_scaling_undershoot <= kScalingUndershootTolerance));
+  }
   add("task completed", "yes", in.task_completed ? "yes" : "no", std::optional<bool>(in.task_completed));
   add("perception error within the Z_d assumed by the SSM", "0 ticks over Z_d",
       in.perception_over_z_d ? std::to_string(*in.perception_over_z_d) + " of " + std::to_string(in.perception_ticks) +

@@ -130,6 +130,10 @@ nlohmann::json ToJson(const RunSummary& s, const scenario::ScenarioConfig& confi
   j["messages_dropped"] = s.messages_dropped;
   j["messages_delivered"] = s.messages_delivered;
   j["min_operator_distance_m"] = s.min_operator_distance;
+  j["safety_method"] = s.safety_method;
+  j["separation_rule"] = {{"min_margin_m", std::isnan(s.sep_margin_min) ? nlohmann::json() : nlohmann::json(s.sep_margin_min)},
+                          {"short_s", s.sep_short_s},
+                          {"short_moving_s", s.sep_short_moving_s}};
   j["world"] = s.world_enabled;
   nlohmann::json contacts = nlohmann::json::object();
   for (const char* kind : twin::kContactKinds) {
@@ -245,6 +249,7 @@ RunSummary RunScenario(const scenario::ScenarioConfig& config_in, const RunOptio
                                                  config.controller.gains.observer.k_sigma);
   s.f_min_observed = s.f_min_observed_scaling = std::numeric_limits<double>::infinity();
   s.min_operator_distance = std::numeric_limits<double>::infinity();
+  s.safety_method = config.controller.method == control::SafetyMethod::kPaper ? "paper" : "protective";
 
   const long n_ticks = std::lround(config.duration / config.time_step);
   const long log_every = std::max(1L, std::lround(config.log_period / config.time_step));
@@ -275,6 +280,13 @@ RunSummary RunScenario(const scenario::ScenarioConfig& config_in, const RunOptio
       s.had_scaling = true;
     }
     s.min_operator_distance = std::min(s.min_operator_distance, st.d);
+    if (!std::isnan(st.sep_margin)) {
+      s.sep_margin_min = std::isnan(s.sep_margin_min) ? st.sep_margin : std::min(s.sep_margin_min, st.sep_margin);
+      if (st.sep_margin < -validation::kRuleTolerance) {
+        s.sep_short_s += config.time_step;
+        if (!control::IsOffPath(st.mode) && st.s_r_dot > 1e-9) s.sep_short_moving_s += config.time_step;
+      }
+    }
     {
       const auto& est = sim.operator_estimate();
       const auto& tru = sim.operator_truth();
@@ -294,7 +306,7 @@ RunSummary RunScenario(const scenario::ScenarioConfig& config_in, const RunOptio
     const double task_error = sim.TaskError();
     if (k == 0) s.observer_error_initial = sim.ObserverError();
     s.task_error_max = std::max(s.task_error_max, task_error);
-    if (s.completion_time_s < 0.0 && st.mode != control::SafetyMode::kImpedance &&
+    if (s.completion_time_s < 0.0 && !control::IsOffPath(st.mode) &&
         st.s_r >= sim.path().final_s() - 1e-9) {
       s.completion_time_s = t;
     }
@@ -401,6 +413,9 @@ RunSummary RunScenario(const scenario::ScenarioConfig& config_in, const RunOptio
     vin.perception_over_z_d = s.perception_over_z_d;
   }
   vin.min_human_clearance_threshold = config.validation.min_human_clearance;
+  vin.protective = s.safety_method == "protective";
+  vin.rule_short_moving_s = s.sep_short_moving_s;
+  vin.rule_min_margin = std::isnan(s.sep_margin_min) ? 0.0 : s.sep_margin_min;
   vin.had_scaling = s.had_scaling;
   vin.worst_scaling_undershoot = s.worst_scaling_undershoot;
   vin.task_completed = s.task_completed;

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -55,6 +56,11 @@ struct RunSummary {
   control::GainCondition gain_condition;
   long limit_hits = 0, damping_events = 0, messages_dropped = 0, messages_delivered = 0;
   double min_operator_distance = 0.0;      // min ||p_r - p_o|| over the run, m
+  std::string safety_method;               // "paper" or "protective"
+  // The protective layer's own rule (NaN in the paper's mode / never known).
+  double sep_margin_min = std::numeric_limits<double>::quiet_NaN();  // m, min of D - S_p over the run
+  double sep_short_s = 0.0;                // s with D - S_p < -1 mm (the leader knows it is short)
+  double sep_short_moving_s = 0.0;         // ... while moving on its path
   std::map<std::string, long> contact_onsets;  // by kind: robot-human, load-human, ...
   std::map<std::string, long> contact_ticks;   // ticks spent in contact, by kind
   bool world_enabled = false;

@@ -13,7 +13,7 @@ const char* const kColumns =
     "task_error,observer_error,f_min,s_r_dot,A1,A2,bound_lo,bound_hi,f_r_x,f_r_y,f_r_z,beta1,beta2,"
     "p_c_x,p_c_y,p_c_z,v_o_x,v_o_y,v_o_z,a_o_x,a_o_y,a_o_z,sigma_min_min,damped_workers,estimator_error,"
     "estimator_rate_error,p_o_true_x,p_o_true_y,p_o_true_z,v_o_true_x,v_o_true_y,v_o_true_z,a_o_true_x,a_o_true_y,"
-    "a_o_true_z,operator_valid,estimate_age,p_o_std";
+    "a_o_true_z,operator_valid,estimate_age,p_o_std,sep_distance,sep_required,sep_margin,stop_margin,rate_cap,release_margin";
 
 constexpr double kUnknownField = std::numeric_limits<double>::quiet_NaN();
 
@@ -109,7 +109,7 @@ void WriteTimeseriesRow(std::ostream& out, const sim::CellSimulation& sim, doubl
   vec(st.p_r, true);
   vec(st.p_n, true);
   vec(op.p_WO, op.valid);
-  for (double v : {task_error, sim.ObserverError(), sim.controller().safety().params().f_min, st.s_r_dot, st.A1, st.A2,
+  for (double v : {task_error, sim.ObserverError(), sim.controller().safety().f_min(), st.s_r_dot, st.A1, st.A2,
                    st.bound_lo, st.bound_hi}) {
     Field(out, v);
   }
@@ -130,6 +130,8 @@ void WriteTimeseriesRow(std::ostream& out, const sim::CellSimulation& sim, doubl
   out << ',' << (op.valid ? 1 : 0);
   Field(out, belief(sim.time() - op.t_capture));
   Field(out, belief(std::sqrt(op.position_cov.trace())));
+  // The protective layer's rule (empty in the paper's mode).
+  for (double v : {st.sep_distance, st.sep_required, st.sep_margin, st.stop_margin, st.rate_cap, st.release_margin}) Field(out, v);
   WriteValidation(out, sim);
   if (sim.watchers()) {
     for (int i = 0; i < sim.watchers()->num_cameras(); ++i) out << ',' << (sim.watchers()->detected(i) ? 1 : 0);

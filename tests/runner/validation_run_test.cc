@@ -101,10 +101,14 @@ TEST(ValidationRun, TheMotionBoundKeepsEveryMinimumExact) {
   EXPECT_EQ(a.s.verdict.pass, b.s.verdict.pass);
 }
 
-// A person on the path of the first carry: the paper's centroid distance
-// lets a base come within S_p; the report says so.
-TEST(ValidationRun, APersonStandingOnTheCarrysPathIsFlagged) {
-  const Ran r = RunIt(Load("stands_on_path.yaml"), "stands");
+// A person on the path of the first carry, under the paper's law: its
+// centroid distance lets a base come within S_p; the report says so. (The
+// protective layer, the scenario's own method, keeps her safe: the scenario
+// family's tests in protective_family_test.cc.)
+TEST(ValidationRun, APersonStandingOnTheCarrysPathIsFlaggedUnderThePapersLaw) {
+  scenario::ScenarioConfig c = Load("stands_on_path.yaml");
+  c.controller.method = control::SafetyMethod::kPaper;
+  const Ran r = RunIt(c, "stands");
   ASSERT_TRUE(r.s.clearance.human.value);
   EXPECT_GT(r.s.ssm.violations, 0);
   EXPECT_GT(r.s.belief_events, 0);

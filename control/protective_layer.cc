@@ -1,0 +1,398 @@
+#include "control/protective_layer.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace safecell::control {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string Fmt(const char* fmt, double a, double b = 0.0, double c = 0.0, double d = 0.0, double e = 0.0) {
+  char buf[320];
+  std::snprintf(buf, sizeof(buf), fmt, a, b, c, d, e);
+  return buf;
+}
+
+Vector2 ClampNorm(const Vector2& v, double max_norm) {
+  const double n = v.norm();
+  return n > max_norm ? Vector2(v * (max_norm / n)) : v;
+}
+
+}  // namespace
+
+ProtectiveLayer::ProtectiveLayer(const LoadTransportPath& path, const SafetyLayerParams& params,
+                                 FormationEnvelope envelope, CellObstacles obstacles)
+    : path_(path),
+      params_(params),
+      pp_(params.protective),
+      envelope_(std::move(envelope)),
+      obstacles_(std::move(obstacles)) {
+  if (envelope_.empty()) throw std::invalid_argument("ProtectiveLayer: the formation envelope has no parts");
+  if (!(pp_.separation.brake_accel > 0.0) || pp_.separation.brake_accel > params_.max_path_accel) {
+    throw std::invalid_argument("ProtectiveLayer: brake_accel must be in (0, max_path_accel]");
+  }
+  const int m = path.dim();
+  sigma_r_.setZero(m);
+  sigma_r_dot_.setZero(m);
+  sigma_r_ddot_.setZero(m);
+  path_.Eval(0.0, &sample_);
+  sigma_r_ = sample_.sigma;
+  // The envelope's speed bound per unit rate along the whole path, tabulated.
+  const int n = static_cast<int>(std::ceil(path.final_s() / table_step_)) + 1;
+  speed_table_.resize(static_cast<size_t>(n));
+  for (int k = 0; k < n; ++k) {
+    speed_table_[static_cast<size_t>(k)] = envelope_.SpeedPerRate(PoseAt(k * table_step_, Vector2::Zero()));
+  }
+}
+
+FormationPose ProtectiveLayer::PoseAt(double s, const Vector2& dp) const {
+  const LoadTransportPath::LoadSample L = path_.EvalLoad(s);
+  FormationPose pose;
+  pose.p_WL = L.p;
+  pose.p_WL.head<2>() += dp;
+  pose.yaw = L.yaw;
+  pose.dp_ds = L.dp.head<2>();
+  pose.dyaw_ds = L.dyaw;
+  return pose;
+}
+
+PersonDisc ProtectiveLayer::DiscOf(const OperatorEstimate& op) const {
+  PersonDisc disc;
+  disc.p = op.p_WO.head<2>();
+  disc.v = op.v_WO.head<2>();
+  const Eigen::Matrix2d cov = op.position_cov.topLeftCorner<2, 2>();
+  const double var = cov.allFinite() ? std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(
+                                                         cov, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff())
+                                     : kInf;
+  disc.radius = pp_.body_radius + std::max(pp_.z_d_min, pp_.sigma_k * std::sqrt(var));
+  return disc;
+}
+
+double ProtectiveLayer::SpeedBound(double s0, double s1) const {
+  // The table's samples bracketing [s0, s1]; the envelope's speed is smooth
+  // (quintic timing), so the samples one step beyond each end bound it.
+  const int last = static_cast<int>(speed_table_.size()) - 1;
+  const int k0 = std::clamp(static_cast<int>(std::floor(s0 / table_step_)) - 1, 0, last);
+  const int k1 = std::clamp(static_cast<int>(std::ceil(s1 / table_step_)) + 1, 0, last);
+  double lambda = 0.0;
+  for (int k = k0; k <= k1; ++k) lambda = std::max(lambda, speed_table_[static_cast<size_t>(k)]);
+  return lambda;
+}
+
+ProtectiveLayer::PersonRule ProtectiveLayer::EvalRule(const OperatorEstimate& op, double t, double s,
+                                                      const Vector2& dp, double s_dot) const {
+  const SeparationParams& sp = pp_.separation;
+  PersonRule r;
+  r.proximity = envelope_.Proximity(PoseAt(s, dp), DiscOf(op));
+  r.distance = r.proximity.distance;
+  r.t_r = sp.t_reaction + std::max(0.0, t - op.t_capture);
+  r.v_h = std::max(sp.v_human, op.v_WO.head<2>().norm());
+  // lambda over the longest braking the rule may count on (from max_rate).
+  const double v = std::max(s_dot, params_.max_rate);
+  const double lambda = SpeedBound(s, s + v * r.t_r + v * v / (2.0 * sp.brake_accel));
+  // While the formation cannot move at all over that window (a dwell), its
+  // stopping time adds nothing: only her reaction-time travel counts.
+  SeparationParams eff = sp;
+  if (lambda <= 0.0) eff.brake_accel = kInf;
+  r.required = ProtectiveSeparation(eff, r.v_h, r.t_r, lambda, s_dot);
+  r.margin = r.distance - r.required;
+  // The cap holds at the next tick too: D may fall by (v_h + lambda s_dot) dt meanwhile.
+  r.rate_cap = AllowedRate(eff, r.v_h, r.t_r, lambda, r.distance - dt_ * (r.v_h + lambda * s_dot));
+  return r;
+}
+
+void ProtectiveLayer::Transition(SafetyMode to, double t, const std::string& cause, EventSink* events) {
+  if (events) events->Emit(t, "transition", std::string(ToString(mode_)) + "->" + ToString(to) + ": " + cause);
+  mode_ = to;
+}
+
+bool ProtectiveLayer::ReleaseCheck(const std::vector<OperatorEstimate>& persons, double t, double* worst) const {
+  *worst = kInf;
+  const Vector2 zero = Vector2::Zero();
+  for (const auto& op : persons) {
+    // At the path point, at rest.
+    const PersonRule here = EvalRule(op, t, s_r_, zero, 0.0);
+    *worst = std::min(*worst, here.margin - pp_.release_margin);
+    // The path ahead at rest (she stays where she is): every 0.1 s of it.
+    const double s_end = std::min(path_.final_s(), s_r_ + pp_.release_horizon);
+    for (double s = s_r_; s <= s_end + 1e-9; s += 0.1) {
+      const PersonRule ahead = EvalRule(op, t, s, zero, 0.0);
+      *worst = std::min(*worst, ahead.margin - pp_.switch_margin);
+    }
+  }
+  return *worst >= 0.0;
+}
+
+Vector2 ProtectiveLayer::ProjectOnBarriers(const Vector2& v_next, double /*dt*/) {
+  // One half-plane per (part, obstacle) pair whose heights overlap:
+  //   n . v >= -rate (h - c_min)  when h >= c_min, n . v >= 0 when closer,
+  // h the plan distance, n from the obstacle to the part. v = 0 satisfies
+  // every one, so the projection has a fallback that is always admissible.
+  envelope_.Pose(PoseAt(s_r_, dp_), &posed_);
+  struct HalfPlane {
+    Vector2 n;
+    double b;
+  };
+  HalfPlane planes[64];
+  int count = 0;
+  bool overflow = false;
+  for (const auto& part : posed_) {
+    for (const auto& box : obstacles_.boxes) {
+      if (!HeightsOverlap(part.z_lo, part.z_hi, box.z_lo, box.z_hi)) continue;
+      const PlanDistance d = CapsuleToBox(part, box);
+      const double h = d.distance - pp_.obstacle_clearance;
+      // Pairs far beyond what one evasion step can reach are not constraints.
+      if (h > pp_.evade_speed / pp_.obstacle_rate + 0.5) continue;
+      if (count == 64) {
+        overflow = true;
+        continue;
+      }
+      planes[count++] = {d.normal, h >= 0.0 ? -pp_.obstacle_rate * h : 0.0};
+    }
+  }
+  Vector2 v = v_next;
+  for (int iter = 0; iter < 20; ++iter) {
+    bool changed = false;
+    for (int k = 0; k < count; ++k) {
+      const double g = planes[k].n.dot(v) - planes[k].b;
+      if (g < 0.0) {
+        v -= g * planes[k].n;
+        changed = true;
+      }
+    }
+    if (!changed) break;
+  }
+  for (int k = 0; k < count; ++k) {
+    if (planes[k].n.dot(v) < planes[k].b - 1e-9) return Vector2::Zero();
+  }
+  return overflow ? Vector2::Zero() : v;
+}
+
+void ProtectiveLayer::Step(double t, const std::vector<OperatorEstimate>& persons_in, double dt, EventSink* events) {
+  // Persons: the last valid estimate of each lost one stands in for her.
+  if (last_valid_.size() != persons_in.size()) last_valid_.assign(persons_in.size(), OperatorEstimate{});
+  std::vector<OperatorEstimate> persons;
+  persons.reserve(persons_in.size());
+  bool lost = false;
+  for (size_t k = 0; k < persons_in.size(); ++k) {
+    if (persons_in[k].valid) {
+      last_valid_[k] = persons_in[k];
+      persons.push_back(persons_in[k]);
+    } else {
+      lost = true;
+      if (last_valid_[k].valid) persons.push_back(last_valid_[k]);
+    }
+  }
+  if (lost != lost_ && events) {
+    events->Emit(t, lost ? "operator_lost" : "operator_found",
+                 lost ? "a person has no valid estimate: braking to a stop" : "every person's estimate valid again");
+  }
+  lost_ = lost;
+
+  dt_ = dt;
+  const double s_f = path_.final_s();
+  const double s_n = std::min(t, s_f);
+  const double s_n_dot = t < s_f ? 1.0 : 0.0;
+  const SeparationParams& sp = pp_.separation;
+  status_ = SafetyStatus{};
+  status_.s_n = s_n;
+  path_.Eval(s_n, &sample_);
+  status_.p_n = sample_.sigma.head<3>();
+  if (mode_ == SafetyMode::kNominal) {
+    s_r_ = s_n;
+    s_r_dot_ = s_n_dot;
+  }
+
+  // The rule for everyone at the current reference.
+  auto evaluate = [&](double s_dot, double* min_margin, double* min_cap, int* binding, PersonRule* bind_rule) {
+    *min_margin = kInf;
+    *min_cap = kInf;
+    *binding = -1;
+    for (size_t k = 0; k < persons.size(); ++k) {
+      const PersonRule r = EvalRule(persons[k], t, s_r_, dp_, s_dot);
+      *min_cap = std::min(*min_cap, r.rate_cap);
+      if (r.margin < *min_margin) {
+        *min_margin = r.margin;
+        *binding = static_cast<int>(k);
+        *bind_rule = r;
+      }
+    }
+  };
+  double margin = kInf, rate_cap = kInf;
+  int binding = -1;
+  PersonRule bind_rule;
+  evaluate(s_r_dot_, &margin, &rate_cap, &binding, &bind_rule);
+
+  // The rule at the standstill that braking at a_b reaches, each person
+  // moving on at her estimated velocity meanwhile.
+  double stop_margin = kInf;
+  for (const auto& op : persons) {
+    const double t_r = sp.t_reaction + std::max(0.0, t - op.t_capture);
+    const double t_s = s_r_dot_ / sp.brake_accel;
+    const double s_stop = std::min(s_f, s_r_ + s_r_dot_ * t_r + s_r_dot_ * s_r_dot_ / (2.0 * sp.brake_accel));
+    OperatorEstimate later = op;
+    later.p_WO += op.v_WO * (t_r + t_s);
+    stop_margin = std::min(stop_margin, EvalRule(later, t, s_stop, dp_, 0.0).margin);
+  }
+
+  if (mode_ != SafetyMode::kAvoidance) {
+    if (mode_ == SafetyMode::kNominal && lost) Transition(SafetyMode::kScaling, t, "a person is lost: stopping on the path", events);
+    if (mode_ == SafetyMode::kNominal && rate_cap < s_n_dot) {
+      Transition(SafetyMode::kScaling, t,
+                 Fmt("the rule allows a path rate of %.3f < 1 (person %.0f: D = %.3f m, S_p = %.3f m at nominal)",
+                     rate_cap, binding + 1, bind_rule.distance, bind_rule.required),
+                 events);
+    }
+    if (!lost && stop_margin < pp_.switch_margin) {
+      Transition(SafetyMode::kAvoidance, t,
+                 Fmt("the rule at the predicted standstill has %.3f m < switch_margin %.3f m (s_r_dot = %.3f, D = %.3f m)",
+                     stop_margin, pp_.switch_margin, s_r_dot_, bind_rule.distance),
+                 events);
+      path_.Eval(s_r_, &sample_);
+      p_rs_ = sample_.sigma.head<3>();
+      dp_.setZero();
+      dp_dot_.setZero();
+      released_ = false;
+      release_since_ = -1.0;
+    }
+  }
+
+  double s_r_ddot = 0.0;
+  double release_worst = SafetyStatus::kUnknown;
+  Vector2 dp_ddot = Vector2::Zero();
+  const PathConstraints pc{s_f, params_.max_rate, params_.max_accel, params_.max_path_accel};
+  if (mode_ == SafetyMode::kScaling) {
+    const DsBounds hard = CalcHardConstraintBounds(pc, s_r_, s_r_dot_, dt);
+    const double catch_up = CalcCatchUpBound(pc, s_r_dot_, dt);
+    const double ds = s_r_ - s_n, ds_dot = s_r_dot_ - s_n_dot;
+    const double recovery = -params_.k_d * ds_dot - params_.k_p * ds;
+    bool violated = false;
+    if (lost) {
+      s_r_ddot = hard.lo;
+    } else {
+      const double rule_hi = (std::max(rate_cap, 0.0) - s_r_dot_) / dt;
+      const double lo = hard.lo;
+      const double hi = std::min(hard.hi, std::max(catch_up, lo));
+      if (rule_hi < lo) {
+        violated = true;
+        s_r_ddot = lo;  // as hard as (20) and max_path_accel allow
+      } else {
+        s_r_ddot = std::clamp(recovery, lo, std::min(hi, rule_hi));
+      }
+    }
+    if (violated != violated_ && events) {
+      events->Emit(t, violated ? "separation_violated" : "separation_restored",
+                   violated ? Fmt("braking cannot keep the rule: rate cap %.3f, s_r_dot %.3f (D = %.3f m)", rate_cap,
+                                  s_r_dot_, bind_rule.distance)
+                            : std::string("the rule holds again"));
+    }
+    violated_ = violated;
+    if (!lost && std::abs(ds) <= params_.ds_return_tol && std::abs(ds_dot) <= params_.ds_return_tol &&
+        rate_cap >= s_n_dot) {
+      Transition(SafetyMode::kNominal, t,
+                 Fmt("Ds = %.2e s, Ds_dot = %.2e back to zero; the rule allows %.3f >= 1", ds, ds_dot, rate_cap), events);
+    }
+  } else if (mode_ == SafetyMode::kAvoidance) {
+    // The path brakes at a_b to a standstill; the offset evades.
+    s_r_ddot = s_r_dot_ > 0.0 ? std::max(-sp.brake_accel, -s_r_dot_ / dt) : 0.0;
+    double worst = SafetyStatus::kUnknown;
+    const bool ok = !lost && ReleaseCheck(persons, t, &worst);
+    release_worst = worst;
+    if (ok) {
+      if (release_since_ < 0.0) release_since_ = t;
+      if (!released_ && t - release_since_ >= pp_.release_hold) {
+        released_ = true;
+        if (events) events->Emit(t, "release", Fmt("resuming is safe by the rule (worst margin %+.3f m): returning to the path", worst));
+      }
+    } else {
+      if (released_ && events) events->Emit(t, "release_withdrawn", Fmt("the rule no longer allows resuming (%+.3f m)", worst));
+      released_ = false;
+      release_since_ = -1.0;
+    }
+    Vector2 v_des = Vector2::Zero();
+    if (!lost) {
+      for (const auto& op : persons) {
+        const PersonRule r = EvalRule(op, t, s_r_, dp_, 0.0);
+        const double shortfall = (r.required + pp_.release_margin) - r.distance;
+        if (shortfall > 0.0) v_des += pp_.evade_gain * shortfall * r.proximity.normal;
+      }
+      v_des = ClampNorm(v_des, pp_.evade_speed);
+      if (released_) v_des += ClampNorm(-pp_.return_gain * dp_, pp_.return_speed);
+    }
+    dp_ddot = ClampNorm((v_des - dp_dot_) / pp_.response_time, pp_.evade_accel);
+    // The barriers bound the evasion; the return retraces the offset to the
+    // path, which the cell's author laid out clear of the stations (and a
+    // base disc, widened for its lag behind the load, may overlap a station
+    // the formation is working at: its half-plane would freeze the return).
+    if (!released_) {
+      const Vector2 v_next = ProjectOnBarriers(dp_dot_ + dt * dp_ddot, dt);
+      dp_ddot = (v_next - dp_dot_) / dt;
+    }
+    if (released_ && dp_.norm() <= pp_.return_tol && dp_dot_.norm() <= pp_.return_tol) {
+      Transition(SafetyMode::kScaling, t,
+                 Fmt("released; |Dp| = %.2e m, |Dp'| = %.2e m/s: back on the path at s_r = %.3f s", dp_.norm(),
+                     dp_dot_.norm(), s_r_),
+                 events);
+      dp_.setZero();
+      dp_dot_.setZero();
+      dp_ddot.setZero();
+    }
+  }
+
+  // The reference: the path at s_r, shifted by the plan offset.
+  path_.Eval(s_r_, &sample_);
+  sigma_r_ = sample_.sigma;
+  sigma_r_.head<2>() += dp_;
+  sigma_r_dot_ = sample_.dsigma * s_r_dot_;
+  sigma_r_dot_.head<2>() += dp_dot_;
+  sigma_r_ddot_ = sample_.ddsigma * (s_r_dot_ * s_r_dot_) + sample_.dsigma * s_r_ddot;
+  sigma_r_ddot_.head<2>() += dp_ddot;
+
+  status_.mode = mode_;
+  status_.s_r = s_r_;
+  status_.s_r_dot = s_r_dot_;
+  status_.s_r_ddot = s_r_ddot;
+  status_.ds = s_r_ - s_n;
+  status_.ds_dot = s_r_dot_ - s_n_dot;
+  status_.ds_ddot = s_r_ddot;
+  status_.p_r = sigma_r_.head<3>();
+  status_.p_rs = p_rs_;
+  status_.f_r.head<2>() = dp_ddot;  // the offset's acceleration (no force in this method)
+  if (binding >= 0) {
+    status_.sep_distance = bind_rule.distance;
+    status_.sep_required = bind_rule.required;
+    status_.sep_margin = bind_rule.margin;
+    status_.stop_margin = stop_margin;
+    status_.rate_cap = rate_cap;
+    status_.release_margin = release_worst;
+    status_.binding_person = binding;
+    // The paper's f on the centroid distance to the binding person, for comparison.
+    const OperatorEstimate& op = persons[static_cast<size_t>(binding)];
+    const Vector3 r = status_.p_r - op.p_WO;
+    const double d = std::max(r.norm(), 1e-9);
+    const Vector3 n = r / d;
+    const Vector3 rd = sigma_r_dot_.head<3>() - op.v_WO;
+    status_.d = d;
+    status_.d_dot = n.dot(rd);
+    status_.d_ddot = n.dot(sigma_r_ddot_.head<3>() - op.a_WO) + (rd.squaredNorm() - status_.d_dot * status_.d_dot) / d;
+    status_.f = SafetyFunction(params_.f, d, status_.d_dot, status_.d_ddot);
+  } else {
+    status_.f = status_.d = status_.d_dot = status_.d_ddot = SafetyStatus::kUnknown;
+  }
+  status_.A1 = status_.A2 = status_.bound_lo = status_.bound_hi = SafetyStatus::kUnknown;
+  status_.believes_safe = !lost && margin >= 0.0;
+
+  // Advance (semi-implicit Euler, as the constraints assume).
+  s_r_dot_ += dt * s_r_ddot;
+  s_r_ += dt * s_r_dot_;
+  if (mode_ == SafetyMode::kAvoidance) {
+    dp_dot_ += dt * dp_ddot;
+    dp_ += dt * dp_dot_;
+  }
+}
+
+}  // namespace safecell::control
