@@ -46,16 +46,19 @@ PlanDistance CapsuleToBox(const PlanCapsule& capsule, const PlanBox& box) {
   if (ab.norm() > 1e-12) axes[num_axes++] = Vector2(-ab.y(), ab.x()).normalized();
   double min_overlap = std::numeric_limits<double>::infinity();
   Vector2 min_axis = Vector2::UnitX();
-  const Vector2 mid = 0.5 * (a + b);
   for (int k = 0; k < num_axes; ++k) {
     const Vector2& u = axes[k];
     const double sa = u.dot(a), sb = u.dot(b);
     const double rb = box.half.x() * std::abs(u.x()) + box.half.y() * std::abs(u.y());
     const double c = u.dot(box.center);
-    const double overlap = std::min(std::max(sa, sb), c + rb) - std::max(std::min(sa, sb), c - rb);
+    // The translations along -u and +u that separate the projections; the
+    // lesser is the overlap on this axis (negative: separated along u).
+    const double down = std::max(sa, sb) - (c - rb);
+    const double up = (c + rb) - std::min(sa, sb);
+    const double overlap = std::min(down, up);
     if (overlap < min_overlap) {
       min_overlap = overlap;
-      min_axis = u.dot(mid - box.center) >= 0.0 ? u : Vector2(-u);
+      min_axis = up <= down ? u : Vector2(-u);
     }
   }
   PlanDistance out;

@@ -29,6 +29,7 @@ safecell_test(control_test
   control/trajectory_scaling_test.cc
   control/impedance_avoidance_test.cc
   control/safety_layer_test.cc
+  control/protective_layer_test.cc
   LIBS safecell_control)
 
 safecell_test(twin_test
