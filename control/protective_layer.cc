@@ -114,9 +114,15 @@ bool ProtectiveLayer::ReleaseCheck(const std::vector<OperatorEstimate>& persons,
   *worst = kInf;
   const Vector2 zero = Vector2::Zero();
   for (const auto& op : persons) {
-    // At the path point, at rest.
+    // At the path point, at rest, with her where she is and where her
+    // estimated velocity takes her over the hold and her reaction time (the
+    // switch back to avoidance predicts her motion too: without it, a person
+    // walking up would be released into and re-trigger at once).
     const PersonRule here = EvalRule(op, t, s_r_, zero, 0.0);
     *worst = std::min(*worst, here.margin - pp_.release_margin);
+    OperatorEstimate later = op;
+    later.p_WO += op.v_WO * (pp_.release_hold + here.t_r);
+    *worst = std::min(*worst, EvalRule(later, t, s_r_, zero, 0.0).margin - pp_.release_margin);
     // The path ahead at rest (she stays where she is): every 0.1 s of it.
     const double s_end = std::min(path_.final_s(), s_r_ + pp_.release_horizon);
     for (double s = s_r_; s <= s_end + 1e-9; s += 0.1) {
@@ -366,6 +372,7 @@ void ProtectiveLayer::Step(double t, const std::vector<OperatorEstimate>& person
     status_.sep_distance = bind_rule.distance;
     status_.sep_required = bind_rule.required;
     status_.sep_margin = bind_rule.margin;
+    status_.sep_uncertainty = DiscOf(persons[static_cast<size_t>(binding)]).radius - pp_.body_radius;
     status_.stop_margin = stop_margin;
     status_.rate_cap = rate_cap;
     status_.release_margin = release_worst;

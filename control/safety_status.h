@@ -34,6 +34,7 @@ struct SafetyStatus {
   double sep_distance = kUnknown;  // m, envelope to her inflated disc
   double sep_required = kUnknown;  // m, S_p at the current path rate
   double sep_margin = kUnknown;    // m, sep_distance - sep_required
+  double sep_uncertainty = kUnknown;  // m, Z_d: what her disc is inflated by for the estimate's uncertainty
   double stop_margin = kUnknown;   // m, the rule at the predicted standstill
   double rate_cap = kUnknown;      // the largest path rate the rule allows
   double release_margin = kUnknown;  // m, off the path: the release check's worst margin (>= 0: may return)

@@ -5,7 +5,7 @@
 # she sets off from the cell's south-west corner, behind the formation, at
 # 1.6 m/s after it (faster than the load's 0.6 m/s at most), stops at
 # (-2.6, -3.4), about 2 m behind where the rear robot then is, waits 3 s and
-# walks off to BS2. The
+# walks off to the south-east corner. The
 # paper's law would let the formation speed up away from her (f rewards
 # opening d); the rule counts her speed at no less than 1.6 m/s and the
 # formation's stopping time, so the leader slows and evades instead.
@@ -123,7 +123,7 @@ operator:
     - {pause: 58.0}
     - {walk_to: [-2.6, -3.4], speed: 1.6}  # after the formation, along its line of travel
     - {pause: 3.0}
-    - {walk_to: bs2, speed: 1.2}
+    - {walk_to: [6.5, -5.0], speed: 1.2}   # leaves the carries' area
 
 perception:
   mode: watchers          # the leader uses the cameras' estimate; --perception ideal gives it the truth

@@ -5,7 +5,8 @@
 # starts 2 m beyond w1 on the same line, sets off at 4 s towards the oncoming
 # load at ISO 13855's walking speed, 1.6 m/s, and stops on the path at (0, 0),
 # about 3 m in front of the load's centre; she stays 4 s and walks off to
-# BS2. The leader has to brake and leave the path in time, evade, return once
+# the cell's south-east corner (BS2 is within the rule's reach of the later
+# carries: a person working there holds them). The leader has to brake and leave the path in time, evade, return once
 # she has gone, and finish the task late.
 scenario: head_on
 seed: 7
@@ -121,7 +122,7 @@ operator:
     - {pause: 4.0}
     - {walk_to: [0.0, 0.0], speed: 1.6}    # head-on, along the carry's line
     - {pause: 4.0}
-    - {walk_to: bs2, speed: 1.2}           # leaves the carries' area
+    - {walk_to: [6.5, -5.0], speed: 1.2}   # leaves the carries' area
 
 perception:
   mode: watchers          # the leader uses the cameras' estimate; --perception ideal gives it the truth

@@ -66,6 +66,7 @@ safecell_test(sim_test
 safecell_test(runner_test
   runner/paper_scenario_test.cc
   runner/validation_run_test.cc
+  runner/protective_family_test.cc
   runner/cli_test.cc
   LIBS safecell_runner nlohmann_json::nlohmann_json)
 add_dependencies(runner_test safecell)

@@ -35,7 +35,7 @@ struct VerdictInputs {
   bool protective = false;
   bool had_scaling = false;                     // any scaling tick
   double worst_scaling_undershoot = 0.0;        // max(f_min - f) over scaling ticks
-  double rule_short_moving_s = 0.0;             // s with D - S_p < -kRuleTolerance, moving on the path
+  double rule_short_moving_s = 0.0;             // s with D - S_p < -(kRuleTolerance + Z_d), moving on the path
   double rule_min_margin = 0.0;                 // m, the least D - S_p over the run
   bool task_completed = false;
   std::optional<long> perception_over_z_d;      // ticks whose position error exceeded the Z_d assumed

@@ -282,7 +282,10 @@ RunSummary RunScenario(const scenario::ScenarioConfig& config_in, const RunOptio
     s.min_operator_distance = std::min(s.min_operator_distance, st.d);
     if (!std::isnan(st.sep_margin)) {
       s.sep_margin_min = std::isnan(s.sep_margin_min) ? st.sep_margin : std::min(s.sep_margin_min, st.sep_margin);
-      if (st.sep_margin < -validation::kRuleTolerance) {
+      // Short beyond what the estimate's own uncertainty (Z_d, which her disc
+      // is inflated by) and the one-tick-ahead cap (1 mm) can account for: an
+      // estimate that jumps between camera frames moves D by a few sigma.
+      if (st.sep_margin < -(validation::kRuleTolerance + st.sep_uncertainty)) {
         s.sep_short_s += config.time_step;
         if (!control::IsOffPath(st.mode) && st.s_r_dot > 1e-9) s.sep_short_moving_s += config.time_step;
       }

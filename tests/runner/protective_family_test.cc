@@ -1,0 +1,68 @@
+// The protective layer on the scenario family of scenarios/ (each documented
+// in its file), in both perception modes: nobody is touched, avoidance never
+// drives a robot or the load into a station, the validation measures a
+// clearance of at least its threshold and no ISO/TS 15066 violation, the
+// leader's rule held whenever the formation moved on its path, and the task
+// is completed once the person has left.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <string>
+#include <tuple>
+
+#include "runner/run.h"
+#include "scenario/scenario.h"
+#include "tests/test_util.h"
+
+namespace safecell::runner {
+namespace {
+
+namespace fs = std::filesystem;
+
+using FamilyCase = std::tuple<std::string, std::string>;  // scenario, perception mode
+
+class ProtectiveFamily : public ::testing::TestWithParam<FamilyCase> {};
+
+TEST_P(ProtectiveFamily, KeepsThePersonSafeAndFinishesTheTask) {
+  const auto& [name, mode] = GetParam();
+  scenario::ScenarioConfig c = scenario::LoadScenario(testing::SourcePath("scenarios/" + name + ".yaml"));
+  ASSERT_EQ(c.controller.method, control::SafetyMethod::kProtective) << name << " must use the default method";
+  c.perception.mode = mode;
+  RunOptions opt;
+  opt.out_dir = (fs::temp_directory_path() / ("safecell_family_" + name + "_" + mode + "_" + std::to_string(getpid())))
+                    .string();
+  const RunSummary s = RunScenario(c, opt);
+  fs::remove_all(opt.out_dir);
+  const std::string replay = "safecell run scenarios/" + name + ".yaml --perception " + mode;
+  auto onsets = [&](const char* kind) {
+    auto it = s.contact_onsets.find(kind);
+    return it == s.contact_onsets.end() ? 0L : it->second;
+  };
+  EXPECT_EQ(onsets("robot-human"), 0) << replay;
+  EXPECT_EQ(onsets("load-human"), 0) << replay;
+  // The nominal task touches no station with a robot; any contact is the
+  // avoidance's.
+  EXPECT_EQ(onsets("robot-station"), 0) << replay;
+  ASSERT_TRUE(s.clearance.human.value) << replay;
+  EXPECT_GE(*s.clearance.human.value, c.validation.min_human_clearance) << replay;
+  EXPECT_EQ(s.ssm.violations, 0) << replay;
+  EXPECT_EQ(s.sep_short_moving_s, 0.0) << replay << ": the rule was short while moving on the path";
+  EXPECT_TRUE(s.task_completed) << replay << ": completion " << s.completion_time_s;
+  EXPECT_EQ(s.clearance.unknown_ticks, 0) << replay;
+  std::printf("  %-16s %-8s clearance %.3f m, SSM worst %+.3f m, completed at %.1f s (nominal %.1f s)\n", name.c_str(),
+              mode.c_str(), *s.clearance.human.value, s.ssm.worst_margin.value_or(NAN), s.completion_time_s,
+              s.nominal_completion_time_s);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenarios, ProtectiveFamily,
+                         ::testing::Combine(::testing::Values("stands_on_path", "head_on", "from_behind",
+                                                              "sudden_entry", "waits_near_path", "beside_station"),
+                                            ::testing::Values("ideal", "watchers")),
+                         [](const ::testing::TestParamInfo<FamilyCase>& p) {
+                           return std::get<0>(p.param) + "_" + std::get<1>(p.param);
+                         });
+
+}  // namespace
+}  // namespace safecell::runner
