@@ -182,15 +182,20 @@ void ProtectiveLayer::Step(double t, const std::vector<OperatorEstimate>& person
   // Persons: the last valid estimate of each lost one stands in for her.
   if (last_valid_.size() != persons_in.size()) last_valid_.assign(persons_in.size(), OperatorEstimate{});
   std::vector<OperatorEstimate> persons;
+  std::vector<int> index_of;  // persons[k] is persons_in[index_of[k]]
   persons.reserve(persons_in.size());
   bool lost = false;
   for (size_t k = 0; k < persons_in.size(); ++k) {
     if (persons_in[k].valid) {
       last_valid_[k] = persons_in[k];
       persons.push_back(persons_in[k]);
+      index_of.push_back(static_cast<int>(k));
     } else {
       lost = true;
-      if (last_valid_[k].valid) persons.push_back(last_valid_[k]);
+      if (last_valid_[k].valid) {
+        persons.push_back(last_valid_[k]);
+        index_of.push_back(static_cast<int>(k));
+      }
     }
   }
   if (lost != lost_ && events) {
@@ -250,7 +255,8 @@ void ProtectiveLayer::Step(double t, const std::vector<OperatorEstimate>& person
     if (mode_ == SafetyMode::kNominal && rate_cap < s_n_dot) {
       Transition(SafetyMode::kScaling, t,
                  Fmt("the rule allows a path rate of %.3f < 1 (person %.0f: D = %.3f m, S_p = %.3f m at nominal)",
-                     rate_cap, binding + 1, bind_rule.distance, bind_rule.required),
+                     rate_cap, binding >= 0 ? index_of[static_cast<size_t>(binding)] + 1.0 : 0.0, bind_rule.distance,
+                     bind_rule.required),
                  events);
     }
     if (!lost && stop_margin < pp_.switch_margin) {
@@ -376,7 +382,7 @@ void ProtectiveLayer::Step(double t, const std::vector<OperatorEstimate>& person
     status_.stop_margin = stop_margin;
     status_.rate_cap = rate_cap;
     status_.release_margin = release_worst;
-    status_.binding_person = binding;
+    status_.binding_person = index_of[static_cast<size_t>(binding)];  // the caller's index
     // The paper's f on the centroid distance to the binding person, for comparison.
     const OperatorEstimate& op = persons[static_cast<size_t>(binding)];
     const Vector3 r = status_.p_r - op.p_WO;

@@ -2,13 +2,17 @@
 
 namespace safecell::perception {
 
-control::OperatorEstimate IdealObserver::Observe(double t, const twin::OperatorState& truth) {
-  control::OperatorEstimate e;
-  e.t_capture = t;
-  e.p_WO = truth.p_WC;
-  e.v_WO = truth.v_WC;
-  e.a_WO = truth.a_WC;
-  return e;
+void IdealObserver::Observe(double t, const std::vector<twin::OperatorState>& truths,
+                            std::vector<control::OperatorEstimate>* estimates) {
+  estimates->resize(truths.size());
+  for (size_t p = 0; p < truths.size(); ++p) {
+    control::OperatorEstimate& e = (*estimates)[p];
+    e = control::OperatorEstimate{};
+    e.t_capture = t;
+    e.p_WO = truths[p].p_WC;
+    e.v_WO = truths[p].v_WC;
+    e.a_WO = truths[p].a_WC;
+  }
 }
 
 }  // namespace safecell::perception

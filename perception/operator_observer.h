@@ -1,8 +1,10 @@
 #pragma once
-// What stands between the operator and the leader: something that, at each
-// control tick, says what is known of the operator's chest. The watchers
+// What stands between the persons and the leader: something that, at each
+// control tick, says what is known of each person's chest. The watchers
 // (cameras, detection, tracking) implement it; so does the ideal observer
 // used for comparisons.
+
+#include <vector>
 
 #include "control/operator_estimate.h"
 #include "twin/operator_script.h"
@@ -13,16 +15,19 @@ class OperatorObserver {
  public:
   virtual ~OperatorObserver() = default;
   // Called once per control tick with the simulation time and the truth of
-  // the world (which a real watcher may only see through its images).
-  virtual control::OperatorEstimate Observe(double t, const twin::OperatorState& truth) = 0;
+  // the world, one state per person (which a real watcher may only see
+  // through its images). Writes one estimate per person, in the same order.
+  virtual void Observe(double t, const std::vector<twin::OperatorState>& truths,
+                       std::vector<control::OperatorEstimate>* estimates) = 0;
   virtual const char* name() const = 0;
 };
 
-// "Ideal perception": the leader receives the true chest position, velocity
-// and acceleration, with no delay and zero covariance.
+// "Ideal perception": the leader receives every person's true chest
+// position, velocity and acceleration, with no delay and zero covariance.
 class IdealObserver final : public OperatorObserver {
  public:
-  control::OperatorEstimate Observe(double t, const twin::OperatorState& truth) override;
+  void Observe(double t, const std::vector<twin::OperatorState>& truths,
+               std::vector<control::OperatorEstimate>* estimates) override;
   const char* name() const override { return "ideal"; }
 };
 

@@ -4,6 +4,18 @@
 
 namespace safecell::perception {
 
+VestDetectorParams VestDetectorParams::ForVest(twin::Vest vest) {
+  VestDetectorParams p;
+  if (vest == twin::Vest::kYellow) {
+    p.key = 1;
+    p.second = 2;
+    p.third = 0;
+    p.g_lo = 0.55;
+    p.g_hi = 0.95;  // the floor's grey (R / G = 1) stays out
+  }
+  return p;
+}
+
 VestDetection VestDetector::Detect(const cv::Mat& image, const cv::Rect* window) const {
   const cv::Rect roi = window ? (*window & cv::Rect(0, 0, image.cols, image.rows)) : cv::Rect(0, 0, image.cols, image.rows);
   if (roi.empty()) return VestDetection{};
@@ -12,12 +24,13 @@ VestDetection VestDetector::Detect(const cv::Mat& image, const cv::Rect* window)
   // Ratios in 1/256 steps, integer arithmetic.
   const int g_lo = static_cast<int>(params_.g_lo * 256), g_hi = static_cast<int>(params_.g_hi * 256);
   const int b_hi = static_cast<int>(params_.b_hi * 256);
+  const int key = params_.key, second = params_.second, third = params_.third, key_min = params_.r_min;
   for (int y = 0; y < bgr.rows; ++y) {
     const auto* p = bgr.ptr<cv::Vec3b>(y);
     auto* m = mask.ptr<uchar>(y);
     for (int x = 0; x < bgr.cols; ++x) {
-      const int b = p[x][0], g = p[x][1], r = p[x][2];
-      m[x] = (r >= params_.r_min && 256 * g >= g_lo * r && 256 * g <= g_hi * r && 256 * b <= b_hi * r) ? 255 : 0;
+      const int b = p[x][third], g = p[x][second], r = p[x][key];
+      m[x] = (r >= key_min && 256 * g >= g_lo * r && 256 * g <= g_hi * r && 256 * b <= b_hi * r) ? 255 : 0;
     }
   }
   const cv::Mat k = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(params_.open_px, params_.open_px));

@@ -1,24 +1,32 @@
 #pragma once
-// Finds the operator in an image from its pixels only: the high-visibility
+// Finds a person in an image from its pixels only: the high-visibility
 // vest's colour (a hue test on the BGR channels in one pass: an orange
-// pixel has a bright red, a green at 25-70 % of it and almost no blue),
+// pixel has a bright red, a green at 25-70 % of it and almost no blue; a
+// yellow one a bright green, a red at 55-95 % of it and almost no blue),
 // cleaned up morphologically, connected components, the largest plausible
 // blob; its centroid is the chest pixel. An occluded vest gives a smaller
-// blob or none.
+// blob or none. One detector per vest colour: the colour is the person's
+// identity in the image.
 
 #include <opencv2/core.hpp>
 
 #include <Eigen/Core>
 
+#include "twin/human_body.h"
+
 namespace safecell::perception {
 
 struct VestDetectorParams {
-  // The vest is RGB (1.0, 0.45, 0.0), shaded: G / R ~ 0.45, B / R ~ 0.
-  int r_min = 60;                       // dark pixels carry no hue
-  double g_lo = 0.25, g_hi = 0.70;      // G / R
-  double b_hi = 0.30;                   // B / R
+  // Channels as OpenCV orders them (0 B, 1 G, 2 R). The orange vest is RGB
+  // (1.0, 0.45, 0.0), shaded: G / R ~ 0.45, B / R ~ 0; the yellow one
+  // (0.8, 1.0, 0.0): R / G ~ 0.8, B / G ~ 0 (ForVest).
+  int key = 2, second = 1, third = 0;   // the brightest channel, and the two others
+  int r_min = 60;                       // the key channel's minimum: dark pixels carry no hue
+  double g_lo = 0.25, g_hi = 0.70;      // second / key
+  double b_hi = 0.30;                   // third / key
   int min_area_px = 25;  // smaller blobs are noise or a sliver of vest
   int open_px = 3;       // morphological opening (removes speckle), then closing
+  static VestDetectorParams ForVest(twin::Vest vest);
 };
 
 struct VestDetection {

@@ -13,8 +13,7 @@ long NoiseFrame(long frame, int i) { return frame * 16 + i; }
 }  // namespace
 
 WatcherObserver::WatcherObserver(const twin::CellWorld& world, const WatcherParams& params)
-    : world_(world), params_(params), noise_(params.noise, params.seed), detector_(params.detector),
-      tracker_(params.tracker) {
+    : world_(world), params_(params), noise_(params.noise, params.seed) {
   for (const auto& c : params.cameras) cameras_.emplace_back(c);
   renderers_.resize(cameras_.size());
   images_.resize(cameras_.size());
@@ -22,10 +21,14 @@ WatcherObserver::WatcherObserver(const twin::CellWorld& world, const WatcherPara
   have_background_.assign(cameras_.size(), false);
   next_frame_.assign(cameras_.size(), 0.0);
   frame_index_.assign(cameras_.size(), 0);
-  last_detection_.resize(cameras_.size());
-  stats_.frames.assign(cameras_.size(), 0);
-  stats_.detections.assign(cameras_.size(), 0);
-  delivered_.valid = false;
+  for (const WatchedPerson& person : params.persons) {
+    Track tr{VestDetector(VestDetectorParams::ForVest(person.vest)), ChestTracker(params.tracker), {}, -1e9, {}, {}, false, {}};
+    tr.last_detection.resize(cameras_.size());
+    tr.stats.frames.assign(cameras_.size(), 0);
+    tr.stats.detections.assign(cameras_.size(), 0);
+    tr.delivered.valid = false;
+    tracks_.push_back(std::move(tr));
+  }
 }
 
 void WatcherObserver::BuildItems() {
@@ -57,7 +60,8 @@ void WatcherObserver::RenderView(int i, bool noisy, long frame, RenderedImage* o
   RenderInto(i, noisy, frame, out);
 }
 
-bool WatcherObserver::Fuse(const std::vector<VestDetection>& det, Eigen::Vector3d* p_W, Eigen::Matrix3d* R) const {
+bool WatcherObserver::Fuse(const std::vector<VestDetection>& det, Eigen::Vector3d* p_W, Eigen::Matrix3d* R,
+                           int person) const {
   std::vector<int> seen;
   for (size_t i = 0; i < det.size(); ++i)
     if (det[i].found) seen.push_back(static_cast<int>(i));
@@ -69,47 +73,120 @@ bool WatcherObserver::Fuse(const std::vector<VestDetection>& det, Eigen::Vector3
     return true;
   }
   if (!IntersectHeight(cameras_[static_cast<size_t>(seen[0])], det[static_cast<size_t>(seen[0])].uv,
-                       params_.chest_height_prior, p_W)) {
+                       params_.persons[static_cast<size_t>(person)].chest_height, p_W)) {
     return false;
   }
   *R = params_.one_view_std * params_.one_view_std * Eigen::Matrix3d::Identity();
   return true;
 }
 
-control::OperatorEstimate WatcherObserver::Observe(double t, const twin::OperatorState& /*truth*/) {
+void WatcherObserver::DetectAll(int i, long frame, std::vector<VestDetection>* det) {
+  const size_t k = static_cast<size_t>(i);
+  cv::Mat& img = images_[k].bgr;
+  const bool blur = params_.noise.motion_blur_px > 1;  // blur needs the whole image at once
+  auto window_of = [&](const VestDetection& last) {
+    return cv::Rect(static_cast<int>(last.uv.x()) - 120, static_cast<int>(last.uv.y()) - 120, 240, 240);
+  };
+  if (tracks_.size() == 1) {
+    // One vest: noise and search first the window around the last
+    // detection, then (if the vest is not there) the rest of the image.
+    Track& tr = tracks_[0];
+    const bool windowed = tr.last_detection[k].found && !blur;
+    cv::Rect window;
+    VestDetection& d = (*det)[0];
+    if (windowed) {
+      window = window_of(tr.last_detection[k]);
+      noise_.Apply(frame, &img, &window);
+      d = tr.detector.Detect(img, &window);
+    }
+    if (!d.found) {
+      if (windowed) {
+        noise_.ApplyOutside(frame, &img, window);
+      } else {
+        noise_.Apply(frame, &img);
+      }
+      d = tr.detector.Detect(img);
+    }
+    return;
+  }
+  // Several vests: the whole image is noised once, then each vest is sought
+  // in its window first, then in the whole image.
+  noise_.Apply(frame, &img);
+  for (size_t p = 0; p < tracks_.size(); ++p) {
+    Track& tr = tracks_[p];
+    VestDetection& d = (*det)[p];
+    if (tr.last_detection[k].found) {
+      const cv::Rect window = window_of(tr.last_detection[k]);
+      d = tr.detector.Detect(img, &window);
+    }
+    if (!d.found) d = tr.detector.Detect(img);
+  }
+}
+
+void WatcherObserver::UpdateTrack(double t, const std::vector<VestDetection>& det, int person) {
+  Track* track = &tracks_[static_cast<size_t>(person)];
+  Eigen::Vector3d p;
+  Eigen::Matrix3d R;
+  if (Fuse(det, &p, &R, person)) {
+    track->tracker.Update(t, p, R);
+    track->last_detection_time = t;
+    int n = 0;
+    for (const auto& d : det) n += d.found;
+    (n >= 2 ? track->stats.fused_two : track->stats.fused_one) += 1;
+  }
+  if (!track->tracker.initialized()) return;
+  Pending pend;
+  pend.arrival = t + params_.latency;
+  pend.estimate.t_capture = t;
+  Eigen::Matrix<double, 9, 1> x;
+  Eigen::Matrix<double, 9, 9> P;
+  track->tracker.PredictTo(t, &x, &P);
+  pend.estimate.p_WO = x.head<3>();
+  pend.estimate.v_WO = x.segment<3>(3);
+  pend.estimate.a_WO = x.tail<3>();
+  pend.estimate.position_cov = P.block<3, 3>(0, 0);
+  pend.estimate.valid = t - track->last_detection_time <= params_.lost_after;
+  track->queue.push_back(pend);
+}
+
+control::OperatorEstimate WatcherObserver::Deliver(double t, Track* track) {
+  // Deliver what has arrived; the leader gets the newest, extrapolated to t.
+  while (!track->queue.empty() && track->queue.front().arrival <= t + 1e-12) {
+    track->delivered = track->queue.front().estimate;
+    track->have_delivered = true;
+    track->queue.pop_front();
+  }
+  const control::OperatorEstimate& d = track->delivered;
+  control::OperatorEstimate out = d;
+  if (!track->have_delivered) {
+    out.valid = false;
+    return out;
+  }
+  const double dt = t - d.t_capture;
+  out.p_WO = d.p_WO + d.v_WO * dt + 0.5 * d.a_WO * dt * dt;
+  out.v_WO = d.v_WO + d.a_WO * dt;
+  out.valid = d.valid && (t - track->last_detection_time <= params_.lost_after + params_.latency);
+  return out;
+}
+
+void WatcherObserver::Observe(double t, const std::vector<twin::OperatorState>& /*truths*/,
+                              std::vector<control::OperatorEstimate>* estimates) {
   // Frames due now: render, noise, detect (the cameras in parallel).
   std::vector<int> due;
   for (size_t i = 0; i < cameras_.size(); ++i) {
     if (t + 1e-9 >= next_frame_[i]) due.push_back(static_cast<int>(i));
   }
-  const bool any_frame = !due.empty();
-  std::vector<VestDetection> det(cameras_.size());
-  if (any_frame) {
+  const size_t n_persons = tracks_.size();
+  // det[camera][person]
+  std::vector<std::vector<VestDetection>> det(cameras_.size(), std::vector<VestDetection>(n_persons));
+  if (!due.empty()) {
     BuildItems();
     for (int i : due) BackgroundOf(i);  // on this thread: the workers only read them
     auto work = [&](int i) {
       const size_t k = static_cast<size_t>(i);
-      // Render; noise and search first the window around the last detection,
-      // then (if the vest is not there) the rest of the image. Blur needs
-      // the whole image at once.
       const long frame = NoiseFrame(frame_index_[k], i);
       renderers_[k].Render(cameras_[k], items_, &images_[k], BackgroundOf(i), /*with_mask=*/false);
-      const bool windowed = last_detection_[k].found && params_.noise.motion_blur_px <= 1;
-      cv::Rect window;
-      if (windowed) {
-        window = cv::Rect(static_cast<int>(last_detection_[k].uv.x()) - 120,
-                          static_cast<int>(last_detection_[k].uv.y()) - 120, 240, 240);
-        noise_.Apply(frame, &images_[k].bgr, &window);
-        det[k] = detector_.Detect(images_[k].bgr, &window);
-      }
-      if (!det[k].found) {
-        if (windowed) {
-          noise_.ApplyOutside(frame, &images_[k].bgr, window);
-        } else {
-          noise_.Apply(frame, &images_[k].bgr);
-        }
-        det[k] = detector_.Detect(images_[k].bgr);
-      }
+      DetectAll(i, frame, &det[k]);
     };
     std::vector<std::thread> threads;
     for (size_t n = 1; n < due.size(); ++n) threads.emplace_back(work, due[n]);
@@ -117,54 +194,24 @@ control::OperatorEstimate WatcherObserver::Observe(double t, const twin::Operato
     for (auto& th : threads) th.join();
     for (int i : due) {
       const size_t k = static_cast<size_t>(i);
-      last_detection_[k] = det[k];
-      ++stats_.frames[k];
-      stats_.detections[k] += det[k].found;
+      for (size_t p = 0; p < n_persons; ++p) {
+        Track& tr = tracks_[p];
+        tr.last_detection[k] = det[k][p];
+        ++tr.stats.frames[k];
+        tr.stats.detections[k] += det[k][p].found;
+      }
       ++frame_index_[k];
       next_frame_[k] += 1.0 / cameras_[k].config().fps;
     }
-
-    // Fuse this tick's views, update the filter, queue the estimate.
-    Eigen::Vector3d p;
-    Eigen::Matrix3d R;
-    if (Fuse(det, &p, &R)) {
-      tracker_.Update(t, p, R);
-      last_detection_time_ = t;
-      int n = 0;
-      for (const auto& d : det) n += d.found;
-      (n >= 2 ? stats_.fused_two : stats_.fused_one) += 1;
-    }
-    if (tracker_.initialized()) {
-      Pending pend;
-      pend.arrival = t + params_.latency;
-      pend.estimate.t_capture = t;
-      Eigen::Matrix<double, 9, 1> x;
-      Eigen::Matrix<double, 9, 9> P;
-      tracker_.PredictTo(t, &x, &P);
-      pend.estimate.p_WO = x.head<3>();
-      pend.estimate.v_WO = x.segment<3>(3);
-      pend.estimate.a_WO = x.tail<3>();
-      pend.estimate.position_cov = P.block<3, 3>(0, 0);
-      pend.estimate.valid = t - last_detection_time_ <= params_.lost_after;
-      queue_.push_back(pend);
+    // Fuse this tick's views of each person, update her filter, queue her estimate.
+    std::vector<VestDetection> views(cameras_.size());
+    for (size_t p = 0; p < n_persons; ++p) {
+      for (size_t k = 0; k < cameras_.size(); ++k) views[k] = det[k][p];
+      UpdateTrack(t, views, static_cast<int>(p));
     }
   }
-  // Deliver what has arrived; the leader gets the newest, extrapolated to t.
-  while (!queue_.empty() && queue_.front().arrival <= t + 1e-12) {
-    delivered_ = queue_.front().estimate;
-    have_delivered_ = true;
-    queue_.pop_front();
-  }
-  control::OperatorEstimate out = delivered_;
-  if (!have_delivered_) {
-    out.valid = false;
-    return out;
-  }
-  const double dt = t - delivered_.t_capture;
-  out.p_WO = delivered_.p_WO + delivered_.v_WO * dt + 0.5 * delivered_.a_WO * dt * dt;
-  out.v_WO = delivered_.v_WO + delivered_.a_WO * dt;
-  out.valid = delivered_.valid && (t - last_detection_time_ <= params_.lost_after + params_.latency);
-  return out;
+  estimates->resize(n_persons);
+  for (size_t p = 0; p < n_persons; ++p) (*estimates)[p] = Deliver(t, &tracks_[p]);
 }
 
 }  // namespace safecell::perception

@@ -1,9 +1,12 @@
 #pragma once
-// The watchers: cameras that render the world, find the vest in their
-// images, and together estimate the operator's chest. Per frame (each
+// The watchers: cameras that render the world, find the vests in their
+// images, and together estimate each person's chest. Per frame (each
 // camera at its own rate): render -> sensor noise -> detection (pixels
-// only) -> fusion (two-view triangulation after undistortion, or one ray
-// against the chest-height prior) -> constant-acceleration Kalman filter.
+// only, one detector per vest colour) -> fusion (two-view triangulation
+// after undistortion, or one ray against the chest-height prior) ->
+// constant-acceleration Kalman filter, one per person. The vest's colour is
+// the person's identity: detections are associated to persons by it, so two
+// persons must wear different vests (the scenario checks).
 // Every estimate carries its capture time and reaches the leader `latency`
 // later, extrapolated to the leader's time by the filter's model. With no
 // detection for `lost_after` the estimate is declared lost (valid = false).
@@ -26,21 +29,27 @@
 
 namespace safecell::perception {
 
+// A person the watchers look for: her vest (her identity in the images) and
+// her standing chest height (the one-view fusion's prior, from the declared stature).
+struct WatchedPerson {
+  twin::Vest vest = twin::Vest::kOrange;
+  double chest_height = 1.31;  // m
+};
+
 struct WatcherParams {
   std::vector<CameraConfig> cameras;
   NoiseParams noise;
-  VestDetectorParams detector;
+  std::vector<WatchedPerson> persons = {WatchedPerson{}};  // in the scenario's order
   TrackerParams tracker;
   double latency = 0.05;            // s, processing + network
   double lost_after = 0.5;          // s without a detection
-  double chest_height_prior = 1.31; // m, for a single view
   double two_view_std = 0.02;       // m, measurement std with two views
   double one_view_std = 0.08;       // m, with one view (the height prior)
   std::uint64_t seed = 1;
 };
 
 struct WatcherStats {
-  std::vector<long> frames, detections;  // per camera
+  std::vector<long> frames, detections;  // per camera; detections of one person's vest
   long fused_two = 0, fused_one = 0;
 };
 
@@ -49,23 +58,29 @@ class WatcherObserver final : public OperatorObserver {
   // `world` is read for rendering only (its bodies and their current poses).
   WatcherObserver(const twin::CellWorld& world, const WatcherParams& params);
 
-  control::OperatorEstimate Observe(double t, const twin::OperatorState& truth) override;
+  void Observe(double t, const std::vector<twin::OperatorState>& truths,
+               std::vector<control::OperatorEstimate>* estimates) override;
   const char* name() const override { return "watchers"; }
 
   int num_cameras() const { return static_cast<int>(cameras_.size()); }
+  int num_persons() const { return static_cast<int>(tracks_.size()); }
   const CameraModel& camera(int i) const { return cameras_[static_cast<size_t>(i)]; }
-  // Whether camera i saw the vest in its latest frame.
-  bool detected(int i) const { return last_detection_[static_cast<size_t>(i)].found; }
-  const VestDetection& last_detection(int i) const { return last_detection_[static_cast<size_t>(i)]; }
-  const WatcherStats& stats() const { return stats_; }
-  double last_capture_time() const { return delivered_.t_capture; }
+  // Whether camera i saw the person's vest in its latest frame.
+  bool detected(int i, int person = 0) const { return last_detection(i, person).found; }
+  const VestDetection& last_detection(int i, int person = 0) const {
+    return tracks_[static_cast<size_t>(person)].last_detection[static_cast<size_t>(i)];
+  }
+  const WatcherStats& stats(int person = 0) const { return tracks_[static_cast<size_t>(person)].stats; }
+  double last_capture_time(int person = 0) const { return tracks_[static_cast<size_t>(person)].delivered.t_capture; }
 
   // Renders camera i at the world's current poses; `noisy` applies the
   // sensor model of frame `frame`.
   void RenderView(int i, bool noisy, long frame, RenderedImage* out);
-  // Fuses one set of detections (one per camera, same capture time):
-  // returns false when no camera saw the vest.
-  bool Fuse(const std::vector<VestDetection>& detections, Eigen::Vector3d* p_W, Eigen::Matrix3d* R) const;
+  // Fuses one set of detections of one vest (one per camera, same capture
+  // time): returns false when no camera saw it.
+  // `person` gives the one-view height prior.
+  bool Fuse(const std::vector<VestDetection>& detections, Eigen::Vector3d* p_W, Eigen::Matrix3d* R,
+            int person = 0) const;
 
  private:
   struct Pending {
@@ -83,17 +98,27 @@ class WatcherObserver final : public OperatorObserver {
   std::vector<RenderedImage> backgrounds_;
   std::vector<bool> have_background_;
   ImageNoise noise_;
-  VestDetector detector_;
-  ChestTracker tracker_;
+  // One person: her vest's detector, her filter, what reaches the leader.
+  struct Track {
+    VestDetector detector;
+    ChestTracker tracker;
+    std::vector<VestDetection> last_detection;  // per camera
+    double last_detection_time = -1e9;
+    std::deque<Pending> queue;
+    control::OperatorEstimate delivered;
+    bool have_delivered = false;
+    WatcherStats stats;
+  };
+  std::vector<Track> tracks_;
   std::vector<RenderItem> items_;
   std::vector<double> next_frame_;
   std::vector<long> frame_index_;
-  std::vector<VestDetection> last_detection_;
-  double last_detection_time_ = -1e9;
-  std::deque<Pending> queue_;
-  control::OperatorEstimate delivered_;
-  bool have_delivered_ = false;
-  WatcherStats stats_;
+  // Detects every person's vest in camera k's fresh image (noise applied as
+  // the windows need it), into det[person].
+  void DetectAll(int k, long frame, std::vector<VestDetection>* det);
+  // Fuses a tick's detections of person p, updates her filter, queues her estimate.
+  void UpdateTrack(double t, const std::vector<VestDetection>& det, int person);
+  control::OperatorEstimate Deliver(double t, Track* track);
   void BuildItems();
   void RenderInto(int i, bool noisy, long frame, RenderedImage* out);
   // The static part of camera i's view, rendered on first use. The cameras'

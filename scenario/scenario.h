@@ -58,6 +58,15 @@ struct WaypointConfig {
   double dwell = 0.0;                              // s
 };
 
+// One person: her walk, her body, her vest (the watchers tell persons apart by it).
+struct PersonConfig {
+  std::string name = "operator";
+  twin::OperatorScriptConfig script;
+  double stature = 1.75;  // m
+  std::vector<twin::ReachGesture> gestures;
+  twin::Vest vest = twin::Vest::kOrange;
+};
+
 struct WatcherConfig {
   std::string name;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
@@ -113,9 +122,9 @@ struct ScenarioConfig {
 
   std::vector<WaypointConfig> waypoints;
   std::vector<LoadConfig> loads;
-  twin::OperatorScriptConfig operator_script;
-  double stature = 1.75;  // m
-  std::vector<twin::ReachGesture> gestures;
+  // The persons in the cell (at least one): `operator:` is one, `operators:`
+  // a list. The first is "the operator" of the logs' p_o columns.
+  std::vector<PersonConfig> persons;
 
   std::string mesh_dir;        // resolved: cell/ and human/ meshes
   bool world_enabled = true;   // the Bullet world (contacts); off: kinematics only

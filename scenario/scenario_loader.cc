@@ -49,7 +49,7 @@ struct Loader {
     Control(top.Child("control", true), top.PathOf("control"));
     Safety(top.Child("safety", true), top.PathOf("safety"));
     Task(top.Child("task", true), top.PathOf("task"));
-    Operator(top.Child("operator", true), top.PathOf("operator"));
+    Persons(top);
     Perception(top.Child("perception", false), top.PathOf("perception"));
     World(top.Child("world", false), top.PathOf("world"));
     Validation(top.Child("validation", false), top.PathOf("validation"));
@@ -397,17 +397,59 @@ struct Loader {
     });
   }
 
-  void Operator(const YAML::Node& n, const std::string& path) {
-    if (!n) return;
+  // `operator:` (one person) or `operators:` (a list of the same blocks, each
+  // with a name), not both.
+  void Persons(MapReader& top) {
+    const bool one = top.Has("operator"), list = top.Has("operators");
+    if (one == list) {
+      top.Child("operator", false);
+      top.Child("operators", false);
+      top.Problem(one ? "operators" : "operator", one ? "give either operator: (one person) or operators: (a list), not both"
+                                                      : "missing; give operator: (one person) or operators: (a list of persons, each with a name)");
+      return;
+    }
+    if (one) {
+      PersonConfig person;
+      if (Operator(top.Child("operator", true), top.PathOf("operator"), false, &person)) cfg.persons.push_back(person);
+      return;
+    }
+    ForEach(top, "operators", true, [&](const YAML::Node& n, const std::string& path) {
+      PersonConfig person;
+      person.vest = cfg.persons.size() % 2 == 0 ? twin::Vest::kOrange : twin::Vest::kYellow;
+      if (Operator(n, path, true, &person)) cfg.persons.push_back(person);
+    });
+    std::map<std::string, int> seen;
+    for (size_t i = 0; i < cfg.persons.size(); ++i) {
+      if (seen.count(cfg.persons[i].name)) {
+        problems.push_back(top.PathOf("operators") + "[" + std::to_string(i) + "].name: '" + cfg.persons[i].name +
+                           "' is already the name of operators[" + std::to_string(seen[cfg.persons[i].name]) +
+                           "]; give each person her own name");
+      }
+      seen[cfg.persons[i].name] = static_cast<int>(i);
+    }
+    if (cfg.persons.size() > 8) {
+      problems.push_back(top.PathOf("operators") + ": at most 8 persons, got " + std::to_string(cfg.persons.size()));
+    }
+  }
+
+  bool Operator(const YAML::Node& n, const std::string& path, bool named, PersonConfig* person) {
+    if (!n) return false;
     MapReader m(n, path, &problems);
-    auto& op = cfg.operator_script;
+    if (!m.ok()) return false;
+    if (named && m.String("name", &person->name, true) && person->name.empty()) m.Problem("name", "must not be empty");
+    std::string vest;
+    if (m.String("vest", &vest, false) && !twin::ParseVest(vest, &person->vest)) {
+      m.Problem("vest", "must be 'orange' or 'yellow' (the two EN ISO 20471 fluorescent colours), got '" + vest + "'");
+    }
+    auto& op = person->script;
     YAML::Node start = m.Child("start", true);
     std::string label;
     if (start) FloorPoint(start, m.PathOf("start"), &op.start, &label);
-    if (m.Number("stature", &cfg.stature, true) && !(cfg.stature >= 1.0 && cfg.stature <= 2.2)) {
+    double& stature = person->stature;
+    if (m.Number("stature", &stature, true) && !(stature >= 1.0 && stature <= 2.2)) {
       m.Problem("stature", "must be in [1.0, 2.2] m (the body's proportions are those of an adult)");
     }
-    const auto dims = twin::HumanBodyDims::FromStature(cfg.stature);
+    const auto dims = twin::HumanBodyDims::FromStature(stature);
     op.chest_height = dims.hip_height + dims.chest_z;  // the script's z: the standing chest point
     ForEach(m, "gestures", false, [&](const YAML::Node& g, const std::string& gp) {
       MapReader r(g, gp, &problems);
@@ -416,7 +458,7 @@ struct Loader {
       if (r.Vector("reach", 3, &v, true)) gesture.target = V3(v);
       if (r.Number("at", &gesture.t_start, true) && gesture.t_start < 0.0) r.Problem("at", "must be >= 0 (s)");
       Positive(r, "duration", &gesture.duration, true);
-      cfg.gestures.push_back(gesture);
+      person->gestures.push_back(gesture);
     });
     Positive(m, "ramp_time", &op.ramp_time, false);
     ForEach(m, "script", true, [&](const YAML::Node& a, const std::string& ap) {
@@ -444,6 +486,7 @@ struct Loader {
       }
       op.actions.push_back(act);
     });
+    return true;
   }
 
   void World(const YAML::Node& n, const std::string& path) {

@@ -73,6 +73,13 @@ class MapReader {
   MapReader& operator=(const MapReader&) = delete;
 
   bool ok() const { return ok_; }
+  // Whether `key` is given (not null); does not mark it known.
+  bool Has(const std::string& key) const {
+    if (!ok_) return false;
+    const YAML::Node& lookup = node_;
+    const YAML::Node c = lookup[key];
+    return c.IsDefined() && !c.IsNull();
+  }
   const std::string& path() const { return path_; }
   std::string PathOf(const std::string& key) const { return Join(path_, key); }
   void Problem(const std::string& key, const std::string& msg) const {

@@ -25,9 +25,7 @@ CellSimulation::CellSimulation(const scenario::ScenarioConfig& config, std::uint
   operator_ = std::make_unique<OperatorStage>(config);
   loads_ = std::make_unique<LoadStage>(*model_);
   if (config.world_enabled) world_ = std::make_unique<WorldStage>(*model_);
-  const auto& dims = operator_->avatar().dims();
-  perception_ = std::make_unique<PerceptionStage>(*model_, world_ ? &world_->world() : nullptr,
-                                                  dims.hip_height + dims.chest_z, seed);
+  perception_ = std::make_unique<PerceptionStage>(*model_, world_ ? &world_->world() : nullptr, seed);
   plant_ = std::make_unique<PlantStage>(*model_);
   if (world_ && config.validation.enabled) {
     // Forced queries on the log's ticks, so every logged row has its clearances.
@@ -43,16 +41,15 @@ CellSimulation::~CellSimulation() = default;
 void CellSimulation::Evaluate() {
   const double t = clock_.time();
   const bool contacts_due = world_ && clock_.Due(model_->world_every);
-  operator_->Run(t);                                                         // 1 operator (truth)
+  operator_->Run(t);                                                         // 1 operators (truth)
   kinematics_->Run(t, robots_, events_);                                     // 2 kinematics (truth)
   loads_->Run(t, control_->load_command(), kinematics_->output().x, events_); // 3 loads: last tick's command
   if (world_ && (contacts_due || perception_->watchers() || validation_)) PoseWorld();  // 4 world poses
-  perception_->Run(t, operator_->output().truth);                            // 5 perception (watchers' belief)
-  persons_.assign(1, perception_->estimate());
-  control_->Run(clock_, kinematics_->output().sensors, persons_, events_);   // 6 control
+  perception_->Run(t, operator_->truths());                                  // 5 perception (watchers' belief)
+  control_->Run(clock_, kinematics_->output().sensors, perception_->estimates(), events_);  // 6 control
   if (contacts_due) world_->DetectContacts(t, events_);                      // 7 contacts (truth)
   if (validation_) {                                                         // 8 validation (truth vs belief)
-    validation_->Run(clock_, loads_->attached_load(), perception_->estimate(), controller().safety().status(),
+    validation_->Run(clock_, loads_->attached_load(), perception_->estimates(), controller().safety().status(),
                      controller().safety().f_min(), events_);
   }
 }
@@ -63,7 +60,7 @@ void CellSimulation::Advance() {
 }
 
 void CellSimulation::PoseWorld() {
-  if (world_) world_->Pose(*kinematics_, loads_->X_W_loads(), operator_->output().body);
+  if (world_) world_->Pose(*kinematics_, loads_->X_W_loads(), operator_->outputs());
 }
 
 void CellSimulation::UpdateWorld() {

@@ -5,11 +5,11 @@
 // accelerations).
 //
 //   Evaluate()  everything at t; q and q_dot untouched
-//     1 operator     avatar(t) -> chest p, v, a; body-part poses        (truth)
+//     1 operators    each avatar(t) -> chest p, v, a; body-part poses   (truth)
 //     2 kinematics   q, q_dot -> tool poses x, Jacobians, link frames   (truth)
 //     3 loads        tool poses + last tick's gripper command -> loads  (truth)
 //     4 world poses  links, loads, body parts posed in Bullet
-//     5 perception   ideal | watchers -> the operator estimate          (belief)
+//     5 perception   ideal | watchers -> one estimate per person        (belief)
 //     6 control      safety layer, agents -> y per robot                (belief)
 //     7 contacts     Bullet contacts when due -> onsets                 (truth)
 //     8 validation   FCL clearances, ISO/TS 15066 S_p and margin,        (truth vs belief)
@@ -69,11 +69,14 @@ class CellSimulation {
   const KinematicsOutput& kinematics() const { return kinematics_->output(); }
   const KinematicsStage& kinematics_stage() const { return *kinematics_; }
   const Eigen::VectorXd& x() const { return kinematics_->output().x; }  // true stacked poses (Np)
-  const OperatorOutput& operator_output() const { return operator_->output(); }
-  const twin::OperatorState& operator_truth() const { return operator_->output().truth; }
-  const twin::HumanAvatar& avatar() const { return operator_->avatar(); }
+  // The persons; person 0 is "the operator" of the logs.
+  int num_persons() const { return operator_->num_persons(); }
+  const OperatorOutput& operator_output(int person = 0) const { return operator_->output(person); }
+  const twin::OperatorState& operator_truth(int person = 0) const { return operator_->output(person).truth; }
+  const twin::HumanAvatar& avatar(int person = 0) const { return operator_->avatar(person); }
   const LoadStage& loads() const { return *loads_; }
-  const control::OperatorEstimate& operator_estimate() const { return perception_->estimate(); }
+  const control::OperatorEstimate& operator_estimate(int person = 0) const { return perception_->estimate(person); }
+  const std::vector<control::OperatorEstimate>& person_estimates() const { return perception_->estimates(); }
   perception::WatcherObserver* watchers() const { return perception_->watchers(); }  // null in ideal mode
   const control::CellController& controller() const { return control_->controller(); }
   const std::vector<Eigen::VectorXd>& joint_accelerations() const { return control_->joint_accelerations(); }
@@ -97,7 +100,6 @@ class CellSimulation {
   std::unique_ptr<CellModel> model_;
   Clock clock_;
   std::vector<RobotState> robots_;  // the plant's state
-  std::vector<control::OperatorEstimate> persons_;  // what the leader is given each tick
   std::unique_ptr<OperatorStage> operator_;
   std::unique_ptr<KinematicsStage> kinematics_;
   std::unique_ptr<LoadStage> loads_;

@@ -4,9 +4,10 @@
 
 namespace safecell::sim {
 
-PerceptionStage::PerceptionStage(const CellModel& model, const twin::CellWorld* world, double chest_height_prior,
-                                 std::uint64_t seed) {
+PerceptionStage::PerceptionStage(const CellModel& model, const twin::CellWorld* world, std::uint64_t seed) {
   const scenario::ScenarioConfig& config = model.config;
+  estimates_.resize(config.persons.size());
+  for (auto& e : estimates_) e.valid = false;
   if (config.perception.mode != "watchers") {
     observer_ = std::make_unique<perception::IdealObserver>();
     return;
@@ -31,13 +32,19 @@ PerceptionStage::PerceptionStage(const CellModel& model, const twin::CellWorld* 
   wp.noise.shot_noise = config.perception.shot_noise;
   wp.noise.exposure = config.perception.exposure;
   wp.noise.motion_blur_px = config.perception.motion_blur_px;
-  wp.chest_height_prior = chest_height_prior;
   wp.seed = seed ^ 0x5bd1e995ULL;
+  wp.persons.clear();
+  for (const auto& p : config.persons) {
+    const auto dims = twin::HumanBodyDims::FromStature(p.stature);
+    wp.persons.push_back({p.vest, dims.hip_height + dims.chest_z});
+  }
   auto w = std::make_unique<perception::WatcherObserver>(*world, wp);
   watchers_ = w.get();
   observer_ = std::move(w);
 }
 
-void PerceptionStage::Run(double t, const twin::OperatorState& truth) { estimate_ = observer_->Observe(t, truth); }
+void PerceptionStage::Run(double t, const std::vector<twin::OperatorState>& truths) {
+  observer_->Observe(t, truths, &estimates_);
+}
 
 }  // namespace safecell::sim

@@ -1,11 +1,13 @@
 #pragma once
 // Stage 5, perception (the watchers' belief): ideal (the truth, the one
 // visible cheat) or the watchers, which render the posed world on their own
-// clock and never read the avatar's pose. Reads: t, the posed scene (or the
-// truth in ideal mode). Writes: the operator estimate the leader receives.
+// clock and never read the avatars' poses. Reads: t, the posed scene (or the
+// truth in ideal mode). Writes: one estimate per person, what the leader
+// receives (the first is the operator's).
 
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "control/operator_estimate.h"
 #include "perception/operator_observer.h"
@@ -18,15 +20,17 @@ namespace safecell::sim {
 class PerceptionStage {
  public:
   // `world` is needed (and must outlive the stage) in watchers mode.
-  PerceptionStage(const CellModel& model, const twin::CellWorld* world, double chest_height_prior, std::uint64_t seed);
-  void Run(double t, const twin::OperatorState& truth);
-  const control::OperatorEstimate& estimate() const { return estimate_; }
+  // The one-view height prior of each person: her standing chest height, from her declared stature.
+  PerceptionStage(const CellModel& model, const twin::CellWorld* world, std::uint64_t seed);
+  void Run(double t, const std::vector<twin::OperatorState>& truths);
+  const control::OperatorEstimate& estimate(int person = 0) const { return estimates_[static_cast<size_t>(person)]; }
+  const std::vector<control::OperatorEstimate>& estimates() const { return estimates_; }
   perception::WatcherObserver* watchers() const { return watchers_; }  // null in ideal mode
 
  private:
   std::unique_ptr<perception::OperatorObserver> observer_;
   perception::WatcherObserver* watchers_ = nullptr;  // observer_, when it is the watchers
-  control::OperatorEstimate estimate_;
+  std::vector<control::OperatorEstimate> estimates_;
 };
 
 }  // namespace safecell::sim

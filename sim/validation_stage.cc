@@ -30,20 +30,22 @@ ValidationStage::ValidationStage(const CellModel& model, const twin::CellWorld& 
       check_every_(std::max(1L, check_every)) {
   totals_.robot_human.resize(static_cast<size_t>(clearance_.num_robots()));
   totals_.load_human.resize(static_cast<size_t>(clearance_.num_loads()));
+  totals_.person_human.resize(static_cast<size_t>(clearance_.num_persons()));
   const int n = model.num_workers;
   for (const twin::WorldBody& b : world.bodies()) {
     int g = -1;
     if (b.kind == twin::BodyKind::kRobotLink) g = b.robot;
     if (b.kind == twin::BodyKind::kLoad) g = n;
-    if (b.kind == twin::BodyKind::kHuman) g = n + 1;
+    if (b.kind == twin::BodyKind::kHuman) g = n + 1 + b.robot;  // one group per person
     group_of_.push_back(g);
     double rho = 0.0;
     for (const auto& part : b.mesh.parts)
       for (const auto& v : part.vertices) rho = std::max(rho, v.norm());
     rho_.push_back(rho);
   }
-  travel_.assign(static_cast<size_t>(n + 2), 0.0);
-  step_.assign(static_cast<size_t>(n + 2), 0.0);
+  const int groups = n + 1 + std::max(1, world.num_persons());
+  travel_.assign(static_cast<size_t>(groups), 0.0);
+  step_.assign(static_cast<size_t>(groups), 0.0);
 }
 
 bool ValidationStage::NeedsQuery(const Clock& clock, int attached_load, double z_d) {
@@ -73,9 +75,14 @@ bool ValidationStage::NeedsQuery(const Clock& clock, int attached_load, double z
   // What a pair must stay above for this tick not to matter.
   const validation::SsmParams& sp = model_.config.validation.ssm;
   const double dt = clock.dt;
-  const double v_h_bound = step_[static_cast<size_t>(n + 1)] / dt;
+  // The persons' bounds: the fastest of them (each pair's minimum is over
+  // every person, so it falls by at most the farthest any of them went).
+  double v_h_bound = 0.0, d_person = 0.0;
+  for (size_t g = static_cast<size_t>(n + 1); g < step_.size(); ++g) {
+    v_h_bound = std::max(v_h_bound, step_[g] / dt);
+    d_person = std::max(d_person, travel_[g]);
+  }
   const double threshold = model_.config.validation.min_human_clearance;
-  const double d_person = travel_[static_cast<size_t>(n + 1)];
   const twin::CellClearance& c = out_.clearance;
   // True when the pair could now be below its minimum so far (each minimum
   // the summary reports stays exact), the threshold, or S_p.
@@ -116,21 +123,23 @@ Eigen::Vector3d ValidationStage::PointVelocity(int body, const Eigen::Vector3d& 
   return (p_W - X_W_prev_[b] * p_B) / dt;
 }
 
-void ValidationStage::Run(const Clock& clock, int attached_load, const control::OperatorEstimate& estimate,
+void ValidationStage::Run(const Clock& clock, int attached_load, const std::vector<control::OperatorEstimate>& estimates,
                           const control::SafetyStatus& leader, double f_min, control::EventSink* events) {
   // Z_d: the tracker's 3 sigma with the watchers, a stated constant with ideal perception.
   const validation::SsmParams& sp = model_.config.validation.ssm;
   // Never below the stated constant; while the person is not tracked (no
   // estimate, or a covariance that is not finite), what she can walk in
   // the time the watchers take to declare her lost is added.
+  // With several persons, the largest of theirs (one Z_d for every pair).
   const bool watchers = model_.config.perception.mode == "watchers";
   double z_d = sp.position_uncertainty;
-  if (watchers) {
+  for (const control::OperatorEstimate& estimate : estimates) {
+    if (!watchers) break;
     const double trace = estimate.position_cov.trace();
     if (estimate.valid && std::isfinite(trace)) {
       z_d = std::max(z_d, sp.uncertainty_sigmas * std::sqrt(std::max(0.0, trace)));
     } else {
-      z_d += sp.human_speed * model_.config.perception.lost_after;
+      z_d = std::max(z_d, sp.position_uncertainty + sp.human_speed * model_.config.perception.lost_after);
     }
   }
   if (!NeedsQuery(clock, attached_load, z_d)) {
@@ -178,8 +187,10 @@ void ValidationStage::Query(const Clock& clock, int attached_load, double z_d, c
 
   out_.z_d = z_d;
 
-  // SSM for each mover against the person.
-  auto add_mover = [&](const std::string& name, const twin::SignedDistancePair& p) {
+  // SSM for each mover against each person; the mover's entry is the
+  // person with its smallest margin (a violation first: a moving pair with a
+  // negative margin), unknown if any person's pair is.
+  auto ssm_of = [&](const std::string& name, const twin::SignedDistancePair& p) {
     MoverSsm m;
     m.name = name;
     m.pair = p;
@@ -198,10 +209,25 @@ void ValidationStage::Query(const Clock& clock, int attached_load, double z_d, c
       m.terms = validation::ProtectiveSeparation(sp, m.v_h_toward, m.v_r_toward, z_d);
       m.margin = p.distance - m.terms.S_p;
     }
-    out_.movers.push_back(m);
+    return m;
   };
-  for (size_t i = 0; i < c.robot_human.size(); ++i) add_mover(model_.config.workers[i].name, c.robot_human[i]);
-  if (carrying) add_mover(model_.config.loads[load].name, c.load_human[load]);
+  auto add_mover = [&](const std::string& name, const std::vector<twin::SignedDistancePair>& per_person) {
+    for (const twin::SignedDistancePair& p : per_person) {
+      if (!p.valid) {  // unknown: the failed pair (its ids), no margin
+        out_.movers.push_back(ssm_of(name, p));
+        return;
+      }
+    }
+    auto violates = [](const MoverSsm& m) { return m.moving && m.margin < 0.0; };
+    MoverSsm worst = ssm_of(name, per_person.front());
+    for (size_t k = 1; k < per_person.size(); ++k) {
+      MoverSsm m = ssm_of(name, per_person[k]);
+      if (violates(m) != violates(worst) ? violates(m) : m.margin < worst.margin) worst = m;
+    }
+    out_.movers.push_back(worst);
+  };
+  for (size_t i = 0; i < c.robot_person.size(); ++i) add_mover(model_.config.workers[i].name, c.robot_person[i]);
+  if (carrying) add_mover(model_.config.loads[load].name, c.load_person[load]);
   bool margins_known = true;
   int worst_known = -1;  // the smallest margin among the known ones (for the events)
   for (size_t k = 0; k < out_.movers.size(); ++k) {
@@ -232,6 +258,13 @@ void ValidationStage::Query(const Clock& clock, int attached_load, double z_d, c
   for (size_t i = 0; i < c.robot_human.size(); ++i) {
     if (c.robot_human[i].valid) totals_.robot_human[i].Offer(c.robot_human[i].distance, t, c.robot_human[i]);
   }
+  auto offer_persons = [&](const std::vector<twin::SignedDistancePair>& per_person) {
+    for (size_t p = 0; p < per_person.size() && p < totals_.person_human.size(); ++p) {
+      if (per_person[p].valid) totals_.person_human[p].Offer(per_person[p].distance, t, per_person[p]);
+    }
+  };
+  for (const auto& per_person : c.robot_person) offer_persons(per_person);
+  if (carrying) offer_persons(c.load_person[load]);
   // A load counts while carried (resting, it is part of the cell, and the
   // bound does not watch it).
   if (carrying && c.load_human[load].valid) totals_.load_human[load].Offer(c.load_human[load].distance, t, c.load_human[load]);

@@ -44,7 +44,8 @@ namespace safecell::sim {
 
 inline constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
 
-// The SSM of one mover (a robot, or the carried load) against the person.
+// The SSM of one mover (a robot, or the carried load) against the persons:
+// the pair with the person whose margin is the smallest.
 struct MoverSsm {
   std::string name;                 // "wo1", or the load's name
   twin::SignedDistancePair pair;    // body_a the mover's body, body_b the body part (world body ids)
@@ -81,6 +82,7 @@ struct ValidationTotals {
   Extreme human;                       // the minimum human clearance
   std::vector<Extreme> robot_human;    // (N)
   std::vector<Extreme> load_human;     // (loads)
+  std::vector<Extreme> person_human;   // (persons) each person's minimum clearance (robots and the carried load)
   Extreme robot_station, load_station;  // load_station: while carried (touches at pick-up and put-down by design)
   Extreme ssm_margin;                   // the worst SSM margin (over moving movers)
   double ssm_sp_at_worst = kUnknown;
@@ -96,7 +98,7 @@ class ValidationStage {
   // `check_every`: ticks between forced queries (>= 1; the log's period).
   ValidationStage(const CellModel& model, const twin::CellWorld& world, long check_every);
   // The world must be posed for this tick (stage 4).
-  void Run(const Clock& clock, int attached_load, const control::OperatorEstimate& estimate,
+  void Run(const Clock& clock, int attached_load, const std::vector<control::OperatorEstimate>& estimates,
            const control::SafetyStatus& leader, double f_min, control::EventSink* events);
   // The output of this tick's query; when `checked` is false, that of the last query.
   const ValidationOutput& output() const { return out_; }
@@ -120,7 +122,7 @@ class ValidationStage {
   std::vector<Eigen::Isometry3d> X_W_prev_;  // every world body's pose one tick ago (empty on the first)
   // The bound's bookkeeping.
   long check_every_ = 1;
-  std::vector<int> group_of_;               // world body -> 0..N-1 robot, N loads, N+1 person, -1 static
+  std::vector<int> group_of_;               // world body -> 0..N-1 robot, N loads, N+1+p person p, -1 static
   std::vector<double> rho_;                 // world body -> its farthest vertex from the body origin, m
   std::vector<Eigen::Isometry3d> X_W_tick_;  // every world body's pose at the last tick
   std::vector<double> travel_;              // per group: the displacement bound summed since the last query, m

@@ -23,7 +23,8 @@ twin::WorldSpec MakeWorldSpec(const CellModel& model) {
     spec.loads.push_back({config.loads[i].name, config.mesh_dir + "/cell/load.obj", model.X_W_loads0[i]});
   }
   spec.human_mesh_dir = config.mesh_dir + "/human";
-  spec.stature = config.stature;
+  spec.persons.clear();
+  for (const auto& p : config.persons) spec.persons.push_back({p.name, p.stature, p.vest});
   return spec;
 }
 
@@ -36,10 +37,10 @@ WorldStage::WorldStage(const CellModel& model) : model_(model) {
 WorldStage::~WorldStage() = default;
 
 void WorldStage::Pose(const KinematicsStage& kinematics, const std::vector<Eigen::Isometry3d>& X_W_loads,
-                      const twin::HumanPose& body) {
+                      const std::vector<OperatorOutput>& persons) {
   for (int i = 0; i < model_.num_workers; ++i) world_->SetRobotLinkPoses(i, kinematics.EvalLinkPoses(i));
   for (size_t l = 0; l < X_W_loads.size(); ++l) world_->SetLoadPose(static_cast<int>(l), X_W_loads[l]);
-  world_->SetHumanPose(body);
+  for (size_t p = 0; p < persons.size(); ++p) world_->SetHumanPose(static_cast<int>(p), persons[p].body);
 }
 
 void WorldStage::DetectContacts(double t, control::EventSink* events) {

@@ -13,6 +13,7 @@
 #include "control/event_sink.h"
 #include "sim/cell_model.h"
 #include "sim/kinematics_stage.h"
+#include "sim/operator_stage.h"
 #include "twin/cell_world.h"
 #include "twin/human_body.h"
 
@@ -31,7 +32,7 @@ class WorldStage {
   ~WorldStage();
 
   void Pose(const KinematicsStage& kinematics, const std::vector<Eigen::Isometry3d>& X_W_loads,
-            const twin::HumanPose& body);
+            const std::vector<OperatorOutput>& persons);
   // Contact detection on the posed scene; onsets become events.
   void DetectContacts(double t, control::EventSink* events);
 

@@ -61,6 +61,7 @@ safecell_test(validation_test
 safecell_test(sim_test
   sim/formation_geometry_test.cc
   sim/validation_stage_test.cc
+  sim/two_persons_test.cc
   LIBS safecell_sim)
 
 safecell_test(runner_test

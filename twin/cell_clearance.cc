@@ -26,7 +26,9 @@ CellClearanceQuery::CellClearanceQuery(const CellWorld& world, ClearanceBackend 
         loads_[static_cast<size_t>(b.index)].push_back(id);
         break;
       case BodyKind::kHuman:
-        human_parts_.push_back(id);
+        if (b.robot < 0) throw std::invalid_argument("CellClearanceQuery: body part '" + b.name + "' has no person index");
+        if (static_cast<size_t>(b.robot) >= persons_.size()) persons_.resize(static_cast<size_t>(b.robot) + 1);
+        persons_[static_cast<size_t>(b.robot)].push_back(id);
         break;
       case BodyKind::kStation:
         stations_.push_back(id);
@@ -44,7 +46,10 @@ CellClearanceQuery::CellClearanceQuery(const CellWorld& world, ClearanceBackend 
                                   std::to_string(loads_[l].size()) + " bodies (expected 1)");
     }
   }
-  if (human_parts_.empty()) throw std::invalid_argument("CellClearanceQuery: the world has no body part of the operator");
+  if (persons_.empty()) throw std::invalid_argument("CellClearanceQuery: the world has no body part of the operator");
+  for (size_t p = 0; p < persons_.size(); ++p) {
+    if (persons_[p].empty()) throw std::invalid_argument("CellClearanceQuery: person " + std::to_string(p) + " has no body part");
+  }
   Update();
 }
 
@@ -80,19 +85,38 @@ CellClearance CellClearanceQuery::Compute(int only_load) {
       c.human = r;
     }
   };
-  for (const auto& links : robot_links_) {
-    c.robot_human.push_back(Minimum(links, human_parts_));
+  // A group against every person: per person, and the least of them
+  // (unknown when one is: that one might have been the least).
+  auto against_persons = [&](const std::vector<int>& group, std::vector<SignedDistancePair>* per_person) {
+    SignedDistancePair least;
+    least.valid = false;
+    bool known = true;
+    per_person->clear();
+    for (const auto& parts : persons_) {
+      per_person->push_back(Minimum(group, parts));
+      const SignedDistancePair& r = per_person->back();
+      if (!r.valid) known = false;
+      else if (!least.valid || r.distance < least.distance) least = r;
+    }
+    if (per_person->size() == 1) return per_person->front();  // an unknown answer keeps its ids
+    return known ? least : SignedDistancePair{};
+  };
+  c.robot_person.resize(robot_links_.size());
+  for (size_t r = 0; r < robot_links_.size(); ++r) {
+    const auto& links = robot_links_[r];
+    c.robot_human.push_back(against_persons(links, &c.robot_person[r]));
     keep_nearest(c.robot_human.back());
     if (!stations_.empty()) c.robot_station.push_back(Minimum(links, stations_));
   }
   c.load_human.resize(loads_.size());
+  c.load_person.resize(loads_.size());
   if (!stations_.empty()) c.load_station.resize(loads_.size());
   c.load_computed.assign(loads_.size(), 0);
   for (size_t l = 0; l < loads_.size(); ++l) {
     if (only_load != kAllLoads && static_cast<int>(l) != only_load) continue;
     const auto& load = loads_[l];
     c.load_computed[l] = 1;
-    c.load_human[l] = Minimum(load, human_parts_);
+    c.load_human[l] = against_persons(load, &c.load_person[l]);
     keep_nearest(c.load_human[l]);
     // A load resting on a station touches it (coplanar faces, within the
     // meshes' float rounding): the backends answer that as about 0, valid

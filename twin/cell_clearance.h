@@ -26,8 +26,11 @@ namespace safecell::twin {
 // (or the station) towards the robot (or the load).
 struct CellClearance {
   SignedDistancePair human;                       // every robot link and every computed load vs every body part
-  std::vector<SignedDistancePair> robot_human;    // (robots) the robot's links vs every body part
-  std::vector<SignedDistancePair> load_human;     // (loads) the load vs every body part
+  std::vector<SignedDistancePair> robot_human;    // (robots) the robot's links vs every body part of every person
+  std::vector<SignedDistancePair> load_human;     // (loads) the load vs every body part of every person
+  // The same per person: [robot][person], [load][person] (robot_human[r] is
+  // the least of robot_person[r]; with one person they are equal).
+  std::vector<std::vector<SignedDistancePair>> robot_person, load_person;
   std::vector<SignedDistancePair> robot_station;  // (robots) the robot's links vs every station; empty without stations
   // (loads) the load vs every station; empty without stations. A load
   // resting on a station shows about 0 here (valid; 1.3e-8 m deep for the
@@ -65,6 +68,7 @@ class CellClearanceQuery {
 
   int num_robots() const { return static_cast<int>(robot_links_.size()); }
   int num_loads() const { return static_cast<int>(loads_.size()); }
+  int num_persons() const { return static_cast<int>(persons_.size()); }
   // The world body's name ("wo1/upper_arm", "chest", "ps1"), or "?" for -1.
   const std::string& BodyName(int world_body) const;
   const ClearanceQuery& query() const { return *query_; }
@@ -77,7 +81,8 @@ class CellClearanceQuery {
   std::vector<int> world_body_;                 // query id -> world body index
   std::vector<std::vector<int>> robot_links_;   // [robot] -> query ids of its links
   std::vector<std::vector<int>> loads_;         // [load] -> {query id}
-  std::vector<int> human_parts_, stations_;     // query ids
+  std::vector<std::vector<int>> persons_;       // [person] -> query ids of her parts
+  std::vector<int> stations_;                   // query ids
 };
 
 }  // namespace safecell::twin

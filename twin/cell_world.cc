@@ -138,17 +138,24 @@ CellWorld::CellWorld(const RobotModel& model, const std::vector<std::string>& ro
     }
   }
 
-  // The operator: the generator's parts, scaled to the stature.
-  const double k = spec.stature / 1.75;
-  for (int i = 0; i < kNumHumanParts; ++i) {
-    const auto part = static_cast<HumanPart>(i);
-    WorldBody b;
-    b.kind = BodyKind::kHuman;
-    b.name = ToString(part);
-    b.index = i;
-    b.mesh = LoadMeshSet(spec.human_mesh_dir + "/" + ToString(part) + ".obj", std::string("body part '") + b.name + "'");
-    b.rgb = HumanPartColor(part);
-    human_bodies_.push_back(AddBody(b, Eigen::Isometry3d::Identity(), Eigen::Vector3d::Constant(k)));
+  // The persons: the generator's parts, scaled to each one's stature.
+  const bool several = spec.persons.size() > 1;
+  for (size_t p = 0; p < spec.persons.size(); ++p) {
+    const PersonSpec& person = spec.persons[p];
+    const double k = person.stature / 1.75;
+    human_bodies_.emplace_back();
+    for (int i = 0; i < kNumHumanParts; ++i) {
+      const auto part = static_cast<HumanPart>(i);
+      WorldBody b;
+      b.kind = BodyKind::kHuman;
+      b.name = several ? person.name + "/" + ToString(part) : std::string(ToString(part));
+      b.robot = static_cast<int>(p);
+      b.index = i;
+      b.mesh = LoadMeshSet(spec.human_mesh_dir + "/" + ToString(part) + ".obj",
+                           std::string("body part '") + b.name + "'");
+      b.rgb = HumanPartColor(part, person.vest);
+      human_bodies_.back().push_back(AddBody(b, Eigen::Isometry3d::Identity(), Eigen::Vector3d::Constant(k)));
+    }
   }
 }
 
@@ -198,8 +205,9 @@ void CellWorld::SetLoadPose(int load, const Eigen::Isometry3d& X_WL) {
   SetPose(load_bodies_[static_cast<size_t>(load)], X_WL);
 }
 
-void CellWorld::SetHumanPose(const HumanPose& pose) {
-  for (int i = 0; i < kNumHumanParts; ++i) SetPose(human_bodies_[static_cast<size_t>(i)], pose[static_cast<size_t>(i)]);
+void CellWorld::SetHumanPose(int person, const HumanPose& pose) {
+  const auto& ids = human_bodies_[static_cast<size_t>(person)];
+  for (int i = 0; i < kNumHumanParts; ++i) SetPose(ids[static_cast<size_t>(i)], pose[static_cast<size_t>(i)]);
 }
 
 const std::vector<Contact>& CellWorld::DetectContacts() {

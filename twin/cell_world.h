@@ -33,7 +33,7 @@ enum class BodyKind { kRobotLink, kLoad, kHuman, kStation, kFloor };
 struct WorldBody {
   BodyKind kind = BodyKind::kFloor;
   std::string name;      // e.g. "wo1/upper_arm", "load1", "chest", "ps1"
-  int robot = -1;        // kRobotLink: robot index
+  int robot = -1;        // kRobotLink: robot index; kHuman: person index
   int index = -1;        // kRobotLink: chain segment; kLoad: load index; kHuman: HumanPart
   bool gripper = false;  // kRobotLink: the tool link (holds the load)
   MeshSet mesh;          // in the body frame
@@ -61,6 +61,13 @@ struct LoadSpec {
   Eigen::Isometry3d X_WL = Eigen::Isometry3d::Identity();
 };
 
+// A person in the cell: her body's meshes scaled to her stature, her vest's colour.
+struct PersonSpec {
+  std::string name = "operator";
+  double stature = 1.75;  // m
+  Vest vest = Vest::kOrange;
+};
+
 struct WorldSpec {
   double margin = 0.001;  // m
   Eigen::Vector2d floor_size = Eigen::Vector2d(16, 12);
@@ -68,7 +75,9 @@ struct WorldSpec {
   std::vector<StationSpec> stations;
   std::vector<LoadSpec> loads;
   std::string human_mesh_dir;  // <part>.obj for each HumanPart, authored at 1.75 m
-  double stature = 1.75;
+  // The persons; their parts are named "chest", ... with one person and
+  // "<name>/chest", ... with several.
+  std::vector<PersonSpec> persons = {PersonSpec{}};
 };
 
 class CellWorld {
@@ -85,7 +94,9 @@ class CellWorld {
 
   void SetRobotLinkPoses(int robot, const std::vector<Eigen::Isometry3d>& X_WL);  // per chain segment
   void SetLoadPose(int load, const Eigen::Isometry3d& X_WL);
-  void SetHumanPose(const HumanPose& pose);
+  void SetHumanPose(const HumanPose& pose) { SetHumanPose(0, pose); }
+  void SetHumanPose(int person, const HumanPose& pose);
+  int num_persons() const { return static_cast<int>(human_bodies_.size()); }
 
   // Runs collision detection on the current poses; one Contact per touching
   // pair (its deepest point).
@@ -98,7 +109,8 @@ class CellWorld {
 
   std::vector<WorldBody> bodies_;
   std::vector<std::vector<int>> robot_bodies_;  // [robot][segment] -> body or -1
-  std::vector<int> load_bodies_, human_bodies_;
+  std::vector<int> load_bodies_;
+  std::vector<std::vector<int>> human_bodies_;  // [person][part] -> body
   std::vector<Contact> contacts_;
   int robot_triangles_ = 0;
   double margin_ = 0.001;

@@ -84,10 +84,24 @@ MeshSet MakeHumanPartMesh(HumanPart part, const HumanBodyDims& d) {
   return m;
 }
 
-Eigen::Vector3d HumanPartColor(HumanPart part) {
+const char* ToString(Vest vest) { return vest == Vest::kYellow ? "yellow" : "orange"; }
+
+bool ParseVest(const std::string& name, Vest* vest) {
+  if (name == "orange") *vest = Vest::kOrange;
+  else if (name == "yellow") *vest = Vest::kYellow;
+  else return false;
+  return true;
+}
+
+Eigen::Vector3d VestColor(Vest vest) {
+  // Fluorescent orange-red and yellow-green, as rendered (flat, unlit hue).
+  return vest == Vest::kYellow ? Eigen::Vector3d(0.80, 1.0, 0.0) : Eigen::Vector3d(1.0, 0.45, 0.0);
+}
+
+Eigen::Vector3d HumanPartColor(HumanPart part, Vest vest) {
   switch (part) {
     case HumanPart::kChest:
-      return Eigen::Vector3d(1.0, 0.45, 0.0);  // high-visibility orange vest
+      return VestColor(vest);
     case HumanPart::kHead:
     case HumanPart::kHandL:
     case HumanPart::kHandR:

@@ -55,7 +55,16 @@ struct HumanBodyDims {
 
 // The part's surface in its own frame (closed convex pieces).
 MeshSet MakeHumanPartMesh(HumanPart part, const HumanBodyDims& dims);
-// Display colour: a high-visibility orange vest on the chest (the upper torso).
-Eigen::Vector3d HumanPartColor(HumanPart part);
+// The high-visibility vest a person wears (EN ISO 20471's two fluorescent
+// colours): the watchers tell persons apart by it.
+enum class Vest { kOrange, kYellow };
+inline constexpr int kNumVests = 2;
+const char* ToString(Vest vest);
+// Parses "orange" / "yellow"; false for anything else.
+bool ParseVest(const std::string& name, Vest* vest);
+Eigen::Vector3d VestColor(Vest vest);
+
+// Display colour: the vest on the chest (the upper torso), skin, shoes, clothes.
+Eigen::Vector3d HumanPartColor(HumanPart part, Vest vest = Vest::kOrange);
 
 }  // namespace safecell::twin

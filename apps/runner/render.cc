@@ -40,16 +40,29 @@ cv::Mat DepthImage(const cv::Mat& depth) {
   return out;
 }
 
-cv::Mat Overlay(const cv::Mat& bgr, const perception::VestDetection& d, const std::string& label) {
+// One marker per person's vest found (detections in the persons' order).
+cv::Mat Overlay(const cv::Mat& bgr, const std::vector<perception::VestDetection>& dets, const std::string& label) {
   cv::Mat out = bgr.clone();
-  if (d.found) {
+  int found = 0;
+  for (const perception::VestDetection& d : dets) {
+    if (!d.found) continue;
+    ++found;
     const cv::Point c(static_cast<int>(std::lround(d.uv.x())), static_cast<int>(std::lround(d.uv.y())));
     cv::drawMarker(out, c, cv::Scalar(0, 0, 255), cv::MARKER_CROSS, 24, 2);
     cv::circle(out, c, static_cast<int>(std::sqrt(d.area_px / M_PI)) + 6, cv::Scalar(0, 0, 255), 2);
   }
-  cv::putText(out, label + (d.found ? "" : "  NO DETECTION"), cv::Point(10, 24), cv::FONT_HERSHEY_SIMPLEX, 0.6,
-              cv::Scalar(20, 20, 20), 2);
+  std::string status;
+  if (found == 0) status = "  NO DETECTION";
+  else if (found < static_cast<int>(dets.size())) status = "  " + std::to_string(found) + " of " + std::to_string(dets.size()) + " vests";
+  cv::putText(out, label + status, cv::Point(10, 24), cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(20, 20, 20), 2);
   return out;
+}
+
+std::vector<perception::VestDetection> DetectAll(const std::vector<perception::VestDetector>& detectors,
+                                                 const cv::Mat& bgr) {
+  std::vector<perception::VestDetection> d;
+  for (const auto& det : detectors) d.push_back(det.Detect(bgr));
+  return d;
 }
 
 void Write(const std::string& path, const cv::Mat& img, std::vector<std::string>* written) {
@@ -75,7 +88,8 @@ std::vector<std::string> RenderWatchers(const scenario::ScenarioConfig& config_i
   control::NullEventSink events;
   sim::CellSimulation sim(config, config.seed, &events);
   perception::WatcherObserver& w = *sim.watchers();
-  perception::VestDetector detector;
+  std::vector<perception::VestDetector> detectors;  // one per person's vest
+  for (const auto& p : config.persons) detectors.emplace_back(perception::VestDetectorParams::ForVest(p.vest));
   std::vector<std::string> written;
 
   std::vector<cv::VideoWriter> videos;
@@ -102,7 +116,7 @@ std::vector<std::string> RenderWatchers(const scenario::ScenarioConfig& config_i
     while (next < times.size() && t + 0.5 * sim.dt() >= times[next]) {
       for (int i = 0; i < w.num_cameras(); ++i) {
         w.RenderView(i, true, frame, &img);
-        const auto d = detector.Detect(img.bgr);
+        const auto d = DetectAll(detectors, img.bgr);
         char stem[256];
         std::snprintf(stem, sizeof(stem), "%s/%s_t%.2f", req.out_dir.c_str(), w.camera(i).config().name.c_str(),
                       times[next]);
@@ -120,7 +134,7 @@ std::vector<std::string> RenderWatchers(const scenario::ScenarioConfig& config_i
       w.RenderView(static_cast<int>(i), true, frame, &img);
       char label[128];
       std::snprintf(label, sizeof(label), "%s  t = %.2f s", w.camera(static_cast<int>(i)).config().name.c_str(), t);
-      videos[i].write(Overlay(img.bgr, detector.Detect(img.bgr), label));
+      videos[i].write(Overlay(img.bgr, DetectAll(detectors, img.bgr), label));
       next_video_frame[i] += 1.0 / w.camera(static_cast<int>(i)).config().fps;
     }
     ++frame;

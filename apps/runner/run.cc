@@ -167,6 +167,8 @@ nlohmann::json ToJson(const RunSummary& s, const scenario::ScenarioConfig& confi
   if (c.ran) {
     nlohmann::json per_robot = nlohmann::json::object();
     for (const auto& [name, e] : c.per_robot) per_robot[name] = extreme(e);
+    nlohmann::json per_person = nlohmann::json::object();
+    for (const auto& [name, e] : c.per_person) per_person[name] = extreme(e);
     j["clearance"] = {{"backend", c.backend},
                       {"min_human_m", opt(c.human.value)},
                       {"min_human_t_s", opt(c.human.t)},
@@ -174,6 +176,7 @@ nlohmann::json ToJson(const RunSummary& s, const scenario::ScenarioConfig& confi
                       {"min_human_witness_robot", c.human.value ? vec(c.human.p_WA) : nullptr},
                       {"min_human_witness_human", c.human.value ? vec(c.human.p_WB) : nullptr},
                       {"per_robot", per_robot},
+                      {"per_person", per_person},
                       {"load", extreme(c.load)},
                       {"min_station_m", opt(c.station.value)},
                       {"min_station_t_s", opt(c.station.t)},
@@ -273,7 +276,9 @@ RunSummary RunScenario(const scenario::ScenarioConfig& config_in, const RunOptio
     // Scaling ticks with an operator estimate (without one the leader brakes
     // to a stop on the path and f says nothing). There, a non-finite f is an
     // unbounded undershoot, never a pass.
-    if (st.mode == control::SafetyMode::kScaling && sim.operator_estimate().valid) {
+    bool any_estimate = false;
+    for (const auto& e : sim.person_estimates()) any_estimate = any_estimate || e.valid;
+    if (st.mode == control::SafetyMode::kScaling && any_estimate) {
       s.f_min_observed_scaling = std::min(s.f_min_observed_scaling, st.f);
       const double under = std::isfinite(st.f) ? s.f_min - st.f : std::numeric_limits<double>::infinity();
       s.worst_scaling_undershoot = std::max(s.worst_scaling_undershoot, under);
@@ -290,9 +295,9 @@ RunSummary RunScenario(const scenario::ScenarioConfig& config_in, const RunOptio
         if (!control::IsOffPath(st.mode) && st.s_r_dot > 1e-9) s.sep_short_moving_s += config.time_step;
       }
     }
-    {
-      const auto& est = sim.operator_estimate();
-      const auto& tru = sim.operator_truth();
+    for (int person = 0; person < sim.num_persons(); ++person) {  // over every person's estimate
+      const auto& est = sim.operator_estimate(person);
+      const auto& tru = sim.operator_truth(person);
       if (est.valid) {
         const double ep = (est.p_WO - tru.p_WC).squaredNorm();
         s.perception.position_sq += ep;
@@ -344,15 +349,20 @@ RunSummary RunScenario(const scenario::ScenarioConfig& config_in, const RunOptio
   s.world_enabled = sim.world() != nullptr;
   s.perception.mode = sim.watchers() ? "watchers" : "ideal";
   if (sim.watchers()) {
-    const auto& ws = sim.watchers()->stats();
-    for (int i = 0; i < sim.watchers()->num_cameras(); ++i) {
-      s.perception.detection_rate[sim.watchers()->camera(i).config().name] =
-          ws.frames[static_cast<size_t>(i)] > 0
-              ? static_cast<double>(ws.detections[static_cast<size_t>(i)]) / ws.frames[static_cast<size_t>(i)]
-              : 0.0;
+    const perception::WatcherObserver& w = *sim.watchers();
+    for (int i = 0; i < w.num_cameras(); ++i) {
+      long frames = 0, detections = 0;
+      for (int person = 0; person < w.num_persons(); ++person) {
+        frames += w.stats(person).frames[static_cast<size_t>(i)];
+        detections += w.stats(person).detections[static_cast<size_t>(i)];
+      }
+      s.perception.detection_rate[w.camera(i).config().name] =
+          frames > 0 ? static_cast<double>(detections) / static_cast<double>(frames) : 0.0;
     }
-    s.perception.fused_two = ws.fused_two;
-    s.perception.fused_one = ws.fused_one;
+    for (int person = 0; person < w.num_persons(); ++person) {
+      s.perception.fused_two += w.stats(person).fused_two;
+      s.perception.fused_one += w.stats(person).fused_one;
+    }
   }
   s.damping_events = events.count("damping_on");
   s.messages_dropped = sim.controller().bus().dropped();
@@ -371,6 +381,9 @@ RunSummary RunScenario(const scenario::ScenarioConfig& config_in, const RunOptio
     c.backend = v->backend();
     c.human = ToExtreme(tot.human, world);
     for (size_t i = 0; i < tot.robot_human.size(); ++i) c.per_robot[config.workers[i].name] = ToExtreme(tot.robot_human[i], world);
+    for (size_t p = 0; p < tot.person_human.size() && p < config.persons.size(); ++p) {
+      c.per_person.emplace_back(config.persons[p].name, ToExtreme(tot.person_human[p], world));
+    }
     for (const auto& l : tot.load_human) {
       const auto e = ToExtreme(l, world);
       if (e.value && (!c.load.value || *e.value < *c.load.value)) c.load = e;

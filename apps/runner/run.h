@@ -68,7 +68,7 @@ struct RunSummary {
     std::string mode;
     double position_sq = 0, velocity_sq = 0, acceleration_sq = 0, max_position_error = 0, age_sum = 0, lost_s = 0;
     long valid_ticks = 0, fused_two = 0, fused_one = 0;
-    std::map<std::string, double> detection_rate;  // per watcher: frames with a detection / frames
+    std::map<std::string, double> detection_rate;  // per watcher: frames with a detection / frames (over every person's vest)
     // Over the ticks with a valid estimate.
     double Mean(double sum) const { return sum / static_cast<double>(std::max<long>(valid_ticks, 1)); }
     double position_rmse() const { return std::sqrt(Mean(position_sq)); }
@@ -88,6 +88,7 @@ struct RunSummary {
     std::string backend;
     Extreme human, load, station, load_station;
     std::map<std::string, Extreme> per_robot;
+    std::vector<std::pair<std::string, Extreme>> per_person;  // in the scenario's order
     long unknown_ticks = 0, ticks_checked = 0, ticks_bounded = 0;
   } clearance;
   struct Ssm {

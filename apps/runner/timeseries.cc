@@ -74,6 +74,12 @@ std::string TimeseriesHeader(const sim::CellSimulation& sim) {
     for (int i = 0; i < sim.watchers()->num_cameras(); ++i) h += ",det_" + sim.watchers()->camera(i).config().name;
     for (int i = 0; i < sim.watchers()->num_cameras(); ++i) h += ",vest_px_" + sim.watchers()->camera(i).config().name;
   }
+  // Every person after the first (the operator's are the p_o / true columns
+  // above): what the leader was told, the truth, her own clearance.
+  for (int p = 1; p < sim.num_persons(); ++p) {
+    const std::string& n = sim.config().persons[static_cast<size_t>(p)].name;
+    for (const char* c : {"_x", "_y", "_z", "_valid", "_true_x", "_true_y", "_true_z", "_clr"}) h += "," + n + c;
+  }
   return h;
 }
 
@@ -137,6 +143,33 @@ void WriteTimeseriesRow(std::ostream& out, const sim::CellSimulation& sim, doubl
     for (int i = 0; i < sim.watchers()->num_cameras(); ++i) out << ',' << (sim.watchers()->detected(i) ? 1 : 0);
     // The vest's blob in each camera's last frame: 0 when not seen, small when partly hidden.
     for (int i = 0; i < sim.watchers()->num_cameras(); ++i) out << ',' << sim.watchers()->last_detection(i).area_px;
+  }
+  for (int p = 1; p < sim.num_persons(); ++p) {
+    const auto& e = sim.operator_estimate(p);
+    vec(e.p_WO, e.valid);
+    out << ',' << (e.valid ? 1 : 0);
+    vec(sim.operator_truth(p).p_WC, true);
+    double clr = kUnknownField;
+    if (const sim::ValidationStage* v = sim.validation()) {
+      // The least over the robots and the carried load, of the last query.
+      const auto& c = v->output().clearance;
+      bool known = !c.robot_person.empty();
+      double least = std::numeric_limits<double>::infinity();
+      auto take = [&](const std::vector<twin::SignedDistancePair>& per_person) {
+        if (static_cast<size_t>(p) >= per_person.size() || !per_person[static_cast<size_t>(p)].valid) {
+          known = false;
+        } else {
+          least = std::min(least, per_person[static_cast<size_t>(p)].distance);
+        }
+      };
+      for (const auto& r : c.robot_person) take(r);
+      const int l = sim.loads().attached_load();
+      if (l >= 0 && static_cast<size_t>(l) < c.load_person.size() && c.load_computed[static_cast<size_t>(l)]) {
+        take(c.load_person[static_cast<size_t>(l)]);
+      }
+      if (known) clr = least;
+    }
+    Field(out, clr);
   }
   out << '\n';
 }

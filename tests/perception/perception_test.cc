@@ -93,7 +93,7 @@ TEST(Renderer, AUnitCubeCoversItsAnalyticArea) {
 
 // Rendering a standing operator for a pair of cameras.
 struct OperatorScene {
-  explicit OperatorScene(const Eigen::Vector2d& at) {
+  explicit OperatorScene(const Eigen::Vector2d& at, twin::Vest vest_in = twin::Vest::kOrange) : vest(vest_in) {
     twin::OperatorScriptConfig s;
     s.start = at;
     s.chest_height = 1.31;
@@ -112,11 +112,12 @@ struct OperatorScene {
     std::vector<RenderItem> items{{&floor, Eigen::Isometry3d::Identity(), Eigen::Vector3d(0.75, 0.75, 0.72), 1}};
     for (int i = 0; i < twin::kNumHumanParts; ++i) {
       items.push_back({&meshes[static_cast<size_t>(i)], pose[static_cast<size_t>(i)],
-                       twin::HumanPartColor(static_cast<twin::HumanPart>(i)), 10 + i});
+                       twin::HumanPartColor(static_cast<twin::HumanPart>(i), vest), 10 + i});
     }
     return items;
   }
   Eigen::Vector3d chest() const { return avatar->Chest(1.0).p_WC; }
+  twin::Vest vest;
   std::unique_ptr<twin::HumanAvatar> avatar;
   twin::HumanPose pose;
   std::vector<twin::MeshSet> meshes;
@@ -149,6 +150,55 @@ double WorstTriangulationError(bool chest_only) {
     }
   }
   return worst;
+}
+
+// Two persons in one view, an orange and a yellow vest: each colour's
+// detector finds its own person (within the few centimetres the arms' self
+// occlusion costs, as above) and never the other, at 12 x 2 placements
+// over the cell; alone in the picture, neither vest is taken for the other.
+TEST(Watchers, EachVestColourFindsItsOwnPersonAndNeverTheOther) {
+  const CameraModel a(PaperCamera(Eigen::Vector3d(-7.5, 5.5, 3.5), Eigen::Vector3d(0, 0, 0.8)));
+  const CameraModel b(PaperCamera(Eigen::Vector3d(7.5, -5.5, 3.5), Eigen::Vector3d(0, 0, 0.8)));
+  Renderer r;
+  const VestDetector orange(VestDetectorParams::ForVest(twin::Vest::kOrange));
+  const VestDetector yellow(VestDetectorParams::ForVest(twin::Vest::kYellow));
+  RenderedImage ia, ib;
+  double worst = 0.0;
+  for (double x : {-4.0, -1.5, 1.0, 3.5}) {
+    for (double y : {-2.5, 0.0, 2.5}) {
+      // The second person 1.7 m across the cameras' diagonal (along it, one
+      // would hide the other from a camera: no vest to find, by design).
+      const double side = y > 0.0 ? -1.0 : 1.0;
+      for (const Eigen::Vector2d& offset : {Eigen::Vector2d(1.0, 1.4), Eigen::Vector2d(0.6, 1.6)}) {
+        const OperatorScene first(Eigen::Vector2d(x, y), twin::Vest::kOrange);
+        const OperatorScene second(Eigen::Vector2d(x, y) + side * offset, twin::Vest::kYellow);
+        // Alone: the other colour finds nothing.
+        r.Render(a, first.Items(), &ia);
+        EXPECT_FALSE(yellow.Detect(ia.bgr).found) << x << ", " << y;
+        r.Render(a, second.Items(), &ia);
+        EXPECT_FALSE(orange.Detect(ia.bgr).found) << x << ", " << y;
+        // Together: each finds its own.
+        std::vector<RenderItem> items = first.Items();
+        for (RenderItem it : second.Items()) {
+          if (it.instance == 1) continue;  // one floor
+          it.instance += 100;
+          items.push_back(it);
+        }
+        r.Render(a, items, &ia);
+        r.Render(b, items, &ib);
+        for (const auto* scene : {&first, &second}) {
+          const VestDetector& det = scene->vest == twin::Vest::kOrange ? orange : yellow;
+          const VestDetection da = det.Detect(ia.bgr), db = det.Detect(ib.bgr);
+          ASSERT_TRUE(da.found && db.found) << x << ", " << y;
+          Eigen::Vector3d p;
+          ASSERT_TRUE(TriangulateMidpoint(a, da.uv, b, db.uv, &p));
+          worst = std::max(worst, (p - scene->chest()).norm());
+        }
+      }
+    }
+  }
+  std::printf("worst triangulation error, two persons: %.4f m\n", worst);
+  EXPECT_LT(worst, 0.04);
 }
 
 TEST(Watchers, NoiseFreeTwoViewTriangulationIsWithinOneCentimetreAcrossTheCell) {

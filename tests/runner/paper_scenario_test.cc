@@ -210,8 +210,8 @@ TEST_F(PaperScenario, NoContactBetweenTheOperatorAndTheRobots) {
 TEST_F(PaperScenario, WithoutTheSafetyLayerAnOperatorInThePathIsHit) {
   scenario::ScenarioConfig c = *config_;
   c.controller.safety.enabled = false;
-  c.operator_script.start = Eigen::Vector2d(1.0, -0.5);  // beside w1, where the first carry turns
-  c.operator_script.actions = {{twin::OperatorAction::Kind::kPause, {}, 1.0, 100.0, "stand in the path"}};
+  c.persons[0].script.start = Eigen::Vector2d(1.0, -0.5);  // beside w1, where the first carry turns
+  c.persons[0].script.actions = {{twin::OperatorAction::Kind::kPause, {}, 1.0, 100.0, "stand in the path"}};
   RunOptions opt;
   opt.out_dir = (fs::temp_directory_path() / ("safecell_paper_test_nosafety_" + std::to_string(getpid()))).string();
   opt.duration = 25.0;

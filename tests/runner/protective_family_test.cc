@@ -51,6 +51,13 @@ TEST_P(ProtectiveFamily, KeepsThePersonSafeAndFinishesTheTask) {
   EXPECT_EQ(s.sep_short_moving_s, 0.0) << replay << ": the rule was short while moving on the path";
   EXPECT_TRUE(s.task_completed) << replay << ": completion " << s.completion_time_s;
   EXPECT_EQ(s.clearance.unknown_ticks, 0) << replay;
+  // Every person kept clear, each on her own (a second person must not
+  // hide behind the first's minimum).
+  ASSERT_EQ(s.clearance.per_person.size(), c.persons.size()) << replay;
+  for (const auto& [person, e] : s.clearance.per_person) {
+    ASSERT_TRUE(e.value) << replay << ": " << person;
+    EXPECT_GE(*e.value, c.validation.min_human_clearance) << replay << ": " << person;
+  }
   std::printf("  %-16s %-8s clearance %.3f m, SSM worst %+.3f m, completed at %.1f s (nominal %.1f s)\n", name.c_str(),
               mode.c_str(), *s.clearance.human.value, s.ssm.worst_margin.value_or(NAN), s.completion_time_s,
               s.nominal_completion_time_s);
@@ -58,7 +65,8 @@ TEST_P(ProtectiveFamily, KeepsThePersonSafeAndFinishesTheTask) {
 
 INSTANTIATE_TEST_SUITE_P(Scenarios, ProtectiveFamily,
                          ::testing::Combine(::testing::Values("stands_on_path", "head_on", "from_behind",
-                                                              "sudden_entry", "waits_near_path", "beside_station"),
+                                                              "sudden_entry", "waits_near_path", "beside_station",
+                                                              "two_operators"),
                                             ::testing::Values("ideal", "watchers")),
                          [](const ::testing::TestParamInfo<FamilyCase>& p) {
                            return std::get<0>(p.param) + "_" + std::get<1>(p.param);

@@ -52,8 +52,8 @@ scenario::ScenarioConfig Load(const std::string& name) {
 TEST(ValidationRun, APersonHitByARobotIsAFailWithTheNumbers) {
   scenario::ScenarioConfig c = Load("paper.yaml");
   c.controller.safety.enabled = false;
-  c.operator_script.start = Eigen::Vector2d(1.0, -0.5);
-  c.operator_script.actions = {{twin::OperatorAction::Kind::kPause, {}, 1.0, 100.0, "stand in the path"}};
+  c.persons[0].script.start = Eigen::Vector2d(1.0, -0.5);
+  c.persons[0].script.actions = {{twin::OperatorAction::Kind::kPause, {}, 1.0, 100.0, "stand in the path"}};
   const Ran r = RunIt(c, "hit", 25.0);
   ASSERT_TRUE(r.s.clearance.ran);
   ASSERT_TRUE(r.s.clearance.human.value.has_value());

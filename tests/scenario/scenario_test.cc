@@ -44,7 +44,7 @@ TEST(Scenario, ThePaperScenarioIsValid) {
   EXPECT_EQ(c.waypoints.size(), 13u);
   EXPECT_EQ(c.loads.size(), 2u);
   EXPECT_EQ(c.waypoints[0].grasp, "load1");
-  EXPECT_DOUBLE_EQ(c.stature, 1.75);
+  EXPECT_DOUBLE_EQ(c.persons[0].stature, 1.75);
   EXPECT_TRUE(c.world_enabled);
   EXPECT_EQ(c.watchers.size(), 2u);
   EXPECT_TRUE(std::filesystem::exists(c.urdf_path));
@@ -179,7 +179,7 @@ std::vector<std::string> SetProblems(const std::vector<std::string>& sets) {
 
 TEST(ScenarioOverride, SetsAFieldInAListAndInAMapping) {
   const ScenarioConfig c = WithSet({"operator.script[3].speed=1.4", "network.drop_probability=0.1", "seed=9"});
-  EXPECT_DOUBLE_EQ(c.operator_script.actions[3].speed, 1.4);
+  EXPECT_DOUBLE_EQ(c.persons[0].script.actions[3].speed, 1.4);
   EXPECT_DOUBLE_EQ(c.controller.bus.drop_probability, 0.1);
   EXPECT_EQ(c.seed, 9u);
 }
@@ -235,4 +235,29 @@ TEST(Scenario, AKeyThatIsAListOrAMappingIsAProblemNotACrash) {
 }
 
 }  // namespace
+
+// Several persons: `operators:` a list of named persons (vests orange then
+// yellow by default); the two forms are exclusive; names are unique; the
+// watchers need a different vest for each.
+TEST(Scenario, SeveralOperatorsAreAListOfNamedPersons) {
+  const std::string two = testing::ReadFile(testing::SourcePath("scenarios/two_operators.yaml"));
+  const ScenarioConfig c = LoadScenarioFromString(two, "two_operators.yaml", testing::SourcePath("scenarios"));
+  ASSERT_EQ(c.persons.size(), 2u);
+  EXPECT_EQ(c.persons[0].name, "ana");
+  EXPECT_EQ(c.persons[1].name, "ben");
+  EXPECT_EQ(c.persons[1].vest, twin::Vest::kYellow);
+  EXPECT_DOUBLE_EQ(c.persons[1].stature, 1.85);
+  EXPECT_EQ(c.persons[1].script.actions.size(), 4u);
+  const ScenarioConfig p = LoadScenarioFromString(Paper(), "paper.yaml", testing::SourcePath("scenarios"));
+  ASSERT_EQ(p.persons.size(), 1u);
+  EXPECT_EQ(p.persons[0].name, "operator");
+  EXPECT_EQ(p.persons[0].vest, twin::Vest::kOrange);
+
+  ExpectOneProblem(Replace(two, "    vest: yellow", "    vest: orange"), "operators[1].vest", "different");
+  ExpectOneProblem(Replace(two, "    vest: yellow", "    vest: green"), "operators[1].vest", "'orange' or 'yellow'");
+  ExpectOneProblem(Replace(two, "  - name: ben", "  - name: ana"), "operators[1].name", "already");
+  ExpectOneProblem(Replace(two, "  - name: ben\n", "  - \n"), "operators[1].name", "missing");
+  ExpectOneProblem(two + "\noperator: {start: bs1, stature: 1.75, script: [{pause: 1}]}\n", "operators", "not both");
+}
+
 }  // namespace safecell::scenario

@@ -49,7 +49,7 @@ class ValidationStageTest : public ::testing::Test {
     clock.tick = tick;
     clock.dt = model->dt;
     control::SafetyStatus leader;  // nominal: the leader believes the person safe
-    validation->Run(clock, -1, control::OperatorEstimate{}, leader, 3.5, nullptr);
+    validation->Run(clock, -1, {control::OperatorEstimate{}}, leader, 3.5, nullptr);
   }
 
   std::unique_ptr<CellModel> model;

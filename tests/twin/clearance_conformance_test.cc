@@ -1474,6 +1474,57 @@ TEST_F(CellClearanceTest, AHandBesideTheBaseAndDrivenIntoIt) {
   }
 }
 
+// Two persons (the second one 1.85 m tall, in the yellow vest): each
+// robot's clearance per person, and the least of them; the parts carry the
+// persons' names; Bullet reports no contact between the two persons.
+TEST_F(CellClearanceTest, TwoPersonsEachHaveTheirOwnClearanceAndTheLeastIsTheRobots) {
+  WorldSpec two = spec;
+  two.persons = {{"ana", 1.75, Vest::kOrange}, {"ben", 1.85, Vest::kYellow}};
+  CellWorld w2(model, {"wo1", "wo2"}, two);
+  ASSERT_EQ(w2.num_persons(), 2);
+  auto pose_robots = [&](CellWorld* w) {
+    auto ws = model.MakeWorkspace();
+    std::vector<Eigen::Isometry3d> X;
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(8);
+    model.CalcLinkPoses(q, ws.get(), &X);
+    w->SetRobotLinkPoses(0, X);
+    q(0) = -6.0;
+    model.CalcLinkPoses(q, ws.get(), &X);
+    w->SetRobotLinkPoses(1, X);
+  };
+  pose_robots(&w2);
+  for (ClearanceBackend backend : {ClearanceBackend::kFcl, ClearanceBackend::kBullet}) {
+    CellClearanceQuery cell(w2, backend);
+    ASSERT_EQ(cell.num_persons(), 2);
+    // Ana's hand 3 cm from wo1's chassis, Ben's hand 2 cm from wo2's; then
+    // both hands at each other (a person-person overlap is no contact kind).
+    w2.SetHumanPose(0, Only(HumanPart::kHandR, Translation(0.45 + 0.045 + 0.03, 0.0, 0.31 + 0.0945)));
+    const double k = 1.85 / 1.75;  // Ben's parts are scaled to his stature
+    w2.SetHumanPose(1, Only(HumanPart::kHandR, Translation(-6.0 + 0.45 + 0.045 * k + 0.02, 0.0, 0.31 + 0.0945 * k)));
+    cell.Update();
+    const CellClearance c = cell.Compute();
+    ASSERT_TRUE(c.all_valid()) << ToString(backend);
+    ASSERT_EQ(c.robot_person.size(), 2u);
+    ASSERT_EQ(c.robot_person[0].size(), 2u);
+    EXPECT_NEAR(c.robot_person[0][0].distance, 0.03, 1e-6) << ToString(backend);
+    EXPECT_NEAR(c.robot_person[1][1].distance, 0.02, 1e-6) << ToString(backend);
+    EXPECT_GT(c.robot_person[0][1].distance, 4.5);
+    EXPECT_GT(c.robot_person[1][0].distance, 4.5);
+    EXPECT_EQ(c.robot_human[0].distance, c.robot_person[0][0].distance);
+    EXPECT_EQ(c.robot_human[1].distance, c.robot_person[1][1].distance);
+    EXPECT_NEAR(c.human.distance, 0.02, 1e-6);
+    EXPECT_EQ(Pair(cell, c.robot_person[0][0]), "wo1/base_link / ana/hand_r");
+    EXPECT_EQ(Pair(cell, c.human), "wo2/base_link / ben/hand_r");
+    ASSERT_EQ(c.load_person[0].size(), 2u);
+  }
+  HumanPose ana = far, ben = far;
+  ana[static_cast<size_t>(HumanPart::kHandR)] = Translation(3, 3, 1);
+  ben[static_cast<size_t>(HumanPart::kHandR)] = Translation(3, 3, 1);
+  w2.SetHumanPose(0, ana);
+  w2.SetHumanPose(1, ben);
+  for (const auto& k : w2.DetectContacts()) ADD_FAILURE() << k.kind;
+}
+
 TEST_F(CellClearanceTest, ALoadAndAStationClearance) {
   CellClearanceQuery cell(*world, ClearanceBackend::kFcl);
   // The load plate's top face is its frame's z = 0; the hand 1 cm above it.
