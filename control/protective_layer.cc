@@ -357,20 +357,12 @@ void ProtectiveLayer::Step(double t, const std::vector<OperatorEstimate>& person
 
   // The reference: the path at s_r, shifted by the plan offset.
   path_.Eval(s_r_, &sample_);
-  sigma_r_ = sample_.sigma;
+  ReferenceOnPath(sample_, s_r_dot_, s_r_ddot, &sigma_r_, &sigma_r_dot_, &sigma_r_ddot_);
   sigma_r_.head<2>() += dp_;
-  sigma_r_dot_ = sample_.dsigma * s_r_dot_;
   sigma_r_dot_.head<2>() += dp_dot_;
-  sigma_r_ddot_ = sample_.ddsigma * (s_r_dot_ * s_r_dot_) + sample_.dsigma * s_r_ddot;
   sigma_r_ddot_.head<2>() += dp_ddot;
 
-  status_.mode = mode_;
-  status_.s_r = s_r_;
-  status_.s_r_dot = s_r_dot_;
-  status_.s_r_ddot = s_r_ddot;
-  status_.ds = s_r_ - s_n;
-  status_.ds_dot = s_r_dot_ - s_n_dot;
-  status_.ds_ddot = s_r_ddot;
+  status_.SetOnPath(mode_, s_r_, s_r_dot_, s_r_ddot, s_n_dot);
   status_.p_r = sigma_r_.head<3>();
   status_.p_rs = p_rs_;
   status_.f_r.head<2>() = dp_ddot;  // the offset's acceleration (no force in this method)

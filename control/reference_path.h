@@ -12,6 +12,17 @@ struct PathSample {
   Vector ddsigma;  // (m) d2 sigma_d / ds2
 };
 
+// The reference that a path parameter moving at s_dot, s_ddot gives (chain
+// rule): sigma = sigma_d(s), sigma' = sigma_d,s s_dot,
+// sigma'' = sigma_d,ss s_dot^2 + sigma_d,s s_ddot. Both safety methods
+// build their reference on the path with it.
+inline void ReferenceOnPath(const PathSample& at_s, double s_dot, double s_ddot, Vector* sigma, Vector* sigma_dot,
+                            Vector* sigma_ddot) {
+  *sigma = at_s.sigma;
+  *sigma_dot = at_s.dsigma * s_dot;
+  *sigma_ddot = at_s.ddsigma * (s_dot * s_dot) + at_s.dsigma * s_ddot;
+}
+
 class ReferencePath {
  public:
   virtual ~ReferencePath() = default;

@@ -128,11 +128,6 @@ void SafetyLayer::Step(double t, const OperatorEstimate& op_in, double dt, Event
     have_valid_ = true;
   }
   OperatorEstimate op = lost ? last_valid_ : op_in;
-  // Never seen: the computation below needs some point (the leader brakes
-  // whatever it says); what it yields about the operator is reported as
-  // unknown (NaN) at the end of the step.
-  const bool never_seen = lost && !have_valid_;
-  if (never_seen) op.p_WO = Eigen::Vector3d(1e3, 1e3, 0.0);
   if (lost) op.v_WO = op.a_WO = Eigen::Vector3d::Zero();
   const double s_f = path_.final_s();
   const double s_n = std::min(t, s_f);
@@ -178,6 +173,12 @@ void SafetyLayer::Step(double t, const OperatorEstimate& op_in, double dt, Event
   if (mode_ == SafetyMode::kNominal) {
     s_r_ = s_n;
     s_r_dot_ = s_n_dot;
+  }
+  // Never seen: nothing to compute f from; brake on the path, f and its
+  // terms unknown (NaN), and no belief that anyone is safe.
+  if (lost && !have_valid_) {
+    StepNeverSeen(t, dt, s_n_dot, events);
+    return;
   }
   const PathPoint pp = EvalPath(s_r_);
   const ScalingCoefficients c = CalcScalingCoefficients(fp, pp, s_r_dot_, s_n_ddot, op);
@@ -227,17 +228,8 @@ void SafetyLayer::Step(double t, const OperatorEstimate& op_in, double dt, Event
 
   // Reference on the path at s_r with s_r_ddot = s_n_ddot + Ds_ddot.
   const double s_r_ddot = s_n_ddot + ds_ddot;
-  sigma_r_ = sample_.sigma;
-  sigma_r_dot_ = sample_.dsigma * s_r_dot_;
-  sigma_r_ddot_ = sample_.ddsigma * (s_r_dot_ * s_r_dot_) + sample_.dsigma * s_r_ddot;
-
-  status_.mode = mode_;
-  status_.s_r = s_r_;
-  status_.s_r_dot = s_r_dot_;
-  status_.s_r_ddot = s_r_ddot;
-  status_.ds = s_r_ - s_n;
-  status_.ds_dot = s_r_dot_ - s_n_dot;
-  status_.ds_ddot = ds_ddot;
+  ReferenceOnPath(sample_, s_r_dot_, s_r_ddot, &sigma_r_, &sigma_r_dot_, &sigma_r_ddot_);
+  status_.SetOnPath(mode_, s_r_, s_r_dot_, s_r_ddot, s_n_dot);
   status_.d = c.d;
   status_.d_dot = c.d_dot;
   // d_ddot of the chosen motion, from the geometry (not from A1, A2).
@@ -247,14 +239,32 @@ void SafetyLayer::Step(double t, const OperatorEstimate& op_in, double dt, Event
   status_.f = c.a2 * status_.d_ddot + c.a1 * c.d_dot + fp.a0 * c.d;
   status_.p_r = pp.p;
   status_.believes_safe = mode_ == SafetyMode::kNominal || status_.f >= params_.f_min;
-  if (never_seen) {
-    // Unknown, not the placeholder's values.
-    const double nan = std::numeric_limits<double>::quiet_NaN();
-    status_.f = status_.d = status_.d_dot = status_.d_ddot = nan;
-    status_.A1 = status_.A2 = status_.bound_lo = status_.bound_hi = nan;
-  }
 
   // Advance s_r (semi-implicit Euler, as the constraints assume).
+  if (mode_ == SafetyMode::kScaling) {
+    s_r_dot_ += dt * s_r_ddot;
+    s_r_ += dt * s_r_dot_;
+  }
+}
+
+void SafetyLayer::StepNeverSeen(double t, double dt, double s_n_dot, EventSink* events) {
+  if (mode_ == SafetyMode::kNominal && params_.enabled) {
+    Transition(SafetyMode::kScaling, t, "operator lost: stopping on the path", events);
+  }
+  double s_r_ddot = 0.0;  // nominal (safety disabled): s_r = s_n
+  if (mode_ == SafetyMode::kScaling) {
+    // As hard as the constraints allow, then hold (as for a lost operator).
+    const PathConstraints pc{path_.final_s(), params_.max_rate, params_.max_accel, params_.max_path_accel};
+    s_r_ddot = CalcHardConstraintBounds(pc, s_r_, s_r_dot_, dt).lo;
+  }
+  path_.Eval(s_r_, &sample_);
+  ReferenceOnPath(sample_, s_r_dot_, s_r_ddot, &sigma_r_, &sigma_r_dot_, &sigma_r_ddot_);
+  status_.SetOnPath(mode_, s_r_, s_r_dot_, s_r_ddot, s_n_dot);
+  status_.p_r = sample_.sigma.head<3>();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  status_.f = status_.d = status_.d_dot = status_.d_ddot = nan;
+  status_.A1 = status_.A2 = status_.bound_lo = status_.bound_hi = nan;
+  status_.believes_safe = mode_ == SafetyMode::kNominal && !params_.enabled;  // knows nobody's position
   if (mode_ == SafetyMode::kScaling) {
     s_r_dot_ += dt * s_r_ddot;
     s_r_ += dt * s_r_dot_;

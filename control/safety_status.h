@@ -42,6 +42,18 @@ struct SafetyStatus {
   // Whether the leader's own rule says the person is safe this tick (the
   // validation stage compares it with the truth).
   bool believes_safe = true;
+
+  // The path's part of the status, on the path: the mode, s_r and its rates,
+  // and Ds = s_r - s_n with its rates (s_n_ddot = 0: the nominal parameter runs at rate 1).
+  void SetOnPath(SafetyMode m, double s_r_in, double s_r_dot_in, double s_r_ddot_in, double s_n_dot) {
+    mode = m;
+    s_r = s_r_in;
+    s_r_dot = s_r_dot_in;
+    s_r_ddot = s_r_ddot_in;
+    ds = s_r - s_n;
+    ds_dot = s_r_dot - s_n_dot;
+    ds_ddot = s_r_ddot;
+  }
 };
 
 }  // namespace safecell::control

@@ -3,6 +3,7 @@
 safecell_module(safecell_scenario
   SOURCES
     scenario_loader.cc
+    safety_section.cc
     scenario_overrides.cc
     scenario_validation.cc
   PUBLIC_DEPS safecell_control safecell_twin safecell_validation Eigen3::Eigen

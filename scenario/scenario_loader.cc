@@ -1,8 +1,9 @@
 // YAML -> ScenarioConfig. Every problem is collected with its field path
 // and reported at once; nothing the user wrote wrong gets a silent default.
-// Over 450 lines for a reason: one Loader reads every section, one method a
-// section, because later sections resolve names the earlier ones defined
-// (stations, workers, loads); split across files they would share its state.
+// One Loader reads every section, one method a section, because later
+// sections resolve names the earlier ones defined (stations, workers,
+// loads); the safety section, which names nothing, is its own file
+// (safety_section.cc).
 
 #include <yaml-cpp/yaml.h>
 
@@ -47,7 +48,7 @@ struct Loader {
     Graph(top.Child("graph", true), top.PathOf("graph"));
     Network(top.Child("network", false), top.PathOf("network"));
     Control(top.Child("control", true), top.PathOf("control"));
-    Safety(top.Child("safety", true), top.PathOf("safety"));
+    ReadSafetySection(top.Child("safety", true), top.PathOf("safety"), &cfg, &problems);
     Task(top.Child("task", true), top.PathOf("task"));
     Persons(top);
     Perception(top.Child("perception", false), top.PathOf("perception"));
@@ -201,22 +202,6 @@ struct Loader {
     }
   }
 
-  void Positive(MapReader& m, const std::string& key, double* out, bool required) {
-    if (m.Number(key, out, required) && !(*out > 0.0)) {
-      std::ostringstream os;
-      os << "must be > 0, got " << *out;
-      m.Problem(key, os.str());
-    }
-  }
-
-  void NonNegative(MapReader& m, const std::string& key, double* out) {
-    if (m.Number(key, out, false) && !(*out >= 0.0)) {
-      std::ostringstream os;
-      os << "must be >= 0, got " << *out;
-      m.Problem(key, os.str());
-    }
-  }
-
   void Control(const YAML::Node& n, const std::string& path) {
     if (!n) return;
     MapReader m(n, path, &problems);
@@ -238,99 +223,6 @@ struct Loader {
         r.Problem("position", "must be >= 0 (m)");
       if (r.Number("orientation", &cfg.initial_error_orientation, true) && cfg.initial_error_orientation < 0.0)
         r.Problem("orientation", "must be >= 0 (rad)");
-    }
-  }
-
-  void Diagonal(MapReader& m, const std::string& key, Eigen::Matrix3d* out) {
-    Eigen::VectorXd v;
-    if (!m.Vector(key, 3, &v, false)) return;
-    if ((v.array() <= 0.0).any()) m.Problem(key, "diagonal entries must be > 0 (positive definite)");
-    *out = v.asDiagonal();
-  }
-
-  void Safety(const YAML::Node& n, const std::string& path) {
-    if (!n) return;
-    MapReader m(n, path, &problems);
-    auto& s = cfg.controller.safety;
-    m.Bool("enabled", &s.enabled, false);
-    std::string method = "protective";
-    if (m.String("method", &method, false)) {
-      if (method != "paper" && method != "protective") {
-        m.Problem("method", "must be 'paper' (the paper's law, eqs. (17)-(32)) or 'protective' (the default: "
-                            "the separation rule on the formation's extent), got '" + method + "'");
-      }
-    }
-    cfg.controller.method = method == "paper" ? control::SafetyMethod::kPaper : control::SafetyMethod::kProtective;
-    YAML::Node pr = m.Child("protective", false);
-    if (pr) {
-      MapReader r(pr, m.PathOf("protective"), &problems);
-      auto& p = s.protective;
-      if (r.Number("v_human", &p.separation.v_human, false) && !(p.separation.v_human >= 1.6))
-        r.Problem("v_human", "must be >= 1.6 m/s (ISO 13855's walking speed is the least speed the rule may assume)");
-      Positive(r, "t_reaction", &p.separation.t_reaction, false);
-      Positive(r, "brake_accel", &p.separation.brake_accel, false);
-      NonNegative(r, "intrusion", &p.separation.intrusion);
-      NonNegative(r, "body_radius", &p.body_radius);
-      NonNegative(r, "sigma_k", &p.sigma_k);
-      NonNegative(r, "z_d_min", &p.z_d_min);
-      NonNegative(r, "switch_margin", &p.switch_margin);
-      NonNegative(r, "release_margin", &p.release_margin);
-      NonNegative(r, "release_hold", &p.release_hold);
-      NonNegative(r, "release_horizon", &p.release_horizon);
-      Positive(r, "evade_speed", &p.evade_speed, false);
-      Positive(r, "evade_accel", &p.evade_accel, false);
-      Positive(r, "evade_gain", &p.evade_gain, false);
-      Positive(r, "response_time", &p.response_time, false);
-      Positive(r, "return_speed", &p.return_speed, false);
-      Positive(r, "return_gain", &p.return_gain, false);
-      Positive(r, "return_tol", &p.return_tol, false);
-      NonNegative(r, "obstacle_clearance", &p.obstacle_clearance);
-      Positive(r, "obstacle_rate", &p.obstacle_rate, false);
-      NonNegative(r, "envelope_margin", &cfg.envelope_margin);
-      NonNegative(r, "base_drift_margin", &cfg.base_drift_margin);
-      if (p.release_margin < p.switch_margin)
-        r.Problem("release_margin", "must be >= switch_margin (the hysteresis between leaving and returning to the path)");
-    }
-    if (m.Number("f_min", &s.f_min, true) && s.f_min < 0.0) {
-      std::ostringstream os;
-      os << "must be >= 0 (the paper requires 0 <= f_min), got " << s.f_min;
-      m.Problem("f_min", os.str());
-    }
-    YAML::Node w = m.Child("weights", true);
-    if (w) {
-      MapReader r(w, m.PathOf("weights"), &problems);
-      Positive(r, "g1", &s.f.g1, true);
-      Positive(r, "g2", &s.f.g2, true);
-      Positive(r, "g3", &s.f.g3, true);
-      Positive(r, "k_a1", &s.f.k_a1, true);
-      Positive(r, "k_a2", &s.f.k_a2, true);
-      if (r.Number("a0", &s.f.a0, true) && s.f.a0 < 0.0) r.Problem("a0", "must be >= 0");
-    }
-    YAML::Node sc = m.Child("scaling", true);
-    if (sc) {
-      MapReader r(sc, m.PathOf("scaling"), &problems);
-      Positive(r, "k_d", &s.k_d, true);
-      Positive(r, "k_p", &s.k_p, true);
-      if (r.Number("max_rate", &s.max_rate, false) && !(s.max_rate >= 1.0))
-        r.Problem("max_rate", "must be >= 1 (the nominal rate); the catch-up bound on s_r_dot");
-      Positive(r, "max_accel", &s.max_accel, false);
-      Positive(r, "max_path_accel", &s.max_path_accel, false);
-      Positive(r, "return_tol", &s.ds_return_tol, false);
-    }
-    YAML::Node im = m.Child("impedance", true);
-    if (im) {
-      MapReader r(im, m.PathOf("impedance"), &problems);
-      auto& ip = s.impedance;
-      Diagonal(r, "M", &ip.M);
-      Diagonal(r, "D", &ip.D);
-      Diagonal(r, "K", &ip.K);
-      Positive(r, "k_r1", &ip.k_r1, true);
-      Positive(r, "k_r2", &ip.k_r2, true);
-      if (r.Number("delta_d", &ip.delta_d, true) && ip.delta_d < 0.0) r.Problem("delta_d", "must be >= 0 (m)");
-      Positive(r, "beta1_width", &ip.beta1_width, false);
-      Positive(r, "beta2_width", &ip.beta2_width, false);
-      Positive(r, "return_tol_p", &ip.return_tol_p, false);
-      Positive(r, "return_tol_v", &ip.return_tol_v, false);
     }
   }
 

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "scenario/scenario.h"
+
 namespace safecell::scenario {
 struct FieldOverride;
 }
@@ -205,6 +207,33 @@ inline void ForEach(MapReader& m, const std::string& key, bool required,
   }
   for (size_t i = 0; i < c.size(); ++i) item(c[i], Index(m.PathOf(key), i));
 }
+
+// A number at `key` that must be > 0 (>= 0; a 3-vector of positive
+// diagonal entries), the problem named by its path when it is not.
+inline void Positive(MapReader& m, const std::string& key, double* out, bool required) {
+  if (m.Number(key, out, required) && !(*out > 0.0)) {
+    std::ostringstream os;
+    os << "must be > 0, got " << *out;
+    m.Problem(key, os.str());
+  }
+}
+inline void NonNegative(MapReader& m, const std::string& key, double* out) {
+  if (m.Number(key, out, false) && !(*out >= 0.0)) {
+    std::ostringstream os;
+    os << "must be >= 0, got " << *out;
+    m.Problem(key, os.str());
+  }
+}
+inline void Diagonal(MapReader& m, const std::string& key, Eigen::Matrix3d* out) {
+  Eigen::VectorXd v;
+  if (!m.Vector(key, 3, &v, false)) return;
+  if ((v.array() <= 0.0).any()) m.Problem(key, "diagonal entries must be > 0 (positive definite)");
+  *out = v.asDiagonal();
+}
+
+// The `safety:` section (safety_section.cc).
+void ReadSafetySection(const YAML::Node& n, const std::string& path, ScenarioConfig* config,
+                       std::vector<std::string>* problems);
 
 inline Eigen::Vector3d V3(const Eigen::VectorXd& v) {
   return v.size() == 3 ? Eigen::Vector3d(v(0), v(1), v(2)) : Eigen::Vector3d::Zero();

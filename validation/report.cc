@@ -360,6 +360,9 @@ void FiguresTable(const RunFolder& run, Page* p) {
   row("Clearance backend", Text(cl.backend));
   row("Worst clearance, operator", minimum(cl.human));
   for (const auto& [name, m] : cl.per_robot) row("Worst clearance, " + name + " to operator", minimum(m));
+  if (cl.per_person.size() > 1) {
+    for (const auto& [name, m] : cl.per_person) row("Worst clearance, person " + name, minimum(m));
+  }
   row("Worst clearance, load to operator", cl.load ? minimum(*cl.load) : std::string(kNotRecorded));
   row("Worst clearance, robot to station", minimum(cl.station));
   row("Clearance unknown / ticks checked", Count(cl.unknown_ticks) + " / " + Count(cl.ticks_checked));

@@ -265,6 +265,18 @@ void ReadClearance(const Fields& f, SummaryRecord::Clearance* c) {
       c->per_robot[name] = ReadMinimum(r, "min_m", "t_s", "pair");
     }
   }
+  // Each person's own minimum (absent in runs before several persons; null: unknown).
+  const Fields persons = f.Object("per_person");
+  if (const json* pp = persons.present() ? f.Get("per_person") : nullptr) {
+    for (const auto& [name, value] : pp->items()) {
+      if (value.is_null()) {
+        c->per_person[name] = ClearanceMinimum{};
+        continue;
+      }
+      Fields r(&value, persons.Path(name), f.problems());
+      c->per_person[name] = ReadMinimum(r, "min_m", "t_s", "pair");
+    }
+  }
   const Fields load = f.Object("load");
   if (load.present()) c->load = ReadMinimum(load, "min_m", "t_s", "pair");
   c->station = ReadMinimum(f, "min_station_m", "min_station_t_s", "min_station_pair");

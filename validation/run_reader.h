@@ -125,6 +125,7 @@ struct SummaryRecord {
     std::optional<std::array<double, 3>> witness_robot_W;   // m, closest point on the robot/load side
     std::optional<std::array<double, 3>> witness_human_W;   // m, closest point on the operator
     std::map<std::string, ClearanceMinimum> per_robot;      // by worker name
+    std::map<std::string, ClearanceMinimum> per_person;     // by person name (robots and the carried load)
     std::optional<ClearanceMinimum> load;
     ClearanceMinimum station;
     std::optional<long> unknown_ticks, ticks_checked;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <functional>
 
 #include "control/load_transport_path.h"
@@ -188,6 +189,48 @@ TEST(SafetyLayer, ALostOperatorStopsTheTaskUntilSeenAgain) {
   EXPECT_TRUE(found);
   EXPECT_EQ(ticks.back().st.mode, SafetyMode::kNominal);  // caught up
   EXPECT_NEAR(ticks.back().st.p_r.x(), 5.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace safecell::control
+
+namespace safecell::control {
+namespace {
+
+// No estimate has arrived yet (the watchers' first frames): the paper's law
+// has nothing to compute f from. It brakes on the path at once and holds;
+// f, d and the bounds are unknown (NaN) on every such tick, not the values
+// of some stand-in position; it believes nobody safe. When she appears far
+// away, it resumes.
+TEST(SafetyLayer, NeverSeenBrakesWithEverythingAboutHerUnknown) {
+  LineCell cell;
+  RecordingSink sink;
+  const auto ticks = cell.Run(
+      [](double t) {
+        OperatorEstimate e = At(Vector3(0, 30, 1.3));
+        e.valid = t >= 3.0;
+        return e;
+      },
+      12.0, &sink);
+  double max_rate_late = 0.0;
+  for (const Tick& k : ticks) {
+    if (k.t < 3.0) {
+      ASSERT_TRUE(std::isnan(k.st.f) && std::isnan(k.st.d) && std::isnan(k.st.A2) && std::isnan(k.st.bound_lo))
+          << "t = " << k.t;
+      ASSERT_FALSE(k.st.believes_safe) << "t = " << k.t;
+      ASSERT_NE(k.st.mode, SafetyMode::kNominal) << "t = " << k.t;
+      ASSERT_LE(k.st.s_r_dot, 1.0 + 1e-12);
+      if (k.t > 1.0) {
+        ASSERT_EQ(k.st.s_r_dot, 0.0) << "stopped within 1 s (max_path_accel 4 /s^2), t = " << k.t;
+      }
+    } else {
+      ASSERT_TRUE(std::isfinite(k.st.f)) << "t = " << k.t;
+      if (k.t > 10.0) max_rate_late = std::max(max_rate_late, k.st.s_r_dot);
+    }
+  }
+  EXPECT_GT(max_rate_late, 0.99) << "resumed once she was seen far away";
+  ASSERT_FALSE(sink.events.empty());
+  EXPECT_EQ(sink.events.front().kind, "operator_lost");
 }
 
 }  // namespace
