@@ -3,6 +3,7 @@
 add_library(safecell_runner STATIC
   runner/render.cc
   runner/run.cc
+  runner/run_folder.cc
   runner/snapshot.cc
   runner/timeseries.cc)
 add_library(safecell::safecell_runner ALIAS safecell_runner)

@@ -22,6 +22,8 @@
 #include "twin/cell_world.h"
 #include "twin/mesh.h"
 #include "twin/robot_model.h"
+#include "runner/run_folder.h"
+#include "scenario/field_bounds.h"
 #include "validation/report.h"
 
 namespace {
@@ -41,7 +43,9 @@ constexpr const char* kUsage =
     "      writes each watcher's image at those times (and mask, depth, detection overlay);\n"
     "      --video also writes each watcher's run (or its first T s) as DIR/NAME.avi\n"
     "  safecell validate SCENARIO\n"
-    "      checks SCENARIO and lists every problem with its field path\n";
+    "      checks SCENARIO and lists every problem with its field path\n"
+    "  safecell fields\n"
+    "      prints the bounds of every numeric scenario field (docs/SCENARIO_FIELDS.md)\n";
 
 int Usage(const std::string& problem) {
   std::cerr << "safecell: " << problem << "\n" << kUsage;
@@ -61,7 +65,7 @@ bool ParseU64(const std::string& s, std::uint64_t* out) {
 bool ParseDouble(const std::string& s, double* out) {
   char* end = nullptr;
   *out = std::strtod(s.c_str(), &end);
-  return !s.empty() && end && *end == '\0';
+  return !s.empty() && end && *end == '\0' && std::isfinite(*out);  // inf and nan are no number of seconds
 }
 
 // A command line: one SCENARIO and options, `valued` ones taking a value.
@@ -254,6 +258,11 @@ int main(int argc, char** argv) {
     if (cmd == "snapshot") return Snapshot(args);
     if (cmd == "render") return Render(args);
     if (cmd == "report") return Report(args);
+    if (cmd == "fields") {
+      if (!args.empty()) return Usage("fields takes no arguments");
+      std::cout << safecell::scenario::FieldBoundsMarkdown();
+      return 0;
+    }
     return Usage("unknown command '" + cmd + "'");
   } catch (const safecell::scenario::ScenarioError& e) {
     std::cerr << "safecell: " << e.what() << "\n";
@@ -262,6 +271,9 @@ int main(int argc, char** argv) {
     std::cerr << "safecell: " << e.what() << "\n";
     return 2;
   } catch (const safecell::twin::ModelError& e) {
+    std::cerr << "safecell: " << e.what() << "\n";
+    return 2;
+  } catch (const safecell::runner::OutputFolderError& e) {
     std::cerr << "safecell: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {

@@ -4,6 +4,7 @@ safecell_module(safecell_scenario
   SOURCES
     scenario_loader.cc
     safety_section.cc
+    field_bounds.cc
     scenario_overrides.cc
     scenario_validation.cc
   PUBLIC_DEPS safecell_control safecell_twin safecell_validation Eigen3::Eigen

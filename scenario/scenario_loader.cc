@@ -443,16 +443,56 @@ struct Loader {
   }
 };
 
+// Keys given twice in one mapping (yaml-cpp keeps both and lookups see the
+// first: the second would be ignored in silence). Depth-bounded: nesting
+// deeper than any scenario has is itself a problem.
+void FindDuplicateKeys(const YAML::Node& n, const std::string& path, int depth, std::vector<std::string>* problems) {
+  if (depth > 64) {
+    problems->push_back((path.empty() ? std::string("(top level)") : path) +
+                        ": nested more than 64 levels deep; no scenario field is");
+    return;
+  }
+  if (n.IsMap()) {
+    std::map<std::string, int> line_of;
+    for (const auto& kv : n) {
+      if (!kv.first.IsScalar()) continue;  // the section's reader names it
+      const std::string key = kv.first.Scalar();
+      const int line = kv.first.Mark().line + 1;
+      const auto it = line_of.find(key);
+      if (it != line_of.end()) {
+        problems->push_back(Join(path, key) + ": given twice (lines " + std::to_string(it->second) + " and " +
+                            std::to_string(line) + "); only the first would count: keep one");
+        continue;
+      }
+      line_of[key] = line;
+      FindDuplicateKeys(kv.second, Join(path, key), depth + 1, problems);
+    }
+  } else if (n.IsSequence()) {
+    for (size_t i = 0; i < n.size(); ++i) FindDuplicateKeys(n[i], Index(path, i), depth + 1, problems);
+  }
+}
+
 }  // namespace
 
 ScenarioConfig LoadScenarioFromString(const std::string& yaml, const std::string& source, const std::string& base_dir,
                                       const std::vector<FieldOverride>& overrides) {
   YAML::Node root;
   try {
-    root = YAML::Load(yaml);
+    std::vector<YAML::Node> docs = YAML::LoadAll(yaml);
+    if (docs.size() > 1) {
+      throw ScenarioError(source, {"line " + std::to_string(docs[1].Mark().line + 1) +
+                                   ": a second YAML document ('---'); a scenario is one document: remove the rest "
+                                   "or split it into files"});
+    }
+    if (!docs.empty()) root = docs.front();
   } catch (const YAML::ParserException& e) {
     throw ScenarioError(source, {"line " + std::to_string(e.mark.line + 1) + ", column " +
                                  std::to_string(e.mark.column + 1) + ": not valid YAML (" + e.msg + ")"});
+  }
+  {
+    std::vector<std::string> duplicates;
+    FindDuplicateKeys(root, "", 0, &duplicates);
+    if (!duplicates.empty()) throw ScenarioError(source, duplicates);
   }
   std::vector<std::string> set_problems;
   ApplyOverrides(root, overrides, &set_problems);

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "scenario/field_bounds.h"
 #include "scenario/scenario.h"
 
 namespace safecell::scenario {
@@ -124,7 +125,13 @@ class MapReader {
       return false;
     }
   }
-  bool Integer(const std::string& key, long* out, bool required) { return Scalar(key, out, required, "an integer"); }
+  bool Integer(const std::string& key, long* out, bool required) {
+    long v = 0;
+    if (!Scalar(key, &v, required, "an integer")) return false;
+    if (!CheckFieldBound(PathOf(key), static_cast<double>(v), problems_)) return false;
+    *out = v;
+    return true;
+  }
   bool Bool(const std::string& key, bool* out, bool required) { return Scalar(key, out, required, "true or false"); }
   bool String(const std::string& key, std::string* out, bool required) {
     YAML::Node c = Child(key, required);
@@ -151,6 +158,7 @@ class MapReader {
         problems->push_back(path + ": must be a finite number, got " + c.as<std::string>());
         return false;
       }
+      if (!CheckFieldBound(path, v, problems)) return false;  // field_bounds.cc
       *out = v;
       return true;
     } catch (const YAML::Exception&) {

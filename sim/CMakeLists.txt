@@ -6,6 +6,7 @@ safecell_module(safecell_sim
     cell_model.cc
     cell_simulation.cc
     control_stage.cc
+    divergence_check.cc
     kinematics_stage.cc
     load_stage.cc
     operator_stage.cc

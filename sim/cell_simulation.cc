@@ -27,6 +27,7 @@ CellSimulation::CellSimulation(const scenario::ScenarioConfig& config, std::uint
   if (config.world_enabled) world_ = std::make_unique<WorldStage>(*model_);
   perception_ = std::make_unique<PerceptionStage>(*model_, world_ ? &world_->world() : nullptr, seed);
   plant_ = std::make_unique<PlantStage>(*model_);
+  divergence_ = std::make_unique<DivergenceCheck>(*model_);
   if (world_ && config.validation.enabled) {
     // Forced queries on the log's ticks, so every logged row has its clearances.
     const long check_every =
@@ -52,6 +53,7 @@ void CellSimulation::Evaluate() {
     validation_->Run(clock_, loads_->attached_load(), perception_->estimates(), controller().safety().status(),
                      controller().safety().f_min(), events_);
   }
+  divergence_->Check(t, TaskError(), robots_);  // throws when the run has diverged
 }
 
 void CellSimulation::Advance() {

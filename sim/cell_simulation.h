@@ -14,6 +14,7 @@
 //     7 contacts     Bullet contacts when due -> onsets                 (truth)
 //     8 validation   FCL clearances, ISO/TS 15066 S_p and margin,        (truth vs belief)
 //                    the leader's belief beside them
+//       divergence   a finite but runaway state ends the run (divergence_check.h)
 //   Advance()
 //     9 plant        y -> q, q_dot at t + dt (limits); the clock advances
 
@@ -28,6 +29,7 @@
 #include "sim/cell_model.h"
 #include "sim/clock.h"
 #include "sim/control_stage.h"
+#include "sim/divergence_check.h"
 #include "sim/kinematics_stage.h"
 #include "sim/load_stage.h"
 #include "sim/operator_stage.h"
@@ -108,6 +110,7 @@ class CellSimulation {
   std::unique_ptr<ControlStage> control_;
   std::unique_ptr<ValidationStage> validation_;  // null when off
   std::unique_ptr<PlantStage> plant_;
+  std::unique_ptr<DivergenceCheck> divergence_;
 };
 
 }  // namespace safecell::sim

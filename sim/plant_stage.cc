@@ -2,10 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "sim/format.h"
 
 namespace safecell::sim {
+
+namespace {
+constexpr double kFree = std::numeric_limits<double>::infinity();
+}  // namespace
 
 void PlantStage::Run(double t_next, const std::vector<Eigen::VectorXd>& y, std::vector<RobotState>* robots,
                      control::EventSink* events) {
@@ -43,6 +48,9 @@ void PlantStage::Run(double t_next, const std::vector<Eigen::VectorXd>& y, std::
         }
       }
       if (p_hit) r.last_position_limit[j] = t_next;
+      if (r.pinned_since.size() != joints.size()) r.pinned_since.assign(joints.size(), kFree);
+      if (!p_hit) r.pinned_since[j] = kFree;
+      else if (r.pinned_since[j] == kFree) r.pinned_since[j] = t_next;
       r.q(jj) = q_new;
     }
   }

@@ -12,6 +12,9 @@ struct RobotState {
   // Per joint: time of the last tick spent at a limit (-inf if never). A hit
   // is logged when the joint has been free of that limit for kLimitRearm_s.
   std::vector<double> last_position_limit, last_velocity_limit;  // (n)
+  // Per joint: since when it has been held at a position limit without a
+  // break (+inf while free): the divergence check's saturation.
+  std::vector<double> pinned_since;  // (n)
 };
 
 }  // namespace safecell::sim

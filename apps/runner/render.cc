@@ -79,9 +79,18 @@ std::vector<std::string> RenderWatchers(const scenario::ScenarioConfig& config_i
   if (config.watchers.empty()) throw scenario::ScenarioError(config.source, {"watchers: the scenario has no watcher camera"});
   std::vector<double> times = req.times;
   std::sort(times.begin(), times.end());
+  if (req.video && req.video_duration >= 0.0 && !(req.video_duration <= config.duration)) {
+    throw scenario::ScenarioError(config.source, {"--duration: " + std::to_string(req.video_duration) +
+                                                  " s is beyond the scenario's duration " +
+                                                  std::to_string(config.duration) + " s"});
+  }
+  // With --video the run stops at the video's end: no requested image may lie beyond it.
+  const double last = req.video && req.video_duration >= 0.0 ? req.video_duration : config.duration;
   for (double t : times) {
-    if (!(t >= 0.0 && t <= config.duration)) {
-      throw scenario::ScenarioError(config.source, {"--times: " + std::to_string(t) + " is outside [0, duration]"});
+    if (!(t >= 0.0 && t <= last)) {
+      throw scenario::ScenarioError(config.source, {"--times: " + std::to_string(t) + " s is outside [0, " +
+                                                    std::to_string(last) + "] s (the " +
+                                                    (last < config.duration ? "video's" : "scenario's") + " duration)"});
     }
   }
   std::filesystem::create_directories(req.out_dir);

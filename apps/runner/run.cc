@@ -13,6 +13,8 @@
 #include <nlohmann/json.hpp>
 
 #include "runner/render.h"
+#include "runner/run_folder.h"
+#include "scenario/field_bounds.h"
 #include "runner/timeseries.h"
 #include "sim/cell_simulation.h"
 #include "validation/sha256.h"
@@ -22,9 +24,6 @@ namespace safecell::runner {
 namespace fs = std::filesystem;
 
 namespace {
-
-const char* const kOutputs[] = {"summary.json", "timeseries.csv", "events.csv", "scenario.yaml", "worst_clearance.png",
-                                "report.html"};
 
 RunSummary::Extreme ToExtreme(const sim::ValidationTotals::Extreme& e, const twin::CellWorld& world) {
   RunSummary::Extreme x;
@@ -60,29 +59,14 @@ nlohmann::json CellJson(const scenario::ScenarioConfig& c) {
           {"workers", workers}};
 }
 
-// A file written as NAME.part and renamed to NAME on Commit().
-class StagedFile {
- public:
-  StagedFile(const fs::path& dir, const std::string& name) : final_(dir / name), part_(dir / (name + ".part")) {
-    out_.open(part_, std::ios::trunc);
-    if (!out_) throw std::runtime_error("cannot write '" + part_.string() + "'; check that the output folder is writable");
-  }
-  std::ofstream& out() { return out_; }
-  void Commit() {
-    out_.close();
-    if (!out_) throw std::runtime_error("writing '" + part_.string() + "' failed (disk full?)");
-    fs::rename(part_, final_);
-  }
-
- private:
-  fs::path final_, part_;
-  std::ofstream out_;
-};
-
-// Events go straight to events.csv.part and are counted by kind.
+// Events go straight to events.csv.part, flushed as they happen (a killed
+// run's log is readable), and are counted by kind.
 class CsvEventSink final : public control::EventSink {
  public:
-  explicit CsvEventSink(std::ofstream* out) : out_(out) { *out_ << "t,kind,detail\n"; }
+  explicit CsvEventSink(StagedFile* file) : file_(file), out_(&file->out()) {
+    *out_ << "t,kind,detail\n";
+    file_->Flush();
+  }
   void Emit(double t, const std::string& kind, const std::string& detail) override {
     std::string d = detail;
     for (char& c : d) {
@@ -91,6 +75,7 @@ class CsvEventSink final : public control::EventSink {
     char buf[32];
     std::snprintf(buf, sizeof(buf), "%.3f", t);
     *out_ << buf << ',' << kind << ",\"" << d << "\"\n";
+    file_->Flush();
     ++counts_[kind];
   }
   long count(const std::string& kind) const {
@@ -99,6 +84,7 @@ class CsvEventSink final : public control::EventSink {
   }
 
  private:
+  StagedFile* file_;
   std::ofstream* out_;
   std::map<std::string, long> counts_;
 };
@@ -129,7 +115,10 @@ nlohmann::json ToJson(const RunSummary& s, const scenario::ScenarioConfig& confi
   j["damping_events"] = s.damping_events;
   j["messages_dropped"] = s.messages_dropped;
   j["messages_delivered"] = s.messages_delivered;
-  j["min_operator_distance_m"] = s.min_operator_distance;
+  // The paper's d (the leader's reference centroid to the chest estimate),
+  // not a clearance: that is clearance.min_human_m. Null when never known.
+  j["min_centroid_chest_distance_m"] =
+      std::isfinite(s.min_operator_distance) ? nlohmann::json(s.min_operator_distance) : nlohmann::json(nullptr);
   j["safety_method"] = s.safety_method;
   j["separation_rule"] = {{"min_margin_m", std::isnan(s.sep_margin_min) ? nlohmann::json() : nlohmann::json(s.sep_margin_min)},
                           {"short_s", s.sep_short_s},
@@ -154,6 +143,9 @@ nlohmann::json ToJson(const RunSummary& s, const scenario::ScenarioConfig& confi
   nlohmann::json rates = nlohmann::json::object();
   for (const auto& [name, rate] : p.detection_rate) rates[name] = rate;
   per["detection_rate"] = rates;
+  nlohmann::json frames = nlohmann::json::object();  // the rate's denominator: a rate from 1 frame says little
+  for (const auto& [name, n] : p.frames) frames[name] = n;
+  per["frames"] = frames;
   per["fused_two_views"] = p.fused_two;
   per["fused_one_view"] = p.fused_one;
   j["perception"] = per;
@@ -224,21 +216,12 @@ nlohmann::json ToJson(const RunSummary& s, const scenario::ScenarioConfig& confi
   return j;
 }
 
-}  // namespace
 
-RunSummary RunScenario(const scenario::ScenarioConfig& config_in, const RunOptions& options) {
-  scenario::ScenarioConfig config = config_in;
-  if (options.duration) config.duration = *options.duration;
-  if (options.perception) config.perception.mode = *options.perception;
+// The run, its outputs written into `dir` (the partial folder).
+RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& options, const fs::path& dir) {
   const std::uint64_t seed = options.seed.value_or(config.seed);
-  if (!(config.duration > 0.0)) throw scenario::ScenarioError(config.source, {"--duration: must be > 0 s"});
-
-  // Output folder: old outputs go first, so nothing stale looks complete.
-  const fs::path dir(options.out_dir);
-  fs::create_directories(dir);
-  for (const char* name : kOutputs) fs::remove(dir / name);
   StagedFile ts(dir, "timeseries.csv"), ev(dir, "events.csv");
-  CsvEventSink events(&ev.out());
+  CsvEventSink events(&ev);
 
   const auto wall0 = std::chrono::steady_clock::now();
   sim::CellSimulation sim(config, seed, &events);
@@ -356,8 +339,12 @@ RunSummary RunScenario(const scenario::ScenarioConfig& config_in, const RunOptio
         frames += w.stats(person).frames[static_cast<size_t>(i)];
         detections += w.stats(person).detections[static_cast<size_t>(i)];
       }
-      s.perception.detection_rate[w.camera(i).config().name] =
-          frames > 0 ? static_cast<double>(detections) / static_cast<double>(frames) : 0.0;
+      // No frame: the rate is unknown (absent), not 0.
+      if (frames > 0) {
+        s.perception.detection_rate[w.camera(i).config().name] =
+            static_cast<double>(detections) / static_cast<double>(frames);
+      }
+      s.perception.frames[w.camera(i).config().name] = w.stats(0).frames[static_cast<size_t>(i)];
     }
     for (int person = 0; person < w.num_persons(); ++person) {
       s.perception.fused_two += w.stats(person).fused_two;
@@ -454,13 +441,54 @@ RunSummary RunScenario(const scenario::ScenarioConfig& config_in, const RunOptio
   }
   {
     const fs::path part = dir / "worst_clearance.part.png";
-    if (WriteWorstClearanceImage(sim, part.string())) fs::rename(part, dir / "worst_clearance.png");
+    if (WriteWorstClearanceImage(sim, part.string())) {
+      std::error_code ec;
+      fs::rename(part, dir / "worst_clearance.png", ec);
+      if (ec) throw std::runtime_error("cannot rename '" + part.string() + "': " + ec.message());
+    }
   }
   ts.Commit();
   ev.Commit();
   StagedFile sum(dir, "summary.json");
   sum.out() << ToJson(s, config).dump(2) << '\n';
   sum.Commit();
+  return s;
+}
+
+}  // namespace
+
+RunSummary RunScenario(const scenario::ScenarioConfig& config_in, const RunOptions& options) {
+  scenario::ScenarioConfig config = config_in;
+  if (options.duration) config.duration = *options.duration;
+  if (options.perception) config.perception.mode = *options.perception;
+  if (options.duration) {
+    // The same bounds and guards as the file's field (docs/SCENARIO_FIELDS.md).
+    std::vector<std::string> problems;
+    if (!std::isfinite(*options.duration) || !(*options.duration > 0.0)) {
+      problems.push_back("--duration: must be a finite number of seconds > 0");
+    } else if (scenario::CheckFieldBound("duration", *options.duration, &problems)) {
+      scenario::ValidateScenario(config, &problems);
+    }
+    for (auto& p : problems) {
+      if (p.rfind("duration:", 0) == 0) p = "--" + p;
+    }
+    if (!problems.empty()) throw scenario::ScenarioError(config.source, problems);
+  }
+  if (!(config.duration > 0.0)) throw scenario::ScenarioError(config.source, {"--duration: must be > 0 s"});
+
+  // The outputs go to a partial folder beside --out, swapped in whole at
+  // the end (run_folder.h): earlier results survive a failing run.
+  RunFolder folder(options.out_dir);
+  RunSummary s;
+  try {
+    s = RunInto(config, options, folder.staging());
+  } catch (const sim::SimulationError& e) {
+    // The run went wrong on its way: what it wrote stays for a look, as *.part.
+    folder.KeepPartial();
+    throw sim::SimulationError(std::string(e.what()) + " (this run's partial outputs: '" + folder.staging().string() +
+                               "'; '" + folder.out().string() + "' is as it was)");
+  }
+  folder.Commit();
   return s;
 }
 

@@ -5,9 +5,12 @@
 //   DIR/scenario.yaml    the scenario text as run
 //   DIR/worst_clearance.png  the cell at the minimum human clearance (when known)
 //   DIR/summary.json     the run's figures and verdict; written last
-// written atomically: each file is written as NAME.part and renamed when the
-// run has finished, summary.json last, so a run is complete exactly when
-// DIR/summary.json exists. Earlier outputs in DIR are removed at the start.
+//   DIR/.safecell-run    the marker of a run's folder
+// written atomically: into a partial folder beside DIR, each file as
+// NAME.part renamed when complete, summary.json last, and the folder swapped
+// in for DIR at the end (run_folder.h). A run is complete exactly when
+// DIR/summary.json exists; earlier outputs in DIR survive until then, and a
+// failing run leaves them as they were.
 
 #include <algorithm>
 #include <cmath>
@@ -55,7 +58,7 @@ struct RunSummary {
   double observer_error_initial = 0.0, observer_error_final = 0.0;
   control::GainCondition gain_condition;
   long limit_hits = 0, damping_events = 0, messages_dropped = 0, messages_delivered = 0;
-  double min_operator_distance = 0.0;      // min ||p_r - p_o|| over the run, m
+  double min_operator_distance = 0.0;      // min ||p_r - p_o|| over the run (the paper's d, not a clearance), m
   std::string safety_method;               // "paper" or "protective"
   // The protective layer's own rule (NaN in the paper's mode / never known).
   double sep_margin_min = std::numeric_limits<double>::quiet_NaN();  // m, min of D - S_p over the run
@@ -69,6 +72,7 @@ struct RunSummary {
     double position_sq = 0, velocity_sq = 0, acceleration_sq = 0, max_position_error = 0, age_sum = 0, lost_s = 0;
     long valid_ticks = 0, fused_two = 0, fused_one = 0;
     std::map<std::string, double> detection_rate;  // per watcher: frames with a detection / frames (over every person's vest)
+    std::map<std::string, long> frames;            // per watcher: frames taken
     // Over the ticks with a valid estimate.
     double Mean(double sum) const { return sum / static_cast<double>(std::max<long>(valid_ticks, 1)); }
     double position_rmse() const { return std::sqrt(Mean(position_sq)); }

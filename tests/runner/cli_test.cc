@@ -3,7 +3,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdlib>
+#include <fstream>
 
 #include "tests/test_util.h"
 
@@ -108,9 +110,11 @@ TEST(Cli, RenderWritesEachWatchersImages) {
   fs::remove_all(out);
 }
 
-// A run that dies leaves nothing that looks complete: earlier outputs are
-// removed first, and this run's files stay *.part.
-TEST(Cli, ADivergingRunLeavesNoCompleteLookingOutputs) {
+// A run that dies leaves nothing that looks complete, and destroys
+// nothing: the earlier run's outputs in --out are untouched, and this run's
+// partial files stay *.part in the partial folder beside it, which the
+// message names.
+TEST(Cli, ADivergingRunLeavesNoCompleteLookingOutputsAndKeepsTheEarlierOnes) {
   std::string y = PaperWithAbsoluteUrdf();
   y = testing::Replace(y, "time_step: 0.001", "time_step: 0.01");
   y = testing::Replace(y, "period: 0.001", "period: 0.01");
@@ -119,14 +123,156 @@ TEST(Cli, ADivergingRunLeavesNoCompleteLookingOutputs) {
   const fs::path out = fs::temp_directory_path() / "safecell_cli_diverging";
   fs::remove_all(out);
   fs::create_directories(out);
-  std::ofstream(out / "summary.json") << "{\"stale\": true}";  // from an earlier run
+  std::ofstream(out / "summary.json") << "{\"earlier\": true}";  // from an earlier run
   const Result r = RunCli("run " + path + " --out " + out.string());
   EXPECT_EQ(r.status, 1) << r.output;
   EXPECT_NE(r.output.find("not finite"), std::string::npos) << r.output;
-  EXPECT_FALSE(fs::exists(out / "summary.json"));
+  EXPECT_EQ(testing::ReadFile((out / "summary.json").string()), "{\"earlier\": true}");
   EXPECT_FALSE(fs::exists(out / "timeseries.csv"));
-  EXPECT_FALSE(fs::exists(out / "events.csv"));
-  EXPECT_TRUE(fs::exists(out / "timeseries.csv.part"));
+  const fs::path partial = out.parent_path() / (".safecell_cli_diverging.partial-");
+  bool found = false;
+  for (const auto& e : fs::directory_iterator(out.parent_path())) {
+    const std::string n = e.path().filename().string();
+    if (n.rfind(".safecell_cli_diverging.partial-", 0) != 0) continue;
+    found = true;
+    EXPECT_NE(r.output.find(n), std::string::npos) << "the message names the partial folder: " << r.output;
+    EXPECT_TRUE(fs::exists(e.path() / "timeseries.csv.part"));
+    EXPECT_TRUE(fs::exists(e.path() / "events.csv.part"));
+    EXPECT_FALSE(fs::exists(e.path() / "summary.json"));
+    fs::remove_all(e.path());
+  }
+  EXPECT_TRUE(found) << partial;
+  fs::remove_all(out);
+}
+
+// Fake complete results from absurd durations: refused (exit 2) before
+// anything runs, and nothing written.
+TEST(Cli, AnAbsurdDurationIsRefusedNotRunAsZeroTicks) {
+  const std::string paper = testing::SourcePath("scenarios/paper.yaml");
+  const fs::path out = fs::temp_directory_path() / ("safecell_cli_duration_" + std::to_string(getpid()));
+  fs::remove_all(out);
+  for (const char* d : {"inf", "nan", "1e300", "86401", "-1"}) {
+    const Result r = RunCli("run " + paper + " --out " + out.string() + " --duration " + d);
+    EXPECT_EQ(r.status, 2) << d << ": " << r.output;
+    EXPECT_NE(r.output.find("duration"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(out)) << d;
+  }
+  const fs::path render = fs::temp_directory_path() / ("safecell_cli_video_" + std::to_string(getpid()));
+  const Result v = RunCli("render " + paper + " --out " + render.string() + " --video --duration 1e300");
+  EXPECT_EQ(v.status, 2) << v.output;
+  // --times beyond the video's end would be dropped: refused instead.
+  const Result t = RunCli("render " + paper + " --out " + render.string() + " --video --duration 1 --times 0.5,5");
+  EXPECT_EQ(t.status, 2) << t.output;
+  EXPECT_NE(t.output.find("video's"), std::string::npos) << t.output;
+  fs::remove_all(render);
+}
+
+// A rerun into the same --out: a failing one (a base that cannot reach its
+// grasp: exit 2) leaves the earlier complete outputs as they were; a
+// succeeding one replaces them whole (no stale file of the earlier run), and
+// leaves no partial folder behind.
+TEST(Cli, ARerunKeepsTheEarlierOutputsUntilTheNewOnesAreComplete) {
+  const fs::path out = fs::temp_directory_path() / ("safecell_cli_rerun_" + std::to_string(getpid()));
+  fs::remove_all(out);
+  const std::string paper = testing::SourcePath("scenarios/paper.yaml");
+  ASSERT_EQ(RunCli("run " + paper + " --out " + out.string() + " --duration 0.5 --seed 3").status, 0);
+  const std::string first = testing::ReadFile((out / "summary.json").string());
+  std::ofstream(out / "report.html") << "an earlier report";
+  const auto unreachable = WriteScenario(
+      "unreachable.yaml", testing::Replace(PaperWithAbsoluteUrdf(), "base_start: [-3.0, 3.25]", "base_start: [-3.0, 9.0]"));
+  const Result bad = RunCli("run " + unreachable + " --out " + out.string() + " --duration 0.5");
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_EQ(testing::ReadFile((out / "summary.json").string()), first);
+  ASSERT_EQ(RunCli("run " + paper + " --out " + out.string() + " --duration 0.5 --seed 4").status, 0);
+  EXPECT_NE(testing::ReadFile((out / "summary.json").string()).find("\"seed\": 4"), std::string::npos);
+  EXPECT_FALSE(fs::exists(out / "report.html")) << "a stale file of the earlier run survived";
+  EXPECT_TRUE(fs::exists(out / ".safecell-run"));
+  for (const auto& e : fs::directory_iterator(out.parent_path())) {
+    EXPECT_EQ(e.path().filename().string().find(out.filename().string() + ".partial-"), std::string::npos)
+        << e.path();
+  }
+  fs::remove_all(out);
+}
+
+// --out that exists and is not a run's folder is refused before anything
+// runs (exit 2), and left as it was.
+TEST(Cli, ARunRefusesAnOutFolderThatIsNotARunsFolder) {
+  const fs::path out = fs::temp_directory_path() / ("safecell_cli_notarun_" + std::to_string(getpid()));
+  fs::remove_all(out);
+  fs::create_directories(out);
+  std::ofstream(out / "thesis.tex") << "years of work";
+  const Result r = RunCli("run " + testing::SourcePath("scenarios/paper.yaml") + " --out " + out.string() +
+                          " --duration 0.5");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("not a safecell run's folder"), std::string::npos) << r.output;
+  EXPECT_EQ(testing::ReadFile((out / "thesis.tex").string()), "years of work");
+  EXPECT_EQ(std::distance(fs::directory_iterator(out), fs::directory_iterator()), 1);
+  const fs::path file = out / "thesis.tex";
+  EXPECT_EQ(RunCli("run " + testing::SourcePath("scenarios/paper.yaml") + " --out " + file.string() +
+                   " --duration 0.5").status,
+            2);
+  fs::remove_all(out);
+}
+
+// A killed run's event log is readable: events are flushed as they happen.
+TEST(Cli, AKilledRunLeavesItsEventLogReadable) {
+  const fs::path out = fs::temp_directory_path() / ("safecell_cli_killed_" + std::to_string(getpid()));
+  fs::remove_all(out);
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const std::string paper = testing::SourcePath("scenarios/paper.yaml");
+    const std::string o = out.string();
+    std::freopen("/dev/null", "w", stdout);
+    std::freopen("/dev/null", "w", stderr);
+    execl(SAFECELL_BINARY, SAFECELL_BINARY, "run", paper.c_str(), "--out", o.c_str(), "--perception", "ideal",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const fs::path events = out.parent_path() / ("." + out.filename().string() + ".partial-" + std::to_string(child)) /
+                          "events.csv.part";
+  // Wait for the run's first events (the gain condition at t = 0, the first
+  // transitions within 10 s simulated), then kill it.
+  std::string text;
+  for (int i = 0; i < 600; ++i) {
+    usleep(100000);
+    if (fs::exists(events)) text = testing::ReadFile(events.string());
+    if (std::count(text.begin(), text.end(), '\n') >= 3) break;
+  }
+  kill(child, SIGKILL);
+  int status = 0;
+  waitpid(child, &status, 0);
+  ASSERT_GE(std::count(text.begin(), text.end(), '\n'), 3) << "no events flushed: " << text;
+  text = testing::ReadFile(events.string());
+  EXPECT_EQ(text.rfind("t,kind,detail\n", 0), 0u) << text;
+  EXPECT_EQ(text.back(), '\n') << "the last line is whole";
+  EXPECT_NE(text.find("gain_condition"), std::string::npos) << text;
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+  fs::remove_all(events.parent_path());
+  fs::remove_all(out);
+}
+
+}  // namespace
+}  // namespace safecell::runner
+
+#include "runner/run_folder.h"
+
+namespace safecell::runner {
+namespace {
+
+// A short write (the disk full): the writer checks its stream when it
+// commits and throws instead of renaming a truncated file into place.
+// (/dev/full answers every write with ENOSPC.)
+TEST(RunFolder, AShortWriteIsAnErrorNotATruncatedFile) {
+  const fs::path dir = fs::temp_directory_path() / ("safecell_full_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  fs::create_symlink("/dev/full", dir / "summary.json.part");
+  StagedFile f(dir, "summary.json");
+  f.out() << std::string(1 << 16, 'x');
+  EXPECT_THROW(f.Commit(), std::runtime_error);
+  EXPECT_FALSE(fs::exists(dir / "summary.json"));
+  fs::remove_all(dir);
 }
 
 }  // namespace

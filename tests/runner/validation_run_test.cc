@@ -143,7 +143,7 @@ TEST(ValidationRun, AnUnknownOperatorIsAnEmptyFieldNotAStandIn) {
     }
   }
   EXPECT_GT(unknown_rows, 0u);
-  EXPECT_LT(r.summary["min_operator_distance_m"].get<double>(), 100.0);
+  EXPECT_LT(r.summary["min_centroid_chest_distance_m"].get<double>(), 100.0);
   EXPECT_LT(r.summary["f_min_observed"].get<double>(), 100.0);
 }
 

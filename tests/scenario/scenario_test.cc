@@ -2,6 +2,10 @@
 // message names the field; and that every problem is reported at once.
 #include "scenario/scenario.h"
 
+#include <filesystem>
+
+#include "scenario/field_bounds.h"
+
 #include <gtest/gtest.h>
 
 #include "tests/test_util.h"
@@ -105,14 +109,14 @@ TEST(Scenario, LeaderThatIsNotAWorker) {
 }
 
 TEST(Scenario, NonPositiveGain) {
-  ExpectOneProblem(Replace(Paper(), "k_sigma: 10.0", "k_sigma: -1"), "control.k_sigma", "must be > 0");
+  ExpectOneProblem(Replace(Paper(), "k_sigma: 10.0", "k_sigma: -1"), "control.k_sigma", "got -1 (a gain (> 0))");
   ExpectOneProblem(Replace(Paper(), "k_r2: 12.0", "k_r2: 0"), "safety.impedance.k_r2", "must be > 0");
   ExpectOneProblem(Replace(Paper(), "K: [10.0, 10.0, 10.0]", "K: [10.0, 0.0, 10.0]"), "safety.impedance.K",
                    "positive definite");
 }
 
 TEST(Scenario, NegativeFMin) {
-  ExpectOneProblem(Replace(Paper(), "f_min: 3.5", "f_min: -0.5"), "safety.f_min", "must be >= 0");
+  ExpectOneProblem(Replace(Paper(), "f_min: 3.5", "f_min: -0.5"), "safety.f_min", "got -0.5 (the paper requires f_min >= 0)");
 }
 
 TEST(Scenario, FileThatDoesNotExist) {
@@ -138,8 +142,8 @@ TEST(Scenario, NotYaml) {
 
 TEST(Scenario, TheCellsSections) {
   ExpectOneProblem(Replace(Paper(), "grasp: load1}", "grasp: load9}"), "task.waypoints[0].grasp", "not one of task.loads");
-  ExpectOneProblem(Replace(Paper(), "stature: 1.75", "stature: 3.0"), "operator.stature", "[1.0, 2.2]");
-  ExpectOneProblem(Replace(Paper(), "margin: 0.001", "margin: 0.04"), "world.margin", "(0, 0.01]");
+  ExpectOneProblem(Replace(Paper(), "stature: 1.75", "stature: 3.0"), "operator.stature", "[1, 2.2] m");
+  ExpectOneProblem(Replace(Paper(), "margin: 0.001", "margin: 0.04"), "world.margin", "[0, 0.01] m");
   ExpectOneProblem(Replace(Paper(), "meshes: ../assets/meshes", "meshes: ../assets/nothing"), "cell.meshes", "does not exist");
   ExpectOneProblem(Replace(Paper(), "kind: depositing", "kind: conveyor"), "cell.stations[2].kind", "must be one of");
 }
@@ -260,4 +264,96 @@ TEST(Scenario, SeveralOperatorsAreAListOfNamedPersons) {
   ExpectOneProblem(two + "\noperator: {start: bs1, stature: 1.75, script: [{pause: 1}]}\n", "operators", "not both");
 }
 
+}  // namespace safecell::scenario
+
+namespace safecell::scenario {
+namespace {
+
+// Silent acceptance, each refused with the field named (issue: hostile input).
+TEST(HostileInput, DuplicateKeysAreAnErrorNotTheFirstValueWinning) {
+  ExpectOneProblem(Paper() + "\nseed: 3\n", "seed", "given twice");
+  ExpectOneProblem(testing::Replace(Paper(), "  k_o: 20.0", "  k_o: 20.0\n  k_o: 5.0"), "control.k_o", "given twice");
+}
+
+TEST(HostileInput, ASecondYamlDocumentIsAnError) {
+  const auto p = Problems(Paper() + "\n---\nscenario: other\n");
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_NE(p[0].find("second YAML document"), std::string::npos) << p[0];
+}
+
+TEST(HostileInput, IntegerFieldsRejectOutOfRangeAndNonIntegersInsteadOfTruncating) {
+  ExpectOneProblem(testing::Replace(Paper(), "delay_ticks: 1 ", "delay_ticks: 4294967297 "), "network.delay_ticks",
+                   "[0, 1000]");
+  ExpectOneProblem(testing::Replace(Paper(), "resolution: [640, 480]", "resolution: [640.9, 480]"),
+                   "watchers[0].resolution[0]", "integer");
+  ExpectOneProblem(testing::Replace(Paper(), "resolution: [640, 480]", "resolution: [640, 16.5]"),
+                   "watchers[0].resolution[1]", "integer");
+}
+
+// Absurd but finite values: each refused, naming the range and why.
+TEST(HostileInput, AbsurdFiniteValuesAreRefusedWithTheirRange) {
+  ExpectOneProblem(testing::Replace(Paper(), "duration: 100.0", "duration: 1e300"), "duration", "[0, 86400]");
+  ExpectOneProblem(testing::Replace(Paper(), "log_period: 0.01", "log_period: 1e300"), "log_period", "[0.0001, 60]");
+  ExpectOneProblem(testing::Replace(Paper(), "  k1: 200.0", "  k1: 1e300"), "control.k1", "[0, 1e+06]");
+  ExpectOneProblem(testing::Replace(Paper(), "floor_size: [16.0, 12.0]", "floor_size: [0.0, 12.0]"),
+                   "cell.floor_size[0]", "[2, 200]");
+  ExpectOneProblem(testing::Replace(Paper(), "{at: ps1, height: 1.10, move: 2.0}", "{at: ps1, height: -5, move: 2.0}"),
+                   "task.waypoints[1].height", "[0, 3]");
+  ExpectOneProblem(testing::Replace(Paper(), "fps: 30", "fps: 1e-9"), "watchers[0].fps", "[0.1, 1000]");
+  ExpectOneProblem(testing::Replace(Paper(), "- {pause: 6.0}", "- {pause: 1e8}"), "operator.script[0].pause",
+                   "[0, 86400]");
+  ExpectOneProblem(testing::Replace(Paper(), "initial_estimate_error: {position: 0.05",
+                                    "initial_estimate_error: {position: 1e300"),
+                   "control.initial_estimate_error.position", "[0, 1]");
+}
+
+TEST(HostileInput, ResourceGuardsRefuseBeforeAnythingRuns) {
+  // 10 h at 0.1 ms: 3.6e8 ticks.
+  ExpectOneProblem(testing::Replace(testing::Replace(Paper(), "duration: 100.0", "duration: 36000"),
+                                    "time_step: 0.001", "time_step: 0.0001"),
+                   "duration", "1e8 ticks");
+  // Robots stacked on one spot.
+  ExpectOneProblem(testing::Replace(Paper(), "base_start: [-4.2557, 1.075]", "base_start: [-3.0, 3.0]"),
+                   "robots.workers[1].base_start", "1.15 m");
+}
+
+// Every numeric field the scenarios read has a bound in the table, and the
+// table's every entry is read by some scenario (scenarios/*.yaml, plus the
+// optional sections written out below): no number goes unchecked, no
+// bound is stale.
+TEST(HostileInput, EveryNumericFieldHasABoundAndEveryBoundIsUsed) {
+  namespace fs = std::filesystem;
+  for (const auto& e : fs::directory_iterator(testing::SourcePath("scenarios"))) {
+    if (e.path().extension() == ".yaml") LoadScenario(e.path().string());
+  }
+  // The optional fields no shipped scenario sets.
+  std::string all = testing::Replace(Paper(), "noise: {read: 2.0, shot: 4.0, exposure: 1.0, motion_blur_px: 0}",
+                         "noise: {read: 2.0, shot: 4.0, exposure: 1.0, motion_blur_px: 2}");
+  all += "\nvalidation:\n  min_human_clearance: 0.1\n  ssm: {human_speed: 1.6, reaction_time: 0.1, robot_deceleration: 1.0,"
+         " intrusion: 0.1, position_uncertainty: 0.1, uncertainty_sigmas: 3, robot_uncertainty: 0.001}\n";
+  all = testing::Replace(all, "  method: paper", "  method: paper\n  protective: {v_human: 1.6, t_reaction: 0.25, "
+                         "brake_accel: 2, intrusion: 0.1, body_radius: 0.35, sigma_k: 3, z_d_min: 0.05, switch_margin: 0.2, "
+                         "release_margin: 0.3, release_hold: 1, release_horizon: 3, evade_speed: 0.5, evade_accel: 1, "
+                         "evade_gain: 2, response_time: 0.25, return_speed: 0.3, return_gain: 2, return_tol: 0.002, "
+                         "obstacle_clearance: 0.05, obstacle_rate: 2, envelope_margin: 0.1, base_drift_margin: 0.35}");
+  all = testing::Replace(all, "    - {name: load1, at: ps1, height: 0.85}",
+                         "    - {name: load1, at: [-3.0, 1.8], height: 0.85, yaw_deg: 0}");
+  all = testing::Replace(all, "{at: ps1, height: 0.85, dwell: 2.0, grasp: load1}",
+                         "{at: [-3.0, 1.8], height: 0.85, yaw_deg: 0, dwell: 2.0, grasp: load1}");
+  LoadScenarioFromString(all, "all_fields.yaml", testing::SourcePath("scenarios"));
+  const auto unbounded = UnboundedFieldsSeen();
+  for (const auto& p : unbounded) ADD_FAILURE() << p << " is read as a number but has no bound in scenario/field_bounds.cc";
+  const auto used = BoundedFieldsSeen();
+  for (const FieldBound& b : FieldBounds()) {
+    EXPECT_TRUE(used.count(b.path)) << b.path << " has a bound but no scenario here reads it";
+  }
+}
+
+// docs/SCENARIO_FIELDS.md is the table, as `safecell fields` prints it.
+TEST(HostileInput, TheFieldsPageIsTheTable) {
+  const std::string page = testing::ReadFile(testing::SourcePath("docs/SCENARIO_FIELDS.md"));
+  EXPECT_EQ(page, FieldBoundsMarkdown()) << "regenerate: build/safecell fields > docs/SCENARIO_FIELDS.md";
+}
+
+}  // namespace
 }  // namespace safecell::scenario
