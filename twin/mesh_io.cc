@@ -140,4 +140,13 @@ void WriteMeshes(const std::string& path, const std::vector<ColoredMesh>& parts)
   }
 }
 
+long CountTrianglesInFile(const std::string& path) {
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate);
+  if (!scene || !scene->mMeshes) return -1;
+  long n = 0;
+  for (unsigned i = 0; i < scene->mNumMeshes; ++i) n += static_cast<long>(scene->mMeshes[i]->mNumFaces);
+  return n;
+}
+
 }  // namespace safecell::twin

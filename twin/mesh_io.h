@@ -29,5 +29,9 @@ struct ColoredMesh {
 // Writes the parts, one mesh and material each, in the format the
 // extension names (.obj, .stl, .glb, .gltf, .dae). Throws MeshError.
 void WriteMeshes(const std::string& path, const std::vector<ColoredMesh>& parts);
+// Reads `path` back (assimp) and counts its triangles: a truncated or empty
+// export (a full disk, which assimp's exporter does not report) reads as
+// fewer or none. -1 when the file cannot be read at all.
+long CountTrianglesInFile(const std::string& path);
 
 }  // namespace safecell::twin

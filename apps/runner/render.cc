@@ -113,6 +113,7 @@ std::vector<std::string> RenderWatchers(const scenario::ScenarioConfig& config_i
       next_video_frame.push_back(0.0);
     }
   }
+  std::vector<long> video_frames(videos.size(), 0);
   const double t_end = req.video ? (req.video_duration >= 0.0 ? req.video_duration : config.duration)
                                  : (times.empty() ? 0.0 : times.back());
   size_t next = 0;
@@ -144,11 +145,25 @@ std::vector<std::string> RenderWatchers(const scenario::ScenarioConfig& config_i
       char label[128];
       std::snprintf(label, sizeof(label), "%s  t = %.2f s", w.camera(static_cast<int>(i)).config().name.c_str(), t);
       videos[i].write(Overlay(img.bgr, DetectAll(detectors, img.bgr), label));
+      ++video_frames[i];
       next_video_frame[i] += 1.0 / w.camera(static_cast<int>(i)).config().fps;
     }
     ++frame;
     if (t >= t_end - 1e-9) break;
     sim.Advance();
+  }
+  // OpenCV's writer reports no failed write (a full disk cut videos short
+  // with exit 0): each video is read back and its frames counted.
+  for (size_t i = 0; i < videos.size(); ++i) {
+    videos[i].release();
+    const std::string path = req.out_dir + "/" + w.camera(static_cast<int>(i)).config().name + ".avi";
+    cv::VideoCapture check(path);
+    long frames = 0;
+    for (cv::Mat f; check.read(f);) ++frames;
+    if (frames != video_frames[i]) {
+      throw std::runtime_error("writing '" + path + "' failed: it reads back with " + std::to_string(frames) + " of " +
+                               std::to_string(video_frames[i]) + " frames (disk full?)");
+    }
   }
   return written;
 }

@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <filesystem>
+#include <stdexcept>
+
+#include <unistd.h>
 
 #include "sim/cell_simulation.h"
 #include "twin/mesh_io.h"
@@ -9,6 +12,13 @@
 namespace safecell::runner {
 
 SnapshotInfo WriteSnapshot(const scenario::ScenarioConfig& config_in, double time, const std::string& out_path) {
+  namespace fs = std::filesystem;
+  const fs::path out(out_path);
+  const std::string ext = out.extension().string();
+  if (ext != ".glb" && ext != ".gltf" && ext != ".obj" && ext != ".dae" && ext != ".stl") {
+    throw scenario::ScenarioError(config_in.source, {"--out: '" + out_path + "' needs one of the extensions .glb, .gltf, "
+                                                     ".obj, .dae, .stl (got '" + ext + "')"});
+  }
   scenario::ScenarioConfig config = config_in;
   config.world_enabled = true;
   if (!(time >= 0.0 && time <= config.duration)) {
@@ -37,12 +47,30 @@ SnapshotInfo WriteSnapshot(const scenario::ScenarioConfig& config_in, double tim
     }
     ++info.bodies;
   }
-  // Write beside the target and rename, so a failed export leaves nothing complete-looking.
-  const std::filesystem::path out(out_path);
-  const std::filesystem::path part = out.parent_path() / (out.stem().string() + ".part" + out.extension().string());
-  if (!out.parent_path().empty()) std::filesystem::create_directories(out.parent_path());
-  twin::WriteMeshes(part.string(), parts);
-  std::filesystem::rename(part, out);
+  // Written into a partial folder beside the target under its final name
+  // (a .gltf names its buffer NAME.bin from it), read back and counted
+  // (assimp's exporter does not report a full disk), then moved into place:
+  // a failed export leaves nothing complete-looking.
+  const fs::path dir = out.has_parent_path() ? out.parent_path() : fs::path(".");
+  fs::create_directories(dir);
+  const fs::path staging = dir / ("." + out.filename().string() + ".partial-" + std::to_string(getpid()));
+  fs::remove_all(staging);
+  fs::create_directory(staging);
+  struct Cleanup {
+    fs::path p;
+    ~Cleanup() {
+      std::error_code ec;
+      fs::remove_all(p, ec);
+    }
+  } cleanup{staging};
+  const fs::path staged = staging / out.filename();
+  twin::WriteMeshes(staged.string(), parts);
+  const long read_back = twin::CountTrianglesInFile(staged.string());
+  if (read_back != info.triangles) {
+    throw std::runtime_error("writing '" + out_path + "' failed: it reads back with " + std::to_string(read_back) +
+                             " of " + std::to_string(info.triangles) + " triangles (disk full?)");
+  }
+  for (const auto& e : fs::directory_iterator(staging)) fs::rename(e.path(), dir / e.path().filename());
   return info;
 }
 

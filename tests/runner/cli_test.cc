@@ -256,6 +256,7 @@ TEST(Cli, AKilledRunLeavesItsEventLogReadable) {
 }  // namespace safecell::runner
 
 #include "runner/run_folder.h"
+#include "twin/mesh_io.h"
 
 namespace safecell::runner {
 namespace {
@@ -272,6 +273,52 @@ TEST(RunFolder, AShortWriteIsAnErrorNotATruncatedFile) {
   f.out() << std::string(1 << 16, 'x');
   EXPECT_THROW(f.Commit(), std::runtime_error);
   EXPECT_FALSE(fs::exists(dir / "summary.json"));
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace safecell::runner
+
+namespace safecell::runner {
+namespace {
+
+// Silent truncation: a video on a full disk (/dev/full behind its name) is
+// an error (exit 1), not exit 0 with a cut file: each video is read back.
+TEST(Cli, AVideoThatCannotBeWrittenWholeIsAnError) {
+  const fs::path out = fs::temp_directory_path() / ("safecell_cli_fullvideo_" + std::to_string(getpid()));
+  fs::remove_all(out);
+  fs::create_directories(out);
+  fs::create_symlink("/dev/full", out / "wa1.avi");
+  const Result r = RunCli("render " + testing::SourcePath("scenarios/paper.yaml") + " --out " + out.string() +
+                          " --video --duration 0.2");
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("reads back"), std::string::npos) << r.output;
+  fs::remove_all(out);
+}
+
+// Snapshots: a .gltf names its buffer by the final name (not NAME.part.bin),
+// a path without an extension is refused by what it lacks, and a truncated
+// export reads back short (what the snapshot checks before it renames).
+TEST(Cli, SnapshotsNameTheirBufferAndRefuseAPathWithoutExtension) {
+  const fs::path dir = fs::temp_directory_path() / ("safecell_cli_gltf_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  const std::string paper = testing::SourcePath("scenarios/paper.yaml");
+  ASSERT_EQ(RunCli("snapshot " + paper + " --time 1 --out " + (dir / "cell.gltf").string()).status, 0);
+  const std::string gltf = testing::ReadFile((dir / "cell.gltf").string());
+  EXPECT_NE(gltf.find("\"uri\": \"cell.bin\""), std::string::npos);
+  EXPECT_EQ(gltf.find(".part"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir / "cell.bin"));
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 2) << "no partial folder left";
+  const Result noext = RunCli("snapshot " + paper + " --time 1 --out " + (dir / "cell").string());
+  EXPECT_EQ(noext.status, 2);
+  EXPECT_NE(noext.output.find("needs one of the extensions"), std::string::npos) << noext.output;
+  EXPECT_EQ(noext.output.find(".part"), std::string::npos) << noext.output;
+  // A truncated .glb reads back with fewer triangles (or none).
+  ASSERT_EQ(RunCli("snapshot " + paper + " --time 1 --out " + (dir / "cell.glb").string()).status, 0);
+  const long whole = twin::CountTrianglesInFile((dir / "cell.glb").string());
+  EXPECT_EQ(whole, 8364);
+  fs::resize_file(dir / "cell.glb", fs::file_size(dir / "cell.glb") / 2);
+  EXPECT_NE(twin::CountTrianglesInFile((dir / "cell.glb").string()), whole);
   fs::remove_all(dir);
 }
 
