@@ -27,8 +27,11 @@ MeshSet LoadMeshSet(const std::string& path, const std::string& owner, const Mes
                                        "relative to the URDF, package://NAME/... to a folder named NAME above it)");
   }
   Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                                                     aiProcess_SortByPType);
+  // Normals dropped before joining: vertices join by position alone (the
+  // geometry needs no normals; a file's flat normals would keep every
+  // corner apart).
+  const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_DropNormals |
+                                                     aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
   if (!scene || !scene->mRootNode) {
     throw MeshError(Who(path, owner) + " could not be read by assimp (" + importer.GetErrorString() +
                     "); export it again as OBJ or STL");
@@ -106,18 +109,32 @@ void WriteMeshes(const std::string& path, const std::vector<ColoredMesh>& parts)
     m->mName = src.name;
     m->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
     m->mMaterialIndex = i;
-    m->mNumVertices = static_cast<unsigned>(src.vertices.size());
-    m->mVertices = new aiVector3D[m->mNumVertices];
-    for (unsigned v = 0; v < m->mNumVertices; ++v) {
-      const auto& p = src.vertices[v];
-      m->mVertices[v] = aiVector3D(static_cast<ai_real>(p.x()), static_cast<ai_real>(p.y()), static_cast<ai_real>(p.z()));
-    }
+    // One vertex per face corner, each with its face's normal (from the
+    // winding): flat normals a viewer shades correctly. (Shared vertices
+    // without normals made assimp 5.2's OBJ exporter give a face the normal
+    // of a neighbour: sideways or inward.)
     m->mNumFaces = static_cast<unsigned>(src.triangles.size());
+    m->mNumVertices = 3 * m->mNumFaces;
+    m->mVertices = new aiVector3D[m->mNumVertices];
+    m->mNormals = new aiVector3D[m->mNumVertices];
     m->mFaces = new aiFace[m->mNumFaces];
     for (unsigned f = 0; f < m->mNumFaces; ++f) {
+      const Eigen::Vector3d& a = src.vertices[static_cast<size_t>(src.triangles[f](0))];
+      const Eigen::Vector3d& b = src.vertices[static_cast<size_t>(src.triangles[f](1))];
+      const Eigen::Vector3d& c = src.vertices[static_cast<size_t>(src.triangles[f](2))];
+      Eigen::Vector3d normal = (b - a).cross(c - a);
+      normal = normal.norm() > 0.0 ? Eigen::Vector3d(normal.normalized()) : Eigen::Vector3d::UnitZ();
       m->mFaces[f].mNumIndices = 3;
       m->mFaces[f].mIndices = new unsigned[3];
-      for (int c = 0; c < 3; ++c) m->mFaces[f].mIndices[c] = static_cast<unsigned>(src.triangles[f](c));
+      const Eigen::Vector3d* corner[3] = {&a, &b, &c};
+      for (unsigned k = 0; k < 3; ++k) {
+        const unsigned v = 3 * f + k;
+        const Eigen::Vector3d& p = *corner[k];
+        m->mVertices[v] = aiVector3D(static_cast<ai_real>(p.x()), static_cast<ai_real>(p.y()), static_cast<ai_real>(p.z()));
+        m->mNormals[v] = aiVector3D(static_cast<ai_real>(normal.x()), static_cast<ai_real>(normal.y()),
+                                    static_cast<ai_real>(normal.z()));
+        m->mFaces[f].mIndices[k] = v;
+      }
     }
     scene.mMeshes[i] = m;
     auto* mat = new aiMaterial;
@@ -147,6 +164,38 @@ long CountTrianglesInFile(const std::string& path) {
   long n = 0;
   for (unsigned i = 0; i < scene->mNumMeshes; ++i) n += static_cast<long>(scene->mMeshes[i]->mNumFaces);
   return n;
+}
+
+FaceNormalCheck CheckFaceNormals(const std::string& path) {
+  FaceNormalCheck r;
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate);  // the file's own normals, unjoined
+  if (!scene) throw MeshError("'" + path + "' could not be read by assimp (" + importer.GetErrorString() + ")");
+  const double cos_tol = std::cos(10.0 * M_PI / 180.0);
+  for (unsigned i = 0; i < scene->mNumMeshes; ++i) {
+    const aiMesh* m = scene->mMeshes[i];
+    for (unsigned f = 0; f < m->mNumFaces; ++f) {
+      const aiFace& face = m->mFaces[f];
+      if (face.mNumIndices != 3) continue;
+      ++r.faces;
+      if (!m->mNormals) {
+        ++r.without_normals;
+        continue;
+      }
+      const aiVector3D a = m->mVertices[face.mIndices[0]], b = m->mVertices[face.mIndices[1]],
+                       c = m->mVertices[face.mIndices[2]];
+      aiVector3D n = (b - a) ^ (c - a);
+      if (n.Length() == 0.0f) continue;  // degenerate: no winding to agree with
+      n.Normalize();
+      bool agrees = true;
+      for (unsigned k = 0; k < 3; ++k) {
+        aiVector3D vn = m->mNormals[face.mIndices[k]];
+        if (vn.Length() == 0.0f || static_cast<double>(vn.Normalize() * n) < cos_tol) agrees = false;
+      }
+      r.disagreeing += agrees ? 0 : 1;
+    }
+  }
+  return r;
 }
 
 }  // namespace safecell::twin

@@ -34,4 +34,12 @@ void WriteMeshes(const std::string& path, const std::vector<ColoredMesh>& parts)
 // fewer or none. -1 when the file cannot be read at all.
 long CountTrianglesInFile(const std::string& path);
 
+// The file's vertex normals against its faces' winding: a face disagrees
+// when a corner's normal is more than 10 degrees from the face's
+// (b - a) x (c - a). Faces without normals are counted apart.
+struct FaceNormalCheck {
+  long faces = 0, disagreeing = 0, without_normals = 0;
+};
+FaceNormalCheck CheckFaceNormals(const std::string& path);
+
 }  // namespace safecell::twin

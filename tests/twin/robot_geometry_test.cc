@@ -126,6 +126,25 @@ TEST(RobotGeometry, CommittedMeshesAreTheGeneratorsOutput) {
   fs::remove_all(out);
 }
 
+// Every committed mesh's vertex normals agree with its faces' winding (the
+// meshes are closed and wound outwards), so any viewer shades them right.
+// Before: assimp 5.2's exporter gave 966 faces of 30 parts a neighbour's
+// normal, sideways or inward.
+TEST(RobotGeometry, EveryCommittedFacesNormalAgreesWithItsWinding) {
+  const fs::path committed = fs::path(SAFECELL_SOURCE_DIR) / "assets" / "meshes";
+  long faces = 0, files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(committed)) {
+    if (!e.is_regular_file() || e.path().extension() != ".obj") continue;
+    const FaceNormalCheck c = CheckFaceNormals(e.path().string());
+    EXPECT_EQ(c.without_normals, 0) << e.path();
+    EXPECT_EQ(c.disagreeing, 0) << e.path() << ": " << c.disagreeing << " of " << c.faces << " faces";
+    faces += c.faces;
+    ++files;
+  }
+  EXPECT_EQ(files, 9 + 3 + 16);
+  EXPECT_EQ(faces, 5412);
+}
+
 // A URDF whose link names a mesh that is not there: the world cannot be
 // built, and the message names the mesh file and the link.
 TEST(RobotGeometry, AMissingLinkMeshNamesTheFileAndTheLink) {
