@@ -5,6 +5,8 @@
 // loads); the safety section, which names nothing, is its own file
 // (safety_section.cc).
 
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -443,6 +445,34 @@ struct Loader {
   }
 };
 
+// Counts where documents start, for SecondDocumentLine.
+class DocumentStarts final : public YAML::EventHandler {
+ public:
+  void OnDocumentStart(const YAML::Mark& mark) override { starts.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+  std::vector<YAML::Mark> starts;
+};
+
+// The line (1-based) where a second document starts, or 0. At most two
+// documents are parsed, and a "second" one that starts where the first did
+// (the parser made no progress) is none.
+int SecondDocumentLine(const std::string& yaml) {
+  std::stringstream in(yaml);
+  YAML::Parser parser(in);
+  DocumentStarts starts;
+  for (int k = 0; k < 2 && parser.HandleNextDocument(starts); ++k) {
+  }
+  if (starts.starts.size() < 2 || starts.starts[1].pos <= starts.starts[0].pos) return 0;
+  return starts.starts[1].line + 1;
+}
+
 // Keys given twice in one mapping (yaml-cpp keeps both and lookups see the
 // first: the second would be ignored in silence). Depth-bounded: nesting
 // deeper than any scenario has is itself a problem.
@@ -478,13 +508,16 @@ ScenarioConfig LoadScenarioFromString(const std::string& yaml, const std::string
                                       const std::vector<FieldOverride>& overrides) {
   YAML::Node root;
   try {
-    std::vector<YAML::Node> docs = YAML::LoadAll(yaml);
-    if (docs.size() > 1) {
-      throw ScenarioError(source, {"line " + std::to_string(docs[1].Mark().line + 1) +
+    // A second document is an error. Not YAML::LoadAll: on some invalid
+    // input (", x") yaml-cpp 0.7's LoadAll yields documents without end
+    // (found by tests/fuzz; TheParserCannotLoopOnAnInvalidStream).
+    const int second = SecondDocumentLine(yaml);
+    if (second > 0) {
+      throw ScenarioError(source, {"line " + std::to_string(second) +
                                    ": a second YAML document ('---'); a scenario is one document: remove the rest "
                                    "or split it into files"});
     }
-    if (!docs.empty()) root = docs.front();
+    root = YAML::Load(yaml);
   } catch (const YAML::ParserException& e) {
     throw ScenarioError(source, {"line " + std::to_string(e.mark.line + 1) + ", column " +
                                  std::to_string(e.mark.column + 1) + ": not valid YAML (" + e.msg + ")"});

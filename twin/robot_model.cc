@@ -73,13 +73,25 @@ std::vector<urdf::JointConstSharedPtr> JointsBetween(const urdf::ModelInterface&
                      "' (the chain tip, the end-effector frame); add it or name the tool link in the scenario");
   }
   std::vector<urdf::JointConstSharedPtr> joints;
+  // At most one joint per link on the way up: more is a loop (a link its
+  // own ancestor, found by tests/fuzz/fuzz_urdf: the walk never ended).
+  const size_t max_steps = model.links_.size();
   while (link->name != root) {
     if (!link->parent_joint) {
       throw ModelError(Where(path) + ": link '" + tip + "' is not below link '" + root +
                        "' in the kinematic tree; check the <parent>/<child> of the joints between them");
     }
+    if (joints.size() >= max_steps) {
+      throw ModelError(Where(path) + ": the joints above link '" + tip + "' form a loop (joint '" +
+                       link->parent_joint->name + "' and its parents); a URDF is a tree: fix the <parent>/<child>");
+    }
     joints.push_back(link->parent_joint);
-    link = model.getLink(link->parent_joint->parent_link_name);
+    const std::string parent = link->parent_joint->parent_link_name;
+    link = model.getLink(parent);
+    if (!link) {
+      throw ModelError(Where(path) + ": joint '" + joints.back()->name + "' names a parent link '" + parent +
+                       "' that does not exist");
+    }
   }
   return {joints.rbegin(), joints.rend()};
 }

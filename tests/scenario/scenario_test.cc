@@ -357,3 +357,20 @@ TEST(HostileInput, TheFieldsPageIsTheTable) {
 
 }  // namespace
 }  // namespace safecell::scenario
+
+namespace safecell::scenario {
+namespace {
+
+// Found by tests/fuzz/fuzz_scenario (a timeout: 1.4 GB and counting): on
+// ", x" yaml-cpp 0.7's LoadAll yields documents without end. The loader
+// parses at most two documents, and answers at once.
+TEST(HostileInput, TheParserCannotLoopOnAnInvalidStream) {
+  for (const char* text : {", thede", "# a comment\n, thede", ",", ", a\n---\n, b"}) {
+    const auto p = Problems(text);
+    ASSERT_FALSE(p.empty()) << text;
+    EXPECT_NE(p[0].find("(top level)"), std::string::npos) << p[0];
+  }
+}
+
+}  // namespace
+}  // namespace safecell::scenario

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/test_util.h"
+
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -218,6 +220,33 @@ TEST_F(BadUrdf, JointWithoutVelocityLimit) {
   EXPECT_NE(msg.find(path), std::string::npos) << msg;
   EXPECT_NE(msg.find("'j1'"), std::string::npos) << msg;
   EXPECT_NE(msg.find("velocity"), std::string::npos) << msg;
+}
+
+// Found by tests/fuzz/fuzz_urdf (a timeout): joints whose parents loop
+// (a -> tool -> a; urdfdom accepts it, its root being elsewhere). The walk
+// from the tool up to the root never ended; now it is a ModelError.
+TEST_F(BadUrdf, JointsThatFormALoopAreAnErrorNotAHang) {
+  const auto path = Write("loop.urdf",
+                          "<robot name='r'><link name='world'/><link name='a'/><link name='tool'/>"
+                          "<joint name='j1' type='revolute'><parent link='tool'/><child link='a'/>"
+                          "<axis xyz='0 0 1'/><limit lower='-1' upper='1' velocity='1' effort='1'/></joint>"
+                          "<joint name='j2' type='revolute'><parent link='a'/><child link='tool'/>"
+                          "<axis xyz='0 0 1'/><limit lower='-1' upper='1' velocity='1' effort='1'/></joint></robot>");
+  const std::string msg = MessageOf(path);
+  EXPECT_NE(msg.find(path), std::string::npos) << msg;
+  EXPECT_TRUE(msg.find("loop") != std::string::npos || msg.find("not below") != std::string::npos ||
+              msg.find("could not be parsed") != std::string::npos)
+      << msg;
+  // The fuzzer's own input: the worker URDF with base_x's parent the tool.
+  const std::string worker = testing::ReadFile(SAFECELL_SOURCE_DIR "/tests/fuzz/corpus/urdf/loop.urdf");
+  const auto dir = std::filesystem::temp_directory_path() / "safecell_bad_urdf" / "worker";
+  std::filesystem::create_directories(dir);
+  std::error_code ec;
+  std::filesystem::create_directory_symlink(SAFECELL_SOURCE_DIR "/assets/meshes", dir.parent_path() / "meshes", ec);
+  const std::string loop = (dir / "loop.urdf").string();
+  std::ofstream(loop) << worker;
+  const std::string m2 = MessageOf(loop);
+  EXPECT_NE(m2.find("loop"), std::string::npos) << m2;
 }
 
 }  // namespace

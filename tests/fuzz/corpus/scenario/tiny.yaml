@@ -1,0 +1,3 @@
+scenario: tiny
+seed: 1
+duration: 1

@@ -1,0 +1,1 @@
+<robot name="r"><link name="world"/><link name="tool"/><joint name="j" type="revolute"><parent link="world"/><child link="tool"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>
