@@ -474,14 +474,20 @@ int SecondDocumentLine(const std::string& yaml) {
 }
 
 // Keys given twice in one mapping (yaml-cpp keeps both and lookups see the
-// first: the second would be ignored in silence). Depth-bounded: nesting
-// deeper than any scenario has is itself a problem.
-void FindDuplicateKeys(const YAML::Node& n, const std::string& path, int depth, std::vector<std::string>* problems) {
+// first: the second would be ignored in silence). Each node is visited once:
+// an alias is the node it names (same position in the text), so an alias
+// bomb (each level 4 aliases of the last) costs its size, not 4^levels
+// (found by tests/fuzz: a timeout). Depth-bounded: nesting deeper than any
+// scenario has is itself a problem.
+void FindDuplicateKeys(const YAML::Node& n, const std::string& path, int depth, std::set<int>* visited,
+                       std::vector<std::string>* problems) {
   if (depth > 64) {
     problems->push_back((path.empty() ? std::string("(top level)") : path) +
                         ": nested more than 64 levels deep; no scenario field is");
     return;
   }
+  if (!n.IsMap() && !n.IsSequence()) return;
+  if (!visited->insert(n.Mark().pos).second) return;  // an alias of a node already checked
   if (n.IsMap()) {
     std::map<std::string, int> line_of;
     for (const auto& kv : n) {
@@ -495,10 +501,10 @@ void FindDuplicateKeys(const YAML::Node& n, const std::string& path, int depth, 
         continue;
       }
       line_of[key] = line;
-      FindDuplicateKeys(kv.second, Join(path, key), depth + 1, problems);
+      FindDuplicateKeys(kv.second, Join(path, key), depth + 1, visited, problems);
     }
-  } else if (n.IsSequence()) {
-    for (size_t i = 0; i < n.size(); ++i) FindDuplicateKeys(n[i], Index(path, i), depth + 1, problems);
+  } else {
+    for (size_t i = 0; i < n.size(); ++i) FindDuplicateKeys(n[i], Index(path, i), depth + 1, visited, problems);
   }
 }
 
@@ -524,7 +530,8 @@ ScenarioConfig LoadScenarioFromString(const std::string& yaml, const std::string
   }
   {
     std::vector<std::string> duplicates;
-    FindDuplicateKeys(root, "", 0, &duplicates);
+    std::set<int> visited;
+    FindDuplicateKeys(root, "", 0, &visited, &duplicates);
     if (!duplicates.empty()) throw ScenarioError(source, duplicates);
   }
   std::vector<std::string> set_problems;

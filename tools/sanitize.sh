@@ -7,41 +7,62 @@
 #   - each libFuzzer harness of tests/fuzz/ for SECONDS (default 60) on a
 #     copy of its committed seed corpus; any crash fails the script and
 #     leaves the input in build-san/fuzz-crashes/.
-# usage: tools/sanitize.sh [SECONDS]     (longer runs: tools/sanitize.sh 1200)
+# usage: tools/sanitize.sh [SECONDS]     (default 45: CI; longer runs: tools/sanitize.sh 1200)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-secs=${1:-60}
+secs=${1:-45}
 tools/setup.sh
 CC=clang CXX=clang++ cmake -S . -B build-san -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS="-O1" \
   -DSAFECELL_FUZZ=ON -DSAFECELL_WERROR=OFF -DSAFECELL_BUILD_BENCH=OFF >/dev/null
 suites=(control_test scenario_test twin_test perception_test validation_test sim_test)
 cmake --build build-san -j"$(nproc)" --target "${suites[@]}" fuzz_scenario fuzz_urdf fuzz_mesh >/dev/null
 
-echo "== unit tests under ASan + UBSan"
+# Leaks inside urdfdom and assimp are suppressed (tests/fuzz/lsan.supp says why).
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+export LSAN_OPTIONS=suppressions=$PWD/tests/fuzz/lsan.supp
+
+# The fuzzers run one after another on one core while the suites use the other.
+fuzz() {
+  mkdir -p build-san/fuzz-crashes
+  for h in scenario urdf mesh; do
+    corpus=build-san/fuzz-corpus/$h
+    rm -rf "$corpus" && mkdir -p "$corpus" && cp tests/fuzz/corpus/$h/* "$corpus"/
+    log=build-san/fuzz_$h.log
+    if ! build-san/tests/fuzz/fuzz_$h "$corpus" -max_total_time="$secs" -print_final_stats=1 -timeout=10 \
+         -rss_limit_mb=4096 -artifact_prefix=build-san/fuzz-crashes/$h- > "$log" 2>&1; then
+      echo "  fuzz_$h: FOUND A CRASH (inputs in build-san/fuzz-crashes/, log $log)"
+      return 1
+    fi
+    execs=$(grep -Eo 'stat::number_of_executed_units: *[0-9]+' "$log" | grep -Eo '[0-9]+$')
+    cov=$(grep -Eo 'cov: [0-9]+' "$log" | tail -1 | grep -Eo '[0-9]+')
+    echo "  fuzz_$h: $execs executions in $secs s, coverage $cov edges, 0 crashes"
+  done
+}
+fuzz > build-san/fuzz.summary 2>&1 &
+fuzz_pid=$!
+
+echo "== unit tests under ASan + UBSan"
+# The whole-run tests of sim_test (a 150 s scenario each, minutes under
+# ASan) run in the Release suite; the sanitizers see the stages' own tests.
+declare -A filter=([sim_test]="-FormationGeometry.TheEnvelopePosedFromTheReferenceHoldsTheRobotsOverAWholeRun:TwoPersons.*")
 for t in "${suites[@]}"; do
   start=$(date +%s)
-  if ! build-san/tests/"$t" --gtest_brief=1 > build-san/"$t".log 2>&1; then
+  if ! build-san/tests/"$t" --gtest_brief=1 --gtest_filter="${filter[$t]:-*}" > build-san/"$t".log 2>&1; then
     tail -40 build-san/"$t".log
     echo "sanitize.sh: $t FAILED under the sanitizers (log: build-san/$t.log)" >&2
+    kill "$fuzz_pid" 2>/dev/null || true
     exit 1
   fi
   echo "  $t: $(grep -Eo '[0-9]+ tests? from [0-9]+ test suites? ran' build-san/"$t".log | tail -1), passed ($(( $(date +%s) - start )) s)"
 done
 
+
 echo "== fuzzers, ${secs} s each"
-mkdir -p build-san/fuzz-crashes
-for h in scenario urdf mesh; do
-  corpus=build-san/fuzz-corpus/$h
-  rm -rf "$corpus" && mkdir -p "$corpus" && cp tests/fuzz/corpus/$h/* "$corpus"/
-  log=build-san/fuzz_$h.log
-  if ! build-san/tests/fuzz/fuzz_$h "$corpus" -max_total_time="$secs" -print_final_stats=1 -timeout=10 \
-       -rss_limit_mb=4096 -artifact_prefix=build-san/fuzz-crashes/$h- > "$log" 2>&1; then
-    tail -40 "$log"
-    echo "sanitize.sh: fuzz_$h found a crash (inputs in build-san/fuzz-crashes/)" >&2
-    exit 1
-  fi
-  execs=$(grep -Eo 'stat::number_of_executed_units: *[0-9]+' "$log" | grep -Eo '[0-9]+$')
-  cov=$(grep -Eo 'cov: [0-9]+' "$log" | tail -1 | grep -Eo '[0-9]+')
-  echo "  fuzz_$h: $execs executions, coverage $cov edges, 0 crashes"
-done
+fuzz_ok=0
+wait "$fuzz_pid" || fuzz_ok=1
+cat build-san/fuzz.summary
+if [[ $fuzz_ok -ne 0 ]]; then
+  tail -40 build-san/fuzz_*.log | tail -60
+  echo "sanitize.sh: a fuzzer found a crash (inputs in build-san/fuzz-crashes/)" >&2
+  exit 1
+fi

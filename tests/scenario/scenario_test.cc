@@ -374,3 +374,25 @@ TEST(HostileInput, TheParserCannotLoopOnAnInvalidStream) {
 
 }  // namespace
 }  // namespace safecell::scenario
+
+namespace safecell::scenario {
+namespace {
+
+// Found by tests/fuzz/fuzz_scenario (a timeout): the duplicate-key walk
+// followed every alias, 4^levels nodes for an alias bomb, and looped on an
+// alias of its own anchor. Each node is now visited once.
+TEST(HostileInput, AnAliasBombOrASelfAliasIsWalkedOnce) {
+  std::string bomb = Paper() + "\nbomb0: &b0 [x, x, x, x]\n";
+  for (int i = 1; i <= 14; ++i) {  // 4^14 = 2.7e8 nodes if expanded
+    bomb += "bomb" + std::to_string(i) + ": &b" + std::to_string(i) + " [*b" + std::to_string(i - 1) + ", *b" +
+            std::to_string(i - 1) + ", *b" + std::to_string(i - 1) + ", *b" + std::to_string(i - 1) + "]\n";
+  }
+  const auto p = Problems(bomb);
+  ASSERT_FALSE(p.empty());
+  EXPECT_NE(p[0].find("unknown key"), std::string::npos) << p[0];
+  const auto q = Problems(testing::ReadFile(testing::SourcePath("tests/fuzz/corpus/scenario/regression_alias_walk.yaml")));
+  EXPECT_FALSE(q.empty());
+}
+
+}  // namespace
+}  // namespace safecell::scenario
