@@ -4,6 +4,7 @@ safecell_module(safecell_scenario
   SOURCES
     scenario_loader.cc
     safety_section.cc
+    yaml_document.cc
     field_bounds.cc
     scenario_overrides.cc
     scenario_validation.cc

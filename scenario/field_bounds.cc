@@ -11,7 +11,7 @@ namespace safecell::scenario {
 namespace {
 
 constexpr bool kInt = true, kReal = false;
-constexpr double kBig = 1e6;  // the largest gain anyone tunes to; 1e300 is a typo or an attack
+constexpr double kBig = 1e6;  // the upper bound of a gain: far above any tuned one, far below a typo or an attack
 
 const std::vector<FieldBound> kBounds = {
     // The run.

@@ -5,8 +5,6 @@
 // loads); the safety section, which names nothing, is its own file
 // (safety_section.cc).
 
-#include <yaml-cpp/eventhandler.h>
-#include <yaml-cpp/parser.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -445,69 +443,6 @@ struct Loader {
   }
 };
 
-// Counts where documents start, for SecondDocumentLine.
-class DocumentStarts final : public YAML::EventHandler {
- public:
-  void OnDocumentStart(const YAML::Mark& mark) override { starts.push_back(mark); }
-  void OnDocumentEnd() override {}
-  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
-  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
-  void OnSequenceEnd() override {}
-  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
-  void OnMapEnd() override {}
-  std::vector<YAML::Mark> starts;
-};
-
-// The line (1-based) where a second document starts, or 0. At most two
-// documents are parsed, and a "second" one that starts where the first did
-// (the parser made no progress) is none.
-int SecondDocumentLine(const std::string& yaml) {
-  std::stringstream in(yaml);
-  YAML::Parser parser(in);
-  DocumentStarts starts;
-  for (int k = 0; k < 2 && parser.HandleNextDocument(starts); ++k) {
-  }
-  if (starts.starts.size() < 2 || starts.starts[1].pos <= starts.starts[0].pos) return 0;
-  return starts.starts[1].line + 1;
-}
-
-// Keys given twice in one mapping (yaml-cpp keeps both and lookups see the
-// first: the second would be ignored in silence). Each node is visited once:
-// an alias is the node it names (same position in the text), so an alias
-// bomb (each level 4 aliases of the last) costs its size, not 4^levels
-// (found by tests/fuzz: a timeout). Depth-bounded: nesting deeper than any
-// scenario has is itself a problem.
-void FindDuplicateKeys(const YAML::Node& n, const std::string& path, int depth, std::set<int>* visited,
-                       std::vector<std::string>* problems) {
-  if (depth > 64) {
-    problems->push_back((path.empty() ? std::string("(top level)") : path) +
-                        ": nested more than 64 levels deep; no scenario field is");
-    return;
-  }
-  if (!n.IsMap() && !n.IsSequence()) return;
-  if (!visited->insert(n.Mark().pos).second) return;  // an alias of a node already checked
-  if (n.IsMap()) {
-    std::map<std::string, int> line_of;
-    for (const auto& kv : n) {
-      if (!kv.first.IsScalar()) continue;  // the section's reader names it
-      const std::string key = kv.first.Scalar();
-      const int line = kv.first.Mark().line + 1;
-      const auto it = line_of.find(key);
-      if (it != line_of.end()) {
-        problems->push_back(Join(path, key) + ": given twice (lines " + std::to_string(it->second) + " and " +
-                            std::to_string(line) + "); only the first would count: keep one");
-        continue;
-      }
-      line_of[key] = line;
-      FindDuplicateKeys(kv.second, Join(path, key), depth + 1, visited, problems);
-    }
-  } else {
-    for (size_t i = 0; i < n.size(); ++i) FindDuplicateKeys(n[i], Index(path, i), depth + 1, visited, problems);
-  }
-}
-
 }  // namespace
 
 ScenarioConfig LoadScenarioFromString(const std::string& yaml, const std::string& source, const std::string& base_dir,
@@ -530,8 +465,7 @@ ScenarioConfig LoadScenarioFromString(const std::string& yaml, const std::string
   }
   {
     std::vector<std::string> duplicates;
-    std::set<int> visited;
-    FindDuplicateKeys(root, "", 0, &visited, &duplicates);
+    FindDuplicateKeys(root, &duplicates);
     if (!duplicates.empty()) throw ScenarioError(source, duplicates);
   }
   std::vector<std::string> set_problems;

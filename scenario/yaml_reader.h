@@ -239,6 +239,12 @@ inline void Diagonal(MapReader& m, const std::string& key, Eigen::Matrix3d* out)
   *out = v.asDiagonal();
 }
 
+// The document-level checks (yaml_document.cc): the 1-based line where a
+// second document starts (0: none; at most two are parsed), and keys given
+// twice in a mapping (each node visited once, aliases included).
+int SecondDocumentLine(const std::string& yaml);
+void FindDuplicateKeys(const YAML::Node& root, std::vector<std::string>* problems);
+
 // The `safety:` section (safety_section.cc).
 void ReadSafetySection(const YAML::Node& n, const std::string& path, ScenarioConfig* config,
                        std::vector<std::string>* problems);

@@ -3,7 +3,7 @@
 // meaningless ends with a SimulationError (exit 1, nothing complete-looking
 // written), when
 //   - the task error ||sigma_r - sigma|| stays above kTaskError for kHold_s
-//     (a runaway controller: gains of 1e300 gave 30-43 m and exit 0 before);
+//     (a runaway controller with finite values gave 30-43 m and exit 0 before);
 //   - a joint is held at a position limit for kPinned_s without a break
 //     (the plant saturates instead of tracking);
 //   - a robot's base leaves the floor by more than kOffFloor.

@@ -1,3 +1,9 @@
+// `safecell run`: one scenario to completion, its tick loop collecting the
+// summary's figures (phases, extremes, perception errors, the method's
+// invariant), then summary.json and the verdict. Over 450 lines for a
+// reason: the loop's bookkeeping and the JSON it fills are one record
+// (RunSummary) read and written field by field; the output folder is in
+// run_folder.cc, the rows in timeseries.cc.
 #include "runner/run.h"
 
 #include <unistd.h>
