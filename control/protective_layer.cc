@@ -181,9 +181,11 @@ Vector2 ProtectiveLayer::ProjectOnBarriers(const Vector2& v_next, double /*dt*/)
 void ProtectiveLayer::Step(double t, const std::vector<OperatorEstimate>& persons_in, double dt, EventSink* events) {
   // Persons: the last valid estimate of each lost one stands in for her.
   if (last_valid_.size() != persons_in.size()) last_valid_.assign(persons_in.size(), OperatorEstimate{});
-  std::vector<OperatorEstimate> persons;
-  std::vector<int> index_of;  // persons[k] is persons_in[index_of[k]]
-  persons.reserve(persons_in.size());
+  // (Members, so the tick allocates nothing once they have grown.)
+  std::vector<OperatorEstimate>& persons = known_;
+  std::vector<int>& index_of = known_index_;  // persons[k] is persons_in[index_of[k]]
+  persons.clear();
+  index_of.clear();
   bool lost = false;
   for (size_t k = 0; k < persons_in.size(); ++k) {
     if (persons_in[k].valid) {

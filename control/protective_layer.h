@@ -96,6 +96,8 @@ class ProtectiveLayer final : public SafetyGovernor {
   bool lost_ = false, violated_ = false, released_ = false;
   double release_since_ = -1.0;
   std::vector<OperatorEstimate> last_valid_;
+  std::vector<OperatorEstimate> known_;  // this tick's persons: valid, or the last valid estimate of a lost one
+  std::vector<int> known_index_;         // known_[k] is the caller's person known_index_[k]
   double s_r_ = 0.0, s_r_dot_ = 0.0;
   Vector2 dp_ = Vector2::Zero(), dp_dot_ = Vector2::Zero();
   Vector3 p_rs_ = Vector3::Zero();
