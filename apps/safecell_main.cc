@@ -2,6 +2,7 @@
 //   safecell run SCENARIO --out DIR [--seed N] [--duration T] [--report]
 //   safecell report RUN_DIR
 //   safecell validate SCENARIO
+//   safecell config SCENARIO
 // Exit status: 0 success, 1 the run failed, 2 bad input (usage, scenario, model).
 
 #include <cstdio>
@@ -30,6 +31,8 @@ namespace {
 
 constexpr const char* kUsage =
     "usage:\n"
+    "  (run, validate, config, snapshot and render take --set PATH=VALUE, any number of times:\n"
+    "   a field in the scenario's own key path, e.g. --set operator.script[5].speed=1.4)\n"
     "  safecell run SCENARIO --out DIR [--seed N] [--duration T] [--perception ideal|watchers] [--report]\n"
     "      runs SCENARIO (YAML) headless and writes DIR/timeseries.csv, DIR/events.csv,\n"
     "      DIR/summary.json (summary.json last: a run is complete when it exists);\n"
@@ -44,6 +47,8 @@ constexpr const char* kUsage =
     "      --video also writes each watcher's run (or its first T s) as DIR/NAME.avi\n"
     "  safecell validate SCENARIO\n"
     "      checks SCENARIO and lists every problem with its field path\n"
+    "  safecell config SCENARIO\n"
+    "      prints SCENARIO as it would run (its `base:` resolved, every --set applied)\n"
     "  safecell fields\n"
     "      prints the bounds of every numeric scenario field (docs/SCENARIO_FIELDS.md)\n";
 
@@ -68,11 +73,19 @@ bool ParseDouble(const std::string& s, double* out) {
   return !s.empty() && end && *end == '\0' && std::isfinite(*out);  // inf and nan are no number of seconds
 }
 
-// A command line: one SCENARIO and options, `valued` ones taking a value.
+// A command line: one SCENARIO and options, `valued` ones taking a value;
+// `--set PATH=VALUE` may be given any number of times.
 struct Args {
   std::string scenario;
   std::map<std::string, std::string> values;
   std::set<std::string> switches;
+  std::vector<std::string> sets;
+
+  std::vector<safecell::scenario::FieldOverride> Overrides() const {
+    std::vector<safecell::scenario::FieldOverride> out;
+    for (const std::string& s : sets) out.push_back(safecell::scenario::ParseOverride(s));
+    return out;
+  }
 };
 
 // Returns "" or what is wrong with the command line.
@@ -80,8 +93,12 @@ std::string ParseArgs(const std::vector<std::string>& args, const std::set<std::
                       const std::set<std::string>& switches, Args* out) {
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
-    if (valued.count(a)) {
+    if (a == "--set") {
+      if (i + 1 >= args.size()) return "--set needs PATH=VALUE (e.g. --set network.drop_probability=0.1)";
+      out->sets.push_back(args[++i]);
+    } else if (valued.count(a)) {
       if (i + 1 >= args.size()) return a + " needs a value";
+      if (out->values.count(a)) return a + " given twice";
       out->values[a] = args[++i];
     } else if (switches.count(a)) {
       out->switches.insert(a);
@@ -126,7 +143,7 @@ int Run(const std::vector<std::string>& args) {
   }
   opt.progress = true;
 
-  const auto config = safecell::scenario::LoadScenario(a.scenario);
+  const auto config = safecell::scenario::LoadScenario(a.scenario, a.Overrides());
   const auto s = safecell::runner::RunScenario(config, opt);
   std::printf("safecell: ran '%s' (seed %llu) for %.2f s simulated in %.2f s wall (%.0fx real time)\n",
               s.scenario.c_str(), static_cast<unsigned long long>(s.seed), s.duration_s, s.wall_time_s,
@@ -195,8 +212,7 @@ int Snapshot(const std::vector<std::string>& args) {
   }
   if (!a.values.count("--out")) return Usage("snapshot needs --out FILE");
   const std::string out = a.values["--out"];
-  const std::string scenario = a.scenario;
-  const auto config = safecell::scenario::LoadScenario(scenario);
+  const auto config = safecell::scenario::LoadScenario(a.scenario, a.Overrides());
   const auto info = safecell::runner::WriteSnapshot(config, time, out);
   std::printf("safecell: wrote %s: the cell at t = %.3f s, %d bodies, %ld triangles\n", out.c_str(), info.time,
               info.bodies, info.triangles);
@@ -224,21 +240,31 @@ int Render(const std::vector<std::string>& args) {
     return Usage("--duration needs a positive number of seconds (how much of the run --video records)");
   }
   if (req.times.empty() && !req.video) return Usage("render needs --times T1,T2,... or --video");
-  const std::string scenario = a.scenario;
-  const auto config = safecell::scenario::LoadScenario(scenario);
+  const auto config = safecell::scenario::LoadScenario(a.scenario, a.Overrides());
   const auto files = safecell::runner::RenderWatchers(config, req);
   std::printf("safecell: wrote %zu files to %s\n", files.size(), req.out_dir.c_str());
   return 0;
 }
 
 int Validate(const std::vector<std::string>& args) {
-  if (args.size() != 1) return Usage("validate needs exactly one SCENARIO file");
-  const auto config = safecell::scenario::LoadScenario(args[0]);
+  Args a;
+  const std::string problem = ParseArgs(args, {}, {}, &a);
+  if (!problem.empty()) return Usage("validate: " + problem);
+  const auto config = safecell::scenario::LoadScenario(a.scenario, a.Overrides());
   // Building the cell checks what the YAML alone cannot (URDF, reachability).
   safecell::control::NullEventSink events;
   safecell::sim::CellSimulation sim(config, config.seed, &events);
-  std::printf("safecell: '%s' is valid (%zu workers, %zu waypoints, nominal task %.2f s)\n", args[0].c_str(),
+  std::printf("safecell: '%s' is valid (%zu workers, %zu waypoints, nominal task %.2f s)\n", a.scenario.c_str(),
               config.workers.size(), config.waypoints.size(), sim.path().final_s());
+  return 0;
+}
+
+// safecell config SCENARIO [--set ...]: the scenario as it would run.
+int Config(const std::vector<std::string>& args) {
+  Args a;
+  const std::string problem = ParseArgs(args, {}, {}, &a);
+  if (!problem.empty()) return Usage("config: " + problem);
+  std::cout << safecell::scenario::LoadScenario(a.scenario, a.Overrides()).resolved_text;
   return 0;
 }
 
@@ -255,6 +281,7 @@ int main(int argc, char** argv) {
   try {
     if (cmd == "run") return Run(args);
     if (cmd == "validate") return Validate(args);
+    if (cmd == "config") return Config(args);
     if (cmd == "snapshot") return Snapshot(args);
     if (cmd == "render") return Render(args);
     if (cmd == "report") return Report(args);

@@ -5,6 +5,7 @@ safecell_module(safecell_scenario
     scenario_loader.cc
     safety_section.cc
     yaml_document.cc
+    scenario_base.cc
     field_bounds.cc
     scenario_overrides.cc
     scenario_validation.cc

@@ -4,7 +4,6 @@
 #include <cstdio>
 #include <map>
 #include <mutex>
-#include <regex>
 
 namespace safecell::scenario {
 
@@ -155,8 +154,21 @@ std::string Num(double v) {
 const std::vector<FieldBound>& FieldBounds() { return kBounds; }
 
 std::string FieldPattern(const std::string& path) {
-  static const std::regex index(R"(\[[0-9]+\])");
-  std::string p = std::regex_replace(path, index, "[]");
+  // Every list index "[12]" becomes "[]" (one pass; read for every number).
+  std::string p;
+  p.reserve(path.size());
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    if (path[i] == '[') {
+      std::size_t j = i + 1;
+      while (j < path.size() && path[j] >= '0' && path[j] <= '9') ++j;
+      if (j > i + 1 && j < path.size() && path[j] == ']') {
+        p += "[]";
+        i = j;
+        continue;
+      }
+    }
+    p += path[i];
+  }
   if (p.rfind("operators[].", 0) == 0) p = "operator." + p.substr(12);
   return p;
 }

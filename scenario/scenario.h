@@ -96,7 +96,9 @@ struct ValidationConfig {
 
 struct ScenarioConfig {
   std::string source;  // file it came from (for messages)
-  std::string source_text;  // the YAML text as read (before overrides), for the run's record
+  // The scenario as it runs, as YAML: `base:` resolved, --set applied, paths
+  // absolute (safecell config prints it; a run records it, with its SHA-256).
+  std::string resolved_text;
   std::string name;
   std::uint64_t seed = 1;
   double duration = 0.0;    // s

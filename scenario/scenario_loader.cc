@@ -447,34 +447,14 @@ struct Loader {
 
 ScenarioConfig LoadScenarioFromString(const std::string& yaml, const std::string& source, const std::string& base_dir,
                                       const std::vector<FieldOverride>& overrides) {
-  YAML::Node root;
-  try {
-    // A second document is an error. Not YAML::LoadAll: on some invalid
-    // input (", x") yaml-cpp 0.7's LoadAll yields documents without end
-    // (found by tests/fuzz; TheParserCannotLoopOnAnInvalidStream).
-    const int second = SecondDocumentLine(yaml);
-    if (second > 0) {
-      throw ScenarioError(source, {"line " + std::to_string(second) +
-                                   ": a second YAML document ('---'); a scenario is one document: remove the rest "
-                                   "or split it into files"});
-    }
-    root = YAML::Load(yaml);
-  } catch (const YAML::ParserException& e) {
-    throw ScenarioError(source, {"line " + std::to_string(e.mark.line + 1) + ", column " +
-                                 std::to_string(e.mark.column + 1) + ": not valid YAML (" + e.msg + ")"});
-  }
-  {
-    std::vector<std::string> duplicates;
-    FindDuplicateKeys(root, &duplicates);
-    if (!duplicates.empty()) throw ScenarioError(source, duplicates);
-  }
+  YAML::Node root = ResolveBase(ParseScenarioDocument(yaml, source), source, base_dir);
   std::vector<std::string> set_problems;
   ApplyOverrides(root, overrides, &set_problems);
   if (!set_problems.empty()) throw ScenarioError(source, set_problems);
   Loader loader;
   loader.base_dir = base_dir;
   loader.cfg.source = source;
-  loader.cfg.source_text = yaml;
+  loader.cfg.resolved_text = EmitScenario(root);
   loader.Load(root);
   // Semantic checks only make sense on a structurally sound file; they still
   // run when the problems so far are elsewhere.

@@ -1,10 +1,11 @@
 // The document-level checks of a scenario's YAML, before any section is
-// read: a second document, keys given twice. Both found their shape under
+// read: a second document, keys given twice (ParseScenarioDocument). Both found their shape under
 // the fuzzers (tests/fuzz): yaml-cpp 0.7's LoadAll never ends on ", x"; a
 // walk that follows aliases is exponential.
 
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/parser.h>
+#include <yaml-cpp/yaml.h>
 
 #include <map>
 #include <set>
@@ -84,6 +85,29 @@ int SecondDocumentLine(const std::string& yaml) {
 void FindDuplicateKeys(const YAML::Node& root, std::vector<std::string>* problems) {
   std::set<int> visited;
   WalkForDuplicateKeys(root, "", 0, &visited, problems);
+}
+
+YAML::Node ParseScenarioDocument(const std::string& yaml, const std::string& source) {
+  YAML::Node root;
+  try {
+    // A second document is an error. Not YAML::LoadAll: on some invalid
+    // input (", x") yaml-cpp 0.7's LoadAll yields documents without end
+    // (found by tests/fuzz; TheParserCannotLoopOnAnInvalidStream).
+    const int second = SecondDocumentLine(yaml);
+    if (second > 0) {
+      throw ScenarioError(source, {"line " + std::to_string(second) +
+                                   ": a second YAML document ('---'); a scenario is one document: remove the rest "
+                                   "or split it into files"});
+    }
+    root = YAML::Load(yaml);
+  } catch (const YAML::ParserException& e) {
+    throw ScenarioError(source, {"line " + std::to_string(e.mark.line + 1) + ", column " +
+                                 std::to_string(e.mark.column + 1) + ": not valid YAML (" + e.msg + ")"});
+  }
+  std::vector<std::string> duplicates;
+  FindDuplicateKeys(root, &duplicates);
+  if (!duplicates.empty()) throw ScenarioError(source, duplicates);
+  return root;
 }
 
 }  // namespace safecell::scenario::internal

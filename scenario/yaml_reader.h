@@ -244,6 +244,14 @@ inline void Diagonal(MapReader& m, const std::string& key, Eigen::Matrix3d* out)
 // twice in a mapping (each node visited once, aliases included).
 int SecondDocumentLine(const std::string& yaml);
 void FindDuplicateKeys(const YAML::Node& root, std::vector<std::string>* problems);
+// One file's text as a YAML tree, with those checks; throws ScenarioError naming `source`.
+YAML::Node ParseScenarioDocument(const std::string& yaml, const std::string& source);
+
+// `base:` resolved (scenario_base.cc): the tree the file and its bases make,
+// paths made absolute; throws ScenarioError. `dir` is the file's folder.
+YAML::Node ResolveBase(YAML::Node root, const std::string& source, const std::string& dir);
+// The resolved tree as YAML text (what `safecell config` prints, what a run records).
+std::string EmitScenario(const YAML::Node& root);
 
 // The `safety:` section (safety_section.cc).
 void ReadSafetySection(const YAML::Node& n, const std::string& path, ScenarioConfig* config,

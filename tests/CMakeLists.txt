@@ -51,6 +51,7 @@ safecell_test(perception_test
 
 safecell_test(scenario_test
   scenario/scenario_test.cc
+  scenario/scenario_base_test.cc
   LIBS safecell_scenario)
 
 safecell_test(validation_test

@@ -4,41 +4,51 @@
 #     (float-cast-overflow included, every report fatal) in build-san/;
 #   - the unit tests there (the module suites; the whole-run suites of
 #     runner/ stay in the Release build);
-#   - each libFuzzer harness of tests/fuzz/ for SECONDS (default 60) on a
-#     copy of its committed seed corpus; any crash fails the script and
-#     leaves the input in build-san/fuzz-crashes/.
-# usage: tools/sanitize.sh [SECONDS]     (default 45: CI; longer runs: tools/sanitize.sh 1200)
+#   - each libFuzzer harness of tests/fuzz/ for RUNS executions (at most
+#     MAX_SECONDS each) on a copy of its committed seed corpus: three one
+#     after another on one core while the suites use the other, the fourth
+#     on that core once the suites are done; the mesh harness
+#     twice, under ASan and in its UBSan-only build (tests/fuzz/CMakeLists.txt
+#     says why). Any crash fails the script and leaves the input in
+#     build-san/fuzz-crashes/.
+# usage: tools/sanitize.sh [RUNS] [MAX_SECONDS]   (default 100000 300: CI;
+#        a longer run: tools/sanitize.sh 1000000 3600)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-secs=${1:-45}
+runs=${1:-100000}
+max_secs=${2:-300}
 tools/setup.sh
 CC=clang CXX=clang++ cmake -S . -B build-san -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS="-O1" \
   -DSAFECELL_FUZZ=ON -DSAFECELL_WERROR=OFF -DSAFECELL_BUILD_BENCH=OFF >/dev/null
 suites=(control_test scenario_test twin_test perception_test validation_test sim_test)
-cmake --build build-san -j"$(nproc)" --target "${suites[@]}" fuzz_scenario fuzz_urdf fuzz_mesh >/dev/null
+cmake --build build-san -j"$(nproc)" --target "${suites[@]}" fuzz_scenario fuzz_urdf fuzz_mesh fuzz_mesh_ubsan >/dev/null
 
 # Leaks inside urdfdom and assimp are suppressed (tests/fuzz/lsan.supp says why).
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 export LSAN_OPTIONS=suppressions=$PWD/tests/fuzz/lsan.supp
 
-# The fuzzers run one after another on one core while the suites use the other.
+# fuzz HARNESS...: the harnesses one after another.
 fuzz() {
   mkdir -p build-san/fuzz-crashes
-  for h in scenario urdf mesh; do
+  for h in "$@"; do
     corpus=build-san/fuzz-corpus/$h
-    rm -rf "$corpus" && mkdir -p "$corpus" && cp tests/fuzz/corpus/$h/* "$corpus"/
+    rm -rf "$corpus" && mkdir -p "$corpus" && cp tests/fuzz/corpus/"${h%_ubsan}"/* "$corpus"/
     log=build-san/fuzz_$h.log
-    if ! build-san/tests/fuzz/fuzz_$h "$corpus" -max_total_time="$secs" -print_final_stats=1 -timeout=10 \
-         -rss_limit_mb=4096 -artifact_prefix=build-san/fuzz-crashes/$h- > "$log" 2>&1; then
+    # Under ASan the mesh harness runs at OBJ speed (tests/fuzz/CMakeLists.txt):
+    # a fifth of the time; its UBSan-only build makes the count.
+    cap=$max_secs; [[ $h == mesh ]] && cap=$(( max_secs / 5 ))
+    start=$(date +%s)
+    if ! build-san/tests/fuzz/fuzz_$h "$corpus" -runs="$runs" -max_total_time="$cap" -print_final_stats=1 \
+         -timeout=10 -rss_limit_mb=4096 -artifact_prefix=build-san/fuzz-crashes/$h- > "$log" 2>&1; then
       echo "  fuzz_$h: FOUND A CRASH (inputs in build-san/fuzz-crashes/, log $log)"
       return 1
     fi
     execs=$(grep -Eo 'stat::number_of_executed_units: *[0-9]+' "$log" | grep -Eo '[0-9]+$')
     cov=$(grep -Eo 'cov: [0-9]+' "$log" | tail -1 | grep -Eo '[0-9]+')
-    echo "  fuzz_$h: $execs executions in $secs s, coverage $cov edges, 0 crashes"
+    echo "  fuzz_$h: $execs executions in $(( $(date +%s) - start )) s, coverage $cov edges, 0 crashes"
   done
 }
-fuzz > build-san/fuzz.summary 2>&1 &
+fuzz scenario urdf mesh > build-san/fuzz.summary 2>&1 &
 fuzz_pid=$!
 
 echo "== unit tests under ASan + UBSan"
@@ -50,6 +60,7 @@ for t in "${suites[@]}"; do
   if ! build-san/tests/"$t" --gtest_brief=1 --gtest_filter="${filter[$t]:-*}" > build-san/"$t".log 2>&1; then
     tail -40 build-san/"$t".log
     echo "sanitize.sh: $t FAILED under the sanitizers (log: build-san/$t.log)" >&2
+    pkill -P "$fuzz_pid" 2>/dev/null || true
     kill "$fuzz_pid" 2>/dev/null || true
     exit 1
   fi
@@ -57,10 +68,14 @@ for t in "${suites[@]}"; do
 done
 
 
-echo "== fuzzers, ${secs} s each"
+fuzz mesh_ubsan > build-san/fuzz2.summary 2>&1 &
+fuzz2_pid=$!
+
+echo "== fuzzers, $runs executions each (at most $max_secs s)"
 fuzz_ok=0
 wait "$fuzz_pid" || fuzz_ok=1
-cat build-san/fuzz.summary
+wait "$fuzz2_pid" || fuzz_ok=1
+cat build-san/fuzz.summary build-san/fuzz2.summary
 if [[ $fuzz_ok -ne 0 ]]; then
   tail -40 build-san/fuzz_*.log | tail -60
   echo "sanitize.sh: a fuzzer found a crash (inputs in build-san/fuzz-crashes/)" >&2

@@ -19,6 +19,7 @@ packages=(
   libbenchmark-dev       # bench/
   gnuplot-nox            # validation/: the report's plots
   chromium               # tests/: the report looked at as a person sees it (headless screenshot)
+  openmpi-bin libopenmpi-dev  # apps/: `mpirun -np R safecell sweep` (OpenMPI)
   clang libclang-rt-14-dev  # tools/sanitize.sh: ASan + UBSan build, libFuzzer harnesses (tests/fuzz)
 )
 

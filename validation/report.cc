@@ -162,8 +162,8 @@ void Header(const RunFolder& run, Page* p) {
   std::string sha = Text(s.scenario_sha256);
   if (s.scenario_sha256 && run.scenario_yaml) {
     const bool same = Sha256Hex(*run.scenario_yaml) == *s.scenario_sha256;
-    sha += same ? "  (matches scenario.yaml in the run folder)"
-                : "  (scenario.yaml in the run folder has a different sha256: " + Sha256Hex(*run.scenario_yaml) + ")";
+    sha += same ? "  (matches scenario.resolved.yaml in the run folder)"
+                : "  (scenario.resolved.yaml in the run folder has a different sha256: " + Sha256Hex(*run.scenario_yaml) + ")";
   }
   row("Scenario sha256", sha);
   std::string program = kNotRecorded;
@@ -504,7 +504,7 @@ void Closing(const RunFolder& run, Page* p) {
   if (!s.ssm.recorded) p->not_recorded.push_back("ssm in summary.json");
   if (!s.belief_vs_truth.recorded) p->not_recorded.push_back("belief_vs_truth in summary.json");
   if (!s.cell.recorded) p->not_recorded.push_back("cell in summary.json");
-  if (!run.scenario_yaml) p->not_recorded.push_back("scenario.yaml");
+  if (!run.scenario_yaml) p->not_recorded.push_back("scenario.resolved.yaml");
 
   h << "<section id=\"not-recorded\">\n<h2>What this run folder does not record</h2>\n";
   if (p->not_recorded.empty() && s.problems.empty()) {
@@ -518,10 +518,10 @@ void Closing(const RunFolder& run, Page* p) {
   h << "</section>\n";
   h << "<section id=\"scenario\">\n<h2>The scenario as run</h2>\n";
   if (run.scenario_yaml) {
-    h << "<details><summary>scenario.yaml (" << run.scenario_yaml->size() << " bytes)</summary>\n<pre>"
+    h << "<details><summary>scenario.resolved.yaml (" << run.scenario_yaml->size() << " bytes)</summary>\n<pre>"
       << Esc(*run.scenario_yaml) << "</pre>\n</details>\n";
   } else {
-    h << "<p class=\"nr\">Not recorded: the run folder has no scenario.yaml.</p>\n";
+    h << "<p class=\"nr\">Not recorded: the run folder has no scenario.resolved.yaml.</p>\n";
   }
   h << "</section>\n";
 }

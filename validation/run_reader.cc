@@ -420,7 +420,7 @@ RunFolder ReadRunFolder(const fs::path& dir) {
   r.timeseries = ReadCsv(dir / "timeseries.csv");
   r.events = ReadCsv(dir / "events.csv");
   r.worst_clearance_png = ReadBytes(dir / "worst_clearance.png");
-  r.scenario_yaml = ReadBytes(dir / "scenario.yaml");
+  r.scenario_yaml = ReadBytes(dir / "scenario.resolved.yaml");
   const std::string written = FileTimeUtc(summary_path);
   if (!written.empty()) r.summary_written_utc = written;
   return r;

@@ -6,7 +6,7 @@
 //   DIR/timeseries.csv        one row per logged tick
 //   DIR/events.csv            t, kind, detail
 //   DIR/worst_clearance.png   the cell at the worst-clearance moment
-//   DIR/scenario.yaml         the scenario text as run
+//   DIR/scenario.resolved.yaml  the scenario as run (base resolved, --set applied)
 //
 // Everything but summary.json may be absent, and any field of summary.json
 // may be missing or null: each is a std::optional (or an empty list) here, and

@@ -1,5 +1,5 @@
 #pragma once
-// SHA-256 (OpenSSL libcrypto), to check a run folder's scenario.yaml against the
+// SHA-256 (OpenSSL libcrypto), to check a run folder's scenario.resolved.yaml against the
 // scenario_sha256 its summary records.
 
 #include <string>

@@ -438,11 +438,11 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
     std::strftime(when, sizeof(when), "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
     s.date = when;
   }
-  s.scenario_sha256 = validation::Sha256Hex(config.source_text);
+  s.scenario_sha256 = validation::Sha256Hex(config.resolved_text);
 
   {
-    StagedFile yaml(dir, "scenario.yaml");
-    yaml.out() << config.source_text;
+    StagedFile yaml(dir, "scenario.resolved.yaml");
+    yaml.out() << config.resolved_text;
     yaml.Commit();
   }
   {

@@ -35,7 +35,7 @@ Ran RunIt(scenario::ScenarioConfig c, const std::string& tag, std::optional<doub
   r.csv = testing::ReadCsv(opt.out_dir + "/timeseries.csv", {"state", "clr_pair_a", "clr_pair_b"});
   r.events = testing::ReadFile(opt.out_dir + "/events.csv");
   EXPECT_TRUE(fs::exists(opt.out_dir + "/worst_clearance.png"));
-  EXPECT_TRUE(fs::exists(opt.out_dir + "/scenario.yaml"));
+  EXPECT_TRUE(fs::exists(opt.out_dir + "/scenario.resolved.yaml"));
   fs::remove_all(opt.out_dir);
   return r;
 }

@@ -394,5 +394,12 @@ TEST(HostileInput, AnAliasBombOrASelfAliasIsWalkedOnce) {
   EXPECT_FALSE(q.empty());
 }
 
+TEST(HostileInput, AFieldsPatternReplacesEveryListIndexAndNothingElse) {
+  EXPECT_EQ(FieldPattern("robots.workers[12].base[0]"), "robots.workers[].base[]");
+  EXPECT_EQ(FieldPattern("operators[3].script[0].speed"), "operator.script[].speed");
+  EXPECT_EQ(FieldPattern("a[x].b[].c[1"), "a[x].b[].c[1");
+  EXPECT_EQ(FieldPattern("plain.key"), "plain.key");
+}
+
 }  // namespace
 }  // namespace safecell::scenario

@@ -153,7 +153,7 @@ fs::path FreshDir(const std::string& name) {
 
 fs::path SyntheticRun(const std::string& name) {
   const fs::path dir = FreshDir(name);
-  std::ofstream(dir / "scenario.yaml", std::ios::binary) << kScenarioYaml;
+  std::ofstream(dir / "scenario.resolved.yaml", std::ios::binary) << kScenarioYaml;
   std::ofstream(dir / "summary.json") << SummaryJson(Sha256Hex(kScenarioYaml));
   std::ofstream(dir / "timeseries.csv") << Timeseries();
   std::ofstream(dir / "events.csv") << kEvents;
@@ -324,7 +324,7 @@ TEST_F(ReportTest, WritesTheVerdictEveryCriterionAndTheStatement) {
                    "simulation; they do not certify an installation."),
             std::string::npos);
   // Provenance and the plain-language account.
-  EXPECT_NE(h.find(Sha256Hex(kScenarioYaml) + "  (matches scenario.yaml"), std::string::npos);
+  EXPECT_NE(h.find(Sha256Hex(kScenarioYaml) + "  (matches scenario.resolved.yaml"), std::string::npos);
   EXPECT_NE(h.find("safecell 0.1.0, git commit not recorded"), std::string::npos);
   EXPECT_NE(h.find("First contact</strong>: robot-human at t = 12.00 s"), std::string::npos);
   EXPECT_NE(h.find("0.040 m at t = 12.00 s, between wo1/forearm and chest"), std::string::npos);
