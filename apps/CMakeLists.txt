@@ -13,7 +13,24 @@ target_link_libraries(safecell_runner
   PUBLIC safecell_sim safecell_scenario safecell_control safecell_twin safecell_perception
   PRIVATE nlohmann_json::nlohmann_json opencv_imgproc opencv_imgcodecs opencv_videoio safecell_warnings)
 
+# apps/sweep: `safecell sweep`, many runs in parallel (threads; MPI ranks
+# when OpenMPI is found).
+add_library(safecell_sweep STATIC
+  sweep/sweep.cc
+  sweep/sweep_html.cc)
+target_link_libraries(safecell_sweep
+  PUBLIC safecell_runner
+  PRIVATE safecell_validation_report safecell_validation nlohmann_json::nlohmann_json opencv_core safecell_warnings)
+find_package(MPI COMPONENTS CXX)
+if(MPI_CXX_FOUND)
+  target_sources(safecell_sweep PRIVATE sweep/sweep_mpi.cc)
+  target_link_libraries(safecell_sweep PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(safecell_sweep PUBLIC SAFECELL_HAVE_MPI=1)
+else()
+  message(STATUS "safecell: OpenMPI not found (apt-get install libopenmpi-dev openmpi-bin): sweeps use threads only")
+endif()
+
 add_executable(safecell safecell_main.cc)
-target_link_libraries(safecell PRIVATE safecell_runner safecell_validation_report safecell_warnings)
+target_link_libraries(safecell PRIVATE safecell_runner safecell_sweep safecell_validation_report safecell_warnings)
 # The program sits at the top of the build tree: build/safecell.
 set_target_properties(safecell PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -3,6 +3,7 @@
 //   safecell report RUN_DIR
 //   safecell validate SCENARIO
 //   safecell config SCENARIO
+//   safecell sweep SCENARIO --runs K --vary PATH=LO:HI --out DIR
 // Exit status: 0 success, 1 the run failed, 2 bad input (usage, scenario, model).
 
 #include <cstdio>
@@ -24,6 +25,7 @@
 #include "twin/mesh.h"
 #include "twin/robot_model.h"
 #include "runner/run_folder.h"
+#include "sweep/sweep.h"
 #include "scenario/field_bounds.h"
 #include "validation/report.h"
 
@@ -49,6 +51,11 @@ constexpr const char* kUsage =
     "      checks SCENARIO and lists every problem with its field path\n"
     "  safecell config SCENARIO\n"
     "      prints SCENARIO as it would run (its `base:` resolved, every --set applied)\n"
+    "  safecell sweep SCENARIO --runs K --vary PATH=LO:HI [--vary ...] --out DIR [--seed S] [--jobs J]\n"
+    "                 [--design uniform|lhs] [--perception ideal|watchers] [--duration T] [--keep-series]\n"
+    "      K runs with the varied fields sampled (seeded), in parallel; DIR/sweep.csv (a row a run, with the\n"
+    "      command that replays it), DIR/sweep.html, DIR/runs/NNNN/; rerun the same command to resume.\n"
+    "      Under `mpirun -np R safecell sweep ...` the runs are spread over the ranks\n"
     "  safecell fields\n"
     "      prints the bounds of every numeric scenario field (docs/SCENARIO_FIELDS.md)\n";
 
@@ -79,7 +86,7 @@ struct Args {
   std::string scenario;
   std::map<std::string, std::string> values;
   std::set<std::string> switches;
-  std::vector<std::string> sets;
+  std::vector<std::string> sets, varies;
 
   std::vector<safecell::scenario::FieldOverride> Overrides() const {
     std::vector<safecell::scenario::FieldOverride> out;
@@ -90,12 +97,15 @@ struct Args {
 
 // Returns "" or what is wrong with the command line.
 std::string ParseArgs(const std::vector<std::string>& args, const std::set<std::string>& valued,
-                      const std::set<std::string>& switches, Args* out) {
+                      const std::set<std::string>& switches, Args* out, bool vary = false) {
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "--set") {
       if (i + 1 >= args.size()) return "--set needs PATH=VALUE (e.g. --set network.drop_probability=0.1)";
       out->sets.push_back(args[++i]);
+    } else if (vary && a == "--vary") {
+      if (i + 1 >= args.size()) return "--vary needs PATH=LO:HI (e.g. --vary operator.script[5].speed=0.8:2.0)";
+      out->varies.push_back(args[++i]);
     } else if (valued.count(a)) {
       if (i + 1 >= args.size()) return a + " needs a value";
       if (out->values.count(a)) return a + " given twice";
@@ -259,6 +269,68 @@ int Validate(const std::vector<std::string>& args) {
   return 0;
 }
 
+// safecell sweep SCENARIO --runs K --vary PATH=LO:HI ... --out DIR: exit 2
+// on a wrong command line, 1 when a run failed (a row with its error).
+int Sweep(const std::vector<std::string>& args) {
+  Args a;
+  const std::string problem =
+      ParseArgs(args, {"--runs", "--seed", "--jobs", "--design", "--out", "--perception", "--duration"},
+                {"--keep-series"}, &a, /*vary=*/true);
+  if (!problem.empty()) return Usage("sweep: " + problem);
+  safecell::sweep::SweepSpec spec;
+  spec.scenario = a.scenario;
+  spec.sets = a.sets;
+  for (const std::string& s : a.sets) safecell::scenario::ParseOverride(s);  // PATH=VALUE, else exit 2
+  std::uint64_t n = 0;
+  if (!a.values.count("--runs") || !ParseU64(a.values["--runs"], &n) || n < 1 || n > 1000000) {
+    return Usage("sweep needs --runs K, a whole number in 1..1000000");
+  }
+  spec.runs = static_cast<int>(n);
+  if (!a.values.count("--out")) return Usage("sweep needs --out DIR");
+  spec.out_dir = a.values["--out"];
+  if (a.values.count("--seed") && !ParseU64(a.values["--seed"], &spec.seed)) {
+    return Usage("--seed needs a non-negative integer");
+  }
+  if (a.values.count("--jobs")) {
+    if (!ParseU64(a.values["--jobs"], &n) || n < 1 || n > 1024) return Usage("--jobs needs a whole number in 1..1024");
+    spec.jobs = static_cast<int>(n);
+  }
+  if (a.values.count("--design")) {
+    spec.design = a.values["--design"];
+    if (spec.design != "uniform" && spec.design != "lhs") return Usage("--design needs 'uniform' or 'lhs'");
+  }
+  if (a.values.count("--perception")) {
+    const std::string& p = a.values["--perception"];
+    if (p != "ideal" && p != "watchers") return Usage("--perception needs 'ideal' or 'watchers'");
+    spec.perception = p;
+  }
+  if (a.values.count("--duration")) {
+    double d = 0.0;
+    if (!ParseDouble(a.values["--duration"], &d) || !(d > 0.0)) return Usage("--duration needs a positive number of seconds");
+    spec.duration = d;
+  }
+  spec.keep_series = a.switches.count("--keep-series") > 0;
+  try {
+    for (const std::string& v : a.varies) spec.vary.push_back(safecell::sweep::ParseVary(v));
+    // The scenario with every field set and each varied field at its low end
+    // must load: a wrong path or type is found before any run starts.
+    std::vector<safecell::scenario::FieldOverride> probe = a.Overrides();
+    for (const auto& v : spec.vary) {
+      char b[40];
+      std::snprintf(b, sizeof(b), v.integer ? "%.0f" : "%.6g", v.lo);
+      probe.push_back({v.path, b});
+    }
+    safecell::scenario::LoadScenario(spec.scenario, probe);
+#ifdef SAFECELL_HAVE_MPI
+    if (safecell::sweep::LaunchedByMpi()) return safecell::sweep::RunSweepMpi(spec);
+#endif
+    return safecell::sweep::RunSweep(spec);
+  } catch (const safecell::sweep::SweepError& e) {
+    std::cerr << "safecell: sweep: " << e.what() << "\n";
+    return 2;
+  }
+}
+
 // safecell config SCENARIO [--set ...]: the scenario as it would run.
 int Config(const std::vector<std::string>& args) {
   Args a;
@@ -282,6 +354,7 @@ int main(int argc, char** argv) {
     if (cmd == "run") return Run(args);
     if (cmd == "validate") return Validate(args);
     if (cmd == "config") return Config(args);
+    if (cmd == "sweep") return Sweep(args);
     if (cmd == "snapshot") return Snapshot(args);
     if (cmd == "render") return Render(args);
     if (cmd == "report") return Report(args);

@@ -74,6 +74,11 @@ safecell_test(runner_test
   LIBS safecell_runner nlohmann_json::nlohmann_json)
 add_dependencies(runner_test safecell)
 
+safecell_test(sweep_test
+  sweep/sweep_test.cc
+  LIBS safecell_sweep opencv_imgcodecs opencv_core)
+add_dependencies(sweep_test safecell)
+
 safecell_test(validation_report_test
   validation/report_test.cc
   LIBS safecell_validation_report opencv_imgcodecs opencv_core)

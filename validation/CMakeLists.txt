@@ -6,6 +6,7 @@
 safecell_module(safecell_validation_report
   SOURCES
     gnuplot.cc
+    html.cc
     report.cc
     report_figures.cc
     run_reader.cc

@@ -5,8 +5,6 @@
 
 #include "validation/report.h"
 
-#include <stdlib.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -15,6 +13,7 @@
 #include <optional>
 #include <sstream>
 
+#include "validation/html.h"
 #include "validation/report_figures.h"
 #include "validation/sha256.h"
 
@@ -30,44 +29,6 @@ constexpr const char* kStatement =
     "they do not certify an installation.";
 
 // ---- text ----
-
-std::string Esc(const std::string& s) {
-  std::string out;
-  out.reserve(s.size());
-  for (const char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
-std::string Base64(const std::string& bytes) {
-  static const char* kTable = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((bytes.size() + 2) / 3 * 4);
-  size_t i = 0;
-  for (; i + 2 < bytes.size(); i += 3) {
-    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) | (static_cast<unsigned char>(bytes[i + 1]) << 8) |
-                       static_cast<unsigned char>(bytes[i + 2]);
-    out += kTable[(v >> 18) & 63], out += kTable[(v >> 12) & 63], out += kTable[(v >> 6) & 63], out += kTable[v & 63];
-  }
-  if (i + 1 == bytes.size()) {
-    const unsigned v = static_cast<unsigned char>(bytes[i]) << 16;
-    out += kTable[(v >> 18) & 63], out += kTable[(v >> 12) & 63], out += "==";
-  } else if (i + 2 == bytes.size()) {
-    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) | (static_cast<unsigned char>(bytes[i + 1]) << 8);
-    out += kTable[(v >> 18) & 63], out += kTable[(v >> 12) & 63], out += kTable[(v >> 6) & 63], out += '=';
-  }
-  return out;
-}
-
-bool IsPng(const std::string& bytes) { return bytes.size() > 8 && bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0; }
 
 std::string Fmt(const char* format, double v) {
   char buf[64];
@@ -559,47 +520,6 @@ pre { background: #f6f6f6; padding: 0.6em; overflow-x: auto; font-size: 0.85em; 
 footer { margin-top: 2em; font-size: 0.85em; color: #555555; border-top: 1px solid #cccccc; padding-top: 0.5em; }
 )";
 
-// Marks, once the page has loaded, every image that did not render
-// (data-broken on the <img>, and counts on #image-check): what a reader's
-// browser shows, checked by the tests in headless Chromium.
-constexpr const char* kImageCheck = R"(<script>
-window.addEventListener('load', function () {
-  var imgs = document.querySelectorAll('img'), broken = [];
-  for (var i = 0; i < imgs.length; ++i) {
-    var ok = imgs[i].complete && imgs[i].naturalWidth > 0;
-    imgs[i].setAttribute('data-rendered', ok ? 'yes' : 'no');
-    if (!ok) broken.push(imgs[i].alt);
-  }
-  var p = document.getElementById('image-check');
-  p.setAttribute('data-images', String(imgs.length));
-  p.setAttribute('data-broken', String(broken.length));
-  p.textContent = broken.length ? ('Images: ' + broken.length + ' of ' + imgs.length + ' did not render: ' + broken.join('; '))
-                                : ('Images: all ' + imgs.length + ' rendered in this browser.');
-});
-</script>
-)";
-
-// A temporary folder, removed when done unless kept.
-class WorkDir {
- public:
-  explicit WorkDir(bool keep) : keep_(keep) {
-    std::string pattern = (fs::temp_directory_path() / "safecell_report_XXXXXX").string();
-    if (!mkdtemp(pattern.data())) throw std::runtime_error("cannot create a temporary folder in " + fs::temp_directory_path().string());
-    path_ = pattern;
-  }
-  ~WorkDir() {
-    std::error_code ec;
-    if (!keep_) fs::remove_all(path_, ec);
-  }
-  WorkDir(const WorkDir&) = delete;
-  WorkDir& operator=(const WorkDir&) = delete;
-  const fs::path& path() const { return path_; }
-
- private:
-  bool keep_;
-  fs::path path_;
-};
-
 }  // namespace
 
 std::string RenderReportHtml(const RunFolder& run, const ReportOptions& options, const fs::path& work_dir,
@@ -625,7 +545,7 @@ std::string RenderReportHtml(const RunFolder& run, const ReportOptions& options,
     << Esc(fs::absolute(run.dir).lexically_normal().string())
     << ". Plots: gnuplot. Every image is embedded in this file.</p>\n"
     << "<p id=\"image-check\" data-images=\"?\" data-broken=\"?\">Images: not checked (scripts disabled).</p>\n"
-    << "</footer>\n" << kImageCheck << "</body>\n</html>\n";
+    << "</footer>\n" << ImageCheckScript() << "</body>\n</html>\n";
   if (info) {
     info->verdict = verdict;
     info->images = p.images;
@@ -637,7 +557,7 @@ std::string RenderReportHtml(const RunFolder& run, const ReportOptions& options,
 
 ReportInfo WriteReport(const fs::path& run_dir, const ReportOptions& options) {
   const RunFolder run = ReadRunFolder(run_dir);
-  const WorkDir work(options.keep_work_dir);
+  const TempFolder work(options.keep_work_dir);
   ReportInfo info;
   info.work_dir = work.path();
   const std::string html = RenderReportHtml(run, options, work.path(), &info);

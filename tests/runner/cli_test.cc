@@ -322,5 +322,27 @@ TEST(Cli, SnapshotsNameTheirBufferAndRefuseAPathWithoutExtension) {
   fs::remove_all(dir);
 }
 
+TEST(Cli, ConfigPrintsTheScenarioAsItRunsWithEverySetApplied) {
+  const std::string paper = testing::SourcePath("scenarios/paper.yaml");
+  const Result r = RunCli("config " + paper + " --set seed=9 --set 'operator.script[5].speed=1.4'");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("\nseed: 9\n"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("{walk_to: bs2, speed: 1.4}"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("urdf: " + testing::SourcePath("assets/worker/smart5six_worker.urdf")), std::string::npos);
+  // What config prints is a scenario: it validates as it is.
+  const std::string resolved = WriteScenario("resolved.yaml", r.output);
+  EXPECT_EQ(RunCli("validate " + resolved).status, 0);
+  // A wrong path is exit 2 naming it and the keys valid at that level, on every command.
+  for (const char* cmd : {"config", "validate", "run"}) {
+    const Result bad = RunCli(std::string(cmd) + " " + paper + " --set network.dropprob=0.1" +
+                              (std::string(cmd) == "run" ? " --out /tmp/safecell_cli_never" : ""));
+    EXPECT_EQ(bad.status, 2) << cmd << ": " << bad.output;
+    EXPECT_NE(bad.output.find("network.dropprob"), std::string::npos) << bad.output;
+    EXPECT_NE(bad.output.find("drop_probability"), std::string::npos) << bad.output;
+  }
+  EXPECT_EQ(RunCli("config " + paper + " --set nonsense").status, 2);
+  EXPECT_FALSE(fs::exists("/tmp/safecell_cli_never"));
+}
+
 }  // namespace
 }  // namespace safecell::runner
