@@ -18,6 +18,9 @@ struct CameraConfig {
   double cx = -1.0, cy = -1.0;  // principal point, px (-1: the image centre)
   Eigen::Matrix<double, 5, 1> distortion = Eigen::Matrix<double, 5, 1>::Zero();  // k1 k2 p1 p2 k3
   double fps = 30.0;
+  // The lens's point-spread function: a Gaussian of this std, px (0: a
+  // perfect lens). Applied by the image formation (image_noise.h).
+  double psf_sigma_px = 0.0;
 };
 
 class CameraModel {

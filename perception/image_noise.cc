@@ -1,6 +1,7 @@
 #include "perception/image_noise.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <random>
@@ -42,6 +43,19 @@ void ImageNoise::Apply(long frame_index, cv::Mat* bgr, const cv::Rect* region) c
   }
 }
 
+namespace {
+
+// The four parts of the image around `done` (some empty).
+std::array<cv::Rect, 4> Around(const cv::Rect& all, const cv::Rect& done) {
+  return {
+      cv::Rect(0, 0, all.width, done.y),                                              // above
+      cv::Rect(0, done.y + done.height, all.width, all.height - done.y - done.height),  // below
+      cv::Rect(0, done.y, done.x, done.height),                                         // left
+      cv::Rect(done.x + done.width, done.y, all.width - done.x - done.width, done.height)};  // right
+}
+
+}  // namespace
+
 void ImageNoise::ApplyOutside(long frame_index, cv::Mat* bgr, const cv::Rect& done_in) const {
   const cv::Rect all(0, 0, bgr->cols, bgr->rows);
   const cv::Rect done = done_in & all;
@@ -49,13 +63,45 @@ void ImageNoise::ApplyOutside(long frame_index, cv::Mat* bgr, const cv::Rect& do
     Apply(frame_index, bgr);
     return;
   }
-  const cv::Rect parts[4] = {
-      cv::Rect(0, 0, all.width, done.y),                                              // above
-      cv::Rect(0, done.y + done.height, all.width, all.height - done.y - done.height),  // below
-      cv::Rect(0, done.y, done.x, done.height),                                         // left
-      cv::Rect(done.x + done.width, done.y, all.width - done.x - done.width, done.height)};  // right
-  for (const cv::Rect& p : parts) {
+  for (const cv::Rect& p : Around(all, done)) {
     if (!p.empty()) Apply(frame_index, bgr, &p);
+  }
+}
+
+void ImageNoise::Form(long frame_index, double psf_sigma_px, const cv::Mat& clean, cv::Mat* out,
+                      const cv::Rect* region) const {
+  out->create(clean.size(), clean.type());
+  const cv::Rect all(0, 0, clean.cols, clean.rows);
+  const cv::Rect r = region ? (*region & all) : all;
+  if (r.empty()) return;
+  cv::Mat dst = (*out)(r);
+  if (psf_sigma_px > 0.0) {
+    // The region grown by the kernel's half width (clipped to the image),
+    // filtered as an image of its own (borders replicated), and its inner
+    // part kept: exactly the one-pass result, at the image's borders too
+    // (a submatrix filtered in place rounds those rows differently).
+    const int half = std::max(1, static_cast<int>(std::ceil(3.0 * psf_sigma_px)));
+    const cv::Rect grown = cv::Rect(r.x - half, r.y - half, r.width + 2 * half, r.height + 2 * half) & all;
+    cv::Mat blurred;
+    cv::GaussianBlur(clean(grown), blurred, cv::Size(2 * half + 1, 2 * half + 1), psf_sigma_px, psf_sigma_px,
+                     cv::BORDER_REPLICATE | cv::BORDER_ISOLATED);
+    blurred(cv::Rect(r.x - grown.x, r.y - grown.y, r.width, r.height)).copyTo(dst);
+  } else {
+    clean(r).copyTo(dst);
+  }
+  Apply(frame_index, out, region ? &r : nullptr);
+}
+
+void ImageNoise::FormOutside(long frame_index, double psf_sigma_px, const cv::Mat& clean, cv::Mat* out,
+                             const cv::Rect& done_in) const {
+  const cv::Rect all(0, 0, clean.cols, clean.rows);
+  const cv::Rect done = done_in & all;
+  if (done.empty()) {
+    Form(frame_index, psf_sigma_px, clean, out);
+    return;
+  }
+  for (const cv::Rect& p : Around(all, done)) {
+    if (!p.empty()) Form(frame_index, psf_sigma_px, clean, out, &p);
   }
 }
 

@@ -29,6 +29,18 @@ class ImageNoise {
   // Everything but `done` (which was noised already).
   void ApplyOutside(long frame_index, cv::Mat* bgr, const cv::Rect& done) const;
 
+  // The image the sensor reads out from the rendered `clean` one: the
+  // lens's PSF (a Gaussian of std `psf_sigma_px`; 0: none), then the noise,
+  // into `out` (allocated as `clean`), over `region` or the whole image. The
+  // PSF mixes the colours of neighbouring surfaces at every edge, so that the
+  // noise decides a vest's border pixels. It reads `clean` only (neighbours
+  // included): forming a region now and the rest later gives the one-pass image.
+  void Form(long frame_index, double psf_sigma_px, const cv::Mat& clean, cv::Mat* out,
+            const cv::Rect* region = nullptr) const;
+  // Everything but `done` (formed already).
+  void FormOutside(long frame_index, double psf_sigma_px, const cv::Mat& clean, cv::Mat* out,
+                   const cv::Rect& done) const;
+
  private:
   NoiseParams params_;
   std::uint64_t seed_;

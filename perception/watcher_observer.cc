@@ -17,6 +17,7 @@ WatcherObserver::WatcherObserver(const twin::CellWorld& world, const WatcherPara
   for (const auto& c : params.cameras) cameras_.emplace_back(c);
   renderers_.resize(cameras_.size());
   images_.resize(cameras_.size());
+  sensor_.resize(cameras_.size());
   backgrounds_.resize(cameras_.size());
   have_background_.assign(cameras_.size(), false);
   next_frame_.assign(cameras_.size(), 0.0);
@@ -52,7 +53,11 @@ const RenderedImage* WatcherObserver::BackgroundOf(int i) {
 
 void WatcherObserver::RenderInto(int i, bool noisy, long frame, RenderedImage* out) {
   renderers_[static_cast<size_t>(i)].Render(cameras_[static_cast<size_t>(i)], items_, out, BackgroundOf(i));
-  if (noisy) noise_.Apply(NoiseFrame(frame, i), &out->bgr);
+  if (noisy) {
+    cv::Mat formed;
+    noise_.Form(NoiseFrame(frame, i), params_.cameras[static_cast<size_t>(i)].psf_sigma_px, out->bgr, &formed);
+    out->bgr = formed;
+  }
 }
 
 void WatcherObserver::RenderView(int i, bool noisy, long frame, RenderedImage* out) {
@@ -82,36 +87,38 @@ bool WatcherObserver::Fuse(const std::vector<VestDetection>& det, Eigen::Vector3
 
 void WatcherObserver::DetectAll(int i, long frame, std::vector<VestDetection>* det) {
   const size_t k = static_cast<size_t>(i);
-  cv::Mat& img = images_[k].bgr;
+  const cv::Mat& clean = images_[k].bgr;
+  cv::Mat& img = sensor_[k];
+  const double psf = params_.cameras[k].psf_sigma_px;
   const bool blur = params_.noise.motion_blur_px > 1;  // blur needs the whole image at once
   auto window_of = [&](const VestDetection& last) {
     return cv::Rect(static_cast<int>(last.uv.x()) - 120, static_cast<int>(last.uv.y()) - 120, 240, 240);
   };
   if (tracks_.size() == 1) {
-    // One vest: noise and search first the window around the last
-    // detection, then (if the vest is not there) the rest of the image.
+    // One vest: form (optics, noise) and search first the window around the
+    // last detection, then (if the vest is not there) the rest of the image.
     Track& tr = tracks_[0];
     const bool windowed = tr.last_detection[k].found && !blur;
     cv::Rect window;
     VestDetection& d = (*det)[0];
     if (windowed) {
       window = window_of(tr.last_detection[k]);
-      noise_.Apply(frame, &img, &window);
+      noise_.Form(frame, psf, clean, &img, &window);
       d = tr.detector.Detect(img, &window);
     }
     if (!d.found) {
       if (windowed) {
-        noise_.ApplyOutside(frame, &img, window);
+        noise_.FormOutside(frame, psf, clean, &img, window);
       } else {
-        noise_.Apply(frame, &img);
+        noise_.Form(frame, psf, clean, &img);
       }
       d = tr.detector.Detect(img);
     }
     return;
   }
-  // Several vests: the whole image is noised once, then each vest is sought
+  // Several vests: the whole image is formed once, then each vest is sought
   // in its window first, then in the whole image.
-  noise_.Apply(frame, &img);
+  noise_.Form(frame, psf, clean, &img);
   for (size_t p = 0; p < tracks_.size(); ++p) {
     Track& tr = tracks_[p];
     VestDetection& d = (*det)[p];

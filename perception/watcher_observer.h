@@ -91,7 +91,8 @@ class WatcherObserver final : public OperatorObserver {
   WatcherParams params_;
   std::vector<CameraModel> cameras_;
   std::vector<Renderer> renderers_;  // one per camera: cameras render in parallel
-  std::vector<RenderedImage> images_;
+  std::vector<RenderedImage> images_;  // per camera: the render (clean)
+  std::vector<cv::Mat> sensor_;        // per camera: what the sensor reads out (optics, noise)
   // The floor and the stations never move: rendered once per camera, then
   // every frame draws the moving bodies over them.
   std::vector<RenderItem> static_items_;

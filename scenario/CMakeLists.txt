@@ -6,6 +6,7 @@ safecell_module(safecell_scenario
     safety_section.cc
     yaml_document.cc
     scenario_base.cc
+    formation.cc
     field_bounds.cc
     scenario_overrides.cc
     scenario_validation.cc

@@ -26,6 +26,11 @@ const std::vector<FieldBound> kBounds = {
     {"robots.workers[].arm_seed_deg[]", -360, 360, "deg", kReal, "a joint angle"},
     {"robots.workers[].grasp.position[]", -5, 5, "m", kReal, "a grasp point on the load, in its frame"},
     {"robots.workers[].grasp.ypr_deg[]", -360, 360, "deg", kReal, "an angle"},
+    {"robots.formation.count", 2, 24, "", kInt, "a team of 2 to 24 workers (the worker guard)"},
+    {"robots.formation.radius", 0.5, 5, "m", kReal, "bases around the load, within the arm's reach of it"},
+    {"robots.formation.grasp_radius", 0.05, 2, "m", kReal, "grasp points on the load"},
+    {"robots.formation.start_deg", -360, 360, "deg", kReal, "the first worker's angle in the load frame"},
+    {"robots.formation.arm_seed_deg[]", -360, 360, "deg", kReal, "a joint angle"},
     {"network.delay_ticks", 0, 1000, "ticks", kInt, "one second at 1 kHz; every message in flight is buffered"},
     {"network.drop_probability", 0, 1, "", kReal, "a probability"},
     // The controller.
@@ -97,6 +102,7 @@ const std::vector<FieldBound> kBounds = {
     // The persons (operator: and each of operators:).
     {"operator.start[]", -100, 100, "m", kReal, "within a 200 m hall"},
     {"operator.stature", 1.0, 2.2, "m", kReal, "the body's proportions are those of an adult"},
+    {"operator.repeat", 1, 10000, "", kInt, "the script run again and again (a shift)"},
     {"operator.ramp_time", 0, 10, "s", kReal, "a time to reach walking speed (> 0)"},
     {"operator.gestures[].reach[]", -100, 100, "m", kReal, "a point within the hall"},
     {"operator.gestures[].at", 0, 86400, "s", kReal, "within a day"},
@@ -128,6 +134,7 @@ const std::vector<FieldBound> kBounds = {
     {"watchers[].fov_y_deg", 5, 150, "deg", kReal, "a lens"},
     {"watchers[].fps", 0.1, 1000, "Hz", kReal, "a camera's frame rate"},
     {"watchers[].distortion[]", -10, 10, "", kReal, "OpenCV's k1 k2 p1 p2 k3"},
+    {"watchers[].psf_sigma_px", 0, 5, "px", kReal, "the lens's blur (0: a perfect lens)"},
 };
 
 std::mutex& SeenMutex() {

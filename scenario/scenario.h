@@ -75,6 +75,11 @@ struct WatcherConfig {
   double fov_y_deg = 60.0;
   double fps = 30.0;
   Eigen::Matrix<double, 5, 1> distortion = Eigen::Matrix<double, 5, 1>::Zero();  // k1 k2 p1 p2 k3
+  // The lens's PSF, a Gaussian std in px. 0.6 px: a focused lens whose blur
+  // spot (about 2.4 sigma across at half maximum) spans about one and a half
+  // pixels, as a machine-vision lens on a 5-6 um pixel does (an assumption,
+  // to be replaced by a measured MTF).
+  double psf_sigma_px = 0.6;
 };
 
 struct PerceptionConfig {

@@ -71,6 +71,7 @@ struct Loader {
         w.Problem("fov_y_deg", "must be in (5, 150) degrees");
       Positive(w, "fps", &wc.fps, false);
       if (w.Vector("distortion", 5, &v, false)) wc.distortion = v;
+      w.Number("psf_sigma_px", &wc.psf_sigma_px, false);
       if ((wc.look_at - wc.position).norm() < 1e-6) w.Problem("look_at", "must differ from position");
       cfg.watchers.push_back(wc);
     });
@@ -378,6 +379,12 @@ struct Loader {
       }
       op.actions.push_back(act);
     });
+    // `repeat: N`: the script N times in a row (a shift of back-and-forth).
+    long repeat = 1;
+    if (m.Integer("repeat", &repeat, false) && repeat >= 1) {
+      const std::vector<twin::OperatorAction> once = op.actions;
+      for (long k = 1; k < repeat; ++k) op.actions.insert(op.actions.end(), once.begin(), once.end());
+    }
     return true;
   }
 
@@ -451,6 +458,9 @@ ScenarioConfig LoadScenarioFromString(const std::string& yaml, const std::string
   std::vector<std::string> set_problems;
   ApplyOverrides(root, overrides, &set_problems);
   if (!set_problems.empty()) throw ScenarioError(source, set_problems);
+  std::vector<std::string> formation_problems;
+  ExpandFormation(root, &formation_problems);
+  if (!formation_problems.empty()) throw ScenarioError(source, formation_problems);
   Loader loader;
   loader.base_dir = base_dir;
   loader.cfg.source = source;

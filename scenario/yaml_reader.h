@@ -250,6 +250,8 @@ YAML::Node ParseScenarioDocument(const std::string& yaml, const std::string& sou
 // `base:` resolved (scenario_base.cc): the tree the file and its bases make,
 // paths made absolute; throws ScenarioError. `dir` is the file's folder.
 YAML::Node ResolveBase(YAML::Node root, const std::string& source, const std::string& dir);
+// `robots.formation` expanded into robots.workers and graph (formation.cc).
+void ExpandFormation(YAML::Node root, std::vector<std::string>* problems);
 // The resolved tree as YAML text (what `safecell config` prints, what a run records).
 std::string EmitScenario(const YAML::Node& root);
 

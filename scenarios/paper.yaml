@@ -180,7 +180,9 @@ world:                    # the Bullet collision world
   period: 0.001           # s, contacts are detected every tick
 
 watchers:                 # cameras high at two corners of the cell, 640 x 480 at 30 Hz
+  # psf_sigma_px: the lens's blur (a Gaussian PSF, px): edge pixels mix the
+  # vest with what lies beside it, and the sensor noise decides them.
   - {name: wa1, position: [-7.5, 5.5, 3.5], look_at: [0.0, 0.0, 0.8], resolution: [640, 480], fov_y_deg: 55,
-     fps: 30, distortion: [-0.08, 0.02, 0.0, 0.0, 0.0]}
+     fps: 30, distortion: [-0.08, 0.02, 0.0, 0.0, 0.0], psf_sigma_px: 0.6}
   - {name: wa2, position: [7.5, -5.5, 3.5], look_at: [0.0, 0.0, 0.8], resolution: [640, 480], fov_y_deg: 55,
-     fps: 30, distortion: [-0.08, 0.02, 0.0, 0.0, 0.0]}
+     fps: 30, distortion: [-0.08, 0.02, 0.0, 0.0, 0.0], psf_sigma_px: 0.6}

@@ -24,6 +24,7 @@ PerceptionStage::PerceptionStage(const CellModel& model, const twin::CellWorld* 
     cam.fov_y_rad = w.fov_y_deg * M_PI / 180.0;
     cam.fps = w.fps;
     cam.distortion = w.distortion;
+    cam.psf_sigma_px = w.psf_sigma_px;
     wp.cameras.push_back(cam);
   }
   wp.latency = config.perception.latency;

@@ -74,6 +74,13 @@ safecell_test(runner_test
   LIBS safecell_runner nlohmann_json::nlohmann_json)
 add_dependencies(runner_test safecell)
 
+# One test per scenario of scenarios/ against tests/golden/NAME.json
+# (tools/update_golden.sh rewrites them), and the determinism checks.
+safecell_test(golden_test
+  golden/golden_test.cc
+  golden/determinism_test.cc
+  LIBS safecell_runner nlohmann_json::nlohmann_json)
+
 safecell_test(sweep_test
   sweep/sweep_test.cc
   LIBS safecell_sweep opencv_imgcodecs opencv_core)

@@ -66,7 +66,7 @@ TEST_P(ProtectiveFamily, KeepsThePersonSafeAndFinishesTheTask) {
 INSTANTIATE_TEST_SUITE_P(Scenarios, ProtectiveFamily,
                          ::testing::Combine(::testing::Values("stands_on_path", "head_on", "from_behind",
                                                               "sudden_entry", "waits_near_path", "beside_station",
-                                                              "two_operators"),
+                                                              "two_operators", "five_ring", "lossy_network"),
                                             ::testing::Values("ideal", "watchers")),
                          [](const ::testing::TestParamInfo<FamilyCase>& p) {
                            return std::get<0>(p.param) + "_" + std::get<1>(p.param);

@@ -1,7 +1,9 @@
 // Composable scenarios: `base:` (maps merge, lists replace unless addressed
 // by index, null removes), --set on top, and the resolved text.
 #include <filesystem>
+#include <cmath>
 #include <fstream>
+#include <set>
 
 #include <gtest/gtest.h>
 
@@ -163,6 +165,54 @@ TEST_F(ScenarioBase, ASetAppliesAfterTheBaseAndAWrongPathListsTheKeysAtThatLevel
     EXPECT_NE(w.find("drop_probability"), std::string::npos) << w;
     EXPECT_NE(w.find("delay_ticks"), std::string::npos) << w;
   }
+}
+
+// robots.formation: N workers around the load, their graph, as if listed.
+TEST_F(ScenarioBase, AFormationLaysOutNWorkersTheirGraspsAndTheirGraph) {
+  auto formation = [&](const std::string& f) {
+    return Write("f.yaml", "base: " + Paper() + "\nrobots: {workers: ~, formation: " + f + "}\ngraph: ~\n");
+  };
+  const ScenarioConfig c = LoadScenario(formation("{count: 5, radius: 1.45, graph: ring, start_deg: 0}"));
+  ASSERT_EQ(c.workers.size(), 5u);
+  const Eigen::Vector2d ps1(-3.0, 1.8);  // the first waypoint's station
+  for (std::size_t k = 0; k < 5; ++k) {
+    const double th = 2.0 * M_PI * static_cast<double>(k) / 5.0;
+    EXPECT_EQ(c.workers[k].name, "wo" + std::to_string(k + 1));
+    EXPECT_NEAR((c.workers[k].base_start - ps1).norm(), 1.45, 1e-4) << k;
+    EXPECT_NEAR(std::atan2(c.workers[k].base_start.y() - ps1.y(), c.workers[k].base_start.x() - ps1.x()),
+                std::atan2(std::sin(th), std::cos(th)), 1e-4)
+        << k;
+    EXPECT_NEAR(c.workers[k].grasp_p_L.head<2>().norm(), 0.45, 1e-4) << k;
+    EXPECT_NEAR(c.workers[k].grasp_p_L.z(), 0.0, 1e-12);
+    // The first joint towards the load, within (-180, 180].
+    EXPECT_NEAR(c.workers[k].arm_seed(0), std::atan2(std::sin(th), std::cos(th)), 1e-4) << k;
+  }
+  ASSERT_EQ(c.edges.size(), 5u);  // a ring
+  std::set<std::pair<int, int>> ring(c.edges.begin(), c.edges.end());
+  for (int k = 0; k < 5; ++k) EXPECT_TRUE(ring.count({k, (k + 1) % 5}) || ring.count({(k + 1) % 5, k})) << k;
+  EXPECT_EQ(c.leader, 0);
+  EXPECT_NE(c.resolved_text.find("name: wo5"), std::string::npos) << "config shows the generated workers";
+  EXPECT_EQ(LoadScenario(formation("{count: 4, radius: 1.45, graph: complete}")).edges.size(), 6u);
+  EXPECT_EQ(LoadScenario(formation("{count: 6, radius: 1.45, graph: path}")).edges.size(), 5u);
+  // Eight bases on a 1.45 m circle stand 1.11 m apart: their chassis overlap.
+  auto p = Problems(formation("{count: 8, radius: 1.45}"));
+  ASSERT_FALSE(p.empty());
+  EXPECT_NE(p[0].find("1.15"), std::string::npos) << p[0];
+  EXPECT_EQ(LoadScenario(formation("{count: 8, radius: 1.6}")).workers.size(), 8u);
+}
+
+TEST_F(ScenarioBase, AFormationBesideListedWorkersOrEdgesIsRefused) {
+  auto p = Problems(Write("a.yaml", "base: " + Paper() + "\nrobots: {formation: {count: 3, radius: 1.45}}\n"));
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_NE(p[0].find("not both"), std::string::npos) << p[0];
+  EXPECT_NE(p[1].find("graph.edges"), std::string::npos) << p[1];
+  p = Problems(Write("b.yaml", "base: " + Paper() + "\nrobots: {workers: ~, formation: {count: 1, radius: 1.45}}\ngraph: ~\n"));
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p[0].rfind("robots.formation.count:", 0), 0u) << p[0];
+  p = Problems(Write("c.yaml", "base: " + Paper() +
+                                   "\nrobots: {workers: ~, formation: {count: 3, radius: 1.45, graph: star}}\ngraph: ~\n"));
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_NE(p[0].find("ring, complete or path"), std::string::npos) << p[0];
 }
 
 }  // namespace

@@ -1,0 +1,87 @@
+// Determinism: one scenario and one seed give byte-identical outputs; another
+// seed changes what each seeded stream draws (the agents' priors, the
+// network's drops, the watchers' image noise).
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "runner/run.h"
+#include "scenario/scenario.h"
+#include "tests/test_util.h"
+
+namespace safecell {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The paper cell for 12 s with every seeded stream on: priors, 10 % drops
+// on a 3-tick network, the watchers' read and shot noise.
+scenario::ScenarioConfig Noisy() {
+  return scenario::LoadScenario(testing::SourcePath("scenarios/paper.yaml"),
+                                {{"duration", "12.0"},
+                                 {"network.drop_probability", "0.1"},
+                                 {"network.delay_ticks", "3"},
+                                 {"perception.mode", "watchers"}});
+}
+
+fs::path RunWithSeed(const scenario::ScenarioConfig& c, std::uint64_t seed, const std::string& tag) {
+  runner::RunOptions opt;
+  opt.seed = seed;
+  opt.out_dir = (fs::temp_directory_path() / ("safecell_determinism_" + tag + "_" + std::to_string(getpid()))).string();
+  runner::RunScenario(c, opt);
+  return opt.out_dir;
+}
+
+// summary.json without what the clock writes.
+std::string SummaryWithoutClock(const fs::path& dir) {
+  std::ifstream in(dir / "summary.json");
+  nlohmann::json j = nlohmann::json::parse(in);
+  for (const char* k : {"wall_time_s", "real_time_factor", "date"}) j.erase(k);
+  return j.dump(1);
+}
+
+TEST(Determinism, OneSeedGivesByteIdenticalOutputs) {
+  const auto c = Noisy();
+  const fs::path a = RunWithSeed(c, 5, "a"), b = RunWithSeed(c, 5, "b");
+  for (const char* f : {"timeseries.csv", "events.csv", "scenario.resolved.yaml"}) {
+    const std::string x = testing::ReadFile((a / f).string()), y = testing::ReadFile((b / f).string());
+    EXPECT_GT(x.size(), 100u) << f;
+    EXPECT_TRUE(x == y) << f << " differs between two runs with seed 5";
+  }
+  EXPECT_EQ(SummaryWithoutClock(a), SummaryWithoutClock(b));
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+TEST(Determinism, AnotherSeedChangesEverySeededStream) {
+  const auto c = Noisy();
+  const fs::path a = RunWithSeed(c, 5, "s5"), b = RunWithSeed(c, 6, "s6");
+  std::ifstream ia(a / "summary.json"), ib(b / "summary.json");
+  const nlohmann::json sa = nlohmann::json::parse(ia), sb = nlohmann::json::parse(ib);
+  // The agents' priors.
+  EXPECT_NE(sa["observer_error_initial"].get<double>(), sb["observer_error_initial"].get<double>());
+  // The network's drops: which messages are lost.
+  const std::string ea = testing::ReadFile((a / "events.csv").string()), eb = testing::ReadFile((b / "events.csv").string());
+  EXPECT_GT(sa["messages_dropped"].get<long>(), 0);
+  EXPECT_NE(ea, eb);
+  // The watchers' image noise: what the leader is told of the operator.
+  const auto ta = testing::ReadCsv((a / "timeseries.csv").string());
+  const auto tb = testing::ReadCsv((b / "timeseries.csv").string());
+  long differ = 0, valid = 0;
+  for (std::size_t r = 0; r < std::min(ta.rows(), tb.rows()); ++r) {
+    if (std::isnan(ta["p_o_x"][r]) || std::isnan(tb["p_o_x"][r])) continue;
+    ++valid;
+    differ += ta["p_o_x"][r] != tb["p_o_x"][r];
+  }
+  EXPECT_GT(valid, 100);
+  EXPECT_GT(differ, valid / 2) << "the image noise changed " << differ << " of " << valid << " estimates";
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+}  // namespace
+}  // namespace safecell
