@@ -195,10 +195,14 @@ void WatcherObserver::Observe(double t, const std::vector<twin::OperatorState>& 
       renderers_[k].Render(cameras_[k], items_, &images_[k], BackgroundOf(i), /*with_mask=*/false);
       DetectAll(i, frame, &det[k]);
     };
-    std::vector<std::thread> threads;
-    for (size_t n = 1; n < due.size(); ++n) threads.emplace_back(work, due[n]);
-    work(due[0]);
-    for (auto& th : threads) th.join();
+    if (params_.parallel_cameras) {
+      std::vector<std::thread> threads;
+      for (size_t n = 1; n < due.size(); ++n) threads.emplace_back(work, due[n]);
+      work(due[0]);
+      for (auto& th : threads) th.join();
+    } else {
+      for (int i : due) work(i);
+    }
     for (int i : due) {
       const size_t k = static_cast<size_t>(i);
       for (size_t p = 0; p < n_persons; ++p) {

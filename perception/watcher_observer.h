@@ -46,6 +46,7 @@ struct WatcherParams {
   double two_view_std = 0.02;       // m, measurement std with two views
   double one_view_std = 0.08;       // m, with one view (the height prior)
   std::uint64_t seed = 1;
+  bool parallel_cameras = true;  // the cameras due at one tick on threads of their own
 };
 
 struct WatcherStats {

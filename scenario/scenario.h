@@ -88,6 +88,10 @@ struct PerceptionConfig {
   double lost_after = 0.5;        // s
   double read_noise = 2.0, shot_noise = 4.0, exposure = 1.0;  // DN, DN at full scale, gain
   int motion_blur_px = 0;
+  // How a run computes, not what: the cameras due at one tick render on
+  // threads of their own (false: one after another, as a sweep runs them, its
+  // parallelism being the runs). Not a scenario field; the numbers are the same.
+  bool parallel_cameras = true;
 };
 
 // Stage 8: the truth checked against the beliefs (needs world.enabled).

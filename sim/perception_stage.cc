@@ -34,6 +34,7 @@ PerceptionStage::PerceptionStage(const CellModel& model, const twin::CellWorld* 
   wp.noise.exposure = config.perception.exposure;
   wp.noise.motion_blur_px = config.perception.motion_blur_px;
   wp.seed = seed ^ 0x5bd1e995ULL;
+  wp.parallel_cameras = config.perception.parallel_cameras;
   wp.persons.clear();
   for (const auto& p : config.persons) {
     const auto dims = twin::HumanBodyDims::FromStature(p.stature);

@@ -467,6 +467,7 @@ RunSummary RunScenario(const scenario::ScenarioConfig& config_in, const RunOptio
   scenario::ScenarioConfig config = config_in;
   if (options.duration) config.duration = *options.duration;
   if (options.perception) config.perception.mode = *options.perception;
+  config.perception.parallel_cameras = options.parallel_cameras;
   if (options.duration) {
     // The same bounds and guards as the file's field (docs/SCENARIO_FIELDS.md).
     std::vector<std::string> problems;

@@ -34,6 +34,7 @@ struct RunOptions {
   std::optional<double> duration;       // overrides the scenario's, s
   bool progress = false;                // progress line on stderr
   std::optional<std::string> perception; // "ideal" or "watchers": overrides the scenario's
+  bool parallel_cameras = true;          // false: one thread per run (a sweep's runs)
 };
 
 struct PhaseRecord {

@@ -291,6 +291,7 @@ void ExecuteRun(const SweepSpec& spec, SweepRun* run) {
     } else {
       runner::RunOptions opt;
       opt.out_dir = dir.string();
+      opt.parallel_cameras = false;  // the sweep's parallelism is its runs
       runner::RunScenario(config, opt);
     }
     if (!spec.keep_series) {
