@@ -162,7 +162,9 @@ void ReadFigures(const nlohmann::json& s, SweepRun* run) {
   const nlohmann::json criteria = at({"verdict", "criteria"});
   if (criteria.is_array()) {
     for (const nlohmann::json& c : criteria) {
-      if (c.contains("result") && c["result"] == "FAIL" && c.contains("name") && c["name"].is_string()) {
+      // summary.json: {"name", "threshold", "value", "pass": true | false | null (not evaluated)}
+      if (c.contains("pass") && c["pass"].is_boolean() && !c["pass"].get<bool>() && c.contains("name") &&
+          c["name"].is_string()) {
         run->failed_criteria += (run->failed_criteria.empty() ? "" : "; ") + c["name"].get<std::string>();
       }
     }

@@ -227,10 +227,18 @@ TEST_F(SweepCli, EveryRunIsARowWithItsFiguresAndItsFolder) {
   std::istringstream in(text);
   std::string header, line;
   std::getline(in, header);
+  int fails = 0;
   while (std::getline(in, line)) {
     EXPECT_NE(line.find(",ok,"), std::string::npos) << line;
     EXPECT_EQ(line.find(",error,"), std::string::npos) << line;
+    // A FAIL names its failed criteria (the paper's law here: the first 20 s
+    // end before the task does, so at least "task completed" fails).
+    if (line.find(",ok,FAIL,") != std::string::npos) {
+      ++fails;
+      EXPECT_EQ(line.find(",ok,FAIL,,"), std::string::npos) << "a FAIL row without its criteria: " << line;
+    }
   }
+  EXPECT_GT(fails, 0) << "20 s runs cannot complete the task: every verdict is FAIL";
 }
 
 TEST_F(SweepCli, ARowsCommandReplaysItsRunExactly) {
