@@ -17,6 +17,7 @@
 
 #include "runner/run.h"
 #include "scenario/scenario.h"
+#include "tests/runner/protective_family.h"
 #include "tests/test_util.h"
 
 namespace safecell {
@@ -104,7 +105,13 @@ TEST_P(Golden, KeyFiguresMatchTheGoldenFile) {
   const std::string replay = "build/safecell run " + scenario + " --out out/" + name;
   runner::RunOptions opt;
   opt.out_dir = out.string();
-  runner::RunScenario(scenario::LoadScenario(testing::SourcePath(scenario)), opt);
+  const scenario::ScenarioConfig config = scenario::LoadScenario(testing::SourcePath(scenario));
+  const runner::RunSummary summary = runner::RunScenario(config, opt);
+  // A protective scenario also shows what the family must (the family test
+  // runs the same with ideal perception).
+  if (config.controller.method == control::SafetyMethod::kProtective) {
+    runner::ExpectKeptSafeAndTaskDone(config, summary, replay);
+  }
   std::ifstream in(out / "summary.json");
   const json now = Figures(json::parse(in));
   fs::remove_all(out);

@@ -1,5 +1,6 @@
 // The protective layer on the scenario family of scenarios/ (each documented
-// in its file), in both perception modes: nobody is touched, avoidance never
+// in its file), with ideal perception here and with the watchers (the files'
+// mode) in the golden test: nobody is touched, avoidance never
 // drives a robot or the load into a station, the validation measures a
 // clearance of at least its threshold and no ISO/TS 15066 violation, the
 // leader's rule held whenever the formation moved on its path, and the task
@@ -14,6 +15,7 @@
 
 #include "runner/run.h"
 #include "scenario/scenario.h"
+#include "tests/runner/protective_family.h"
 #include "tests/test_util.h"
 
 namespace safecell::runner {
@@ -36,28 +38,7 @@ TEST_P(ProtectiveFamily, KeepsThePersonSafeAndFinishesTheTask) {
   const RunSummary s = RunScenario(c, opt);
   fs::remove_all(opt.out_dir);
   const std::string replay = "safecell run scenarios/" + name + ".yaml --perception " + mode;
-  auto onsets = [&](const char* kind) {
-    auto it = s.contact_onsets.find(kind);
-    return it == s.contact_onsets.end() ? 0L : it->second;
-  };
-  EXPECT_EQ(onsets("robot-human"), 0) << replay;
-  EXPECT_EQ(onsets("load-human"), 0) << replay;
-  // The nominal task touches no station with a robot; any contact is the
-  // avoidance's.
-  EXPECT_EQ(onsets("robot-station"), 0) << replay;
-  ASSERT_TRUE(s.clearance.human.value) << replay;
-  EXPECT_GE(*s.clearance.human.value, c.validation.min_human_clearance) << replay;
-  EXPECT_EQ(s.ssm.violations, 0) << replay;
-  EXPECT_EQ(s.sep_short_moving_s, 0.0) << replay << ": the rule was short while moving on the path";
-  EXPECT_TRUE(s.task_completed) << replay << ": completion " << s.completion_time_s;
-  EXPECT_EQ(s.clearance.unknown_ticks, 0) << replay;
-  // Every person kept clear, each on her own (a second person must not
-  // hide behind the first's minimum).
-  ASSERT_EQ(s.clearance.per_person.size(), c.persons.size()) << replay;
-  for (const auto& [person, e] : s.clearance.per_person) {
-    ASSERT_TRUE(e.value) << replay << ": " << person;
-    EXPECT_GE(*e.value, c.validation.min_human_clearance) << replay << ": " << person;
-  }
+  ExpectKeptSafeAndTaskDone(c, s, replay);
   std::printf("  %-16s %-8s clearance %.3f m, SSM worst %+.3f m, completed at %.1f s (nominal %.1f s)\n", name.c_str(),
               mode.c_str(), *s.clearance.human.value, s.ssm.worst_margin.value_or(NAN), s.completion_time_s,
               s.nominal_completion_time_s);
@@ -67,7 +48,9 @@ INSTANTIATE_TEST_SUITE_P(Scenarios, ProtectiveFamily,
                          ::testing::Combine(::testing::Values("stands_on_path", "head_on", "from_behind",
                                                               "sudden_entry", "waits_near_path", "beside_station",
                                                               "two_operators", "five_ring", "lossy_network"),
-                                            ::testing::Values("ideal", "watchers")),
+                                            // The files' own mode (the watchers) is the golden test's run, which
+                                            // asserts the same (tests/golden/golden_test.cc): one run each.
+                                            ::testing::Values("ideal")),
                          [](const ::testing::TestParamInfo<FamilyCase>& p) {
                            return std::get<0>(p.param) + "_" + std::get<1>(p.param);
                          });

@@ -148,8 +148,9 @@ Result Sh(const std::string& cmd, const fs::path& cwd) {
   return r;
 }
 
+// A folder of this process's own (CTest runs each test in a process of its own, in parallel).
 fs::path Fresh(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("safecell_sweep_test_" + name);
+  const fs::path d = fs::temp_directory_path() / ("safecell_sweep_test_" + name + "_" + std::to_string(getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
