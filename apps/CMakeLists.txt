@@ -17,6 +17,7 @@ target_link_libraries(safecell_runner
 # when OpenMPI is found).
 add_library(safecell_sweep STATIC
   sweep/sweep.cc
+  sweep/sweep_driver.cc
   sweep/sweep_html.cc)
 target_link_libraries(safecell_sweep
   PUBLIC safecell_runner

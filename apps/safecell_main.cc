@@ -315,11 +315,7 @@ int Sweep(const std::vector<std::string>& args) {
     // The scenario with every field set and each varied field at its low end
     // must load: a wrong path or type is found before any run starts.
     std::vector<safecell::scenario::FieldOverride> probe = a.Overrides();
-    for (const auto& v : spec.vary) {
-      char b[40];
-      std::snprintf(b, sizeof(b), v.integer ? "%.0f" : "%.6g", v.lo);
-      probe.push_back({v.path, b});
-    }
+    for (const auto& v : spec.vary) probe.push_back({v.path, safecell::sweep::FormatValue(v, v.lo)});
     safecell::scenario::LoadScenario(spec.scenario, probe);
 #ifdef SAFECELL_HAVE_MPI
     if (safecell::sweep::LaunchedByMpi()) return safecell::sweep::RunSweepMpi(spec);

@@ -1,22 +1,13 @@
-// The sweep: sampling, one run, the folder, the rows, the threaded driver.
+// The sweep: sampling, one run, the folder, the rows (the drivers: sweep_driver.cc, sweep_mpi.cc).
 #include "sweep/sweep.h"
 
-#include <unistd.h>
-
-#include <atomic>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <iostream>
-#include <map>
-#include <random>
 #include <sstream>
-#include <thread>
 
 #include <nlohmann/json.hpp>
-#include <opencv2/core/utility.hpp>
 
 #include "runner/run.h"
 #include "scenario/scenario.h"
@@ -190,11 +181,9 @@ void ReadFigures(const nlohmann::json& s, SweepRun* run) {
   run->wall_time = Real(at({"wall_time_s"}));
 }
 
-double Now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
 }  // namespace
+
+std::string FormatValue(const VariedField& field, double v) { return Format(v, field.integer); }
 
 VariedField ParseVary(const std::string& text) {
   const std::size_t eq = text.find('=');
@@ -239,7 +228,7 @@ std::vector<SweepRun> PlanSweep(const SweepSpec& spec) {
       if (spec.design == "lhs") u = (strata[j][static_cast<std::size_t>(i)] + u) / k;
       double x = v.integer ? std::floor(v.lo + u * (v.hi - v.lo + 1.0)) : v.lo + u * (v.hi - v.lo);
       x = std::min(std::max(x, v.lo), v.hi);
-      r.values.push_back(Format(x, v.integer));
+      r.values.push_back(FormatValue(v, x));
     }
     std::string cmd = "safecell run " + ShellWord(spec.scenario) + " --out " + ShellWord(RunDir(spec, i));
     for (const std::string& s : RunSets(spec, r)) cmd += " --set " + ShellWord(s);
@@ -398,76 +387,6 @@ void WriteSweepResults(const SweepSpec& spec, const std::vector<SweepRun>& runs)
   fs::rename(part, dir / "sweep.csv", ec);
   if (ec) throw std::runtime_error("cannot rename '" + part.string() + "': " + ec.message());
   WriteSweepHtml(spec, runs, (dir / "sweep.html").string());
-}
-
-SweepProgress::SweepProgress(int total, int already_done, bool enabled)
-    : total_(total), done_(already_done), enabled_(enabled && isatty(STDERR_FILENO)), start_(Now()) {
-  if (enabled_) Draw();
-}
-
-void SweepProgress::Done(bool ok) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  ++done_;
-  ++ran_;
-  if (!ok) ++failed_;
-  if (enabled_) Draw();
-}
-
-void SweepProgress::Draw() {
-  const int width = 30;
-  const int filled = total_ > 0 ? width * done_ / total_ : width;
-  const double elapsed = Now() - start_;
-  const double rate = ran_ > 0 && elapsed > 0.0 ? ran_ / elapsed * 60.0 : 0.0;  // runs per minute
-  std::string left = "--:--";
-  if (rate > 0.0) {
-    const long s = std::lround((total_ - done_) / rate * 60.0);
-    char b[32];
-    std::snprintf(b, sizeof(b), "%ld:%02ld", s / 60, s % 60);
-    left = b;
-  }
-  std::fprintf(stderr, "\r[%s%s] %d/%d runs, %d failed, %.1f runs/min, %s left ", std::string(filled, '#').c_str(),
-               std::string(width - filled, '.').c_str(), done_, total_, failed_, rate, left.c_str());
-  std::fflush(stderr);
-}
-
-void SweepProgress::Finish() {
-  if (enabled_) std::fprintf(stderr, "\n");
-}
-
-int RunSweep(const SweepSpec& spec) {
-  PrepareSweepFolder(spec);
-  std::vector<SweepRun> runs = PlanSweep(spec);
-  // Parallelism comes from the runs: each run on one thread (OpenCV's own
-  // pool would oversubscribe the cores).
-  cv::setNumThreads(1);
-  const int jobs = spec.jobs > 0 ? spec.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  SweepProgress progress(spec.runs, 0, spec.progress);
-  std::atomic<int> next{0};
-  auto worker = [&] {
-    for (int i = next++; i < spec.runs; i = next++) {
-      ExecuteRun(spec, &runs[static_cast<std::size_t>(i)]);
-      progress.Done(runs[static_cast<std::size_t>(i)].ok);
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int j = 0; j < std::min(jobs, spec.runs); ++j) pool.emplace_back(worker);
-  for (std::thread& t : pool) t.join();
-  progress.Finish();
-  int failed = 0, resumed = 0;
-  for (const SweepRun& r : runs) {
-    failed += r.ok ? 0 : 1;
-    resumed += r.resumed ? 1 : 0;
-  }
-  try {
-    WriteSweepResults(spec, runs);
-  } catch (const std::exception& e) {
-    std::cerr << "safecell: sweep: the runs are in " << spec.out_dir << "/runs, but the results failed: " << e.what()
-              << "\n";
-    return 1;
-  }
-  std::printf("safecell: sweep of %d runs (%d already complete, %d failed) in %s: sweep.csv, sweep.html\n", spec.runs,
-              resumed, failed, spec.out_dir.c_str());
-  return failed > 0 ? 1 : 0;
 }
 
 }  // namespace safecell::sweep

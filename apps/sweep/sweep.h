@@ -33,6 +33,9 @@ struct VariedField {
   bool integer = false;
 };
 VariedField ParseVary(const std::string& text);  // throws SweepError
+// A value of the field as the text --set gets (6 significant digits, or a
+// whole number): the run uses exactly what its replay command says.
+std::string FormatValue(const VariedField& field, double v);
 
 struct SweepSpec {
   std::string scenario;             // as given (relative to the working folder)
@@ -102,6 +105,9 @@ class SweepProgress {
 // The threaded sweep: the whole command; returns the exit status (0 every
 // run ran, even when a verdict is FAIL; 1 some run failed).
 int RunSweep(const SweepSpec& spec);
+// The end of every sweep (threads, or rank 0 of MPI with `ranks` ranks; 0:
+// threads): sweep.csv and sweep.html written, one summary line; the exit status.
+int FinishSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, int ranks);
 
 #ifdef SAFECELL_HAVE_MPI
 // Under mpirun (sweep_mpi.cc): true when this process is one of several MPI

@@ -51,6 +51,12 @@ std::string ReadBytes(const fs::path& p) {
 
 bool Failing(const SweepRun& r) { return !r.ok || r.verdict != "PASS"; }
 
+// A panel with nothing to draw (gnuplot refuses a plot without a point): it says why.
+void EmptyPanel(std::ostringstream& gp, const char* why) {
+  gp << "unset arrow\nset label 1 '" << why << "' at graph 0.5, graph 0.5 center\nset xrange [0:1]\nset yrange [0:1]\n"
+     << "plot NaN notitle\nunset label 1\nset autoscale\n";
+}
+
 // The distributions: one histogram a metric, PASS and FAIL runs stacked.
 std::string Histograms(const std::vector<SweepRun>& runs, const fs::path& work, std::vector<std::string>* notes) {
   std::ostringstream gp;
@@ -69,14 +75,13 @@ std::string Histograms(const std::vector<SweepRun>& runs, const fs::path& work, 
     gp << "set xlabel '" << m.label << "'\n";
     if (n == 0) {
       notes->push_back(std::string(m.label) + ": no run has a known value");
-      gp << "unset arrow\nset label 1 'no known value' at graph 0.5, graph 0.5 center\nset xrange [0:1]\nset yrange [0:1]\n"
-            "plot NaN notitle\nunset label 1\nset autoscale\n";
+      EmptyPanel(gp, "no known value");
       continue;
     }
-    double lo = 1e300, hi = -1e300;
-    for (const auto* vs : {&v_pass, &v_fail}) {
-      for (double v : *vs) lo = std::min(lo, v), hi = std::max(hi, v);
-    }
+    std::vector<double> all = v_pass;
+    all.insert(all.end(), v_fail.begin(), v_fail.end());
+    const auto [lo_it, hi_it] = std::minmax_element(all.begin(), all.end());
+    const double lo = *lo_it, hi = *hi_it;
     const int bins = std::clamp(static_cast<int>(std::sqrt(static_cast<double>(n))), 5, 25);
     const double width = hi > lo ? (hi - lo) / bins : 1.0;
     std::vector<double> centre(static_cast<std::size_t>(bins)), pass(centre.size(), 0.0), total(centre.size(), 0.0);
@@ -123,9 +128,8 @@ std::string Dependence(const SweepSpec& spec, const std::vector<SweepRun>& runs,
       gp << "set xlabel " << validation::GnuplotQuote(spec.vary[j].path) << " noenhanced\nset ylabel '" << m.label << "'\n";
       const bool any = std::any_of(y_pass.begin(), y_pass.end(), [](double v) { return std::isfinite(v); }) ||
                        std::any_of(y_fail.begin(), y_fail.end(), [](double v) { return std::isfinite(v); });
-      if (!any) {  // gnuplot refuses a plot without a point: the panel says why it is empty
-        gp << "unset arrow\nset label 1 'no run has a known value' at graph 0.5, graph 0.5 center\n"
-              "set xrange [0:1]\nset yrange [0:1]\nplot NaN notitle\nunset label 1\nset autoscale\n";
+      if (!any) {
+        EmptyPanel(gp, "no run has a known value");
         continue;
       }
       gp << "set autoscale y\n";
@@ -247,10 +251,11 @@ void WriteSweepHtml(const SweepSpec& spec, const std::vector<SweepRun>& runs, co
   for (const SweepRun& r : runs) {
     if (r.ok && Failing(r)) failing.push_back(&r);
   }
+  // Worst (smallest) clearance first; runs whose clearance is unknown last.
   std::sort(failing.begin(), failing.end(), [](const SweepRun* a, const SweepRun* b) {
-    const double ca = std::isfinite(a->min_clearance) ? a->min_clearance : 1e300;
-    const double cb = std::isfinite(b->min_clearance) ? b->min_clearance : 1e300;
-    if (ca != cb) return ca < cb;
+    const bool ka = std::isfinite(a->min_clearance), kb = std::isfinite(b->min_clearance);
+    if (ka != kb) return ka;
+    if (ka && a->min_clearance != b->min_clearance) return a->min_clearance < b->min_clearance;
     return a->index < b->index;
   });
   h << "<h2>Failing runs, worst first</h2>\n";

@@ -130,23 +130,7 @@ int RunSweepMpi(const SweepSpec& spec) {
   }
   local.join();
   progress.Finish();
-  int failed = 0, resumed = 0;
-  for (const SweepRun& r : runs) {
-    failed += r.ok ? 0 : 1;
-    resumed += r.resumed ? 1 : 0;
-  }
-  int status = 0;
-  try {
-    WriteSweepResults(spec, runs);
-    std::printf("safecell: sweep of %d runs on %d MPI ranks (%d already complete, %d failed) in %s: sweep.csv, "
-                "sweep.html\n",
-                spec.runs, size, resumed, failed, spec.out_dir.c_str());
-    status = failed > 0 ? 1 : 0;
-  } catch (const std::exception& e) {
-    std::cerr << "safecell: sweep: the runs are in " << spec.out_dir << "/runs, but the results failed: " << e.what()
-              << "\n";
-    status = 1;
-  }
+  const int status = FinishSweep(spec, runs, size);
   MPI_Finalize();
   return status;
 }
