@@ -56,18 +56,6 @@ std::array<cv::Rect, 4> Around(const cv::Rect& all, const cv::Rect& done) {
 
 }  // namespace
 
-void ImageNoise::ApplyOutside(long frame_index, cv::Mat* bgr, const cv::Rect& done_in) const {
-  const cv::Rect all(0, 0, bgr->cols, bgr->rows);
-  const cv::Rect done = done_in & all;
-  if (done.empty()) {
-    Apply(frame_index, bgr);
-    return;
-  }
-  for (const cv::Rect& p : Around(all, done)) {
-    if (!p.empty()) Apply(frame_index, bgr, &p);
-  }
-}
-
 void ImageNoise::Form(long frame_index, double psf_sigma_px, const cv::Mat& clean, cv::Mat* out,
                       const cv::Rect* region) const {
   out->create(clean.size(), clean.type());

@@ -26,9 +26,6 @@ class ImageNoise {
   // sub-pixel's noise depends on (seed, frame, its position) only, so noising
   // a region now and the rest later gives the same image as one pass.
   void Apply(long frame_index, cv::Mat* bgr, const cv::Rect* region = nullptr) const;
-  // Everything but `done` (which was noised already).
-  void ApplyOutside(long frame_index, cv::Mat* bgr, const cv::Rect& done) const;
-
   // The image the sensor reads out from the rendered `clean` one: the
   // lens's PSF (a Gaussian of std `psf_sigma_px`; 0: none), then the noise,
   // into `out` (allocated as `clean`), over `region` or the whole image. The

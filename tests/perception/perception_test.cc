@@ -253,14 +253,15 @@ TEST(Watchers, TheSameSeedGivesTheSameImages) {
 }
 
 // The watchers noise the search window first and the rest only if needed:
-// the image must be the same as when noised in one pass.
+// the image must be the same as when noised in one pass (a perfect lens).
 TEST(Watchers, NoiseInPiecesEqualsNoiseInOnePass) {
-  cv::Mat a(480, 640, CV_8UC3, cv::Scalar(120, 60, 200)), b = a.clone();
+  const cv::Mat clean(480, 640, CV_8UC3, cv::Scalar(120, 60, 200));
+  cv::Mat a, b;
   const ImageNoise noise({}, 7);
-  noise.Apply(3, &a);
+  noise.Form(3, 0.0, clean, &a);
   const cv::Rect window(500, -50, 240, 240);  // partly outside the image
-  noise.Apply(3, &b, &window);
-  noise.ApplyOutside(3, &b, window);
+  noise.Form(3, 0.0, clean, &b, &window);
+  noise.FormOutside(3, 0.0, clean, &b, window);
   EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
 }
 
