@@ -182,6 +182,14 @@ int Run(const std::vector<std::string>& args) {
                 "lost %.2f s\n",
                 s.perception.position_rmse(), s.perception.max_position_error, s.perception.velocity_rmse(),
                 s.perception.mean_latency(), s.perception.lost_s);
+    for (const auto& [name, c] : s.perception.cameras) {
+      if (c.dropped + c.dark + c.frozen == 0) continue;
+      std::printf("  watcher %s: blind %.2f s (%ld frames dropped, %ld dark), frozen %.2f s\n", name.c_str(), c.blind_s,
+                  c.dropped, c.dark, c.frozen_s);
+    }
+    if (s.perception.link_dropped > 0) {
+      std::printf("  link to the leader: %ld of %ld estimates lost\n", s.perception.link_dropped, s.perception.link_sent);
+    }
   }
   std::printf("  outputs: %s/{timeseries.csv,events.csv,summary.json}\n", opt.out_dir.c_str());
   if (a.switches.count("--report")) {

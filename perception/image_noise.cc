@@ -8,29 +8,35 @@
 
 namespace safecell::perception {
 
-ImageNoise::ImageNoise(const NoiseParams& params, std::uint64_t seed) : params_(params), seed_(seed) {
+ImageNoise::ImageNoise(const SensorParams& params, std::uint64_t seed) : params_(params), seed_(seed) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<float> n(0.0f, 1.0f);
   pool_.resize(1u << 20);
   for (auto& v : pool_) v = n(rng);
 }
 
-void ImageNoise::Apply(long frame_index, cv::Mat* bgr, const cv::Rect* region) const {
+void ImageNoise::Apply(long frame_index, double exposure_ms, cv::Mat* bgr, const cv::Rect* region) const {
   const cv::Rect all(0, 0, bgr->cols, bgr->rows);
   const cv::Rect r = region ? (*region & all) : all;
   if (r.empty()) return;
-  // Motion blur mixes neighbours: only meaningful over the whole image.
-  if (params_.motion_blur_px > 1 && !region) cv::blur(*bgr, *bgr, cv::Size(params_.motion_blur_px, 1));
   std::mt19937_64 rng(seed_ ^ (0x9e3779b97f4a7c15ULL * static_cast<std::uint64_t>(frame_index + 1)));
   const size_t mask = pool_.size() - 1;
   const size_t offset = rng() & mask;  // this frame's offset into the pool
-  // Mean and std of every input level: I -> g I, sqrt(read^2 + shot^2 g I / 255).
-  float mean[256], sigma[256];
+  // Per rendered level at this exposure: the photo-electrons, their shot
+  // noise, and the read-out's gain; the charge is clipped at the full well,
+  // then the dark noise added: y = black + K (min(mu_e + sqrt(mu_e) n1, sat) + sigma_d n2),
+  // with n1 and n2 drawn as one N(0, 1) when the well is far from full.
+  const SensorParams& p = params_;
+  const float K = static_cast<float>(p.SystemGain()), black = static_cast<float>(p.black_level_dn);
+  const float sat = static_cast<float>(p.saturation_e), dark = static_cast<float>(p.dark_noise_e);
+  float mean_e[256], sigma_e[256], sigma_total[256];
+  bool near_full[256];
   for (int v = 0; v < 256; ++v) {
-    const double i = params_.exposure * v;
-    mean[v] = static_cast<float>(i);
-    sigma[v] = static_cast<float>(std::sqrt(params_.read_noise * params_.read_noise +
-                                            params_.shot_noise * params_.shot_noise * i / 255.0));
+    const double e = p.Electrons(v, exposure_ms);
+    mean_e[v] = static_cast<float>(e);
+    sigma_e[v] = static_cast<float>(std::sqrt(e));
+    sigma_total[v] = static_cast<float>(std::sqrt(e + p.dark_noise_e * p.dark_noise_e));
+    near_full[v] = e + 6.0 * std::sqrt(e) >= p.saturation_e;
   }
   const float* pool = pool_.data();
   for (int y = r.y; y < r.y + r.height; ++y) {
@@ -38,9 +44,36 @@ void ImageNoise::Apply(long frame_index, cv::Mat* bgr, const cv::Rect* region) c
     size_t idx = offset + (static_cast<size_t>(y) * static_cast<size_t>(bgr->cols) + static_cast<size_t>(r.x)) * 3;
     for (int x = 3 * r.x; x < 3 * (r.x + r.width); ++x, ++idx) {
       const uchar v = row[x];
-      row[x] = cv::saturate_cast<uchar>(mean[v] + sigma[v] * pool[idx & mask]);
+      const float n = pool[idx & mask];
+      float e;
+      if (!near_full[v]) {
+        e = mean_e[v] + sigma_total[v] * n;  // one draw: the sum of two independent Gaussians
+      } else {
+        const float n2 = pool[(idx + (mask + 1) / 2) & mask];  // another sample, half the pool away
+        e = std::min(mean_e[v] + sigma_e[v] * n, sat) + dark * n2;
+      }
+      row[x] = cv::saturate_cast<uchar>(black + K * e);
     }
   }
+}
+
+double ImageNoise::NextExposure(const cv::Mat& clean, double exposure_ms, double period_s) const {
+  const SensorParams& p = params_;
+  const double hi = std::min(p.exposure_max_ms, 1e3 * period_s);
+  if (!p.auto_exposure) return std::clamp(exposure_ms, p.exposure_min_ms, hi);
+  double sum = 0.0;
+  long n = 0;
+  for (int y = 4; y < clean.rows; y += 8) {
+    const auto* row = clean.ptr<uchar>(y);
+    for (int x = 4; x < clean.cols; x += 8, ++n) {
+      for (int c = 0; c < 3; ++c) sum += std::min(255.0, p.MeanDn(row[3 * x + c], exposure_ms));
+    }
+  }
+  if (n == 0) return exposure_ms;
+  const double metered = std::max(sum / (3.0 * n) / 255.0, 1e-4);
+  const double alpha = 1.0 - std::exp(-period_s / p.ae_time_constant_s);
+  const double next = exposure_ms * std::pow(p.ae_target / metered, alpha);
+  return std::clamp(next, p.exposure_min_ms, hi);
 }
 
 namespace {
@@ -56,7 +89,7 @@ std::array<cv::Rect, 4> Around(const cv::Rect& all, const cv::Rect& done) {
 
 }  // namespace
 
-void ImageNoise::Form(long frame_index, double psf_sigma_px, const cv::Mat& clean, cv::Mat* out,
+void ImageNoise::Form(long frame_index, double psf_sigma_px, double exposure_ms, const cv::Mat& clean, cv::Mat* out,
                       const cv::Rect* region) const {
   out->create(clean.size(), clean.type());
   const cv::Rect all(0, 0, clean.cols, clean.rows);
@@ -77,19 +110,19 @@ void ImageNoise::Form(long frame_index, double psf_sigma_px, const cv::Mat& clea
   } else {
     clean(r).copyTo(dst);
   }
-  Apply(frame_index, out, region ? &r : nullptr);
+  Apply(frame_index, exposure_ms, out, region ? &r : nullptr);
 }
 
-void ImageNoise::FormOutside(long frame_index, double psf_sigma_px, const cv::Mat& clean, cv::Mat* out,
-                             const cv::Rect& done_in) const {
+void ImageNoise::FormOutside(long frame_index, double psf_sigma_px, double exposure_ms, const cv::Mat& clean,
+                             cv::Mat* out, const cv::Rect& done_in) const {
   const cv::Rect all(0, 0, clean.cols, clean.rows);
   const cv::Rect done = done_in & all;
   if (done.empty()) {
-    Form(frame_index, psf_sigma_px, clean, out);
+    Form(frame_index, psf_sigma_px, exposure_ms, clean, out);
     return;
   }
   for (const cv::Rect& p : Around(all, done)) {
-    if (!p.empty()) Form(frame_index, psf_sigma_px, clean, out, &p);
+    if (!p.empty()) Form(frame_index, psf_sigma_px, exposure_ms, clean, out, &p);
   }
 }
 

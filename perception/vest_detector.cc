@@ -1,5 +1,6 @@
 #include "perception/vest_detector.h"
 
+#include <algorithm>
 #include <opencv2/imgproc.hpp>
 
 namespace safecell::perception {
@@ -39,6 +40,7 @@ VestDetection VestDetector::Detect(const cv::Mat& image, const cv::Rect* window)
   cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
   VestDetection d;
+  int best = -1;
   for (int i = 1; i < n; ++i) {
     const int area = stats.at<int>(i, cv::CC_STAT_AREA);
     if (area < params_.min_area_px) continue;
@@ -46,9 +48,40 @@ VestDetection VestDetector::Detect(const cv::Mat& image, const cv::Rect* window)
     if (area > d.area_px) {
       d.found = true;
       d.area_px = area;
-      d.uv = Eigen::Vector2d(centroids.at<double>(i, 0) + roi.x, centroids.at<double>(i, 1) + roi.y);
+      best = i;
     }
   }
+  if (best < 0) return d;
+  // The chest pixel: the centroid of the blob and its one-pixel rim, each
+  // pixel weighted by how well it passes the colour test (0..1: a border
+  // pixel that the lens mixed with its surroundings counts in part), so the
+  // centre is sub-pixel and the sensor's noise on the border moves it.
+  const cv::Rect box = cv::Rect(stats.at<int>(best, cv::CC_STAT_LEFT) - 1, stats.at<int>(best, cv::CC_STAT_TOP) - 1,
+                                stats.at<int>(best, cv::CC_STAT_WIDTH) + 2, stats.at<int>(best, cv::CC_STAT_HEIGHT) + 2) &
+                       cv::Rect(0, 0, bgr.cols, bgr.rows);
+  auto soft = [](double margin, double width) { return std::clamp(0.5 + margin / width, 0.0, 1.0); };
+  double sw = 0.0, sx = 0.0, sy = 0.0;
+  for (int y = box.y; y < box.y + box.height; ++y) {
+    const auto* p = bgr.ptr<cv::Vec3b>(y);
+    for (int x = box.x; x < box.x + box.width; ++x) {
+      // The blob or its rim: a pixel of the blob, or next to one.
+      bool near = false;
+      for (int yy = std::max(y - 1, 0); yy <= std::min(y + 1, bgr.rows - 1) && !near; ++yy) {
+        const int* l = labels.ptr<int>(yy);
+        for (int xx = std::max(x - 1, 0); xx <= std::min(x + 1, bgr.cols - 1); ++xx) near = near || l[xx] == best;
+      }
+      if (!near) continue;
+      const double r = p[x][key], g = p[x][second], b = p[x][third];
+      const double rr = std::max(r, 1.0);
+      const double w = std::min({soft(r - key_min, 20.0), soft(g / rr - params_.g_lo, 0.1),
+                                 soft(params_.g_hi - g / rr, 0.1), soft(params_.b_hi - b / rr, 0.1)});
+      sw += w;
+      sx += w * x;
+      sy += w * y;
+    }
+  }
+  d.uv = sw > 0.0 ? Eigen::Vector2d(sx / sw + roi.x, sy / sw + roi.y)
+                  : Eigen::Vector2d(centroids.at<double>(best, 0) + roi.x, centroids.at<double>(best, 1) + roi.y);
   return d;
 }
 

@@ -4,7 +4,8 @@
 // pixel has a bright red, a green at 25-70 % of it and almost no blue; a
 // yellow one a bright green, a red at 55-95 % of it and almost no blue),
 // cleaned up morphologically, connected components, the largest plausible
-// blob; its centroid is the chest pixel. An occluded vest gives a smaller
+// blob; its centroid, over the blob and its rim with each pixel weighted by
+// how well it passes the colour test (sub-pixel), is the chest pixel. An occluded vest gives a smaller
 // blob or none. One detector per vest colour: the colour is the person's
 // identity in the image.
 
@@ -21,7 +22,7 @@ struct VestDetectorParams {
   // (1.0, 0.45, 0.0), shaded: G / R ~ 0.45, B / R ~ 0; the yellow one
   // (0.8, 1.0, 0.0): R / G ~ 0.8, B / G ~ 0 (ForVest).
   int key = 2, second = 1, third = 0;   // the brightest channel, and the two others
-  int r_min = 60;                       // the key channel's minimum: dark pixels carry no hue
+  int r_min = 30;                       // the key channel's minimum (DN): darker pixels carry no reliable hue
   double g_lo = 0.25, g_hi = 0.70;      // second / key
   double b_hi = 0.30;                   // third / key
   int min_area_px = 25;  // smaller blobs are noise or a sliver of vest

@@ -3,6 +3,8 @@
 #include "perception/fusion.h"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 #include <thread>
 
 namespace safecell::perception {
@@ -10,10 +12,34 @@ namespace safecell::perception {
 namespace {
 // The noise of camera i's frame number `frame` (each camera its own stream).
 long NoiseFrame(long frame, int i) { return frame * 16 + i; }
+
+std::uint64_t SplitMix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+const char* FaultName(int kind) { return kind == static_cast<int>(CameraFault::Kind::kDark) ? "dark" : "frozen"; }
 }  // namespace
 
+double WatcherObserver::Uniform(std::uint64_t stream, long a, long b) const {
+  std::uint64_t h = SplitMix(params_.seed ^ SplitMix(stream));
+  h = SplitMix(h ^ static_cast<std::uint64_t>(a));
+  h = SplitMix(h ^ static_cast<std::uint64_t>(b));
+  return static_cast<double>(h >> 11) * 0x1.0p-53;
+}
+
+int WatcherObserver::FaultAt(int camera, double t) const {
+  if (static_cast<size_t>(camera) >= params_.faults.size()) return -1;
+  for (const CameraFault& f : params_.faults[static_cast<size_t>(camera)].windows) {
+    if (t + 1e-9 >= f.from && t + 1e-9 < f.to) return static_cast<int>(f.kind);
+  }
+  return -1;
+}
+
 WatcherObserver::WatcherObserver(const twin::CellWorld& world, const WatcherParams& params)
-    : world_(world), params_(params), noise_(params.noise, params.seed) {
+    : world_(world), params_(params), noise_(params.sensor, params.seed) {
   for (const auto& c : params.cameras) cameras_.emplace_back(c);
   renderers_.resize(cameras_.size());
   images_.resize(cameras_.size());
@@ -22,6 +48,12 @@ WatcherObserver::WatcherObserver(const twin::CellWorld& world, const WatcherPara
   have_background_.assign(cameras_.size(), false);
   next_frame_.assign(cameras_.size(), 0.0);
   frame_index_.assign(cameras_.size(), 0);
+  exposure_ms_.assign(cameras_.size(), params.sensor.exposure_ms);
+  camera_stats_.assign(cameras_.size(), CameraStats{});
+  fault_state_.assign(cameras_.size(), -1);
+  frozen_.assign(cameras_.size(), std::vector<VestDetection>(params.persons.size()));
+  dropped_now_.assign(cameras_.size(), 0);
+  if (params.faults.size() > cameras_.size()) throw std::invalid_argument("WatcherObserver: more fault lists than cameras");
   for (const WatchedPerson& person : params.persons) {
     Track tr{VestDetector(VestDetectorParams::ForVest(person.vest)), ChestTracker(params.tracker), {}, -1e9, {}, {}, false, {}};
     tr.last_detection.resize(cameras_.size());
@@ -55,7 +87,8 @@ void WatcherObserver::RenderInto(int i, bool noisy, long frame, RenderedImage* o
   renderers_[static_cast<size_t>(i)].Render(cameras_[static_cast<size_t>(i)], items_, out, BackgroundOf(i));
   if (noisy) {
     cv::Mat formed;
-    noise_.Form(NoiseFrame(frame, i), params_.cameras[static_cast<size_t>(i)].psf_sigma_px, out->bgr, &formed);
+    noise_.Form(NoiseFrame(frame, i), params_.cameras[static_cast<size_t>(i)].psf_sigma_px,
+                exposure_ms_[static_cast<size_t>(i)], out->bgr, &formed);
     out->bgr = formed;
   }
 }
@@ -90,7 +123,7 @@ void WatcherObserver::DetectAll(int i, long frame, std::vector<VestDetection>* d
   const cv::Mat& clean = images_[k].bgr;
   cv::Mat& img = sensor_[k];
   const double psf = params_.cameras[k].psf_sigma_px;
-  const bool blur = params_.noise.motion_blur_px > 1;  // blur needs the whole image at once
+  const double exposure = exposure_ms_[k];
   auto window_of = [&](const VestDetection& last) {
     return cv::Rect(static_cast<int>(last.uv.x()) - 120, static_cast<int>(last.uv.y()) - 120, 240, 240);
   };
@@ -98,19 +131,19 @@ void WatcherObserver::DetectAll(int i, long frame, std::vector<VestDetection>* d
     // One vest: form (optics, noise) and search first the window around the
     // last detection, then (if the vest is not there) the rest of the image.
     Track& tr = tracks_[0];
-    const bool windowed = tr.last_detection[k].found && !blur;
+    const bool windowed = tr.last_detection[k].found;
     cv::Rect window;
     VestDetection& d = (*det)[0];
     if (windowed) {
       window = window_of(tr.last_detection[k]);
-      noise_.Form(frame, psf, clean, &img, &window);
+      noise_.Form(frame, psf, exposure, clean, &img, &window);
       d = tr.detector.Detect(img, &window);
     }
     if (!d.found) {
       if (windowed) {
-        noise_.FormOutside(frame, psf, clean, &img, window);
+        noise_.FormOutside(frame, psf, exposure, clean, &img, window);
       } else {
-        noise_.Form(frame, psf, clean, &img);
+        noise_.Form(frame, psf, exposure, clean, &img);
       }
       d = tr.detector.Detect(img);
     }
@@ -118,7 +151,7 @@ void WatcherObserver::DetectAll(int i, long frame, std::vector<VestDetection>* d
   }
   // Several vests: the whole image is formed once, then each vest is sought
   // in its window first, then in the whole image.
-  noise_.Form(frame, psf, clean, &img);
+  noise_.Form(frame, psf, exposure, clean, &img);
   for (size_t p = 0; p < tracks_.size(); ++p) {
     Track& tr = tracks_[p];
     VestDetection& d = (*det)[p];
@@ -142,8 +175,15 @@ void WatcherObserver::UpdateTrack(double t, const std::vector<VestDetection>& de
     (n >= 2 ? track->stats.fused_two : track->stats.fused_one) += 1;
   }
   if (!track->tracker.initialized()) return;
+  // The link to the leader: late by the latency and its jitter, or lost.
+  const long n_sent = link_sent_++;
+  if (params_.link_drop_probability > 0.0 && Uniform(2, person, n_sent) < params_.link_drop_probability) {
+    ++link_dropped_;
+    if (events_) events_->Emit(t, "estimate_dropped", "person " + std::to_string(person + 1) + ": the link lost an estimate");
+    return;
+  }
   Pending pend;
-  pend.arrival = t + params_.latency;
+  pend.arrival = t + params_.latency + params_.link_jitter * Uniform(3, person, n_sent);
   pend.estimate.t_capture = t;
   Eigen::Matrix<double, 9, 1> x;
   Eigen::Matrix<double, 9, 9> P;
@@ -157,11 +197,18 @@ void WatcherObserver::UpdateTrack(double t, const std::vector<VestDetection>& de
 }
 
 control::OperatorEstimate WatcherObserver::Deliver(double t, Track* track) {
-  // Deliver what has arrived; the leader gets the newest, extrapolated to t.
-  while (!track->queue.empty() && track->queue.front().arrival <= t + 1e-12) {
-    track->delivered = track->queue.front().estimate;
-    track->have_delivered = true;
-    track->queue.pop_front();
+  // Deliver what has arrived (with jitter, not always in the order sent);
+  // the leader keeps the newest capture, extrapolated to t.
+  for (auto it = track->queue.begin(); it != track->queue.end();) {
+    if (it->arrival <= t + 1e-12) {
+      if (!track->have_delivered || it->estimate.t_capture > track->delivered.t_capture) {
+        track->delivered = it->estimate;
+        track->have_delivered = true;
+      }
+      it = track->queue.erase(it);
+    } else {
+      ++it;
+    }
   }
   const control::OperatorEstimate& d = track->delivered;
   control::OperatorEstimate out = d;
@@ -172,7 +219,8 @@ control::OperatorEstimate WatcherObserver::Deliver(double t, Track* track) {
   const double dt = t - d.t_capture;
   out.p_WO = d.p_WO + d.v_WO * dt + 0.5 * d.a_WO * dt * dt;
   out.v_WO = d.v_WO + d.a_WO * dt;
-  out.valid = d.valid && (t - track->last_detection_time <= params_.lost_after + params_.latency);
+  // What the leader can tell: the estimate it holds is valid and not older than the watchers' own limit allows.
+  out.valid = d.valid && (t - d.t_capture <= params_.lost_after + params_.latency + params_.link_jitter);
   return out;
 }
 
@@ -192,9 +240,28 @@ void WatcherObserver::Observe(double t, const std::vector<twin::OperatorState>& 
     auto work = [&](int i) {
       const size_t k = static_cast<size_t>(i);
       const long frame = NoiseFrame(frame_index_[k], i);
+      const double period = 1.0 / cameras_[k].config().fps;
+      const int fault = FaultAt(i, t);
+      const double p_drop = k < params_.faults.size() ? params_.faults[k].drop_probability : 0.0;
+      dropped_now_[k] = p_drop > 0.0 && Uniform(1, i, frame_index_[k]) < p_drop;
+      if (dropped_now_[k]) return;  // no image: nothing seen, the exposure unchanged
+      if (fault == static_cast<int>(CameraFault::Kind::kFreeze)) {
+        det[k] = frozen_[k];  // the same image again: the same detections
+        return;
+      }
+      if (fault == static_cast<int>(CameraFault::Kind::kDark)) {
+        // A black frame: nothing detected; the auto-exposure opens up meanwhile.
+        exposure_ms_[k] = noise_.NextExposure(dark_, exposure_ms_[k], period);
+        return;
+      }
       renderers_[k].Render(cameras_[k], items_, &images_[k], BackgroundOf(i), /*with_mask=*/false);
       DetectAll(i, frame, &det[k]);
+      frozen_[k] = det[k];
+      exposure_ms_[k] = noise_.NextExposure(images_[k].bgr, exposure_ms_[k], period);
     };
+    if (dark_.empty() && !cameras_.empty()) {
+      dark_ = cv::Mat::zeros(cameras_[0].config().height, cameras_[0].config().width, CV_8UC3);
+    }
     if (params_.parallel_cameras) {
       std::vector<std::thread> threads;
       for (size_t n = 1; n < due.size(); ++n) threads.emplace_back(work, due[n]);
@@ -205,9 +272,32 @@ void WatcherObserver::Observe(double t, const std::vector<twin::OperatorState>& 
     }
     for (int i : due) {
       const size_t k = static_cast<size_t>(i);
+      const std::string& name = cameras_[k].config().name;
+      const double period = 1.0 / cameras_[k].config().fps;
+      CameraStats& cs = camera_stats_[k];
+      ++cs.frames;
+      const int fault = FaultAt(i, t);
+      if (fault != fault_state_[k]) {
+        if (events_ && fault_state_[k] >= 0) {
+          events_->Emit(t, "watcher_fault_end", name + ": " + FaultName(fault_state_[k]) + " no more");
+        }
+        if (events_ && fault >= 0) events_->Emit(t, "watcher_fault", name + ": " + FaultName(fault) + " (declared)");
+        fault_state_[k] = fault;
+      }
+      if (dropped_now_[k]) {
+        ++cs.dropped;
+        cs.blind_s += period;
+        if (events_) events_->Emit(t, "frame_dropped", name + ": frame " + std::to_string(frame_index_[k]) + " lost");
+      } else if (fault == static_cast<int>(CameraFault::Kind::kDark)) {
+        ++cs.dark;
+        cs.blind_s += period;
+      } else if (fault == static_cast<int>(CameraFault::Kind::kFreeze)) {
+        ++cs.frozen;
+        cs.frozen_s += period;
+      }
       for (size_t p = 0; p < n_persons; ++p) {
         Track& tr = tracks_[p];
-        tr.last_detection[k] = det[k][p];
+        if (!dropped_now_[k]) tr.last_detection[k] = det[k][p];  // a lost frame: the search window stays
         ++tr.stats.frames[k];
         tr.stats.detections[k] += det[k][p].found;
       }

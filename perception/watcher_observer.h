@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "control/event_sink.h"
 #include "perception/camera_model.h"
 #include "perception/chest_tracker.h"
 #include "perception/image_noise.h"
@@ -36,17 +37,40 @@ struct WatchedPerson {
   double chest_height = 1.31;  // m
 };
 
+// A camera's declared faults: dark (black frames) or freeze (the last
+// image again, with fresh timestamps) over [from, to) s; and frames lost at random.
+struct CameraFault {
+  enum class Kind { kDark, kFreeze } kind = Kind::kDark;
+  double from = 0.0, to = 0.0;
+};
+struct CameraFaults {
+  std::vector<CameraFault> windows;
+  double drop_probability = 0.0;
+};
+
 struct WatcherParams {
   std::vector<CameraConfig> cameras;
-  NoiseParams noise;
+  std::vector<CameraFaults> faults;  // per camera (empty: none)
+  SensorParams sensor;
   std::vector<WatchedPerson> persons = {WatchedPerson{}};  // in the scenario's order
   TrackerParams tracker;
   double latency = 0.05;            // s, processing + network
   double lost_after = 0.5;          // s without a detection
   double two_view_std = 0.02;       // m, measurement std with two views
   double one_view_std = 0.08;       // m, with one view (the height prior)
+  double link_jitter = 0.0;            // s: each estimate is late by latency + U[0, link_jitter] ...
+  double link_drop_probability = 0.0;  // ... or lost with this probability (seeded)
   std::uint64_t seed = 1;
   bool parallel_cameras = true;  // the cameras due at one tick on threads of their own
+};
+
+// What a camera delivered (over all persons).
+struct CameraStats {
+  long frames = 0;           // frames due
+  long dropped = 0;          // lost at random (no image)
+  long dark = 0, frozen = 0; // frames in a dark or frozen window
+  double blind_s = 0.0;      // time without a fresh image: dropped and dark frames, frame periods
+  double frozen_s = 0.0;     // time sending a frozen image
 };
 
 struct WatcherStats {
@@ -73,9 +97,16 @@ class WatcherObserver final : public OperatorObserver {
   }
   const WatcherStats& stats(int person = 0) const { return tracks_[static_cast<size_t>(person)].stats; }
   double last_capture_time(int person = 0) const { return tracks_[static_cast<size_t>(person)].delivered.t_capture; }
+  const CameraStats& camera_stats(int i) const { return camera_stats_[static_cast<size_t>(i)]; }
+  long link_sent() const { return link_sent_; }
+  long link_dropped() const { return link_dropped_; }
+  // Where the faults, the lost frames and the lost estimates are reported (may be null).
+  void set_events(control::EventSink* events) { events_ = events; }
+  // Camera i's exposure for its next frame (ms): the auto-exposure's state.
+  double exposure_ms(int i) const { return exposure_ms_[static_cast<size_t>(i)]; }
 
   // Renders camera i at the world's current poses; `noisy` applies the
-  // sensor model of frame `frame`.
+  // optics and the sensor (at the camera's current exposure) of frame `frame`.
   void RenderView(int i, bool noisy, long frame, RenderedImage* out);
   // Fuses one set of detections of one vest (one per camera, same capture
   // time): returns false when no camera saw it.
@@ -115,6 +146,17 @@ class WatcherObserver final : public OperatorObserver {
   std::vector<RenderItem> items_;
   std::vector<double> next_frame_;
   std::vector<long> frame_index_;
+  std::vector<double> exposure_ms_;  // per camera
+  std::vector<CameraStats> camera_stats_;
+  std::vector<int> fault_state_;     // per camera: -1 none, else the CameraFault::Kind in force
+  std::vector<std::vector<VestDetection>> frozen_;  // per camera: the detections of its last fresh frame
+  std::vector<char> dropped_now_;    // per camera: this tick's frame was lost
+  cv::Mat dark_;                     // a black frame (the auto-exposure meters it)
+  long link_sent_ = 0, link_dropped_ = 0;
+  control::EventSink* events_ = nullptr;
+  // A uniform draw in [0, 1) from (seed, stream, a, b): the drops and the jitter.
+  double Uniform(std::uint64_t stream, long a, long b) const;
+  int FaultAt(int camera, double t) const;  // -1 or the kind in force at t
   // Detects every person's vest in camera k's fresh image (noise applied as
   // the windows need it), into det[person].
   void DetectAll(int k, long frame, std::vector<VestDetection>* det);

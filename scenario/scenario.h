@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "control/cell_controller.h"
+#include "perception/sensor_params.h"
 #include "twin/human_avatar.h"
 #include "twin/operator_script.h"
 #include "validation/ssm.h"
@@ -80,14 +81,26 @@ struct WatcherConfig {
   // pixels, as a machine-vision lens on a 5-6 um pixel does (an assumption,
   // to be replaced by a measured MTF).
   double psf_sigma_px = 0.6;
+  // Faults, declared: the camera goes dark (black frames) or freezes (it
+  // sends its last image again, with fresh timestamps) over [from, to) s.
+  struct Fault {
+    std::string kind;  // "dark" or "freeze"
+    double from = 0.0, to = 0.0;
+  };
+  std::vector<Fault> faults;
+  double drop_probability = 0.0;  // each frame is lost with this probability (seeded)
 };
 
 struct PerceptionConfig {
   std::string mode = "watchers";  // or "ideal"
   double latency = 0.05;          // s
   double lost_after = 0.5;        // s
-  double read_noise = 2.0, shot_noise = 4.0, exposure = 1.0;  // DN, DN at full scale, gain
-  int motion_blur_px = 0;
+  perception::SensorParams sensor;  // every watcher's sensor (EMVA 1288 terms; defaults and source there)
+  // The link from the watchers to the leader: each estimate is late by
+  // latency plus a uniform draw in [0, link_jitter] s, and lost with
+  // link_drop_probability (seeded); the leader keeps the newest it has.
+  double link_jitter = 0.0;
+  double link_drop_probability = 0.0;
   // How a run computes, not what: the cameras due at one tick render on
   // threads of their own (false: one after another, as a sweep runs them, its
   // parallelism being the runs). Not a scenario field; the numbers are the same.

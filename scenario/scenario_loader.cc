@@ -72,6 +72,22 @@ struct Loader {
       Positive(w, "fps", &wc.fps, false);
       if (w.Vector("distortion", 5, &v, false)) wc.distortion = v;
       w.Number("psf_sigma_px", &wc.psf_sigma_px, false);
+      if (w.Number("drop_probability", &wc.drop_probability, false) &&
+          !(wc.drop_probability >= 0.0 && wc.drop_probability <= 1.0)) {
+        w.Problem("drop_probability", "must be a probability in [0, 1]");
+      }
+      ForEach(w, "faults", false, [&](const YAML::Node& fn, const std::string& fpath) {
+        MapReader f(fn, fpath, &problems);
+        WatcherConfig::Fault fault;
+        if (f.String("kind", &fault.kind, true) && fault.kind != "dark" && fault.kind != "freeze") {
+          f.Problem("kind", "must be 'dark' (black frames) or 'freeze' (the last image again), got '" + fault.kind + "'");
+        }
+        f.Number("from", &fault.from, true);
+        if (f.Number("to", &fault.to, true) && !(fault.to > fault.from)) {
+          f.Problem("to", "must be later than from (the fault's window is [from, to) s)");
+        }
+        wc.faults.push_back(fault);
+      });
       if ((wc.look_at - wc.position).norm() < 1e-6) w.Problem("look_at", "must differ from position");
       cfg.watchers.push_back(wc);
     });
@@ -435,16 +451,46 @@ struct Loader {
     }
     if (m.Number("latency", &p.latency, false) && p.latency < 0.0) m.Problem("latency", "must be >= 0 (s)");
     Positive(m, "lost_after", &p.lost_after, false);
-    YAML::Node nz = m.Child("noise", false);
-    if (nz) {
-      MapReader r(nz, m.PathOf("noise"), &problems);
-      if (r.Number("read", &p.read_noise, false) && p.read_noise < 0.0) r.Problem("read", "must be >= 0 (DN)");
-      if (r.Number("shot", &p.shot_noise, false) && p.shot_noise < 0.0) r.Problem("shot", "must be >= 0 (DN)");
-      Positive(r, "exposure", &p.exposure, false);
-      long blur = 0;
-      if (r.Integer("motion_blur_px", &blur, false)) {
-        if (blur < 0 || blur > 50) r.Problem("motion_blur_px", "must be in 0..50");
-        p.motion_blur_px = static_cast<int>(blur);
+    if (m.Has("noise")) {
+      m.Child("noise", false);  // known: the problem below says what replaced it
+      m.Problem("noise", "was replaced by perception.sensor (EMVA 1288 terms: quantum_efficiency, dark_noise_e, "
+                         "saturation_e, bit_depth, gain_db, ...; docs/SCENARIO_FIELDS.md); delete it to use the defaults");
+    }
+    YAML::Node sn = m.Child("sensor", false);
+    if (sn) {
+      MapReader r(sn, m.PathOf("sensor"), &problems);
+      auto& q = p.sensor;
+      if (r.Number("quantum_efficiency", &q.quantum_efficiency, false) &&
+          !(q.quantum_efficiency > 0.0 && q.quantum_efficiency <= 1.0)) {
+        r.Problem("quantum_efficiency", "must be in (0, 1] (electrons per photon)");
+      }
+      if (r.Number("dark_noise_e", &q.dark_noise_e, false) && q.dark_noise_e < 0.0) r.Problem("dark_noise_e", "must be >= 0 (e-)");
+      Positive(r, "saturation_e", &q.saturation_e, false);
+      long bits = 0;
+      if (r.Integer("bit_depth", &bits, false)) {
+        if (bits < 8 || bits > 16) r.Problem("bit_depth", "must be in 8..16 (the ADC's bits)");
+        q.bit_depth = static_cast<int>(bits);
+      }
+      r.Number("gain_db", &q.gain_db, false);
+      if (r.Number("black_level_dn", &q.black_level_dn, false) && q.black_level_dn < 0.0)
+        r.Problem("black_level_dn", "must be >= 0 (DN)");
+      Positive(r, "photons_white_per_ms", &q.photons_white_per_ms, false);
+      Positive(r, "exposure_ms", &q.exposure_ms, false);
+      r.Bool("auto_exposure", &q.auto_exposure, false);
+      if (r.Number("ae_target", &q.ae_target, false) && !(q.ae_target > 0.0 && q.ae_target < 1.0))
+        r.Problem("ae_target", "must be in (0, 1) (a fraction of full scale)");
+      Positive(r, "ae_time_constant_s", &q.ae_time_constant_s, false);
+      Positive(r, "exposure_min_ms", &q.exposure_min_ms, false);
+      Positive(r, "exposure_max_ms", &q.exposure_max_ms, false);
+      if (q.exposure_max_ms < q.exposure_min_ms) r.Problem("exposure_max_ms", "must be >= exposure_min_ms");
+    }
+    YAML::Node ln = m.Child("link", false);
+    if (ln) {
+      MapReader r(ln, m.PathOf("link"), &problems);
+      if (r.Number("jitter", &p.link_jitter, false) && p.link_jitter < 0.0) r.Problem("jitter", "must be >= 0 (s)");
+      if (r.Number("drop_probability", &p.link_drop_probability, false) &&
+          !(p.link_drop_probability >= 0.0 && p.link_drop_probability < 1.0)) {
+        r.Problem("drop_probability", "must be a probability in [0, 1)");
       }
     }
   }

@@ -172,7 +172,11 @@ perception:
   mode: watchers          # the leader uses the cameras' estimate; --perception ideal gives it the truth
   latency: 0.05           # s, processing + network, from capture to the leader
   lost_after: 0.5         # s without a detection: the operator is lost, the leader stops the task
-  noise: {read: 2.0, shot: 4.0, exposure: 1.0, motion_blur_px: 0}
+  # Every watcher's sensor in EMVA 1288 terms (perception/sensor_params.h gives the model and the
+  # source of these defaults: a 0.4 MP global-shutter CMOS camera of the Sony IMX287 class).
+  sensor: {quantum_efficiency: 0.65, dark_noise_e: 10.0, saturation_e: 22000, bit_depth: 12, gain_db: 0.0,
+           black_level_dn: 0.0, photons_white_per_ms: 5500, exposure_ms: 4.0, auto_exposure: true,
+           ae_target: 0.4, ae_time_constant_s: 0.3, exposure_min_ms: 0.02, exposure_max_ms: 30.0}
 
 world:                    # the Bullet collision world
   enabled: true

@@ -26,13 +26,20 @@ PerceptionStage::PerceptionStage(const CellModel& model, const twin::CellWorld* 
     cam.distortion = w.distortion;
     cam.psf_sigma_px = w.psf_sigma_px;
     wp.cameras.push_back(cam);
+    perception::CameraFaults faults;
+    faults.drop_probability = w.drop_probability;
+    for (const auto& f : w.faults) {
+      faults.windows.push_back({f.kind == "freeze" ? perception::CameraFault::Kind::kFreeze
+                                                   : perception::CameraFault::Kind::kDark,
+                                f.from, f.to});
+    }
+    wp.faults.push_back(faults);
   }
   wp.latency = config.perception.latency;
   wp.lost_after = config.perception.lost_after;
-  wp.noise.read_noise = config.perception.read_noise;
-  wp.noise.shot_noise = config.perception.shot_noise;
-  wp.noise.exposure = config.perception.exposure;
-  wp.noise.motion_blur_px = config.perception.motion_blur_px;
+  wp.sensor = config.perception.sensor;
+  wp.link_jitter = config.perception.link_jitter;
+  wp.link_drop_probability = config.perception.link_drop_probability;
   wp.seed = seed ^ 0x5bd1e995ULL;
   wp.parallel_cameras = config.perception.parallel_cameras;
   wp.persons.clear();

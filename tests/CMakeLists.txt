@@ -47,6 +47,7 @@ add_dependencies(twin_test generate_meshes)
 
 safecell_test(perception_test
   perception/perception_test.cc
+  perception/sensor_test.cc
   LIBS safecell_perception opencv_imgproc opencv_calib3d)
 
 safecell_test(scenario_test
@@ -71,6 +72,7 @@ safecell_test(runner_test
   runner/validation_run_test.cc
   runner/protective_family_test.cc
   runner/cli_test.cc
+  runner/camera_faults_test.cc
   LIBS safecell_runner nlohmann_json::nlohmann_json)
 add_dependencies(runner_test safecell)
 

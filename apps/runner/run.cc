@@ -152,6 +152,13 @@ nlohmann::json ToJson(const RunSummary& s, const scenario::ScenarioConfig& confi
   nlohmann::json frames = nlohmann::json::object();  // the rate's denominator: a rate from 1 frame says little
   for (const auto& [name, n] : p.frames) frames[name] = n;
   per["frames"] = frames;
+  nlohmann::json cams = nlohmann::json::object();
+  for (const auto& [name, c] : p.cameras) {
+    cams[name] = {{"frames_dropped", c.dropped}, {"frames_dark", c.dark},     {"frames_frozen", c.frozen},
+                  {"time_blind_s", c.blind_s},   {"time_frozen_s", c.frozen_s}, {"exposure_ms", c.exposure_ms}};
+  }
+  per["watchers"] = cams;
+  if (p.mode == "watchers") per["link"] = {{"sent", p.link_sent}, {"dropped", p.link_dropped}};
   per["fused_two_views"] = p.fused_two;
   per["fused_one_view"] = p.fused_one;
   j["perception"] = per;
@@ -351,7 +358,12 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
             static_cast<double>(detections) / static_cast<double>(frames);
       }
       s.perception.frames[w.camera(i).config().name] = w.stats(0).frames[static_cast<size_t>(i)];
+      const perception::CameraStats& cs = w.camera_stats(i);
+      s.perception.cameras[w.camera(i).config().name] = {cs.dropped, cs.dark,    cs.frozen,
+                                                         cs.blind_s, cs.frozen_s, w.exposure_ms(i)};
     }
+    s.perception.link_sent = w.link_sent();
+    s.perception.link_dropped = w.link_dropped();
     for (int person = 0; person < w.num_persons(); ++person) {
       s.perception.fused_two += w.stats(person).fused_two;
       s.perception.fused_one += w.stats(person).fused_one;

@@ -74,6 +74,14 @@ struct RunSummary {
     long valid_ticks = 0, fused_two = 0, fused_one = 0;
     std::map<std::string, double> detection_rate;  // per watcher: frames with a detection / frames (over every person's vest)
     std::map<std::string, long> frames;            // per watcher: frames taken
+    // Per watcher: what it failed to deliver (perception/watcher_observer.h's
+    // CameraStats) and its exposure at the end (the auto-exposure's state).
+    struct Camera {
+      long dropped = 0, dark = 0, frozen = 0;
+      double blind_s = 0.0, frozen_s = 0.0, exposure_ms = 0.0;
+    };
+    std::map<std::string, Camera> cameras;
+    long link_sent = 0, link_dropped = 0;  // estimates to the leader, and those the link lost
     // Over the ticks with a valid estimate.
     double Mean(double sum) const { return sum / static_cast<double>(std::max<long>(valid_ticks, 1)); }
     double position_rmse() const { return std::sqrt(Mean(position_sq)); }

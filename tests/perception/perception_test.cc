@@ -244,11 +244,11 @@ TEST(Watchers, TheSameSeedGivesTheSameImages) {
   r.Render(cam, scene.Items(), &a);
   r.Render(cam, scene.Items(), &b);
   const ImageNoise n1({}, 42), n2({}, 42), n3({}, 43);
-  n1.Apply(5, &a.bgr);
-  n2.Apply(5, &b.bgr);
+  n1.Apply(5, 4.0, &a.bgr);
+  n2.Apply(5, 4.0, &b.bgr);
   EXPECT_EQ(cv::norm(a.bgr, b.bgr, cv::NORM_INF), 0.0);
   r.Render(cam, scene.Items(), &b);
-  n3.Apply(5, &b.bgr);
+  n3.Apply(5, 4.0, &b.bgr);
   EXPECT_GT(cv::norm(a.bgr, b.bgr, cv::NORM_L1), 1000.0);
 }
 
@@ -258,25 +258,31 @@ TEST(Watchers, NoiseInPiecesEqualsNoiseInOnePass) {
   const cv::Mat clean(480, 640, CV_8UC3, cv::Scalar(120, 60, 200));
   cv::Mat a, b;
   const ImageNoise noise({}, 7);
-  noise.Form(3, 0.0, clean, &a);
+  noise.Form(3, 0.0, 4.0, clean, &a);
   const cv::Rect window(500, -50, 240, 240);  // partly outside the image
-  noise.Form(3, 0.0, clean, &b, &window);
-  noise.FormOutside(3, 0.0, clean, &b, window);
+  noise.Form(3, 0.0, 4.0, clean, &b, &window);
+  noise.FormOutside(3, 0.0, 4.0, clean, &b, window);
   EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
 }
 
 // The lens's PSF against its definition: a point source spreads into a
 // Gaussian of the stated std (second moment), its light kept (sum).
 TEST(ImageFormation, APointSourceSpreadsAsThePsfSays) {
-  NoiseParams quiet;
-  quiet.read_noise = quiet.shot_noise = 0.0;
+  // A noiseless sensor whose read-out equals the rendered level: no dark
+  // noise, no shot noise (a vanishing gain with a matching flux), no well limit.
+  SensorParams quiet;
+  quiet.dark_noise_e = 0.0;
+  quiet.bit_depth = 8;
+  quiet.saturation_e = 255.0 * 1e6;
+  quiet.quantum_efficiency = 1.0;
+  quiet.photons_white_per_ms = 255.0 * 1e6;  // K = 1e-6 DN / e-: mu_y = v, sigma_y = 1e-3 sqrt(v) DN
   const ImageNoise form(quiet, 1);
   for (const double sigma : {0.6, 1.0, 1.5}) {
     cv::Mat out;
     // 8-bit output: a 3x3 source keeps the quantization small.
     cv::Mat big(61, 61, CV_8UC3, cv::Scalar(0, 0, 0));
     cv::rectangle(big, cv::Rect(29, 29, 3, 3), cv::Scalar(255, 255, 255), cv::FILLED);
-    form.Form(0, sigma, big, &out);
+    form.Form(0, sigma, 1.0, big, &out);
     double sum = 0, m2 = 0;
     for (int y = 0; y < out.rows; ++y) {
       for (int x = 0; x < out.cols; ++x) {
@@ -302,10 +308,10 @@ TEST(ImageFormation, FormingInPiecesEqualsOnePassWithThePsf) {
   cv::randu(clean, 0, 255);
   const ImageNoise form({}, 7);
   cv::Mat a, b;
-  form.Form(3, 0.8, clean, &a);
+  form.Form(3, 0.8, 4.0, clean, &a);
   const cv::Rect window(500, -50, 240, 240);  // partly outside the image
-  form.Form(3, 0.8, clean, &b, &window);
-  form.FormOutside(3, 0.8, clean, &b, window);
+  form.Form(3, 0.8, 4.0, clean, &b, &window);
+  form.FormOutside(3, 0.8, 4.0, clean, &b, window);
   EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
 }
 
@@ -322,7 +328,7 @@ TEST(ImageFormation, WithThePsfAnotherSeedMovesTheDetection) {
     std::set<std::pair<double, double>> centres;
     for (std::uint64_t seed = 1; seed <= 6; ++seed) {
       cv::Mat out;
-      ImageNoise({}, seed).Form(0, sigma, img.bgr, &out);
+      ImageNoise({}, seed).Form(0, sigma, 4.0, img.bgr, &out);
       const VestDetection d = detector.Detect(out);
       ASSERT_TRUE(d.found) << sigma;
       centres.insert({d.uv.x(), d.uv.y()});

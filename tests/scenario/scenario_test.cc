@@ -327,8 +327,8 @@ TEST(HostileInput, EveryNumericFieldHasABoundAndEveryBoundIsUsed) {
     if (e.path().extension() == ".yaml") LoadScenario(e.path().string());
   }
   // The optional fields no shipped scenario sets.
-  std::string all = testing::Replace(Paper(), "noise: {read: 2.0, shot: 4.0, exposure: 1.0, motion_blur_px: 0}",
-                         "noise: {read: 2.0, shot: 4.0, exposure: 1.0, motion_blur_px: 2}");
+  std::string all = testing::Replace(Paper(), "  lost_after: 0.5 ", "  link: {jitter: 0.02, drop_probability: 0.05}\n  lost_after: 0.5 ");
+  all = testing::Replace(all, "psf_sigma_px: 0.6}", "psf_sigma_px: 0.6, drop_probability: 0.01,\n     faults: [{kind: dark, from: 10, to: 12}]}");
   all += "\nvalidation:\n  min_human_clearance: 0.1\n  ssm: {human_speed: 1.6, reaction_time: 0.1, robot_deceleration: 1.0,"
          " intrusion: 0.1, position_uncertainty: 0.1, uncertainty_sigmas: 3, robot_uncertainty: 0.001}\n";
   all = testing::Replace(all, "  method: paper", "  method: paper\n  protective: {v_human: 1.6, t_reaction: 0.25, "
@@ -399,6 +399,30 @@ TEST(HostileInput, AFieldsPatternReplacesEveryListIndexAndNothingElse) {
   EXPECT_EQ(FieldPattern("operators[3].script[0].speed"), "operator.script[].speed");
   EXPECT_EQ(FieldPattern("a[x].b[].c[1"), "a[x].b[].c[1");
   EXPECT_EQ(FieldPattern("plain.key"), "plain.key");
+}
+
+}  // namespace
+}  // namespace safecell::scenario
+
+namespace safecell::scenario {
+namespace {
+
+// The watchers' faults and sensor: bad values named by their path, and the
+// replaced `noise:` section says what replaced it.
+TEST(HostileInput, CameraFaultsAndTheSensorAreChecked) {
+  const std::string paper = testing::ReadFile(testing::SourcePath("scenarios/paper.yaml"));
+  auto with_fault = [&](const std::string& fault) {
+    return testing::Replace(paper, "psf_sigma_px: 0.6}", "psf_sigma_px: 0.6, faults: [" + fault + "]}");
+  };
+  ExpectOneProblem(with_fault("{kind: blink, from: 1, to: 2}"), "watchers[0].faults[0].kind", "'dark'");
+  ExpectOneProblem(with_fault("{kind: dark, from: 3, to: 2}"), "watchers[0].faults[0].to", "later than from");
+  ExpectOneProblem(testing::Replace(paper, "psf_sigma_px: 0.6}", "psf_sigma_px: 0.6, drop_probability: 1.5}"),
+                   "watchers[0].drop_probability", "[0, 1]");
+  ExpectOneProblem(testing::Replace(paper, "  lost_after: 0.5 ", "  noise: {read: 2.0}\n  lost_after: 0.5 "),
+                   "perception.noise", "perception.sensor");
+  ExpectOneProblem(testing::Replace(paper, "quantum_efficiency: 0.65", "quantum_efficiency: 1.3"),
+                   "perception.sensor.quantum_efficiency", "[0, 1]");
+  ExpectOneProblem(testing::Replace(paper, "bit_depth: 12", "bit_depth: 4"), "perception.sensor.bit_depth", "[8, 16]");
 }
 
 }  // namespace

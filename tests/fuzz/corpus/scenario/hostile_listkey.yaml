@@ -172,7 +172,6 @@ perception:
   mode: watchers          # the leader uses the cameras' estimate; --perception ideal gives it the truth
   latency: 0.05           # s, processing + network, from capture to the leader
   lost_after: 0.5         # s without a detection: the operator is lost, the leader stops the task
-  noise: {read: 2.0, shot: 4.0, exposure: 1.0, motion_blur_px: 0}
 
 world:                    # the Bullet collision world
   enabled: true
