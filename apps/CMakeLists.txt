@@ -1,6 +1,7 @@
 # apps/runner: what turns a simulation into files (run, render, snapshot).
 # apps/safecell: the command-line program.
 add_library(safecell_runner STATIC
+  runner/coverage.cc
   runner/render.cc
   runner/run.cc
   runner/run_folder.cc

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "runner/coverage.h"
 #include "runner/render.h"
 #include "runner/run.h"
 #include "scenario/scenario.h"
@@ -56,6 +57,10 @@ constexpr const char* kUsage =
     "      K runs with the varied fields sampled (seeded), in parallel; DIR/sweep.csv (a row a run, with the\n"
     "      command that replays it), DIR/sweep.html, DIR/runs/NNNN/; rerun the same command to resume.\n"
     "      Under `mpirun -np R safecell sweep ...` the runs are spread over the ranks\n"
+    "  safecell coverage SCENARIO --out DIR [--cell M] [--detection-noise PX]\n"
+    "      maps where the watchers see a standing person (DIR/coverage.png, DIR/coverage.json): how many\n"
+    "      watchers see her vest at each floor point (stations occlude), and the expected position error\n"
+    "      there from the rays' geometry and the detection noise (default 0.5 px; grid 0.1 m)\n"
     "  safecell fields\n"
     "      prints the bounds of every numeric scenario field (docs/SCENARIO_FIELDS.md)\n";
 
@@ -264,6 +269,31 @@ int Render(const std::vector<std::string>& args) {
   return 0;
 }
 
+// safecell coverage SCENARIO --out DIR [--cell M] [--detection-noise PX]
+int Coverage(const std::vector<std::string>& args) {
+  Args a;
+  const std::string problem = ParseArgs(args, {"--out", "--cell", "--detection-noise"}, {}, &a);
+  if (!problem.empty()) return Usage("coverage: " + problem);
+  safecell::runner::CoverageRequest req;
+  if (!a.values.count("--out")) return Usage("coverage needs --out DIR");
+  req.out_dir = a.values["--out"];
+  if (a.values.count("--cell") && (!ParseDouble(a.values["--cell"], &req.cell_m) || !(req.cell_m >= 0.01 && req.cell_m <= 1.0))) {
+    return Usage("--cell needs the grid spacing in metres, in [0.01, 1]");
+  }
+  if (a.values.count("--detection-noise") &&
+      (!ParseDouble(a.values["--detection-noise"], &req.detection_std_px) || !(req.detection_std_px > 0.0))) {
+    return Usage("--detection-noise needs the vest centroid's noise in pixels (> 0)");
+  }
+  const auto config = safecell::scenario::LoadScenario(a.scenario, a.Overrides());
+  const auto s = safecell::runner::WriteCoverage(config, req);
+  std::printf("safecell: coverage of '%s' on a %d x %d grid: %.1f %% of the floor seen by two or more watchers, "
+              "%.1f %% by one, %.1f %% by none; expected error median %.3f m, 95 %% %.3f m; along her walks %.1f %% "
+              "two views, mean error %.3f m\n  outputs: %s/{coverage.png,coverage.json}\n",
+              a.scenario.c_str(), s.nx, s.ny, 100 * s.fraction_two_plus, 100 * s.fraction_one, 100 * s.fraction_none,
+              s.error_p50, s.error_p95, 100 * s.path_fraction_two_plus, s.path_error_mean, req.out_dir.c_str());
+  return 0;
+}
+
 int Validate(const std::vector<std::string>& args) {
   Args a;
   const std::string problem = ParseArgs(args, {}, {}, &a);
@@ -361,6 +391,7 @@ int main(int argc, char** argv) {
     if (cmd == "sweep") return Sweep(args);
     if (cmd == "snapshot") return Snapshot(args);
     if (cmd == "render") return Render(args);
+    if (cmd == "coverage") return Coverage(args);
     if (cmd == "report") return Report(args);
     if (cmd == "fields") {
       if (!args.empty()) return Usage("fields takes no arguments");

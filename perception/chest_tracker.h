@@ -1,15 +1,29 @@
 #pragma once
-// A constant-acceleration Kalman filter (Eigen) on the chest point: state
-// [p; v; a] (9), white-jerk process noise, position measurements with their
-// covariance. Measurements may arrive at any rate; the filter predicts to
-// each measurement's capture time.
+// The chest point's tracker (Eigen): state [p; v; a] (9), position
+// measurements with their covariance, at any rate (it predicts to each
+// measurement's capture time). Two motion models:
+//  - constant acceleration (white jerk): follows a manoeuvre, but at an
+//    onset (she sets off or stops) its acceleration overshoots far beyond
+//    what a walking person does (-8.5 m/s^2 seen for a true 2 m/s^2);
+//  - the default, an interacting multiple-model filter (IMM, Blom and
+//    Bar-Shalom 1988) of that model and a constant-velocity one (white
+//    acceleration, its acceleration state held at zero), mixed at each
+//    step by a Markov chain of mean sojourn `mean_sojourn_s` and weighted by
+//    each model's measurement likelihood: standing and cruising, the
+//    constant-velocity model dominates and the acceleration stays near its
+//    truth; the other model takes over through the manoeuvre.
+// The estimate (x(), P()) is the models' mixture.
 
 #include <Eigen/Core>
 
 namespace safecell::perception {
 
 struct TrackerParams {
-  double jerk_psd = 30.0;        // m^2/s^5: spectral density of the white jerk
+  enum class Motion { kConstantAcceleration, kInteracting };
+  Motion motion = Motion::kInteracting;
+  double jerk_psd = 30.0;        // m^2/s^5: the constant-acceleration model's white jerk
+  double accel_psd = 0.8;        // m^2/s^3: the constant-velocity model's white acceleration
+  double mean_sojourn_s = 1.0;   // s: the IMM's mean time in one model
   double initial_pos_std = 0.5;  // m
   double initial_vel_std = 1.0;  // m/s
   double initial_acc_std = 2.0;  // m/s^2
@@ -17,6 +31,8 @@ struct TrackerParams {
 
 class ChestTracker {
  public:
+  using Vector9 = Eigen::Matrix<double, 9, 1>;
+  using Matrix9 = Eigen::Matrix<double, 9, 9>;
   explicit ChestTracker(const TrackerParams& params = {}) : params_(params) {}
 
   bool initialized() const { return initialized_; }
@@ -24,17 +40,27 @@ class ChestTracker {
   // Predicts to t (>= time()), then fuses p (m) with covariance R.
   void Update(double t, const Eigen::Vector3d& p, const Eigen::Matrix3d& R);
   // The state extrapolated to t without changing the filter.
-  void PredictTo(double t, Eigen::Matrix<double, 9, 1>* x, Eigen::Matrix<double, 9, 9>* P) const;
-  const Eigen::Matrix<double, 9, 1>& x() const { return x_; }
-  const Eigen::Matrix<double, 9, 9>& P() const { return P_; }
+  void PredictTo(double t, Vector9* x, Matrix9* P) const;
+  const Vector9& x() const { return x_; }
+  const Matrix9& P() const { return P_; }
+  // The IMM's probability of the constant-velocity model (0 with the constant-acceleration filter alone).
+  double constant_velocity_probability() const { return interacting() ? mu_[0] : 0.0; }
 
  private:
-  void Transition(double dt, Eigen::Matrix<double, 9, 9>* F, Eigen::Matrix<double, 9, 9>* Q) const;
+  bool interacting() const { return params_.motion == TrackerParams::Motion::kInteracting; }
+  // Model m's transition over dt: 0 constant velocity, 1 constant acceleration.
+  void Transition(int m, double dt, Matrix9* F, Matrix9* Q) const;
+  // The models' states mixed for the step (IMM), predicted over dt.
+  void MixAndPredict(double dt, Vector9 xs[2], Matrix9 Ps[2], double c[2]) const;
+  void Combine();
   TrackerParams params_;
   bool initialized_ = false;
   double t_ = 0.0;
-  Eigen::Matrix<double, 9, 1> x_ = Eigen::Matrix<double, 9, 1>::Zero();
-  Eigen::Matrix<double, 9, 9> P_ = Eigen::Matrix<double, 9, 9>::Identity();
+  Vector9 xm_[2] = {Vector9::Zero(), Vector9::Zero()};  // per model
+  Matrix9 Pm_[2] = {Matrix9::Identity(), Matrix9::Identity()};
+  double mu_[2] = {0.5, 0.5};
+  Vector9 x_ = Vector9::Zero();  // the mixture
+  Matrix9 P_ = Matrix9::Identity();
 };
 
 }  // namespace safecell::perception

@@ -4,6 +4,20 @@
 
 namespace safecell::sim {
 
+perception::CameraConfig CameraConfigOf(const scenario::WatcherConfig& w) {
+  perception::CameraConfig cam;
+  cam.name = w.name;
+  cam.position = w.position;
+  cam.look_at = w.look_at;
+  cam.width = w.width;
+  cam.height = w.height;
+  cam.fov_y_rad = w.fov_y_deg * M_PI / 180.0;
+  cam.fps = w.fps;
+  cam.distortion = w.distortion;
+  cam.psf_sigma_px = w.psf_sigma_px;
+  return cam;
+}
+
 PerceptionStage::PerceptionStage(const CellModel& model, const twin::CellWorld* world, std::uint64_t seed) {
   const scenario::ScenarioConfig& config = model.config;
   estimates_.resize(config.persons.size());
@@ -15,17 +29,7 @@ PerceptionStage::PerceptionStage(const CellModel& model, const twin::CellWorld* 
   if (!world) throw scenario::ScenarioError(config.source, {"perception.mode: 'watchers' needs world.enabled: true"});
   perception::WatcherParams wp;
   for (const auto& w : config.watchers) {
-    perception::CameraConfig cam;
-    cam.name = w.name;
-    cam.position = w.position;
-    cam.look_at = w.look_at;
-    cam.width = w.width;
-    cam.height = w.height;
-    cam.fov_y_rad = w.fov_y_deg * M_PI / 180.0;
-    cam.fps = w.fps;
-    cam.distortion = w.distortion;
-    cam.psf_sigma_px = w.psf_sigma_px;
-    wp.cameras.push_back(cam);
+    wp.cameras.push_back(CameraConfigOf(w));
     perception::CameraFaults faults;
     faults.drop_probability = w.drop_probability;
     for (const auto& f : w.faults) {

@@ -17,6 +17,9 @@
 
 namespace safecell::sim {
 
+// A scenario's watcher as the perception's camera (the optics and pose).
+perception::CameraConfig CameraConfigOf(const scenario::WatcherConfig& w);
+
 class PerceptionStage {
  public:
   // `world` is needed (and must outlive the stage) in watchers mode.

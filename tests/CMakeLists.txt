@@ -48,7 +48,8 @@ add_dependencies(twin_test generate_meshes)
 safecell_test(perception_test
   perception/perception_test.cc
   perception/sensor_test.cc
-  LIBS safecell_perception opencv_imgproc opencv_calib3d)
+  perception/tracker_onset_test.cc
+  LIBS safecell_perception safecell_scenario opencv_imgproc opencv_calib3d)
 
 safecell_test(scenario_test
   scenario/scenario_test.cc
@@ -73,7 +74,8 @@ safecell_test(runner_test
   runner/protective_family_test.cc
   runner/cli_test.cc
   runner/camera_faults_test.cc
-  LIBS safecell_runner nlohmann_json::nlohmann_json)
+  runner/coverage_test.cc
+  LIBS safecell_runner nlohmann_json::nlohmann_json opencv_imgcodecs)
 add_dependencies(runner_test safecell)
 
 # One test per scenario of scenarios/ against tests/golden/NAME.json
