@@ -3,6 +3,7 @@
 # fusion, Kalman tracking).
 safecell_module(safecell_perception
   SOURCES
+    association.cc
     camera_model.cc
     chest_tracker.cc
     fusion.cc

@@ -61,13 +61,13 @@ double ImageNoise::NextExposure(const cv::Mat& clean, double exposure_ms, double
   const SensorParams& p = params_;
   const double hi = std::min(p.exposure_max_ms, 1e3 * period_s);
   if (!p.auto_exposure) return std::clamp(exposure_ms, p.exposure_min_ms, hi);
+  double level[256];  // the noise-free read-out of each rendered level
+  for (int v = 0; v < 256; ++v) level[v] = std::min(255.0, p.MeanDn(v, exposure_ms));
   double sum = 0.0;
   long n = 0;
   for (int y = 4; y < clean.rows; y += 8) {
     const auto* row = clean.ptr<uchar>(y);
-    for (int x = 4; x < clean.cols; x += 8, ++n) {
-      for (int c = 0; c < 3; ++c) sum += std::min(255.0, p.MeanDn(row[3 * x + c], exposure_ms));
-    }
+    for (int x = 4; x < clean.cols; x += 8, ++n) sum += level[row[3 * x]] + level[row[3 * x + 1]] + level[row[3 * x + 2]];
   }
   if (n == 0) return exposure_ms;
   const double metered = std::max(sum / (3.0 * n) / 255.0, 1e-4);

@@ -17,9 +17,10 @@ VestDetectorParams VestDetectorParams::ForVest(twin::Vest vest) {
   return p;
 }
 
-VestDetection VestDetector::Detect(const cv::Mat& image, const cv::Rect* window) const {
+std::vector<VestDetection> VestDetector::DetectAll(const cv::Mat& image, const cv::Rect* window) const {
+  std::vector<VestDetection> out;
   const cv::Rect roi = window ? (*window & cv::Rect(0, 0, image.cols, image.rows)) : cv::Rect(0, 0, image.cols, image.rows);
-  if (roi.empty()) return VestDetection{};
+  if (roi.empty()) return out;
   const cv::Mat bgr = image(roi);
   cv::Mat mask(bgr.rows, bgr.cols, CV_8UC1);
   // Ratios in 1/256 steps, integer arithmetic.
@@ -39,50 +40,57 @@ VestDetection VestDetector::Detect(const cv::Mat& image, const cv::Rect* window)
   cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, k);
   cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
-  VestDetection d;
-  int best = -1;
-  for (int i = 1; i < n; ++i) {
-    const int area = stats.at<int>(i, cv::CC_STAT_AREA);
-    if (area < params_.min_area_px) continue;
-    ++d.blobs;
-    if (area > d.area_px) {
-      d.found = true;
-      d.area_px = area;
-      best = i;
-    }
-  }
-  if (best < 0) return d;
-  // The chest pixel: the centroid of the blob and its one-pixel rim, each
-  // pixel weighted by how well it passes the colour test (0..1: a border
-  // pixel that the lens mixed with its surroundings counts in part), so the
-  // centre is sub-pixel and the sensor's noise on the border moves it.
-  const cv::Rect box = cv::Rect(stats.at<int>(best, cv::CC_STAT_LEFT) - 1, stats.at<int>(best, cv::CC_STAT_TOP) - 1,
-                                stats.at<int>(best, cv::CC_STAT_WIDTH) + 2, stats.at<int>(best, cv::CC_STAT_HEIGHT) + 2) &
-                       cv::Rect(0, 0, bgr.cols, bgr.rows);
   auto soft = [](double margin, double width) { return std::clamp(0.5 + margin / width, 0.0, 1.0); };
-  double sw = 0.0, sx = 0.0, sy = 0.0;
-  for (int y = box.y; y < box.y + box.height; ++y) {
-    const auto* p = bgr.ptr<cv::Vec3b>(y);
-    for (int x = box.x; x < box.x + box.width; ++x) {
-      // The blob or its rim: a pixel of the blob, or next to one.
-      bool near = false;
-      for (int yy = std::max(y - 1, 0); yy <= std::min(y + 1, bgr.rows - 1) && !near; ++yy) {
-        const int* l = labels.ptr<int>(yy);
-        for (int xx = std::max(x - 1, 0); xx <= std::min(x + 1, bgr.cols - 1); ++xx) near = near || l[xx] == best;
+  for (int best = 1; best < n; ++best) {
+    const int area = stats.at<int>(best, cv::CC_STAT_AREA);
+    if (area < params_.min_area_px) continue;
+    VestDetection d;
+    d.found = true;
+    d.area_px = area;
+    // The blob's centre: the centroid of the blob and its one-pixel rim,
+    // each pixel weighted by how well it passes the colour test (0..1: a
+    // border pixel that the lens mixed with its surroundings counts in
+    // part), so the centre is sub-pixel and the sensor's noise on the
+    // border moves it.
+    const cv::Rect box =
+        cv::Rect(stats.at<int>(best, cv::CC_STAT_LEFT) - 1, stats.at<int>(best, cv::CC_STAT_TOP) - 1,
+                 stats.at<int>(best, cv::CC_STAT_WIDTH) + 2, stats.at<int>(best, cv::CC_STAT_HEIGHT) + 2) &
+        cv::Rect(0, 0, bgr.cols, bgr.rows);
+    double sw = 0.0, sx = 0.0, sy = 0.0;
+    for (int y = box.y; y < box.y + box.height; ++y) {
+      const auto* p = bgr.ptr<cv::Vec3b>(y);
+      for (int x = box.x; x < box.x + box.width; ++x) {
+        bool near = false;  // a pixel of the blob, or next to one
+        for (int yy = std::max(y - 1, 0); yy <= std::min(y + 1, bgr.rows - 1) && !near; ++yy) {
+          const int* l = labels.ptr<int>(yy);
+          for (int xx = std::max(x - 1, 0); xx <= std::min(x + 1, bgr.cols - 1); ++xx) near = near || l[xx] == best;
+        }
+        if (!near) continue;
+        const double r = p[x][key], g = p[x][second], b = p[x][third];
+        const double rr = std::max(r, 1.0);
+        const double w = std::min({soft(r - key_min, 20.0), soft(g / rr - params_.g_lo, 0.1),
+                                   soft(params_.g_hi - g / rr, 0.1), soft(params_.b_hi - b / rr, 0.1)});
+        sw += w;
+        sx += w * x;
+        sy += w * y;
       }
-      if (!near) continue;
-      const double r = p[x][key], g = p[x][second], b = p[x][third];
-      const double rr = std::max(r, 1.0);
-      const double w = std::min({soft(r - key_min, 20.0), soft(g / rr - params_.g_lo, 0.1),
-                                 soft(params_.g_hi - g / rr, 0.1), soft(params_.b_hi - b / rr, 0.1)});
-      sw += w;
-      sx += w * x;
-      sy += w * y;
     }
+    d.uv = sw > 0.0 ? Eigen::Vector2d(sx / sw + roi.x, sy / sw + roi.y)
+                    : Eigen::Vector2d(centroids.at<double>(best, 0) + roi.x, centroids.at<double>(best, 1) + roi.y);
+    out.push_back(d);
   }
-  d.uv = sw > 0.0 ? Eigen::Vector2d(sx / sw + roi.x, sy / sw + roi.y)
-                  : Eigen::Vector2d(centroids.at<double>(best, 0) + roi.x, centroids.at<double>(best, 1) + roi.y);
-  return d;
+  for (auto& d : out) d.blobs = static_cast<int>(out.size());
+  return out;
+}
+
+VestDetection VestDetector::Detect(const cv::Mat& image, const cv::Rect* window) const {
+  const std::vector<VestDetection> all = DetectAll(image, window);
+  VestDetection best;
+  for (const VestDetection& d : all) {
+    if (d.area_px > best.area_px) best = d;
+  }
+  best.blobs = static_cast<int>(all.size());
+  return best;
 }
 
 }  // namespace safecell::perception

@@ -10,6 +10,7 @@
 // identity in the image.
 
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -43,6 +44,9 @@ class VestDetector {
   // Searches the whole image, or only `window` (clipped to the image) when
   // given: a watcher looks first where it saw the vest last.
   VestDetection Detect(const cv::Mat& bgr, const cv::Rect* window = nullptr) const;
+  // Every plausible blob (persons in look-alike vests: the watchers
+  // associate them with their tracks), in no particular order.
+  std::vector<VestDetection> DetectAll(const cv::Mat& bgr, const cv::Rect* window = nullptr) const;
 
  private:
   VestDetectorParams params_;

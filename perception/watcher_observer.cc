@@ -1,8 +1,11 @@
 #include "perception/watcher_observer.h"
 
+#include "perception/association.h"
 #include "perception/fusion.h"
 
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -62,6 +65,24 @@ WatcherObserver::WatcherObserver(const twin::CellWorld& world, const WatcherPara
     tr.delivered.valid = false;
     tracks_.push_back(std::move(tr));
   }
+  // Look-alike groups: persons sharing a vest colour are told apart by association, not by colour.
+  prior_height_.resize(params.persons.size());
+  for (size_t p = 0; p < params.persons.size(); ++p) prior_height_[p] = params.persons[p].chest_height;
+  for (int v = 0; v < twin::kNumVests; ++v) {
+    std::vector<int> members;
+    for (size_t p = 0; p < params.persons.size(); ++p)
+      if (static_cast<int>(params.persons[p].vest) == v) members.push_back(static_cast<int>(p));
+    if (members.size() < 2) continue;
+    double mean = 0.0;
+    for (int p : members) mean += params.persons[static_cast<size_t>(p)].chest_height / members.size();
+    for (int p : members) {
+      tracks_[static_cast<size_t>(p)].group = static_cast<int>(groups_.size());
+      prior_height_[static_cast<size_t>(p)] = mean;  // a track does not know whose it is
+    }
+    groups_.push_back(members);
+  }
+  blobs_.assign(cameras_.size(), std::vector<std::vector<VestDetection>>(groups_.size()));
+  frozen_blobs_ = blobs_;
 }
 
 void WatcherObserver::BuildItems() {
@@ -111,7 +132,7 @@ bool WatcherObserver::Fuse(const std::vector<VestDetection>& det, Eigen::Vector3
     return true;
   }
   if (!IntersectHeight(cameras_[static_cast<size_t>(seen[0])], det[static_cast<size_t>(seen[0])].uv,
-                       params_.persons[static_cast<size_t>(person)].chest_height, p_W)) {
+                       prior_height_[static_cast<size_t>(person)], p_W)) {
     return false;
   }
   *R = params_.one_view_std * params_.one_view_std * Eigen::Matrix3d::Identity();
@@ -150,10 +171,15 @@ void WatcherObserver::DetectAll(int i, long frame, std::vector<VestDetection>* d
     return;
   }
   // Several vests: the whole image is formed once, then each vest is sought
-  // in its window first, then in the whole image.
+  // in its window first, then in the whole image; a look-alike group's
+  // blobs are all kept, for the association.
   noise_.Form(frame, psf, exposure, clean, &img);
+  for (size_t g = 0; g < groups_.size(); ++g) {
+    blobs_[k][g] = tracks_[static_cast<size_t>(groups_[g][0])].detector.DetectAll(img);
+  }
   for (size_t p = 0; p < tracks_.size(); ++p) {
     Track& tr = tracks_[p];
+    if (tr.group >= 0) continue;
     VestDetection& d = (*det)[p];
     if (tr.last_detection[k].found) {
       const cv::Rect window = window_of(tr.last_detection[k]);
@@ -165,11 +191,32 @@ void WatcherObserver::DetectAll(int i, long frame, std::vector<VestDetection>* d
 
 void WatcherObserver::UpdateTrack(double t, const std::vector<VestDetection>& det, int person) {
   Track* track = &tracks_[static_cast<size_t>(person)];
+  const bool grouped = track->group >= 0;
+  if (grouped && track->tracker.initialized() && t - track->last_detection_time > params_.lost_after) {
+    // A look-alike group's track unseen for lost_after is deleted: another may be born in its place.
+    if (events_) events_->Emit(t, "track_deleted", "track " + std::to_string(person + 1) + ": no detection for " +
+                                                      std::to_string(params_.lost_after) + " s");
+    track->tracker = ChestTracker(params_.tracker);
+    track->hits = 0;
+  }
   Eigen::Vector3d p;
   Eigen::Matrix3d R;
   if (Fuse(det, &p, &R, person)) {
+    const bool born = !track->tracker.initialized();
     track->tracker.Update(t, p, R);
     track->last_detection_time = t;
+    if (grouped) {
+      ++track->hits;
+      char where[96];
+      std::snprintf(where, sizeof(where), " at (%.2f, %.2f, %.2f)", p.x(), p.y(), p.z());
+      if (born) {
+        ++track_births_;
+        if (events_) events_->Emit(t, "track_born", "track " + std::to_string(person + 1) + where);
+      }
+      if (track->hits == params_.confirm_hits && events_) {
+        events_->Emit(t, "track_confirmed", "track " + std::to_string(person + 1) + where);
+      }
+    }
     int n = 0;
     for (const auto& d : det) n += d.found;
     (n >= 2 ? track->stats.fused_two : track->stats.fused_one) += 1;
@@ -192,7 +239,8 @@ void WatcherObserver::UpdateTrack(double t, const std::vector<VestDetection>& de
   pend.estimate.v_WO = x.segment<3>(3);
   pend.estimate.a_WO = x.tail<3>();
   pend.estimate.position_cov = P.block<3, 3>(0, 0);
-  pend.estimate.valid = t - track->last_detection_time <= params_.lost_after;
+  pend.estimate.valid = t - track->last_detection_time <= params_.lost_after &&
+                        (!grouped || track->hits >= params_.confirm_hits);
   track->queue.push_back(pend);
 }
 
@@ -244,9 +292,11 @@ void WatcherObserver::Observe(double t, const std::vector<twin::OperatorState>& 
       const int fault = FaultAt(i, t);
       const double p_drop = k < params_.faults.size() ? params_.faults[k].drop_probability : 0.0;
       dropped_now_[k] = p_drop > 0.0 && Uniform(1, i, frame_index_[k]) < p_drop;
+      for (auto& b : blobs_[k]) b.clear();
       if (dropped_now_[k]) return;  // no image: nothing seen, the exposure unchanged
       if (fault == static_cast<int>(CameraFault::Kind::kFreeze)) {
         det[k] = frozen_[k];  // the same image again: the same detections
+        blobs_[k] = frozen_blobs_[k];
         return;
       }
       if (fault == static_cast<int>(CameraFault::Kind::kDark)) {
@@ -257,6 +307,7 @@ void WatcherObserver::Observe(double t, const std::vector<twin::OperatorState>& 
       renderers_[k].Render(cameras_[k], items_, &images_[k], BackgroundOf(i), /*with_mask=*/false);
       DetectAll(i, frame, &det[k]);
       frozen_[k] = det[k];
+      frozen_blobs_[k] = blobs_[k];
       exposure_ms_[k] = noise_.NextExposure(images_[k].bgr, exposure_ms_[k], period);
     };
     if (dark_.empty() && !cameras_.empty()) {
@@ -270,6 +321,7 @@ void WatcherObserver::Observe(double t, const std::vector<twin::OperatorState>& 
     } else {
       for (int i : due) work(i);
     }
+    if (!groups_.empty()) Associate(t, due, &det);
     for (int i : due) {
       const size_t k = static_cast<size_t>(i);
       const std::string& name = cameras_[k].config().name;
@@ -313,6 +365,97 @@ void WatcherObserver::Observe(double t, const std::vector<twin::OperatorState>& 
   }
   estimates->resize(n_persons);
   for (size_t p = 0; p < n_persons; ++p) (*estimates)[p] = Deliver(t, &tracks_[p]);
+}
+
+void WatcherObserver::Associate(double t, const std::vector<int>& due, std::vector<std::vector<VestDetection>>* det) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  for (size_t g = 0; g < groups_.size(); ++g) {
+    const std::vector<int>& members = groups_[g];
+    // The live tracks' predictions (a track unseen for lost_after is about to be deleted: free).
+    std::vector<char> live(members.size(), 0);
+    std::vector<Eigen::Vector3d> p_pred(members.size(), Eigen::Vector3d::Zero());
+    std::vector<Eigen::Matrix3d> P_pred(members.size(), Eigen::Matrix3d::Identity());
+    for (size_t m = 0; m < members.size(); ++m) {
+      const Track& tr = tracks_[static_cast<size_t>(members[m])];
+      if (!tr.tracker.initialized() || t - tr.last_detection_time > params_.lost_after) continue;
+      live[m] = 1;
+      ChestTracker::Vector9 x;
+      ChestTracker::Matrix9 P;
+      tr.tracker.PredictTo(t, &x, &P);
+      p_pred[m] = x.head<3>();
+      P_pred[m] = P.block<3, 3>(0, 0);
+    }
+    // Per camera: the gated minimum-cost assignment of its blobs to the live tracks.
+    std::vector<std::vector<char>> taken(cameras_.size());
+    for (int i : due) {
+      const size_t k = static_cast<size_t>(i);
+      const std::vector<VestDetection>& blobs = blobs_[k][g];
+      taken[k].assign(blobs.size(), 0);
+      std::vector<std::vector<double>> cost(members.size(), std::vector<double>(blobs.size(), kInf));
+      for (size_t m = 0; m < members.size(); ++m) {
+        if (!live[m]) continue;
+        for (size_t b = 0; b < blobs.size(); ++b) {
+          const double d2 = PixelMahalanobis2(cameras_[k], p_pred[m], P_pred[m], blobs[b].uv, params_.association_sigma_px);
+          if (d2 < kPixelGate2) cost[m][b] = d2;
+        }
+      }
+      const std::vector<int> a = AssignMinCost(cost, kPixelGate2);
+      for (size_t m = 0; m < members.size(); ++m) {
+        VestDetection& d = (*det)[k][static_cast<size_t>(members[m])];
+        d = VestDetection{};
+        if (a[m] >= 0) {
+          d = blobs[static_cast<size_t>(a[m])];
+          taken[k][static_cast<size_t>(a[m])] = 1;
+        }
+      }
+    }
+    // Births in the free tracks: first two views whose rays meet (within
+    // birth_gap_m, at a chest's height), the closest pair first; then one view.
+    for (size_t m = 0; m < members.size(); ++m) {
+      if (live[m]) continue;
+      double best_gap = params_.birth_gap_m;
+      int bk1 = -1, bk2 = -1, bb1 = -1, bb2 = -1;
+      for (size_t x = 0; x < due.size(); ++x) {
+        for (size_t y = x + 1; y < due.size(); ++y) {
+          const size_t k1 = static_cast<size_t>(due[x]), k2 = static_cast<size_t>(due[y]);
+          for (size_t b1 = 0; b1 < blobs_[k1][g].size(); ++b1) {
+            if (taken[k1][b1]) continue;
+            for (size_t b2 = 0; b2 < blobs_[k2][g].size(); ++b2) {
+              if (taken[k2][b2]) continue;
+              Eigen::Vector3d p;
+              double gap = kInf;
+              if (!TriangulateMidpoint(cameras_[k1], blobs_[k1][g][b1].uv, cameras_[k2], blobs_[k2][g][b2].uv, &p, &gap)) continue;
+              if (gap < best_gap && p.z() > 0.6 && p.z() < 2.2) {
+                best_gap = gap;
+                bk1 = static_cast<int>(k1), bk2 = static_cast<int>(k2), bb1 = static_cast<int>(b1), bb2 = static_cast<int>(b2);
+              }
+            }
+          }
+        }
+      }
+      const size_t person = static_cast<size_t>(members[m]);
+      if (bk1 >= 0) {
+        (*det)[static_cast<size_t>(bk1)][person] = blobs_[static_cast<size_t>(bk1)][g][static_cast<size_t>(bb1)];
+        (*det)[static_cast<size_t>(bk2)][person] = blobs_[static_cast<size_t>(bk2)][g][static_cast<size_t>(bb2)];
+        taken[static_cast<size_t>(bk1)][static_cast<size_t>(bb1)] = taken[static_cast<size_t>(bk2)][static_cast<size_t>(bb2)] = 1;
+        continue;
+      }
+      for (int i : due) {  // one view: the largest blob nobody took
+        const size_t k = static_cast<size_t>(i);
+        int best = -1;
+        for (size_t b = 0; b < blobs_[k][g].size(); ++b) {
+          if (!taken[k][b] && (best < 0 || blobs_[k][g][b].area_px > blobs_[k][g][static_cast<size_t>(best)].area_px)) {
+            best = static_cast<int>(b);
+          }
+        }
+        if (best >= 0) {
+          (*det)[k][person] = blobs_[k][g][static_cast<size_t>(best)];
+          taken[k][static_cast<size_t>(best)] = 1;
+          break;
+        }
+      }
+    }
+  }
 }
 
 }  // namespace safecell::perception

@@ -56,6 +56,15 @@ struct WatcherParams {
   TrackerParams tracker;
   double latency = 0.05;            // s, processing + network
   double lost_after = 0.5;          // s without a detection
+  // Persons in look-alike vests (the same colour): their blobs are
+  // associated with tracks (perception/association.h) with this pixel noise;
+  // a track is born from unassigned blobs (two views whose rays meet within
+  // birth_gap_m at a chest's height, else one view), confirmed (its estimate
+  // valid) after confirm_hits fused frames, and deleted after lost_after
+  // without one (a new track may then be born in its place).
+  double association_sigma_px = 2.0;
+  double birth_gap_m = 0.3;
+  int confirm_hits = 3;
   double two_view_std = 0.02;       // m, measurement std with two views
   double one_view_std = 0.08;       // m, with one view (the height prior)
   double link_jitter = 0.0;            // s: each estimate is late by latency + U[0, link_jitter] ...
@@ -99,6 +108,9 @@ class WatcherObserver final : public OperatorObserver {
   double last_capture_time(int person = 0) const { return tracks_[static_cast<size_t>(person)].delivered.t_capture; }
   const CameraStats& camera_stats(int i) const { return camera_stats_[static_cast<size_t>(i)]; }
   long link_sent() const { return link_sent_; }
+  long track_births() const { return track_births_; }
+  // Persons sharing a vest colour (each list has two or more; empty when every vest is distinct).
+  const std::vector<std::vector<int>>& look_alike_groups() const { return groups_; }
   long link_dropped() const { return link_dropped_; }
   // Where the faults, the lost frames and the lost estimates are reported (may be null).
   void set_events(control::EventSink* events) { events_ = events; }
@@ -141,8 +153,18 @@ class WatcherObserver final : public OperatorObserver {
     control::OperatorEstimate delivered;
     bool have_delivered = false;
     WatcherStats stats;
+    int group = -1;  // its look-alike group (several persons in one vest colour), -1 when its vest is its own
+    int hits = 0;    // fused frames since the track was born (a look-alike group's)
   };
   std::vector<Track> tracks_;
+  std::vector<std::vector<int>> groups_;  // look-alike groups: persons sharing a vest colour
+  std::vector<double> prior_height_;      // per person (track): the one-view fusion's chest height
+  // [camera][group]: every blob of the group's colour in the camera's latest frame (and in its last fresh one).
+  std::vector<std::vector<std::vector<VestDetection>>> blobs_, frozen_blobs_;
+  long track_births_ = 0;
+  // Assigns the look-alike groups' blobs of the due cameras to their tracks
+  // (gated, minimum cost), births in free tracks, into det[camera][person].
+  void Associate(double t, const std::vector<int>& due, std::vector<std::vector<VestDetection>>* det);
   std::vector<RenderItem> items_;
   std::vector<double> next_frame_;
   std::vector<long> frame_index_;

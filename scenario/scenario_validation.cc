@@ -63,19 +63,8 @@ void ValidateScenario(const ScenarioConfig& c, std::vector<std::string>* problem
     add("perception.mode: the watchers render the world: set world.enabled: true, or use mode: ideal");
   if (c.perception.mode == "watchers" && c.watchers.empty())
     add("watchers: perception.mode 'watchers' needs at least one watcher camera");
-  // The watchers tell persons apart by their vests' colours only.
-  if (c.perception.mode == "watchers" && c.persons.size() > 1) {
-    for (size_t i = 0; i < c.persons.size(); ++i) {
-      for (size_t j = 0; j < i; ++j) {
-        if (c.persons[i].vest == c.persons[j].vest) {
-          add("operators[" + std::to_string(i) + "].vest: '" + twin::ToString(c.persons[i].vest) + "' is also the vest of " +
-              "operators[" + std::to_string(j) + "] (" + c.persons[j].name + "); the watchers tell persons apart by " +
-              "their vests: give each a different one (orange, yellow), or use perception.mode: ideal");
-          break;
-        }
-      }
-    }
-  }
+  // Persons in one vest colour are told apart by the watchers' association
+  // (perception/association.h), not by the colour: allowed.
 }
 
 }  // namespace safecell::scenario

@@ -26,7 +26,7 @@ CellSimulation::CellSimulation(const scenario::ScenarioConfig& config, std::uint
   loads_ = std::make_unique<LoadStage>(*model_);
   if (config.world_enabled) world_ = std::make_unique<WorldStage>(*model_);
   perception_ = std::make_unique<PerceptionStage>(*model_, world_ ? &world_->world() : nullptr, seed);
-  if (perception_->watchers()) perception_->watchers()->set_events(events_);
+  perception_->set_events(events_);
   plant_ = std::make_unique<PlantStage>(*model_);
   divergence_ = std::make_unique<DivergenceCheck>(*model_);
   if (world_ && config.validation.enabled) {

@@ -80,6 +80,7 @@ class CellSimulation {
   const control::OperatorEstimate& operator_estimate(int person = 0) const { return perception_->estimate(person); }
   const std::vector<control::OperatorEstimate>& person_estimates() const { return perception_->estimates(); }
   perception::WatcherObserver* watchers() const { return perception_->watchers(); }  // null in ideal mode
+  const PerceptionStage& perception() const { return *perception_; }
   const control::CellController& controller() const { return control_->controller(); }
   const std::vector<Eigen::VectorXd>& joint_accelerations() const { return control_->joint_accelerations(); }
   const twin::CellWorld* world() const { return world_ ? &world_->world() : nullptr; }  // null when world.enabled is false

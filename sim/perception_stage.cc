@@ -1,6 +1,9 @@
 #include "sim/perception_stage.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 namespace safecell::sim {
 
@@ -21,6 +24,8 @@ perception::CameraConfig CameraConfigOf(const scenario::WatcherConfig& w) {
 PerceptionStage::PerceptionStage(const CellModel& model, const twin::CellWorld* world, std::uint64_t seed) {
   const scenario::ScenarioConfig& config = model.config;
   estimates_.resize(config.persons.size());
+  track_of_person_.resize(config.persons.size());
+  for (size_t p = 0; p < track_of_person_.size(); ++p) track_of_person_[p] = static_cast<int>(p);
   for (auto& e : estimates_) e.valid = false;
   if (config.perception.mode != "watchers") {
     observer_ = std::make_unique<perception::IdealObserver>();
@@ -56,8 +61,65 @@ PerceptionStage::PerceptionStage(const CellModel& model, const twin::CellWorld* 
   observer_ = std::move(w);
 }
 
-void PerceptionStage::Run(double t, const std::vector<twin::OperatorState>& truths) {
-  observer_->Observe(t, truths, &estimates_);
+void PerceptionStage::set_events(control::EventSink* events) {
+  events_ = events;
+  if (watchers_) watchers_->set_events(events);
 }
 
+void PerceptionStage::Run(double t, const std::vector<twin::OperatorState>& truths) {
+  observer_->Observe(t, truths, &estimates_);
+  if (watchers_ && !watchers_->look_alike_groups().empty()) CheckIdentities(t, truths);
+}
+
+void PerceptionStage::CheckIdentities(double t, const std::vector<twin::OperatorState>& truths) {
+  const auto& groups = watchers_->look_alike_groups();
+  matched_.resize(groups.size(), 0);
+  for (size_t g = 0; g < groups.size(); ++g) {
+    // The persons whose current track has a valid estimate.
+    std::vector<int> persons, tracks;
+    for (int p : groups[g]) {
+      const int k = track_of_person_[static_cast<size_t>(p)];
+      if (estimates_[static_cast<size_t>(k)].valid) {
+        persons.push_back(p);
+        tracks.push_back(k);
+      }
+    }
+    if (persons.size() < 2) continue;
+    auto cost = [&](const std::vector<int>& trk) {
+      double c = 0.0;
+      for (size_t i = 0; i < persons.size(); ++i) {
+        c += (estimates_[static_cast<size_t>(trk[i])].p_WO - truths[static_cast<size_t>(persons[i])].p_WC).head<2>().norm();
+      }
+      return c;
+    };
+    const double now = cost(tracks);
+    std::vector<int> perm = tracks, best = tracks;
+    std::sort(perm.begin(), perm.end());
+    double best_cost = now;
+    do {
+      const double c = cost(perm);
+      if (c < best_cost) {
+        best_cost = c;
+        best = perm;
+      }
+    } while (std::next_permutation(perm.begin(), perm.end()));
+    const bool first = !matched_[g];
+    matched_[g] = 1;
+    if (best == tracks || (!first && best_cost >= now - kSwapMargin)) continue;
+    std::string change;
+    for (size_t i = 0; i < persons.size(); ++i) {
+      if (best[i] == tracks[i]) continue;
+      if (!change.empty()) change += ", ";
+      change += "person " + std::to_string(persons[i] + 1) + " now followed by track " + std::to_string(best[i] + 1);
+      track_of_person_[static_cast<size_t>(persons[i])] = best[i];
+    }
+    if (first) continue;  // the first matching is the tracks' naming, not a switch
+    ++id_swaps_;
+    if (events_) {
+      char closer[64];
+      std::snprintf(closer, sizeof(closer), " (%.2f m closer in sum)", now - best_cost);
+      events_->Emit(t, "track_swap", change + closer);
+    }
+  }
+}
 }  // namespace safecell::sim

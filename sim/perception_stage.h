@@ -29,11 +29,34 @@ class PerceptionStage {
   const control::OperatorEstimate& estimate(int person = 0) const { return estimates_[static_cast<size_t>(person)]; }
   const std::vector<control::OperatorEstimate>& estimates() const { return estimates_; }
   perception::WatcherObserver* watchers() const { return watchers_; }  // null in ideal mode
+  // Where the watchers' events and the identity swaps are reported (may be null).
+  void set_events(control::EventSink* events);
+  // Identity switches among persons in look-alike vests: the watchers'
+  // tracks are anonymous, so which track follows which person is judged
+  // against the truth (which only this check reads; the leader never sees
+  // it), as multi-object tracking scores do: the first time two or more of a
+  // group's estimates are valid they are matched to the persons by least
+  // total distance; later, when another matching is closer than the current
+  // one by more than kSwapMargin in sum, the tracks have switched persons:
+  // counted (event track_swap) and the matching follows. Until a group has
+  // been matched, and for persons with vests of their own, a person's
+  // estimate is her own index's.
+  static constexpr double kSwapMargin = 0.5;  // m
+  long id_swaps() const { return id_swaps_; }
+  // The estimate that follows person p (for the logs and the perception figures).
+  const control::OperatorEstimate& estimate_of_person(int p) const {
+    return estimates_[static_cast<size_t>(track_of_person_[static_cast<size_t>(p)])];
+  }
 
  private:
   std::unique_ptr<perception::OperatorObserver> observer_;
   perception::WatcherObserver* watchers_ = nullptr;  // observer_, when it is the watchers
   std::vector<control::OperatorEstimate> estimates_;
+  control::EventSink* events_ = nullptr;
+  std::vector<char> matched_;        // per look-alike group: matched once
+  std::vector<int> track_of_person_;  // per person: the estimate that follows her
+  long id_swaps_ = 0;
+  void CheckIdentities(double t, const std::vector<twin::OperatorState>& truths);
 };
 
 }  // namespace safecell::sim

@@ -49,6 +49,7 @@ safecell_test(perception_test
   perception/perception_test.cc
   perception/sensor_test.cc
   perception/tracker_onset_test.cc
+  perception/association_test.cc
   LIBS safecell_perception safecell_scenario opencv_imgproc opencv_calib3d)
 
 safecell_test(scenario_test
@@ -75,6 +76,7 @@ safecell_test(runner_test
   runner/cli_test.cc
   runner/camera_faults_test.cc
   runner/coverage_test.cc
+  runner/look_alike_test.cc
   LIBS safecell_runner nlohmann_json::nlohmann_json opencv_imgcodecs)
 add_dependencies(runner_test safecell)
 

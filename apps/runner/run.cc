@@ -158,7 +158,11 @@ nlohmann::json ToJson(const RunSummary& s, const scenario::ScenarioConfig& confi
                   {"time_blind_s", c.blind_s},   {"time_frozen_s", c.frozen_s}, {"exposure_ms", c.exposure_ms}};
   }
   per["watchers"] = cams;
-  if (p.mode == "watchers") per["link"] = {{"sent", p.link_sent}, {"dropped", p.link_dropped}};
+  if (p.mode == "watchers") {
+    per["link"] = {{"sent", p.link_sent}, {"dropped", p.link_dropped}};
+    per["track_births"] = p.track_births;  // persons in look-alike vests (0 when every vest is distinct)
+    per["id_swaps"] = p.id_swaps;
+  }
   per["fused_two_views"] = p.fused_two;
   per["fused_one_view"] = p.fused_one;
   j["perception"] = per;
@@ -292,7 +296,7 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
       }
     }
     for (int person = 0; person < sim.num_persons(); ++person) {  // over every person's estimate
-      const auto& est = sim.operator_estimate(person);
+      const auto& est = sim.perception().estimate_of_person(person);
       const auto& tru = sim.operator_truth(person);
       if (est.valid) {
         const double ep = (est.p_WO - tru.p_WC).squaredNorm();
@@ -364,6 +368,8 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
     }
     s.perception.link_sent = w.link_sent();
     s.perception.link_dropped = w.link_dropped();
+    s.perception.track_births = w.track_births();
+    s.perception.id_swaps = sim.perception().id_swaps();
     for (int person = 0; person < w.num_persons(); ++person) {
       s.perception.fused_two += w.stats(person).fused_two;
       s.perception.fused_one += w.stats(person).fused_one;

@@ -82,6 +82,7 @@ struct RunSummary {
     };
     std::map<std::string, Camera> cameras;
     long link_sent = 0, link_dropped = 0;  // estimates to the leader, and those the link lost
+    long track_births = 0, id_swaps = 0;   // persons in look-alike vests: tracks born, identity swaps
     // Over the ticks with a valid estimate.
     double Mean(double sum) const { return sum / static_cast<double>(std::max<long>(valid_ticks, 1)); }
     double position_rmse() const { return std::sqrt(Mean(position_sq)); }

@@ -241,8 +241,8 @@ TEST(Scenario, AKeyThatIsAListOrAMappingIsAProblemNotACrash) {
 }  // namespace
 
 // Several persons: `operators:` a list of named persons (vests orange then
-// yellow by default); the two forms are exclusive; names are unique; the
-// watchers need a different vest for each.
+// yellow by default); the two forms are exclusive; names are unique; two
+// may share a vest (the watchers then associate, not match colours).
 TEST(Scenario, SeveralOperatorsAreAListOfNamedPersons) {
   const std::string two = testing::ReadFile(testing::SourcePath("scenarios/two_operators.yaml"));
   const ScenarioConfig c = LoadScenarioFromString(two, "two_operators.yaml", testing::SourcePath("scenarios"));
@@ -257,7 +257,7 @@ TEST(Scenario, SeveralOperatorsAreAListOfNamedPersons) {
   EXPECT_EQ(p.persons[0].name, "operator");
   EXPECT_EQ(p.persons[0].vest, twin::Vest::kOrange);
 
-  ExpectOneProblem(Replace(two, "    vest: yellow", "    vest: orange"), "operators[1].vest", "different");
+  EXPECT_TRUE(Problems(Replace(two, "    vest: yellow", "    vest: orange")).empty());
   ExpectOneProblem(Replace(two, "    vest: yellow", "    vest: green"), "operators[1].vest", "'orange' or 'yellow'");
   ExpectOneProblem(Replace(two, "  - name: ben", "  - name: ana"), "operators[1].name", "already");
   ExpectOneProblem(Replace(two, "  - name: ben\n", "  - \n"), "operators[1].name", "missing");
