@@ -1,5 +1,6 @@
 #include "perception/fusion.h"
 
+#include <Eigen/Cholesky>
 #include <cmath>
 
 namespace safecell::perception {
@@ -26,6 +27,21 @@ bool IntersectHeight(const CameraModel& c, const Eigen::Vector2d& uv, double hei
   if (s <= 0.0) return false;
   *p_W = o + s * d;
   return true;
+}
+
+Eigen::Matrix3d ViewInformation(const CameraModel& c, const Eigen::Vector3d& p_W, double sigma_px) {
+  const Eigen::Vector3d ray = p_W - c.X_WC().translation();
+  const double d = ray.norm();
+  const Eigen::Vector3d r = ray / d;
+  const double s = d * sigma_px / std::sqrt(c.fx() * c.fy());  // m across the ray
+  return (Eigen::Matrix3d::Identity() - r * r.transpose()) / (s * s);
+}
+
+Eigen::Matrix3d FusedCovariance(const Eigen::Matrix3d& information, int views, double height_std) {
+  Eigen::Matrix3d J = information;
+  if (views == 1) J(2, 2) += 1.0 / (height_std * height_std);
+  Eigen::Matrix3d cov = J.ldlt().solve(Eigen::Matrix3d::Identity());
+  return 0.5 * (cov + cov.transpose());
 }
 
 }  // namespace safecell::perception

@@ -4,6 +4,7 @@
 // view meets the horizontal plane of the chest-height prior.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "perception/camera_model.h"
 
@@ -14,5 +15,14 @@ bool TriangulateMidpoint(const CameraModel& a, const Eigen::Vector2d& uv_a, cons
                          const Eigen::Vector2d& uv_b, Eigen::Vector3d* p_W, double* gap = nullptr);
 // False when the ray does not reach the plane z = height in front of the camera.
 bool IntersectHeight(const CameraModel& c, const Eigen::Vector2d& uv, double height, Eigen::Vector3d* p_W);
+
+// What one view's pixel says about a point p_W, as information (the inverse
+// of a covariance, 1/m^2): a detection noise of sigma_px constrains the two
+// directions across the ray by distance x sigma_px / f each, nothing along it.
+Eigen::Matrix3d ViewInformation(const CameraModel& c, const Eigen::Vector3d& p_W, double sigma_px);
+// The covariance of the fused point from its views' summed information;
+// one view adds the chest-height prior's 1 / height_std^2 along z (the ray
+// meets that plane), so a shallow ray's error stretches along the floor.
+Eigen::Matrix3d FusedCovariance(const Eigen::Matrix3d& information, int views, double height_std);
 
 }  // namespace safecell::perception

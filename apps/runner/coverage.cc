@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "perception/camera_model.h"
+#include "perception/fusion.h"
 #include "perception/renderer.h"
 #include "perception/vest_detector.h"
 #include "runner/run_folder.h"
@@ -72,15 +73,10 @@ CoverageModel::Point CoverageModel::At(const Eigen::Vector3d& p) const {
     if (std::isfinite(depth) && depth < p_C.z() - 0.05) continue;  // a station or the floor in front
     if (cam.fx() * cam.fy() * vest_area_ / (p_C.z() * p_C.z()) < min_area_px_) continue;  // too small to detect
     ++out.views;
-    const Eigen::Vector3d ray = p - cam.config().position;
-    const double d = ray.norm();
-    const Eigen::Vector3d r = ray / d;
-    const double s = d * request_.detection_std_px / std::sqrt(cam.fx() * cam.fy());  // m across the ray
-    J += (Eigen::Matrix3d::Identity() - r * r.transpose()) / (s * s);
+    J += perception::ViewInformation(cam, p, request_.detection_std_px);
   }
   if (out.views == 0) return out;
-  if (out.views == 1) J(2, 2) += 1.0 / (request_.height_prior_std * request_.height_prior_std);
-  const Eigen::Matrix3d cov = J.ldlt().solve(Eigen::Matrix3d::Identity());
+  const Eigen::Matrix3d cov = perception::FusedCovariance(J, out.views, request_.height_prior_std);
   out.error = std::sqrt(std::max(0.0, cov.trace()));
   return out;
 }
