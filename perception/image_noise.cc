@@ -49,7 +49,10 @@ void ImageNoise::Apply(long frame_index, double exposure_ms, cv::Mat* bgr, const
       if (!near_full[v]) {
         e = mean_e[v] + sigma_total[v] * n;  // one draw: the sum of two independent Gaussians
       } else {
-        const float n2 = pool[(idx + (mask + 1) / 2) & mask];  // another sample, half the pool away
+        // The dark noise's sample, half the pool away (it is another
+        // sub-pixel's primary sample of this frame, about 270 rows off: a
+        // correlation on the 0.12 DN dark noise of saturated pixels only).
+        const float n2 = pool[(idx + (mask + 1) / 2) & mask];
         e = std::min(mean_e[v] + sigma_e[v] * n, sat) + dark * n2;
       }
       row[x] = cv::saturate_cast<uchar>(black + K * e);
@@ -59,7 +62,8 @@ void ImageNoise::Apply(long frame_index, double exposure_ms, cv::Mat* bgr, const
 
 double ImageNoise::NextExposure(const cv::Mat& clean, double exposure_ms, double period_s) const {
   const SensorParams& p = params_;
-  const double hi = std::min(p.exposure_max_ms, 1e3 * period_s);
+  // The longest exposure: the limit and the frame period, never below the shortest.
+  const double hi = std::max(p.exposure_min_ms, std::min(p.exposure_max_ms, 1e3 * period_s));
   if (!p.auto_exposure) return std::clamp(exposure_ms, p.exposure_min_ms, hi);
   double level[256];  // the noise-free read-out of each rendered level
   for (int v = 0; v < 256; ++v) level[v] = std::min(255.0, p.MeanDn(v, exposure_ms));

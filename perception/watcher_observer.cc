@@ -51,7 +51,12 @@ WatcherObserver::WatcherObserver(const twin::CellWorld& world, const WatcherPara
   have_background_.assign(cameras_.size(), false);
   next_frame_.assign(cameras_.size(), 0.0);
   frame_index_.assign(cameras_.size(), 0);
-  exposure_ms_.assign(cameras_.size(), params.sensor.exposure_ms);
+  exposure_ms_.resize(cameras_.size());
+  for (size_t k = 0; k < cameras_.size(); ++k) {  // within the limits and the frame period from the first frame on
+    const double hi = std::max(params.sensor.exposure_min_ms,
+                               std::min(params.sensor.exposure_max_ms, 1e3 / cameras_[k].config().fps));
+    exposure_ms_[k] = std::clamp(params.sensor.exposure_ms, params.sensor.exposure_min_ms, hi);
+  }
   camera_stats_.assign(cameras_.size(), CameraStats{});
   fault_state_.assign(cameras_.size(), -1);
   frozen_.assign(cameras_.size(), std::vector<VestDetection>(params.persons.size()));
@@ -125,9 +130,15 @@ bool WatcherObserver::Fuse(const std::vector<VestDetection>& det, Eigen::Vector3
   for (size_t i = 0; i < det.size(); ++i)
     if (det[i].found) seen.push_back(static_cast<int>(i));
   if (seen.empty()) return false;
+  // A look-alike track's views were assigned camera by camera: rays that
+  // miss each other by more than birth_gap_m are two persons' blobs, and
+  // the point between them is nobody's; the first view alone is used then.
+  double gap = 0.0;
+  const bool grouped = tracks_[static_cast<size_t>(person)].group >= 0;
   if (seen.size() >= 2 &&
       TriangulateMidpoint(cameras_[static_cast<size_t>(seen[0])], det[static_cast<size_t>(seen[0])].uv,
-                          cameras_[static_cast<size_t>(seen[1])], det[static_cast<size_t>(seen[1])].uv, p_W)) {
+                          cameras_[static_cast<size_t>(seen[1])], det[static_cast<size_t>(seen[1])].uv, p_W, &gap) &&
+      (!grouped || gap <= params_.birth_gap_m)) {
     *R = params_.two_view_std * params_.two_view_std * Eigen::Matrix3d::Identity();
     return true;
   }
@@ -300,8 +311,11 @@ void WatcherObserver::Observe(double t, const std::vector<twin::OperatorState>& 
         return;
       }
       if (fault == static_cast<int>(CameraFault::Kind::kDark)) {
-        // A black frame: nothing detected; the auto-exposure opens up meanwhile.
+        // A black frame: nothing detected; the auto-exposure opens up
+        // meanwhile. A freeze right after repeats this black image.
         exposure_ms_[k] = noise_.NextExposure(dark_, exposure_ms_[k], period);
+        for (auto& d : frozen_[k]) d = VestDetection{};
+        for (auto& b : frozen_blobs_[k]) b.clear();
         return;
       }
       renderers_[k].Render(cameras_[k], items_, &images_[k], BackgroundOf(i), /*with_mask=*/false);
@@ -409,6 +423,27 @@ void WatcherObserver::Associate(double t, const std::vector<int>& due, std::vect
         }
       }
     }
+    // A blob inside a live track's gate is that person's (a fragment of
+    // her vest, an arm across it): never a birth.
+    for (int i : due) {
+      const size_t k = static_cast<size_t>(i);
+      for (size_t b = 0; b < blobs_[k][g].size(); ++b) {
+        for (size_t m = 0; m < members.size() && !taken[k][b]; ++m) {
+          if (live[m] && PixelMahalanobis2(cameras_[k], p_pred[m], P_pred[m], blobs_[k][g][b].uv,
+                                           params_.association_sigma_px) < kPixelGate2) {
+            taken[k][b] = 1;
+          }
+        }
+      }
+    }
+    // ... nor a point within kBirthClearance of a live track's prediction.
+    constexpr double kBirthClearance = 0.5;  // m: two persons' chests are never closer
+    auto clear_of_live = [&](const Eigen::Vector3d& p) {
+      for (size_t m = 0; m < members.size(); ++m) {
+        if (live[m] && (p - p_pred[m]).head<2>().norm() < kBirthClearance) return false;
+      }
+      return true;
+    };
     // Births in the free tracks: first two views whose rays meet (within
     // birth_gap_m, at a chest's height), the closest pair first; then one view.
     for (size_t m = 0; m < members.size(); ++m) {
@@ -425,7 +460,7 @@ void WatcherObserver::Associate(double t, const std::vector<int>& due, std::vect
               Eigen::Vector3d p;
               double gap = kInf;
               if (!TriangulateMidpoint(cameras_[k1], blobs_[k1][g][b1].uv, cameras_[k2], blobs_[k2][g][b2].uv, &p, &gap)) continue;
-              if (gap < best_gap && p.z() > 0.6 && p.z() < 2.2) {
+              if (gap < best_gap && p.z() > 0.6 && p.z() < 2.2 && clear_of_live(p)) {
                 best_gap = gap;
                 bk1 = static_cast<int>(k1), bk2 = static_cast<int>(k2), bb1 = static_cast<int>(b1), bb2 = static_cast<int>(b2);
               }
@@ -444,7 +479,12 @@ void WatcherObserver::Associate(double t, const std::vector<int>& due, std::vect
         const size_t k = static_cast<size_t>(i);
         int best = -1;
         for (size_t b = 0; b < blobs_[k][g].size(); ++b) {
-          if (!taken[k][b] && (best < 0 || blobs_[k][g][b].area_px > blobs_[k][g][static_cast<size_t>(best)].area_px)) {
+          Eigen::Vector3d p;
+          if (taken[k][b] || !IntersectHeight(cameras_[k], blobs_[k][g][b].uv, prior_height_[person], &p) ||
+              !clear_of_live(p)) {
+            continue;
+          }
+          if (best < 0 || blobs_[k][g][b].area_px > blobs_[k][g][static_cast<size_t>(best)].area_px) {
             best = static_cast<int>(b);
           }
         }

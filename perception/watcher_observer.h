@@ -1,12 +1,14 @@
 #pragma once
 // The watchers: cameras that render the world, find the vests in their
 // images, and together estimate each person's chest. Per frame (each
-// camera at its own rate): render -> sensor noise -> detection (pixels
-// only, one detector per vest colour) -> fusion (two-view triangulation
-// after undistortion, or one ray against the chest-height prior) ->
-// constant-acceleration Kalman filter, one per person. The vest's colour is
-// the person's identity: detections are associated to persons by it, so two
-// persons must wear different vests (the scenario checks).
+// camera at its own rate): render -> image formation (the lens's PSF, the
+// EMVA sensor, the auto-exposure) -> detection (pixels only, one detector
+// per vest colour) -> fusion (two-view triangulation after undistortion,
+// or one ray against the chest-height prior) -> an IMM tracker
+// (chest_tracker.h), one per person. A vest colour worn by one person is
+// her identity; persons sharing a colour are told apart by association
+// (association.h: gated minimum-cost assignment of blobs to tracks, births,
+// confirmation, deletion; see WatcherParams).
 // Every estimate carries its capture time and reaches the leader `latency`
 // later, extrapolated to the leader's time by the filter's model. With no
 // detection for `lost_after` the estimate is declared lost (valid = false).

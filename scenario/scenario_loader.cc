@@ -482,7 +482,10 @@ struct Loader {
       Positive(r, "ae_time_constant_s", &q.ae_time_constant_s, false);
       Positive(r, "exposure_min_ms", &q.exposure_min_ms, false);
       Positive(r, "exposure_max_ms", &q.exposure_max_ms, false);
-      if (q.exposure_max_ms < q.exposure_min_ms) r.Problem("exposure_max_ms", "must be >= exposure_min_ms");
+      if (q.exposure_max_ms < q.exposure_min_ms) {
+        r.Problem("exposure_max_ms", "(" + std::to_string(q.exposure_max_ms) + " ms, 30 unless given) must be >= exposure_min_ms (" +
+                                         std::to_string(q.exposure_min_ms) + " ms)");
+      }
     }
     YAML::Node ln = m.Child("link", false);
     if (ln) {

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include <sstream>
+
 #include "control/graph.h"
 #include "scenario/scenario.h"
 #include "scenario/yaml_reader.h"
@@ -63,6 +65,17 @@ void ValidateScenario(const ScenarioConfig& c, std::vector<std::string>* problem
     add("perception.mode: the watchers render the world: set world.enabled: true, or use mode: ideal");
   if (c.perception.mode == "watchers" && c.watchers.empty())
     add("watchers: perception.mode 'watchers' needs at least one watcher camera");
+  // Every watcher's exposure must fit in its frame period.
+  for (size_t i = 0; i < c.watchers.size(); ++i) {
+    const double period_ms = 1e3 / c.watchers[i].fps;
+    if (c.perception.sensor.exposure_min_ms > period_ms) {
+      std::ostringstream os;
+      os << "perception.sensor.exposure_min_ms: " << c.perception.sensor.exposure_min_ms << " ms is longer than watchers["
+         << i << "] (" << c.watchers[i].name << ")'s frame period, " << period_ms << " ms at " << c.watchers[i].fps
+         << " fps: shorten it or lower that watcher's fps";
+      add(os.str());
+    }
+  }
   // Persons in one vest colour are told apart by the watchers' association
   // (perception/association.h), not by the colour: allowed.
 }

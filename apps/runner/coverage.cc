@@ -115,17 +115,23 @@ CoverageSummary WriteCoverage(const scenario::ScenarioConfig& config, const Cove
   sum.error_p95 = Percentile(seen_errors, 0.95);
   // Along every person's walks.
   std::vector<Eigen::Vector2d> path;
+  std::vector<double> path_height;  // each person's walk at her own chest height
   for (const auto& pc : config.persons) {
+    const twin::HumanBodyDims d = twin::HumanBodyDims::FromStature(pc.stature);
     const twin::OperatorScript script(pc.script);
     for (const auto& leg : script.legs()) {
       if (leg.length <= 0.0) continue;
-      for (double s = 0.0; s <= leg.length; s += 0.1) path.push_back(leg.from + (leg.to - leg.from) * (s / leg.length));
+      for (double s = 0.0; s <= leg.length; s += 0.1) {
+        path.push_back(leg.from + (leg.to - leg.from) * (s / leg.length));
+        path_height.push_back(d.hip_height + d.chest_z);
+      }
     }
   }
   long path_two = 0, path_seen = 0;
   double path_sum = 0.0;
-  for (const auto& q : path) {
-    const CoverageModel::Point c = model.At(Eigen::Vector3d(q.x(), q.y(), chest_height));
+  for (size_t k = 0; k < path.size(); ++k) {
+    const Eigen::Vector2d& q = path[k];
+    const CoverageModel::Point c = model.At(Eigen::Vector3d(q.x(), q.y(), path_height[k]));
     path_two += c.views >= 2;
     if (c.views > 0) {
       ++path_seen;
@@ -135,7 +141,8 @@ CoverageSummary WriteCoverage(const scenario::ScenarioConfig& config, const Cove
   }
   sum.path_fraction_two_plus = path.empty() ? std::nan("") : static_cast<double>(path_two) / path.size();
   sum.path_error_mean = path_seen ? path_sum / path_seen : std::nan("");
-  if (path_seen < static_cast<long>(path.size())) sum.path_error_max = std::nan("");  // a blind point: unbounded
+  // A blind point: unbounded; no walk at all: unknown.
+  if (path.empty() || path_seen < static_cast<long>(path.size())) sum.path_error_max = std::nan("");
 
   // The floor map: two panels (views; expected error), world x right, y up.
   const double ppm = 40.0;  // px per m

@@ -139,12 +139,14 @@ nlohmann::json ToJson(const RunSummary& s, const scenario::ScenarioConfig& confi
   }
   j["contacts"] = contacts;
   const auto& p = s.perception;
+  // No valid estimate in the whole run: the errors are unknown (null), not 0.
+  auto known = [&](double v) { return p.valid_ticks > 0 ? nlohmann::json(v) : nlohmann::json(nullptr); };
   nlohmann::json per = {{"mode", p.mode},
-                        {"position_rmse_m", p.position_rmse()},
-                        {"velocity_rmse_m_s", p.velocity_rmse()},
-                        {"acceleration_rmse_m_s2", p.acceleration_rmse()},
-                        {"max_position_error_m", p.max_position_error},
-                        {"mean_latency_s", p.mean_latency()},
+                        {"position_rmse_m", known(p.position_rmse())},
+                        {"velocity_rmse_m_s", known(p.velocity_rmse())},
+                        {"acceleration_rmse_m_s2", known(p.acceleration_rmse())},
+                        {"max_position_error_m", known(p.max_position_error)},
+                        {"mean_latency_s", known(p.mean_latency())},
                         {"time_lost_s", p.lost_s}};
   nlohmann::json rates = nlohmann::json::object();
   for (const auto& [name, rate] : p.detection_rate) rates[name] = rate;

@@ -44,7 +44,8 @@ void ExpectBinomial(long count, long n, double p, const std::string& what) {
 
 TEST(CameraFaults, EachFaultIsLoggedAtItsTimeSeenInTheImagesAndCounted) {
   scenario::ScenarioConfig c = scenario::LoadScenario(testing::SourcePath("scenarios/paper.yaml"));
-  c.watchers.at(0).faults = {{"dark", 5.0, 7.0}};
+  // wa1: dark, then frozen on its black image (a freeze repeats the last image, which was black).
+  c.watchers.at(0).faults = {{"dark", 5.0, 7.0}, {"freeze", 7.0, 8.0}};
   c.watchers.at(0).drop_probability = 0.1;
   c.watchers.at(1).faults = {{"freeze", 9.0, 11.0}};
   c.perception.link_jitter = 0.02;
@@ -67,6 +68,8 @@ TEST(CameraFaults, EachFaultIsLoggedAtItsTimeSeenInTheImagesAndCounted) {
   EXPECT_NEAR(at("watcher_fault", "wa1: dark"), 5.0, frame);
   EXPECT_GE(at("watcher_fault", "wa1: dark"), 5.0 - 1e-9);
   EXPECT_NEAR(at("watcher_fault_end", "wa1: dark"), 7.0, frame);
+  EXPECT_NEAR(at("watcher_fault", "wa1: frozen"), 7.0, frame);
+  EXPECT_NEAR(at("watcher_fault_end", "wa1: frozen"), 8.0, frame);
   EXPECT_NEAR(at("watcher_fault", "wa2: frozen"), 9.0, frame);
   EXPECT_NEAR(at("watcher_fault_end", "wa2: frozen"), 11.0, frame);
 
@@ -101,7 +104,7 @@ TEST(CameraFaults, EachFaultIsLoggedAtItsTimeSeenInTheImagesAndCounted) {
   double frozen_area = -1.0;
   int dark_rows = 0, frozen_rows = 0;
   for (size_t k = 0; k < t.size(); ++k) {
-    if (t[k] >= 5.0 + frame && t[k] < 7.0) {
+    if (t[k] >= 5.0 + frame && t[k] < 8.0) {  // dark, then the black image frozen
       EXPECT_EQ(det1[k], 0.0) << t[k];
       ++dark_rows;
     }

@@ -423,6 +423,12 @@ TEST(HostileInput, CameraFaultsAndTheSensorAreChecked) {
   ExpectOneProblem(testing::Replace(paper, "quantum_efficiency: 0.65", "quantum_efficiency: 1.3"),
                    "perception.sensor.quantum_efficiency", "[0, 1]");
   ExpectOneProblem(testing::Replace(paper, "bit_depth: 12", "bit_depth: 4"), "perception.sensor.bit_depth", "[8, 16]");
+  // The shortest exposure must fit in every watcher's frame period (30 fps: 33.3 ms).
+  const auto slow = Problems(testing::Replace(testing::Replace(paper, "exposure_min_ms: 0.02", "exposure_min_ms: 40"),
+                                              "exposure_max_ms: 30.0", "exposure_max_ms: 50"));
+  ASSERT_EQ(slow.size(), 2u);  // one per watcher, each named
+  EXPECT_NE(slow[0].find("perception.sensor.exposure_min_ms: 40 ms is longer than watchers[0] (wa1)"), std::string::npos);
+  EXPECT_NE(slow[1].find("watchers[1] (wa2)"), std::string::npos);
 }
 
 }  // namespace
