@@ -20,8 +20,7 @@ AgentMessage MakeInitialAgentState(const TaskFunction& task, const Vector& xh0, 
 CellController::CellController(const TaskFunction& task, const CommGraph& graph, const LoadTransportPath& path,
                                const CellControllerConfig& config, const std::vector<AgentMessage>& initial,
                                const std::vector<Vector>& q_posture, const std::vector<Vector>& posture_weight)
-    : task_(task),
-      graph_(graph),
+    : graph_(graph),
       config_(config),
       safety_(config.method == SafetyMethod::kProtective
                   ? std::unique_ptr<SafetyGovernor>(

@@ -60,7 +60,6 @@ class CellController {
   double ObserverError(const Vector& x) const;
 
  private:
-  const TaskFunction& task_;
   const CommGraph& graph_;
   CellControllerConfig config_;
   std::unique_ptr<SafetyGovernor> safety_;
