@@ -353,6 +353,21 @@ void FiguresTable(const RunFolder& run, Page* p) {
   row("Task error final; observer error final", General(s.task_error_final) + "; " + General(s.observer_error_final));
   row("Operator position error (RMSE; max)", Meters(s.perception.position_rmse_m) + "; " +
                                                  Meters(s.perception.max_position_error_m));
+  if (!s.perception.watchers.empty()) {
+    std::string faults;
+    for (const auto& [name, w] : s.perception.watchers) {
+      if (!faults.empty()) faults += "; ";
+      faults += name + ": blind " + Seconds(w.time_blind_s) + ", frozen " + Seconds(w.time_frozen_s) + ", " +
+                (w.frames_dropped ? std::to_string(*w.frames_dropped) : std::string(kNotRecorded)) + " frames dropped";
+    }
+    row("Watchers' faults (blind: dropped or dark frames)", faults);
+  }
+  if (s.perception.link_sent) {
+    row("Estimates the link to the leader lost",
+        (s.perception.link_dropped ? std::to_string(*s.perception.link_dropped) : std::string(kNotRecorded)) + " of " +
+            std::to_string(*s.perception.link_sent));
+  }
+  if (s.perception.id_swaps) row("Identity switches (persons in one vest)", std::to_string(*s.perception.id_swaps));
   row("Wall time; real-time factor", Seconds(s.wall_time_s) + "; " + General(s.real_time_factor));
   h << "</table>\n";
   h << "<h3>SSM parameters</h3>\n";

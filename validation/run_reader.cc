@@ -387,6 +387,17 @@ SummaryRecord ParseSummary(const std::string& json_text, const std::string& sour
   s.perception.mode = per.String("mode");
   s.perception.position_rmse_m = per.Number("position_rmse_m");
   s.perception.max_position_error_m = per.Number("max_position_error_m");
+  s.perception.id_swaps = per.Integer("id_swaps");
+  const Fields link = per.Object("link");
+  s.perception.link_sent = link.Integer("sent");
+  s.perception.link_dropped = link.Integer("dropped");
+  if (const json* p = j.contains("perception") ? &j["perception"] : nullptr; p && p->is_object() && p->contains("watchers") &&
+                                                                          (*p)["watchers"].is_object()) {
+    for (const auto& [name, value] : (*p)["watchers"].items()) {
+      const Fields w(&value, "perception.watchers." + name, &s.problems);
+      s.perception.watchers[name] = {w.Number("time_blind_s"), w.Number("time_frozen_s"), w.Integer("frames_dropped")};
+    }
+  }
 
   ReadCell(f.Object("cell"), &s.cell);
   ReadClearance(f.Object("clearance"), &s.clearance);

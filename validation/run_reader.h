@@ -107,6 +107,13 @@ struct SummaryRecord {
   struct Perception {
     std::optional<std::string> mode;
     std::optional<double> position_rmse_m, max_position_error_m;
+    // The watchers' faults (summary.json's perception.watchers): per watcher.
+    struct Watcher {
+      std::optional<double> time_blind_s, time_frozen_s;
+      std::optional<long> frames_dropped;
+    };
+    std::map<std::string, Watcher> watchers;
+    std::optional<long> link_sent, link_dropped, id_swaps;
   } perception;
 
   struct Cell {
