@@ -11,6 +11,7 @@ safecell_module(safecell_perception
     operator_observer.cc
     renderer.cc
     vest_detector.cc
+    watcher_association.cc
     watcher_observer.cc
   PUBLIC_DEPS safecell_control safecell_twin opencv_core
   PRIVATE_DEPS opencv_imgproc opencv_calib3d Threads::Threads)

@@ -62,8 +62,7 @@ void ImageNoise::Apply(long frame_index, double exposure_ms, cv::Mat* bgr, const
 
 double ImageNoise::NextExposure(const cv::Mat& clean, double exposure_ms, double period_s) const {
   const SensorParams& p = params_;
-  // The longest exposure: the limit and the frame period, never below the shortest.
-  const double hi = std::max(p.exposure_min_ms, std::min(p.exposure_max_ms, 1e3 * period_s));
+  const double hi = p.LongestExposure(period_s);
   if (!p.auto_exposure) return std::clamp(exposure_ms, p.exposure_min_ms, hi);
   double level[256];  // the noise-free read-out of each rendered level
   for (int v = 0; v < 256; ++v) level[v] = std::min(255.0, p.MeanDn(v, exposure_ms));

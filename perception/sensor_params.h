@@ -55,6 +55,10 @@ struct SensorParams {
   double Electrons(double v, double exposure_ms) const;
   double MeanDn(double v, double exposure_ms) const;
   double VarianceDn(double v, double exposure_ms) const;
+  // The longest exposure a frame period allows (ms): the limit and the period, never below the shortest.
+  double LongestExposure(double period_s) const {
+    return std::max(exposure_min_ms, std::min(exposure_max_ms, 1e3 * period_s));
+  }
 };
 
 inline double SensorParams::SystemGain() const {

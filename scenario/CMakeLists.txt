@@ -4,6 +4,7 @@ safecell_module(safecell_scenario
   SOURCES
     scenario_loader.cc
     safety_section.cc
+    perception_section.cc
     yaml_document.cc
     scenario_base.cc
     formation.cc

@@ -2,8 +2,10 @@
 // and reported at once; nothing the user wrote wrong gets a silent default.
 // One Loader reads every section, one method a section, because later
 // sections resolve names the earlier ones defined (stations, workers,
-// loads); the safety section, which names nothing, is its own file
-// (safety_section.cc).
+// loads); the safety and perception sections, which name nothing, are
+// files of their own (safety_section.cc, perception_section.cc). Over 450
+// lines for that reason: the sections that resolve each other's names stay
+// in one Loader.
 
 #include <yaml-cpp/yaml.h>
 
@@ -51,7 +53,7 @@ struct Loader {
     ReadSafetySection(top.Child("safety", true), top.PathOf("safety"), &cfg, &problems);
     Task(top.Child("task", true), top.PathOf("task"));
     Persons(top);
-    Perception(top.Child("perception", false), top.PathOf("perception"));
+    ReadPerceptionSection(top.Child("perception", false), top.PathOf("perception"), &cfg, &problems);
     World(top.Child("world", false), top.PathOf("world"));
     Validation(top.Child("validation", false), top.PathOf("validation"));
     ForEach(top, "watchers", false, [&](const YAML::Node& n, const std::string& path) {
@@ -439,62 +441,6 @@ struct Loader {
       Positive(r, "uncertainty_sigmas", &p.uncertainty_sigmas, false);
       if (r.Number("robot_uncertainty", &p.robot_uncertainty, false) && p.robot_uncertainty < 0.0)
         r.Problem("robot_uncertainty", "must be >= 0 (m)");
-    }
-  }
-
-  void Perception(const YAML::Node& n, const std::string& path) {
-    if (!n) return;
-    MapReader m(n, path, &problems);
-    auto& p = cfg.perception;
-    if (m.String("mode", &p.mode, true) && p.mode != "ideal" && p.mode != "watchers") {
-      m.Problem("mode", "must be 'watchers' (camera estimates) or 'ideal' (ground truth), got '" + p.mode + "'");
-    }
-    if (m.Number("latency", &p.latency, false) && p.latency < 0.0) m.Problem("latency", "must be >= 0 (s)");
-    Positive(m, "lost_after", &p.lost_after, false);
-    if (m.Has("noise")) {
-      m.Child("noise", false);  // known: the problem below says what replaced it
-      m.Problem("noise", "was replaced by perception.sensor (EMVA 1288 terms: quantum_efficiency, dark_noise_e, "
-                         "saturation_e, bit_depth, gain_db, ...; docs/SCENARIO_FIELDS.md); delete it to use the defaults");
-    }
-    YAML::Node sn = m.Child("sensor", false);
-    if (sn) {
-      MapReader r(sn, m.PathOf("sensor"), &problems);
-      auto& q = p.sensor;
-      if (r.Number("quantum_efficiency", &q.quantum_efficiency, false) &&
-          !(q.quantum_efficiency > 0.0 && q.quantum_efficiency <= 1.0)) {
-        r.Problem("quantum_efficiency", "must be in (0, 1] (electrons per photon)");
-      }
-      if (r.Number("dark_noise_e", &q.dark_noise_e, false) && q.dark_noise_e < 0.0) r.Problem("dark_noise_e", "must be >= 0 (e-)");
-      Positive(r, "saturation_e", &q.saturation_e, false);
-      long bits = 0;
-      if (r.Integer("bit_depth", &bits, false)) {
-        if (bits < 8 || bits > 16) r.Problem("bit_depth", "must be in 8..16 (the ADC's bits)");
-        q.bit_depth = static_cast<int>(bits);
-      }
-      r.Number("gain_db", &q.gain_db, false);
-      if (r.Number("black_level_dn", &q.black_level_dn, false) && q.black_level_dn < 0.0)
-        r.Problem("black_level_dn", "must be >= 0 (DN)");
-      Positive(r, "photons_white_per_ms", &q.photons_white_per_ms, false);
-      Positive(r, "exposure_ms", &q.exposure_ms, false);
-      r.Bool("auto_exposure", &q.auto_exposure, false);
-      if (r.Number("ae_target", &q.ae_target, false) && !(q.ae_target > 0.0 && q.ae_target < 1.0))
-        r.Problem("ae_target", "must be in (0, 1) (a fraction of full scale)");
-      Positive(r, "ae_time_constant_s", &q.ae_time_constant_s, false);
-      Positive(r, "exposure_min_ms", &q.exposure_min_ms, false);
-      Positive(r, "exposure_max_ms", &q.exposure_max_ms, false);
-      if (q.exposure_max_ms < q.exposure_min_ms) {
-        r.Problem("exposure_max_ms", "(" + std::to_string(q.exposure_max_ms) + " ms, 30 unless given) must be >= exposure_min_ms (" +
-                                         std::to_string(q.exposure_min_ms) + " ms)");
-      }
-    }
-    YAML::Node ln = m.Child("link", false);
-    if (ln) {
-      MapReader r(ln, m.PathOf("link"), &problems);
-      if (r.Number("jitter", &p.link_jitter, false) && p.link_jitter < 0.0) r.Problem("jitter", "must be >= 0 (s)");
-      if (r.Number("drop_probability", &p.link_drop_probability, false) &&
-          !(p.link_drop_probability >= 0.0 && p.link_drop_probability < 1.0)) {
-        r.Problem("drop_probability", "must be a probability in [0, 1)");
-      }
     }
   }
 };

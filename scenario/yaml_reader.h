@@ -255,6 +255,10 @@ void ExpandFormation(YAML::Node root, std::vector<std::string>* problems);
 // The resolved tree as YAML text (what `safecell config` prints, what a run records).
 std::string EmitScenario(const YAML::Node& root);
 
+// The `perception:` section (perception_section.cc).
+void ReadPerceptionSection(const YAML::Node& n, const std::string& path, ScenarioConfig* config,
+                           std::vector<std::string>* problems);
+
 // The `safety:` section (safety_section.cc).
 void ReadSafetySection(const YAML::Node& n, const std::string& path, ScenarioConfig* config,
                        std::vector<std::string>* problems);

@@ -1,0 +1,87 @@
+// The scenario's `perception:` section: the mode, the latency, the
+// watchers' sensor (EMVA 1288 terms) and the link to the leader. Every
+// problem named by its field path.
+
+#include <string>
+
+#include "scenario/scenario.h"
+#include "scenario/yaml_reader.h"
+
+namespace safecell::scenario::internal {
+
+void ReadPerceptionSection(const YAML::Node &n, const std::string &path,
+                           ScenarioConfig *config,
+                           std::vector<std::string> *problems) {
+  if (!n)
+    return;
+  MapReader m(n, path, problems);
+  auto &p = config->perception;
+  if (m.String("mode", &p.mode, true) && p.mode != "ideal" &&
+      p.mode != "watchers") {
+    m.Problem("mode", "must be 'watchers' (camera estimates) or 'ideal' "
+                      "(ground truth), got '" +
+                          p.mode + "'");
+  }
+  if (m.Number("latency", &p.latency, false) && p.latency < 0.0)
+    m.Problem("latency", "must be >= 0 (s)");
+  Positive(m, "lost_after", &p.lost_after, false);
+  if (m.Has("noise")) {
+    m.Child("noise", false); // known: the problem below says what replaced it
+    m.Problem("noise",
+              "was replaced by perception.sensor (EMVA 1288 terms: "
+              "quantum_efficiency, dark_noise_e, "
+              "saturation_e, bit_depth, gain_db, ...; "
+              "docs/SCENARIO_FIELDS.md); delete it to use the defaults");
+  }
+  YAML::Node sn = m.Child("sensor", false);
+  if (sn) {
+    MapReader r(sn, m.PathOf("sensor"), problems);
+    auto &q = p.sensor;
+    if (r.Number("quantum_efficiency", &q.quantum_efficiency, false) &&
+        !(q.quantum_efficiency > 0.0 && q.quantum_efficiency <= 1.0)) {
+      r.Problem("quantum_efficiency",
+                "must be in (0, 1] (electrons per photon)");
+    }
+    if (r.Number("dark_noise_e", &q.dark_noise_e, false) &&
+        q.dark_noise_e < 0.0)
+      r.Problem("dark_noise_e", "must be >= 0 (e-)");
+    Positive(r, "saturation_e", &q.saturation_e, false);
+    long bits = 0;
+    if (r.Integer("bit_depth", &bits, false)) {
+      if (bits < 8 || bits > 16)
+        r.Problem("bit_depth", "must be in 8..16 (the ADC's bits)");
+      q.bit_depth = static_cast<int>(bits);
+    }
+    r.Number("gain_db", &q.gain_db, false);
+    if (r.Number("black_level_dn", &q.black_level_dn, false) &&
+        q.black_level_dn < 0.0)
+      r.Problem("black_level_dn", "must be >= 0 (DN)");
+    Positive(r, "photons_white_per_ms", &q.photons_white_per_ms, false);
+    Positive(r, "exposure_ms", &q.exposure_ms, false);
+    r.Bool("auto_exposure", &q.auto_exposure, false);
+    if (r.Number("ae_target", &q.ae_target, false) &&
+        !(q.ae_target > 0.0 && q.ae_target < 1.0))
+      r.Problem("ae_target", "must be in (0, 1) (a fraction of full scale)");
+    Positive(r, "ae_time_constant_s", &q.ae_time_constant_s, false);
+    Positive(r, "exposure_min_ms", &q.exposure_min_ms, false);
+    Positive(r, "exposure_max_ms", &q.exposure_max_ms, false);
+    if (q.exposure_max_ms < q.exposure_min_ms) {
+      r.Problem("exposure_max_ms",
+                "(" + std::to_string(q.exposure_max_ms) +
+                    " ms, 30 unless given) must be >= exposure_min_ms (" +
+                    std::to_string(q.exposure_min_ms) + " ms)");
+    }
+  }
+  YAML::Node ln = m.Child("link", false);
+  if (ln) {
+    MapReader r(ln, m.PathOf("link"), problems);
+    if (r.Number("jitter", &p.link_jitter, false) && p.link_jitter < 0.0)
+      r.Problem("jitter", "must be >= 0 (s)");
+    if (r.Number("drop_probability", &p.link_drop_probability, false) &&
+        !(p.link_drop_probability >= 0.0 && p.link_drop_probability < 1.0)) {
+      r.Problem("drop_probability", "must be a probability in [0, 1)");
+    }
+  }
+}
+
+} // namespace safecell::scenario::internal
