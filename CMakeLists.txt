@@ -82,6 +82,16 @@ target_compile_options(safecell_warnings INTERFACE
   -Woverloaded-virtual -Wdouble-promotion
   $<$<BOOL:${SAFECELL_WERROR}>:-Werror>)
 
+# Precompiled headers: the standard library and Eigen, parsed once per target
+# instead of once per file (a clean build on 2 cores: see README, "Building").
+option(SAFECELL_PCH "Precompile the common standard and Eigen headers" ON)
+function(safecell_pch target)
+  if(SAFECELL_PCH)
+    target_precompile_headers(${target} PRIVATE <algorithm> <cmath> <limits> <map> <memory> <sstream>
+                              <stdexcept> <string> <vector> <Eigen/Core> <Eigen/Geometry> ${ARGN})
+  endif()
+endfunction()
+
 # safecell_module(NAME DIR SOURCES... [DEPS ...]): one library per module,
 # headers included as "dir/file.h" from the project root.
 function(safecell_module name)
@@ -90,6 +100,7 @@ function(safecell_module name)
   add_library(safecell::${name} ALIAS ${name})
   target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PUBLIC ${M_PUBLIC_DEPS} PRIVATE ${M_PRIVATE_DEPS} safecell_warnings)
+  safecell_pch(${name})
 endfunction()
 
 add_subdirectory(control)

@@ -59,7 +59,7 @@ constexpr const char* kUsage =
     "      Under `mpirun -np R safecell sweep ...` the runs are spread over the ranks\n"
     "  safecell coverage SCENARIO --out DIR [--cell M] [--detection-noise PX]\n"
     "      maps where the watchers see a standing person (DIR/coverage.png, DIR/coverage.json): how many\n"
-    "      watchers see her vest at each floor point (stations occlude), and the expected position error\n"
+    "      watchers see her vest at each floor point (stations and occluders occlude), and the expected position error\n"
     "      there from the rays' geometry and the detection noise (default 0.5 px; grid 0.1 m)\n"
     "  safecell fields\n"
     "      prints the bounds of every numeric scenario field (docs/SCENARIO_FIELDS.md)\n";

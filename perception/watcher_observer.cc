@@ -106,6 +106,23 @@ const RenderedImage* WatcherObserver::BackgroundOf(int i) {
   return &backgrounds_[k];
 }
 
+int WatcherObserver::StaticBlocker(int i, const Eigen::Vector3d& p_W) const {
+  const size_t k = static_cast<size_t>(i);
+  if (!have_background_[k]) return -1;
+  const CameraModel& cam = cameras_[k];
+  const double z = (cam.X_CW() * p_W).z();
+  if (z <= 0.0) return -1;
+  const Eigen::Vector2d uv = cam.ProjectWorld(p_W);
+  const int u = static_cast<int>(std::floor(uv.x())), v = static_cast<int>(std::floor(uv.y()));
+  const RenderedImage& bg = backgrounds_[k];
+  if (u < 0 || v < 0 || u >= bg.depth.cols || v >= bg.depth.rows) return -1;
+  // In front by more than 5 cm (the static depth's own rasterization error is far below).
+  if (!(static_cast<double>(bg.depth.at<float>(v, u)) < z - 0.05)) return -1;
+  const int body = static_cast<int>(bg.instance.at<uint16_t>(v, u)) - 1;
+  if (body < 0 || world_.bodies()[static_cast<size_t>(body)].kind != twin::BodyKind::kStation) return -1;
+  return body;
+}
+
 void WatcherObserver::RenderInto(int i, bool noisy, long frame, RenderedImage* out) {
   renderers_[static_cast<size_t>(i)].Render(cameras_[static_cast<size_t>(i)], items_, out, BackgroundOf(i));
   if (noisy) {

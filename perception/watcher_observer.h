@@ -119,6 +119,13 @@ class WatcherObserver final : public OperatorObserver {
   // Camera i's exposure for its next frame (ms): the auto-exposure's state.
   double exposure_ms(int i) const { return exposure_ms_[static_cast<size_t>(i)]; }
 
+  // The fixed solid (a station or an occluder: its index in the world's
+  // bodies) in front of the point p_W in camera i's render of the static
+  // cell, or -1: nothing fixed in front, the point outside the image or
+  // behind the camera, or the static cell not rendered yet (before the
+  // camera's first frame). A diagnostic of the truth (the stage's, never
+  // the estimate's): why a camera cannot see a person.
+  int StaticBlocker(int i, const Eigen::Vector3d& p_W) const;
   // Renders camera i at the world's current poses; `noisy` applies the
   // optics and the sensor (at the camera's current exposure) of frame `frame`.
   void RenderView(int i, bool noisy, long frame, RenderedImage* out);

@@ -21,6 +21,9 @@ const std::vector<FieldBound> kBounds = {
     // The cell.
     {"cell.floor_size[]", 2, 200, "m", kReal, "a floor from 2 x 2 m to a hall"},
     {"cell.stations[].position[]", -100, 100, "m", kReal, "within a 200 m hall"},
+    {"cell.occluders[].position[]", -100, 100, "m", kReal, "within a 200 m hall"},
+    {"cell.occluders[].size[]", 0.01, 50, "m", kReal, "a box from 1 cm to a 50 m wall"},
+    {"cell.occluders[].yaw_deg", -360, 360, "deg", kReal, "an angle"},
     // The robots.
     {"robots.workers[].base_start[]", -100, 100, "m", kReal, "within a 200 m hall"},
     {"robots.workers[].arm_seed_deg[]", -360, 360, "deg", kReal, "a joint angle"},

@@ -36,6 +36,15 @@ struct StationConfig {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // on the floor, m
 };
 
+// A static occluder: a box standing on the floor (a pillar, a rack) that the
+// world (contacts, clearances, the evasion's obstacles) and the cameras see.
+struct OccluderConfig {
+  std::string name;
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();  // its footprint's centre on the floor, m
+  Eigen::Vector3d size = Eigen::Vector3d::Ones();      // m: along its own x, y and up
+  double yaw = 0.0;                                    // rad, about the floor's normal
+};
+
 struct WorkerConfig {
   std::string name;
   Eigen::Vector2d base_start = Eigen::Vector2d::Zero();  // base joints at t0, m
@@ -129,6 +138,7 @@ struct ScenarioConfig {
 
   Eigen::Vector2d floor_size = Eigen::Vector2d(14.0, 10.0);
   std::vector<StationConfig> stations;
+  std::vector<OccluderConfig> occluders;
 
   std::string urdf_path;  // resolved
   std::string root_link = "world", arm_root_link = "base_link", tool_link = "tool";

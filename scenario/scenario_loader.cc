@@ -32,6 +32,7 @@ struct Loader {
   std::string base_dir;
   ScenarioConfig cfg;
   std::map<std::string, int> station_index, worker_index;
+  std::set<std::string> occluder_names;
 
   void Load(const YAML::Node& root) {
     MapReader top(root, "", &problems);
@@ -126,6 +127,22 @@ struct Loader {
         station_index[st.name] = static_cast<int>(cfg.stations.size());
       }
       cfg.stations.push_back(st);
+    });
+    ForEach(m, "occluders", false, [&](const YAML::Node& s, const std::string& sp) {
+      MapReader r(s, sp, &problems);
+      OccluderConfig oc;
+      r.String("name", &oc.name, true);
+      if (r.Vector("position", 2, &v, true)) oc.position = Eigen::Vector2d(v(0), v(1));
+      if (r.Vector("size", 3, &v, true)) oc.size = Eigen::Vector3d(v(0), v(1), v(2));
+      double yaw_deg = 0.0;
+      if (r.Number("yaw_deg", &yaw_deg, false)) oc.yaw = yaw_deg * M_PI / 180.0;
+      if (!oc.name.empty()) {
+        if (station_index.count(oc.name) || occluder_names.count(oc.name)) {
+          r.Problem("name", "'" + oc.name + "' already names a station or an occluder (each solid needs its own name)");
+        }
+        occluder_names.insert(oc.name);
+      }
+      cfg.occluders.push_back(oc);
     });
   }
 

@@ -145,6 +145,18 @@ control::CellObstacles BuildCellObstacles(const CellModel& model) {
     out.boxes.push_back(b);
     out.names.push_back(st.name);
   }
+  // Each occluder: the world-axis box round its (yawed) footprint, which
+  // holds it (exact when its yaw is a multiple of 90 degrees).
+  for (const auto& oc : config.occluders) {
+    const double c = std::abs(std::cos(oc.yaw)), s = std::abs(std::sin(oc.yaw));
+    control::PlanBox b;
+    b.center = oc.position;
+    b.half = 0.5 * Eigen::Vector2d(c * oc.size.x() + s * oc.size.y(), s * oc.size.x() + c * oc.size.y());
+    b.z_lo = 0.0;
+    b.z_hi = oc.size.z();
+    out.boxes.push_back(b);
+    out.names.push_back(oc.name);
+  }
   // The floor's outside: a slab 1 m thick beyond each edge.
   const Eigen::Vector2d h = 0.5 * config.floor_size;
   const double big = 1e3;

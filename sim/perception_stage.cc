@@ -24,6 +24,8 @@ perception::CameraConfig CameraConfigOf(const scenario::WatcherConfig& w) {
 PerceptionStage::PerceptionStage(const CellModel& model, const twin::CellWorld* world, std::uint64_t seed) {
   const scenario::ScenarioConfig& config = model.config;
   estimates_.resize(config.persons.size());
+  for (const auto& p : config.persons) person_names_.push_back(p.name);
+  world_ = world;
   track_of_person_.resize(config.persons.size());
   for (size_t p = 0; p < track_of_person_.size(); ++p) track_of_person_[p] = static_cast<int>(p);
   for (auto& e : estimates_) e.valid = false;
@@ -69,6 +71,44 @@ void PerceptionStage::set_events(control::EventSink* events) {
 void PerceptionStage::Run(double t, const std::vector<twin::OperatorState>& truths) {
   observer_->Observe(t, truths, &estimates_);
   if (watchers_ && !watchers_->look_alike_groups().empty()) CheckIdentities(t, truths);
+  if (watchers_) CheckOcclusions(t, truths);
+}
+
+void PerceptionStage::CheckOcclusions(double t, const std::vector<twin::OperatorState>& truths) {
+  const size_t n_cam = static_cast<size_t>(watchers_->num_cameras()), n_per = truths.size();
+  if (frames_seen_.empty()) {
+    frames_seen_.assign(n_cam, 0);
+    blocker_.assign(n_cam, std::vector<int>(n_per, -1));
+    hidden_s_.assign(n_cam, std::vector<double>(n_per, 0.0));
+    hidden_since_.assign(n_cam, std::vector<double>(n_per, 0.0));
+  }
+  for (size_t k = 0; k < n_cam; ++k) {
+    const long frames = watchers_->camera_stats(static_cast<int>(k)).frames;
+    if (frames == frames_seen_[k]) continue;  // no frame of this camera at this tick
+    frames_seen_[k] = frames;
+    const std::string& cam = watchers_->camera(static_cast<int>(k)).config().name;
+    const double period = 1.0 / watchers_->camera(static_cast<int>(k)).config().fps;
+    for (size_t p = 0; p < n_per; ++p) {
+      const int b = watchers_->StaticBlocker(static_cast<int>(k), truths[p].p_WC);
+      if (b >= 0) hidden_s_[k][p] += period;
+      int& was = blocker_[k][p];
+      if (b == was) continue;
+      if (events_) {
+        if (was >= 0) {
+          char held[48];
+          std::snprintf(held, sizeof(held), " (%.2f s)", t - hidden_since_[k][p]);
+          events_->Emit(t, "view_clear", cam + ": " + person_names_[p] + "'s chest no more behind '" +
+                                             world_->bodies()[static_cast<size_t>(was)].name + "'" + held);
+        }
+        if (b >= 0) {
+          events_->Emit(t, "view_blocked", cam + ": " + person_names_[p] + "'s chest behind '" +
+                                               world_->bodies()[static_cast<size_t>(b)].name + "'");
+        }
+      }
+      if (b >= 0) hidden_since_[k][p] = t;
+      was = b;
+    }
+  }
 }
 
 void PerceptionStage::CheckIdentities(double t, const std::vector<twin::OperatorState>& truths) {

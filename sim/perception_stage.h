@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "control/operator_estimate.h"
@@ -43,6 +44,13 @@ class PerceptionStage {
   // estimate is her own index's.
   static constexpr double kSwapMargin = 0.5;  // m
   long id_swaps() const { return id_swaps_; }
+  // Per watcher and person: the time her chest stood behind a fixed solid (a
+  // station or an occluder) in the watcher's frames, s (the truth's
+  // diagnostic: StaticBlocker on her true chest at each frame; events
+  // view_blocked / view_clear name the solid).
+  double hidden_s(int camera, int person) const {
+    return hidden_s_.empty() ? 0.0 : hidden_s_[static_cast<size_t>(camera)][static_cast<size_t>(person)];
+  }
   // The estimate that follows person p (for the logs and the perception figures).
   const control::OperatorEstimate& estimate_of_person(int p) const {
     return estimates_[static_cast<size_t>(track_of_person_[static_cast<size_t>(p)])];
@@ -57,6 +65,12 @@ class PerceptionStage {
   std::vector<int> track_of_person_;  // per person: the estimate that follows her
   long id_swaps_ = 0;
   void CheckIdentities(double t, const std::vector<twin::OperatorState>& truths);
+  std::vector<std::string> person_names_;
+  const twin::CellWorld* world_ = nullptr;
+  std::vector<long> frames_seen_;                  // per camera: its frames checked so far
+  std::vector<std::vector<int>> blocker_;          // [camera][person]: the solid in front, -1 none
+  std::vector<std::vector<double>> hidden_s_, hidden_since_;  // [camera][person]
+  void CheckOcclusions(double t, const std::vector<twin::OperatorState>& truths);
 };
 
 }  // namespace safecell::sim

@@ -19,6 +19,16 @@ twin::WorldSpec MakeWorldSpec(const CellModel& model) {
     s.X_WS.translation() = st.position;
     spec.stations.push_back(s);
   }
+  for (const auto& oc : config.occluders) {
+    twin::StationSpec s;
+    s.name = oc.name;
+    s.mesh = config.mesh_dir + "/cell/box.obj";
+    s.X_WS.translation() = Eigen::Vector3d(oc.position.x(), oc.position.y(), 0.0);
+    s.X_WS.linear() = Eigen::AngleAxisd(oc.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    s.scale = oc.size;
+    s.rgb = Eigen::Vector3d(0.45, 0.42, 0.40);
+    spec.stations.push_back(s);
+  }
   for (size_t i = 0; i < config.loads.size(); ++i) {
     spec.loads.push_back({config.loads[i].name, config.mesh_dir + "/cell/load.obj", model.X_W_loads0[i]});
   }

@@ -7,6 +7,7 @@ function(safecell_test name)
   cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
   add_executable(${name} ${T_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main safecell_warnings)
+  safecell_pch(${name} <gtest/gtest.h>)
   target_compile_definitions(${name} PRIVATE
     SAFECELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SAFECELL_BINARY="$<TARGET_FILE:safecell>")
@@ -77,6 +78,7 @@ safecell_test(runner_test
   runner/camera_faults_test.cc
   runner/coverage_test.cc
   runner/look_alike_test.cc
+  runner/occluder_test.cc
   LIBS safecell_runner nlohmann_json::nlohmann_json opencv_imgcodecs)
 add_dependencies(runner_test safecell)
 

@@ -1,5 +1,5 @@
 #pragma once
-// Helpers shared by the tests: the paper scenario's text, CSV reading.
+// Helpers shared by the tests: the paper scenario's text, CSV and events.csv reading.
 
 #include <cmath>
 #include <filesystem>
@@ -59,6 +59,27 @@ inline Csv ReadCsv(const std::string& path,
     }
   }
   return csv;
+}
+
+// One line of events.csv: time, kind, detail (its CSV quotes taken off).
+struct Event {
+  double t;
+  std::string kind, detail;
+};
+
+inline std::vector<Event> ReadEvents(const std::string& path) {
+  std::vector<Event> out;
+  std::istringstream in(ReadFile(path));
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    const size_t a = line.find(','), b = line.find(',', a + 1);
+    std::string detail = line.substr(b + 1);
+    if (detail.size() >= 2 && detail.front() == '"') detail = detail.substr(1, detail.size() - 2);
+    out.push_back({std::stod(line.substr(0, a)), line.substr(a + 1, b - a - 1), detail});
+  }
+  return out;
 }
 
 }  // namespace safecell::testing

@@ -101,6 +101,8 @@ int main(int argc, char** argv) {
     Write(c / "station.obj",
           {MakeBox("pedestal", V(0.2, 0.2, 0.38), T(0, 0, 0.38)), MakeBox("top", V(0.35, 0.35, 0.02), T(0, 0, 0.78))},
           V(0.55, 0.55, 0.5));
+    // An occluder: a 1 m cube standing on the floor, centred on its footprint (scaled to its size).
+    Write(c / "box.obj", {MakeBox("box", V(0.5, 0.5, 0.5), T(0, 0, 0.5))}, V(0.45, 0.42, 0.40));
     // A floor tile of 1 x 1 m, top at z = 0 (scaled to the cell's floor size).
     Write(c / "floor.obj", {MakeBox("floor", V(0.5, 0.5, 0.01), T(0, 0, -0.01))}, V(0.75, 0.75, 0.72));
 

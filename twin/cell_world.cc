@@ -98,8 +98,8 @@ CellWorld::CellWorld(const RobotModel& model, const std::vector<std::string>& ro
     b.kind = BodyKind::kStation;
     b.name = st.name;
     b.mesh = LoadMeshSet(st.mesh, "station '" + st.name + "'");
-    b.rgb = Eigen::Vector3d(0.55, 0.55, 0.5);
-    const int id = AddBody(b, Eigen::Isometry3d::Identity(), one);
+    b.rgb = st.rgb;
+    const int id = AddBody(b, Eigen::Isometry3d::Identity(), st.scale);
     SetPose(id, st.X_WS);
   }
   for (size_t i = 0; i < spec.loads.size(); ++i) {

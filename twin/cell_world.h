@@ -52,9 +52,14 @@ struct Contact {
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
 };
 
+// A fixed solid: a station, or an occluder (a box mesh scaled to its size).
+// Both are BodyKind::kStation: contacts with them are robot-station and
+// human-station, their clearance is the robots' station clearance.
 struct StationSpec {
   std::string name, mesh;
   Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d scale = Eigen::Vector3d::Ones();      // of the mesh's vertices, in its own frame
+  Eigen::Vector3d rgb = Eigen::Vector3d(0.55, 0.55, 0.5);  // as the cameras see it
 };
 struct LoadSpec {
   std::string name, mesh;

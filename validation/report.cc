@@ -361,6 +361,15 @@ void FiguresTable(const RunFolder& run, Page* p) {
                 (w.frames_dropped ? std::to_string(*w.frames_dropped) : std::string(kNotRecorded)) + " frames dropped";
     }
     row("Watchers' faults (blind: dropped or dark frames)", faults);
+    std::string hidden;
+    for (const auto& [name, w] : s.perception.watchers) {
+      for (const auto& [person, sec] : w.time_hidden_s) {
+        if (sec <= 0.0) continue;
+        if (!hidden.empty()) hidden += "; ";
+        hidden += name + ": " + person + " " + Seconds(sec);
+      }
+    }
+    if (!hidden.empty()) row("Persons hidden from a watcher by a station or an occluder", hidden);
   }
   if (s.perception.link_sent) {
     row("Estimates the link to the leader lost",

@@ -588,7 +588,7 @@ const char* StationColor(const std::string& kind) {
 
 void TopView(const RunFolder& run, const Timeseries& ts, const std::string& gnuplot, const fs::path& work_dir,
              ReportFigure* fig) {
-  *fig = {"topview", "The cell from above: paths, stations, watchers and the worst clearance", "", {}, {}, std::nullopt};
+  *fig = {"topview", "The cell from above: paths, stations, occluders, watchers and the worst clearance", "", {}, {}, std::nullopt};
   const auto& cell = run.summary.cell;
   const auto& cl = run.summary.clearance;
   if (!cell.recorded) fig->not_recorded.push_back("cell (no cell in summary.json: floor, stations, watchers)");
@@ -606,6 +606,7 @@ void TopView(const RunFolder& run, const Timeseries& ts, const std::string& gnup
     r.Add(0.5 * (*cell.floor_size)[0], 0.5 * (*cell.floor_size)[1]);
   }
   for (const auto& st : cell.stations) r.Add(st.x, st.y);
+  for (const auto& oc : cell.occluders) r.Add(oc.x, oc.y);
   for (const auto& w : cell.watchers) r.Add(w.x, w.y);
   for (size_t i = 0; i < rx.size() && i < ry.size(); ++i) r.Add(rx[i], ry[i]);
   for (size_t i = 0; i < ox.size() && i < oy.size(); ++i) r.Add(ox[i], oy[i]);
@@ -642,6 +643,18 @@ void TopView(const RunFolder& run, const Timeseries& ts, const std::string& gnup
       << Num(*st.size) << " fc rgb '" << StationColor(st.kind) << "' fs solid 1.0 border lc rgb '#555555' lw 1\n";
     s << "set label " << label++ << " " << GnuplotQuote(st.name + " (" + st.kind + ")") << " at " << Num(st.x) << ","
       << Num(st.y + 0.5 * *st.size) << " center offset 0,0.9 font ',9'\n";
+  }
+  // Occluders: their footprints, dark grey, with their names.
+  for (const auto& oc : cell.occluders) {
+    const double c = std::cos(oc.yaw_deg * M_PI / 180.0), sn = std::sin(oc.yaw_deg * M_PI / 180.0);
+    s << "set object " << obj++ << " polygon";
+    for (int k = 0; k <= 4; ++k) {
+      const double u = (k % 4 == 0 || k % 4 == 3 ? -0.5 : 0.5) * oc.size_x, v = (k % 4 < 2 ? -0.5 : 0.5) * oc.size_y;
+      s << (k == 0 ? " from " : " to ") << Num(oc.x + c * u - sn * v) << "," << Num(oc.y + sn * u + c * v);
+    }
+    s << " fc rgb '#73695f' fs solid 1.0 border lc rgb '#444444' lw 1\n";
+    s << "set label " << label++ << " " << GnuplotQuote(oc.name + " (occluder)") << " at " << Num(oc.x) << ","
+      << Num(oc.y) << " center offset 0,-1.4 font ',9'\n";
   }
   for (const auto& w : cell.watchers) {
     char z[32];
@@ -695,7 +708,7 @@ void TopView(const RunFolder& run, const Timeseries& ts, const std::string& gnup
   for (size_t i = 0; i < items.size(); ++i) s << (i ? ", \\\n     " : "") << items[i];
   s << "\n";
   fig->caption = "x east, y north, metres; the floor as recorded (cell.floor_size, centred at the origin), "
-                 "stations with a solid as their square tops (operator bases and path waypoints as markers), watcher cameras (triangles, mounting height in brackets), the "
+                 "stations with a solid as their square tops (operator bases and path waypoints as markers), occluders (dark grey footprints), watcher cameras (triangles, mounting height in brackets), the "
                  "load's reference path, the operator's true path, and the two closest points of the worst "
                  "clearance between the operator and a robot or load.";
   Draw(gnuplot, work_dir, "topview", s.str(), fig);

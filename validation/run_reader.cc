@@ -237,6 +237,14 @@ void ReadCell(const Fields& f, SummaryRecord::Cell* cell) {
       cell->stations.push_back({name.value_or("?"), s.String("kind").value_or(""), *x, *y, s.Number("size")});
     }
   }
+  if (const json* a = f.Array("occluders")) {
+    for (size_t i = 0; i < a->size(); ++i) {
+      Fields o(&(*a)[i], f.Path("occluders[" + std::to_string(i) + "]"), f.problems());
+      const auto x = o.Number("x"), y = o.Number("y"), sx = o.Number("size_x"), sy = o.Number("size_y");
+      if (!x || !y || !sx || !sy) continue;  // an occluder without a footprint cannot be drawn
+      cell->occluders.push_back({o.String("name").value_or("?"), *x, *y, *sx, *sy, o.Number("yaw_deg").value_or(0.0)});
+    }
+  }
   if (const json* a = f.Array("watchers")) {
     for (size_t i = 0; i < a->size(); ++i) {
       Fields w(&(*a)[i], f.Path("watchers[" + std::to_string(i) + "]"), f.problems());
@@ -395,7 +403,13 @@ SummaryRecord ParseSummary(const std::string& json_text, const std::string& sour
                                                                           (*p)["watchers"].is_object()) {
     for (const auto& [name, value] : (*p)["watchers"].items()) {
       const Fields w(&value, "perception.watchers." + name, &s.problems);
-      s.perception.watchers[name] = {w.Number("time_blind_s"), w.Number("time_frozen_s"), w.Integer("frames_dropped")};
+      auto& rec = s.perception.watchers[name];
+      rec = {w.Number("time_blind_s"), w.Number("time_frozen_s"), w.Integer("frames_dropped"), {}};
+      if (value.is_object() && value.contains("time_hidden_s") && value["time_hidden_s"].is_object()) {
+        for (const auto& [person, sec] : value["time_hidden_s"].items()) {
+          if (sec.is_number()) rec.time_hidden_s[person] = sec.get<double>();
+        }
+      }
     }
   }
 

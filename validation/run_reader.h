@@ -71,6 +71,13 @@ struct StationRecord {
   std::optional<double> size;  // m, side of the square top; nullopt: no solid (operator base, waypoint)
 };
 
+struct OccluderRecord {
+  std::string name;
+  double x = 0.0, y = 0.0;            // m, its footprint's centre, world frame
+  double size_x = 0.0, size_y = 0.0;  // m, along its own axes
+  double yaw_deg = 0.0;
+};
+
 struct WatcherRecord {
   std::string name;
   double x = 0.0, y = 0.0, z = 0.0;  // m, world frame
@@ -111,6 +118,7 @@ struct SummaryRecord {
     struct Watcher {
       std::optional<double> time_blind_s, time_frozen_s;
       std::optional<long> frames_dropped;
+      std::map<std::string, double> time_hidden_s;  // per person: behind a fixed solid (a station, an occluder)
     };
     std::map<std::string, Watcher> watchers;
     std::optional<long> link_sent, link_dropped, id_swaps;
@@ -120,6 +128,7 @@ struct SummaryRecord {
     bool recorded = false;
     std::optional<std::array<double, 2>> floor_size;  // m (x, y), centred at the world origin
     std::vector<StationRecord> stations;
+    std::vector<OccluderRecord> occluders;
     std::vector<WatcherRecord> watchers;
     std::vector<std::string> workers;
   } cell;

@@ -43,7 +43,13 @@ CoverageModel::CoverageModel(const scenario::ScenarioConfig& config_in, const Co
   for (size_t b = 0; b < bodies.size(); ++b) {
     if (bodies[b].kind != twin::BodyKind::kFloor && bodies[b].kind != twin::BodyKind::kStation) continue;
     items.push_back({&bodies[b].mesh, bodies[b].X_WB, bodies[b].rgb, static_cast<int>(b) + 1});
-    if (bodies[b].kind == twin::BodyKind::kStation) stations_.push_back(bodies[b].mesh.Transformed(bodies[b].X_WB).BoundingBox());
+    if (bodies[b].kind != twin::BodyKind::kStation) continue;
+    std::vector<cv::Point2f> plan, hull;
+    for (const auto& part : bodies[b].mesh.Transformed(bodies[b].X_WB).parts)
+      for (const auto& v : part.vertices) plan.emplace_back(static_cast<float>(v.x()), static_cast<float>(v.y()));
+    cv::convexHull(plan, hull);
+    footprints_.emplace_back();
+    for (const auto& q : hull) footprints_.back().emplace_back(q.x, q.y);
   }
   perception::Renderer renderer;
   for (const auto& w : config.watchers) {
@@ -85,7 +91,7 @@ CoverageSummary WriteCoverage(const scenario::ScenarioConfig& config, const Cove
   RunFolder folder(req.out_dir);
   const CoverageModel model(config, req);
   const double chest_height = model.chest_height();
-  const std::vector<Eigen::AlignedBox3d>& stations = model.stations();
+  const std::vector<std::vector<Eigen::Vector2d>>& footprints = model.footprints();
   // The grid, cell centres over the floor (centred on the origin).
   CoverageSummary sum;
   const Eigen::Vector2d size = config.floor_size;
@@ -180,9 +186,10 @@ CoverageSummary WriteCoverage(const scenario::ScenarioConfig& config, const Cove
     }
   }
   for (int panel = 0; panel < 2; ++panel) {
-    for (const auto& box : stations) {
-      cv::rectangle(img, to_px(panel, box.min().x(), box.max().y()), to_px(panel, box.max().x(), box.min().y()),
-                    cv::Scalar(255, 255, 255), 2);
+    for (const auto& footprint : footprints) {
+      std::vector<cv::Point> poly;
+      for (const auto& q : footprint) poly.push_back(to_px(panel, q.x(), q.y()));
+      cv::polylines(img, poly, /*isClosed=*/true, cv::Scalar(255, 255, 255), 2);
     }
     for (size_t k = 1; k < path.size(); ++k) {
       if ((path[k] - path[k - 1]).norm() < 0.15 && k % 2 == 0) {
@@ -224,7 +231,7 @@ CoverageSummary WriteCoverage(const scenario::ScenarioConfig& config, const Cove
                 100 * sum.fraction_two_plus, 100 * sum.fraction_one, 100 * sum.fraction_none, sum.error_p50,
                 sum.error_p95, 100 * sum.path_fraction_two_plus, sum.path_error_mean);
   cv::putText(img, line, cv::Point(margin, ty + 40), cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(0, 0, 0), 1);
-  cv::putText(img, "white: stations; red: watchers (clamped to the floor's edge), aimed", cv::Point(margin, ty + 58),
+  cv::putText(img, "white: stations and occluders; red: watchers (clamped to the floor's edge), aimed", cv::Point(margin, ty + 58),
               cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(0, 0, 0), 1);
 
   std::vector<uchar> png;
@@ -242,7 +249,7 @@ CoverageSummary WriteCoverage(const scenario::ScenarioConfig& config, const Cove
                 {"min_blob_px", model.min_area_px()},
                 {"detection_std_px", req.detection_std_px},
                 {"height_prior_std_m", req.height_prior_std},
-                {"occluders", "the floor and the stations (robots and persons left out)"}};
+                {"occluders", "the floor, the stations and the occluders (robots and persons left out)"}};
   j["grid"] = {{"x0_m", x0}, {"y0_m", y0}, {"cell_m", req.cell_m}, {"nx", sum.nx}, {"ny", sum.ny},
                {"order", "row-major from (x0, y0): index j * nx + i is the cell centred at (x0 + (i + 0.5) cell, y0 + (j + 0.5) cell)"}};
   nlohmann::json cams = nlohmann::json::array();

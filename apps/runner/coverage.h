@@ -2,7 +2,7 @@
 // `safecell coverage`: where the watchers can see a person, before any run.
 // Over a grid on the floor, a standing person's chest point (her declared
 // stature's chest height) is seen by a watcher when it projects into its
-// image (8 px inside the border), nothing static (the floor, the stations)
+// image (8 px inside the border), nothing static (the floor, the stations, the occluders)
 // is in front of it in the watcher's own render of the static cell, and her
 // vest covers at least the detector's minimum blob (its frontal area,
 // shoulders' width by the chest's height, at that distance). The robots
@@ -59,13 +59,15 @@ class CoverageModel {
   double vest_area() const { return vest_area_; }
   int min_area_px() const { return min_area_px_; }
   const std::vector<perception::CameraModel>& cameras() const { return cameras_; }
-  const std::vector<Eigen::AlignedBox3d>& stations() const { return stations_; }
+  // Each fixed solid's footprint (stations and occluders): the convex hull
+  // of its vertices seen from above, world x, y in m.
+  const std::vector<std::vector<Eigen::Vector2d>>& footprints() const { return footprints_; }
 
  private:
   CoverageRequest request_;
   std::vector<perception::CameraModel> cameras_;
-  std::vector<perception::RenderedImage> static_scene_;  // per camera: the floor and the stations
-  std::vector<Eigen::AlignedBox3d> stations_;
+  std::vector<perception::RenderedImage> static_scene_;  // per camera: the floor, the stations, the occluders
+  std::vector<std::vector<Eigen::Vector2d>> footprints_;
   double chest_height_ = 0.0, vest_area_ = 0.0;
   int min_area_px_ = 0;
 };

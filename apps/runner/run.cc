@@ -57,12 +57,17 @@ nlohmann::json CellJson(const scenario::ScenarioConfig& c) {
     stations.push_back({{"name", st.name}, {"kind", kind}, {"x", st.position.x()}, {"y", st.position.y()},
                         {"size", solid ? nlohmann::json(0.7) : nlohmann::json(nullptr)}});
   }
+  nlohmann::json occluders = nlohmann::json::array();
+  for (const auto& oc : c.occluders) {
+    occluders.push_back({{"name", oc.name}, {"x", oc.position.x()}, {"y", oc.position.y()}, {"size_x", oc.size.x()},
+                         {"size_y", oc.size.y()}, {"height", oc.size.z()}, {"yaw_deg", oc.yaw * 180.0 / M_PI}});
+  }
   for (const auto& w : c.watchers) {
     watchers.push_back({{"name", w.name}, {"x", w.position.x()}, {"y", w.position.y()}, {"z", w.position.z()}});
   }
   for (const auto& w : c.workers) workers.push_back(w.name);
-  return {{"floor_size", {c.floor_size.x(), c.floor_size.y()}}, {"stations", stations}, {"watchers", watchers},
-          {"workers", workers}};
+  return {{"floor_size", {c.floor_size.x(), c.floor_size.y()}}, {"stations", stations}, {"occluders", occluders},
+          {"watchers", watchers}, {"workers", workers}};
 }
 
 // Events go straight to events.csv.part, flushed as they happen (a killed
@@ -158,6 +163,9 @@ nlohmann::json ToJson(const RunSummary& s, const scenario::ScenarioConfig& confi
   for (const auto& [name, c] : p.cameras) {
     cams[name] = {{"frames_dropped", c.dropped}, {"frames_dark", c.dark},     {"frames_frozen", c.frozen},
                   {"time_blind_s", c.blind_s},   {"time_frozen_s", c.frozen_s}, {"exposure_ms", c.exposure_ms}};
+    nlohmann::json hidden = nlohmann::json::object();
+    for (const auto& [person, sec] : c.hidden_s) hidden[person] = sec;
+    cams[name]["time_hidden_s"] = hidden;
   }
   per["watchers"] = cams;
   if (p.mode == "watchers") {
@@ -365,8 +373,11 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
       }
       s.perception.frames[w.camera(i).config().name] = w.stats(0).frames[static_cast<size_t>(i)];
       const perception::CameraStats& cs = w.camera_stats(i);
-      s.perception.cameras[w.camera(i).config().name] = {cs.dropped, cs.dark,    cs.frozen,
-                                                         cs.blind_s, cs.frozen_s, w.exposure_ms(i)};
+      auto& cam = s.perception.cameras[w.camera(i).config().name];
+      cam = {cs.dropped, cs.dark, cs.frozen, cs.blind_s, cs.frozen_s, w.exposure_ms(i), {}};
+      for (int person = 0; person < w.num_persons(); ++person) {
+        cam.hidden_s[config.persons[static_cast<size_t>(person)].name] = sim.perception().hidden_s(i, person);
+      }
     }
     s.perception.link_sent = w.link_sent();
     s.perception.link_dropped = w.link_dropped();

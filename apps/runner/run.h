@@ -79,6 +79,7 @@ struct RunSummary {
     struct Camera {
       long dropped = 0, dark = 0, frozen = 0;
       double blind_s = 0.0, frozen_s = 0.0, exposure_ms = 0.0;
+      std::map<std::string, double> hidden_s;  // per person: her chest behind a fixed solid in its frames
     };
     std::map<std::string, Camera> cameras;
     long link_sent = 0, link_dropped = 0;  // estimates to the leader, and those the link lost

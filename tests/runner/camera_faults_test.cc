@@ -18,23 +18,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Event {
-  double t;
-  std::string kind, detail;
-};
-
-std::vector<Event> ReadEvents(const std::string& path) {
-  std::vector<Event> out;
-  std::istringstream in(testing::ReadFile(path));
-  std::string line;
-  std::getline(in, line);  // header
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    const size_t a = line.find(','), b = line.find(',', a + 1);
-    out.push_back({std::stod(line.substr(0, a)), line.substr(a + 1, b - a - 1), line.substr(b + 1)});
-  }
-  return out;
-}
+using testing::Event;
+using testing::ReadEvents;
 
 // 3 sigma of a binomial count.
 void ExpectBinomial(long count, long n, double p, const std::string& what) {

@@ -3,6 +3,8 @@
 // and what it writes.
 #include <gtest/gtest.h>
 
+#include <optional>
+
 #include <unistd.h>
 
 #include <cmath>
@@ -100,10 +102,16 @@ TEST(Coverage, AStationHidesWhatLiesBehindIt) {
   c.watchers = {w};
   const CoverageModel model(c, CoverageRequest{});
   const double h = model.chest_height();
-  const Eigen::AlignedBox3d* ds = nullptr;
-  for (const auto& box : model.stations())
-    if (box.contains(Eigen::Vector3d(3.0, 0.0, box.center().z()))) ds = &box;
-  ASSERT_NE(ds, nullptr);
+  // ds's box: its footprint (the top's square) up to the top at 0.80 m (tools/generate_meshes.cc).
+  std::optional<Eigen::AlignedBox3d> ds;
+  for (const auto& footprint : model.footprints()) {
+    Eigen::AlignedBox3d box;
+    for (const auto& q : footprint) box.extend(Eigen::Vector3d(q.x(), q.y(), 0.0)).extend(Eigen::Vector3d(q.x(), q.y(), 0.8));
+    if (box.contains(Eigen::Vector3d(3.0, 0.0, 0.4))) ds = box;
+  }
+  ASSERT_TRUE(ds.has_value());
+  EXPECT_NEAR(ds->sizes().x(), 0.7, 1e-6);
+  EXPECT_NEAR(ds->sizes().y(), 0.7, 1e-6);
   const Eigen::Vector3d hidden(-1.0, 0.0, h), beside(-1.0, 2.2, h), above(-1.0, 0.0, h + 0.6);
   ASSERT_TRUE(SegmentHitsBox(w.position, hidden, *ds));
   ASSERT_FALSE(SegmentHitsBox(w.position, beside, *ds));

@@ -148,6 +148,29 @@ TEST(Scenario, TheCellsSections) {
   ExpectOneProblem(Replace(Paper(), "kind: depositing", "kind: conveyor"), "cell.stations[2].kind", "must be one of");
 }
 
+// cell.occluders: boxes on the floor, each named, sized and (optionally) turned.
+TEST(Scenario, Occluders) {
+  const std::string stations = "    - {name: w2, kind: waypoint, position: [-1.559, -2.630]}\n";
+  auto with = [&](const std::string& occluders) {
+    return Replace(Paper(), stations, stations + "  occluders:\n" + occluders);
+  };
+  const ScenarioConfig c = LoadScenarioFromString(
+      with("    - {name: pillar, position: [1.0, 2.0], size: [0.4, 0.5, 3.0], yaw_deg: 90}\n"), "occluders.yaml",
+      testing::SourcePath("scenarios"));
+  ASSERT_EQ(c.occluders.size(), 1u);
+  EXPECT_EQ(c.occluders[0].name, "pillar");
+  EXPECT_EQ(c.occluders[0].position, Eigen::Vector2d(1.0, 2.0));
+  EXPECT_EQ(c.occluders[0].size, Eigen::Vector3d(0.4, 0.5, 3.0));
+  EXPECT_DOUBLE_EQ(c.occluders[0].yaw, M_PI / 2);
+  ExpectOneProblem(with("    - {name: pillar, position: [1.0, 2.0]}\n"), "cell.occluders[0].size", "missing");
+  ExpectOneProblem(with("    - {name: pillar, position: [1.0, 2.0], size: [0.4, 0.0, 3.0]}\n"),
+                   "cell.occluders[0].size[1]", "[0.01, 50] m");
+  ExpectOneProblem(with("    - {name: ds, position: [1.0, 2.0], size: [0.4, 0.4, 3.0]}\n"), "cell.occluders[0].name",
+                   "already names a station or an occluder");
+  ExpectOneProblem(with("    - {name: pillar, position: [1.0, 2.0], size: [0.4, 0.4, 3.0], colour: red}\n"),
+                   "cell.occluders[0].colour", "unknown key");
+}
+
 TEST(Scenario, EveryProblemIsReportedAtOnce) {
   std::string y = Paper();
   y = Replace(y, "k_sigma: 10.0", "k_sigma: -1");
@@ -340,6 +363,9 @@ TEST(HostileInput, EveryNumericFieldHasABoundAndEveryBoundIsUsed) {
                          "    - {name: load1, at: [-3.0, 1.8], height: 0.85, yaw_deg: 0}");
   all = testing::Replace(all, "{at: ps1, height: 0.85, dwell: 2.0, grasp: load1}",
                          "{at: [-3.0, 1.8], height: 0.85, yaw_deg: 0, dwell: 2.0, grasp: load1}");
+  all = testing::Replace(all, "    - {name: w2, kind: waypoint, position: [-1.559, -2.630]}\n",
+                         "    - {name: w2, kind: waypoint, position: [-1.559, -2.630]}\n  occluders:\n"
+                         "    - {name: pillar, position: [1.75, 3.0], size: [0.4, 0.4, 3.0], yaw_deg: 10}\n");
   LoadScenarioFromString(all, "all_fields.yaml", testing::SourcePath("scenarios"));
   const auto unbounded = UnboundedFieldsSeen();
   for (const auto& p : unbounded) ADD_FAILURE() << p << " is read as a number but has no bound in scenario/field_bounds.cc";

@@ -122,7 +122,7 @@ TEST(RobotGeometry, CommittedMeshesAreTheGeneratorsOutput) {
     EXPECT_EQ(read(e.path()), read(committed / rel)) << rel << " differs: run build/tools/generate_meshes assets/meshes";
     ++files;
   }
-  EXPECT_EQ(files, 9u + 3u + 16u);
+  EXPECT_EQ(files, 9u + 4u + 16u);
   fs::remove_all(out);
 }
 
@@ -141,8 +141,8 @@ TEST(RobotGeometry, EveryCommittedFacesNormalAgreesWithItsWinding) {
     faces += c.faces;
     ++files;
   }
-  EXPECT_EQ(files, 9 + 3 + 16);
-  EXPECT_EQ(faces, 5412);
+  EXPECT_EQ(files, 9 + 4 + 16);
+  EXPECT_EQ(faces, 5424);
 }
 
 // A URDF whose link names a mesh that is not there: the world cannot be
