@@ -26,7 +26,7 @@ if(SAFECELL_FUZZ)
 endif()
 if(SAFECELL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all
-                      -fno-omit-frame-pointer -g)
+                      -fno-omit-frame-pointer -gline-tables-only)
   add_link_options(-fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all)
   if(SAFECELL_FUZZ)
     add_compile_options(-fsanitize=fuzzer-no-link)

@@ -237,6 +237,22 @@ void BM_RenderFrame(benchmark::State& state) {
 }
 BENCHMARK(BM_RenderFrame)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
+// The same frame drawn as the watchers draw it while tracking: the 240 px
+// search window round the vest (grown by the PSF) and the metering grid.
+void BM_RenderFrameWindow(benchmark::State& state) {
+  auto sim = WatcherCell(8.0);
+  perception::WatcherObserver& w = *sim->watchers();
+  perception::RenderedImage whole, img;
+  w.RenderView(0, false, 0, &whole);
+  const perception::VestDetection vest = perception::VestDetector().Detect(whole.bgr);
+  perception::RenderRegion region;
+  region.rect = perception::ImageNoise::Footprint(perception::WatcherObserver::SearchWindow(vest),
+                                                  w.camera(0).config().psf_sigma_px, whole.bgr.size());
+  for (auto _ : state) w.RenderView(0, false, 0, &img, &region);
+  state.counters["found"] = vest.found;
+}
+BENCHMARK(BM_RenderFrameWindow)->Unit(benchmark::kMillisecond);
+
 void BM_DetectAndFuse(benchmark::State& state) {
   auto sim = WatcherCell(8.0);
   perception::RenderedImage a, b;
@@ -262,11 +278,14 @@ void BM_PaperScenario(benchmark::State& state) {
   auto config = scenario::LoadScenario(Source("scenarios/paper.yaml"));
   config.perception.mode = state.range(0) ? "watchers" : "ideal";
   config.validation.enabled = state.range(1) != 0;
+  config.perception.render_windows = state.range(2) != 0;  // 0: every watcher frame drawn whole (the numbers are the same)
+
   const auto dir = std::filesystem::temp_directory_path() / "safecell_bench_paper";
   runner::RunSummary s;
   for (auto _ : state) {
     runner::RunOptions opt;
     opt.out_dir = dir.string();
+    opt.parallel_cameras = state.range(3) != 0;  // 0: the cameras one after another (one core)
     s = runner::RunScenario(config, opt);
   }
   std::filesystem::remove_all(dir);
@@ -277,9 +296,22 @@ void BM_PaperScenario(benchmark::State& state) {
   state.counters["peak_rss_MB"] = static_cast<double>(ru.ru_maxrss) / 1024.0;
   state.counters["watchers"] = static_cast<double>(state.range(0));
   state.counters["validation"] = static_cast<double>(state.range(1));
+  state.counters["render_windows"] = static_cast<double>(state.range(2));
+  state.counters["parallel_cameras"] = static_cast<double>(state.range(3));
   state.counters["clearance_queries"] = static_cast<double>(s.clearance.ticks_checked);
 }
-BENCHMARK(BM_PaperScenario)->Args({0, 0})->Args({0, 1})->Args({1, 0})->Args({1, 1})->Unit(benchmark::kMillisecond)->Iterations(2);
+// Args: watchers, validation, render_windows, parallel_cameras.
+BENCHMARK(BM_PaperScenario)
+    ->Args({0, 0, 1, 1})
+    ->Args({0, 1, 1, 1})
+    ->Args({1, 0, 0, 1})
+    ->Args({1, 0, 1, 1})
+    ->Args({1, 1, 0, 1})
+    ->Args({1, 1, 1, 1})
+    ->Args({1, 1, 0, 0})
+    ->Args({1, 1, 1, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2);
 
 }  // namespace
 

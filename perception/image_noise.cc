@@ -68,9 +68,9 @@ double ImageNoise::NextExposure(const cv::Mat& clean, double exposure_ms, double
   for (int v = 0; v < 256; ++v) level[v] = std::min(255.0, p.MeanDn(v, exposure_ms));
   double sum = 0.0;
   long n = 0;
-  for (int y = 4; y < clean.rows; y += 8) {
+  for (int y = kMeterOffset; y < clean.rows; y += kMeterStep) {
     const auto* row = clean.ptr<uchar>(y);
-    for (int x = 4; x < clean.cols; x += 8, ++n) sum += level[row[3 * x]] + level[row[3 * x + 1]] + level[row[3 * x + 2]];
+    for (int x = kMeterOffset; x < clean.cols; x += kMeterStep, ++n) sum += level[row[3 * x]] + level[row[3 * x + 1]] + level[row[3 * x + 2]];
   }
   if (n == 0) return exposure_ms;
   const double metered = std::max(sum / (3.0 * n) / 255.0, 1e-4);
@@ -105,7 +105,7 @@ void ImageNoise::Form(long frame_index, double psf_sigma_px, double exposure_ms,
     // part kept: exactly the one-pass result, at the image's borders too
     // (a submatrix filtered in place rounds those rows differently).
     const int half = std::max(1, static_cast<int>(std::ceil(3.0 * psf_sigma_px)));
-    const cv::Rect grown = cv::Rect(r.x - half, r.y - half, r.width + 2 * half, r.height + 2 * half) & all;
+    const cv::Rect grown = Footprint(r, psf_sigma_px, clean.size());
     cv::Mat blurred;
     cv::GaussianBlur(clean(grown), blurred, cv::Size(2 * half + 1, 2 * half + 1), psf_sigma_px, psf_sigma_px,
                      cv::BORDER_REPLICATE | cv::BORDER_ISOLATED);
@@ -114,6 +114,13 @@ void ImageNoise::Form(long frame_index, double psf_sigma_px, double exposure_ms,
     clean(r).copyTo(dst);
   }
   Apply(frame_index, exposure_ms, out, region ? &r : nullptr);
+}
+
+cv::Rect ImageNoise::Footprint(const cv::Rect& region, double psf_sigma_px, const cv::Size& size) {
+  const cv::Rect all(0, 0, size.width, size.height);
+  if (!(psf_sigma_px > 0.0)) return region & all;
+  const int half = std::max(1, static_cast<int>(std::ceil(3.0 * psf_sigma_px)));
+  return cv::Rect(region.x - half, region.y - half, region.width + 2 * half, region.height + 2 * half) & all;
 }
 
 void ImageNoise::FormOutside(long frame_index, double psf_sigma_px, double exposure_ms, const cv::Mat& clean,

@@ -32,12 +32,17 @@ class ImageNoise {
   // gives the one-pass image.
   void Form(long frame_index, double psf_sigma_px, double exposure_ms, const cv::Mat& clean, cv::Mat* out,
             const cv::Rect* region = nullptr) const;
+  // The pixels of `clean` that forming `region` reads: the region grown by
+  // the PSF kernel's half width, within an image of `size`.
+  static cv::Rect Footprint(const cv::Rect& region, double psf_sigma_px, const cv::Size& size);
   // Everything but `done` (formed already).
   void FormOutside(long frame_index, double psf_sigma_px, double exposure_ms, const cv::Mat& clean, cv::Mat* out,
                    const cv::Rect& done) const;
   // The auto-exposure's next exposure after a frame of `clean` at
-  // `exposure_ms` (metering the noise-free mean signal over every 8th pixel
-  // of every 8th row), for a frame period of `period_s`.
+  // `exposure_ms` (metering the noise-free mean signal over the pixels (x,
+  // y) with x and y = kMeterOffset modulo kMeterStep), for a frame period
+  // of `period_s`.
+  static constexpr int kMeterStep = 8, kMeterOffset = 4;
   double NextExposure(const cv::Mat& clean, double exposure_ms, double period_s) const;
 
  private:

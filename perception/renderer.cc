@@ -24,20 +24,42 @@ int ClipNear(const Eigen::Vector3d in[3], double near, Eigen::Vector3d out[4]) {
 
 }  // namespace
 
+bool Renderer::Bounds(const Eigen::Vector2d uv[3], int W, int H, int* x0, int* x1, int* y0, int* y1) {
+  const double lo_x = std::min({uv[0].x(), uv[1].x(), uv[2].x()}), hi_x = std::max({uv[0].x(), uv[1].x(), uv[2].x()});
+  const double lo_y = std::min({uv[0].y(), uv[1].y(), uv[2].y()}), hi_y = std::max({uv[0].y(), uv[1].y(), uv[2].y()});
+  if (!(lo_x <= W && hi_x >= -1.0 && lo_y <= H && hi_y >= -1.0)) return false;  // off the image, or not finite
+  // Clamped before the conversion (a corner far off the image is no int).
+  *x0 = static_cast<int>(std::floor(std::max(lo_x, 0.0)));
+  *x1 = static_cast<int>(std::ceil(std::min(hi_x, W - 1.0)));
+  *y0 = static_cast<int>(std::floor(std::max(lo_y, 0.0)));
+  *y1 = static_cast<int>(std::ceil(std::min(hi_y, H - 1.0)));
+  return *x0 <= *x1 && *y0 <= *y1;
+}
+
+namespace {
+// The first n >= lo with n % step == offset.
+int FirstOnGrid(int lo, int step, int offset) { return lo + ((offset - lo % step) % step + step) % step; }
+}  // namespace
+
+bool Renderer::Touches(const RenderRegion& region, int x0, int x1, int y0, int y1) {
+  const cv::Rect& r = region.rect;
+  if (x0 < r.x + r.width && x1 >= r.x && y0 < r.y + r.height && y1 >= r.y) return true;
+  return FirstOnGrid(x0, region.step, region.offset) <= x1 && FirstOnGrid(y0, region.step, region.offset) <= y1;
+}
+
 void Renderer::Raster(const Eigen::Vector2d uv[3], const double z[3], const cv::Vec3b& color, uint16_t instance,
-                      RenderedImage* out, bool with_mask) const {
+                      RenderedImage* out, bool with_mask, const RenderRegion* region) const {
   const int W = out->bgr.cols, H = out->bgr.rows;
   const double area = (uv[1] - uv[0]).x() * (uv[2] - uv[0]).y() - (uv[1] - uv[0]).y() * (uv[2] - uv[0]).x();
   if (std::abs(area) < 1e-12 || !std::isfinite(area)) return;
-  const int x0 = std::max(0, static_cast<int>(std::floor(std::min({uv[0].x(), uv[1].x(), uv[2].x()}))));
-  const int x1 = std::min(W - 1, static_cast<int>(std::ceil(std::max({uv[0].x(), uv[1].x(), uv[2].x()}))));
-  const int y0 = std::max(0, static_cast<int>(std::floor(std::min({uv[0].y(), uv[1].y(), uv[2].y()}))));
-  const int y1 = std::min(H - 1, static_cast<int>(std::ceil(std::max({uv[0].y(), uv[1].y(), uv[2].y()}))));
-  if (x0 > x1 || y0 > y1) return;
+  int x0, x1, y0, y1;
+  if (!Bounds(uv, W, H, &x0, &x1, &y0, &y1)) return;
+  if (region && !Touches(*region, x0, x1, y0, y1)) return;
   const double inv_area = 1.0 / area;
   const double iz0 = 1.0 / z[0], iz1 = 1.0 / z[1], iz2 = 1.0 / z[2];
-  // Barycentric weights as affine functions of the pixel centre, stepped
-  // incrementally along each row: w_k(x, y) = a_k x + b_k y + c_k.
+  // Barycentric weights as affine functions of the pixel centre,
+  // w_k(x, y) = a_k x + b_k y + c_k, evaluated at each pixel on its own (a
+  // partial render gives a pixel the value a whole one does).
   auto coeffs = [&](int i, int j, double* a, double* b, double* c) {
     // Weight of the vertex opposite edge (i, j): cross(v_j - v_i, p - v_i) / area.
     *a = -(uv[j].y() - uv[i].y()) * inv_area;
@@ -53,25 +75,40 @@ void Renderer::Raster(const Eigen::Vector2d uv[3], const double z[3], const cv::
                cz = c0 * iz0 + c1 * iz1 + c2 * iz2;
   constexpr double kEps = -1e-12;  // pixel centres on an edge belong to both triangles
   for (int y = y0; y <= y1; ++y) {
-    const double py = y, px0 = x0;  // OpenCV convention: pixel (x, y) is centred at integer coordinates
-    double w0 = a0 * px0 + b0 * py + c0, w1 = a1 * px0 + b1 * py + c1, w2 = a2 * px0 + b2 * py + c2;
-    double iz = az * px0 + bz * py + cz;
+    const double py = y;  // OpenCV convention: pixel (x, y) is centred at integer coordinates
+    const double r0 = b0 * py + c0, r1 = b1 * py + c1, r2 = b2 * py + c2, rz = bz * py + cz;
     auto* bgr = out->bgr.ptr<cv::Vec3b>(y);
     auto* depth = out->depth.ptr<float>(y);
     auto* inst = with_mask ? out->instance.ptr<uint16_t>(y) : nullptr;
-    for (int x = x0; x <= x1; ++x, w0 += a0, w1 += a1, w2 += a2, iz += az) {
-      if (w0 < kEps || w1 < kEps || w2 < kEps) continue;
-      const float zz = static_cast<float>(1.0 / iz);
-      if (zz >= depth[x]) continue;
+    auto fill = [&](int x) {
+      const double px = x;
+      if (a0 * px + r0 < kEps || a1 * px + r1 < kEps || a2 * px + r2 < kEps) return;
+      const float zz = static_cast<float>(1.0 / (az * px + rz));
+      if (zz >= depth[x]) return;
       depth[x] = zz;
       bgr[x] = color;
       if (inst) inst[x] = instance;
+    };
+    if (!region) {
+      for (int x = x0; x <= x1; ++x) fill(x);
+      continue;
+    }
+    const cv::Rect& r = region->rect;
+    const bool in_rows = y >= r.y && y < r.y + r.height;
+    const int xa = std::max(x0, r.x), xb = std::min(x1, r.x + r.width - 1);
+    if (in_rows) {
+      for (int x = xa; x <= xb; ++x) fill(x);
+    }
+    if ((y - region->offset) % region->step != 0) continue;
+    for (int x = FirstOnGrid(x0, region->step, region->offset); x <= x1; x += region->step) {
+      if (in_rows && x >= xa && x <= xb) continue;  // drawn above
+      fill(x);
     }
   }
 }
 
 RenderStats Renderer::Render(const CameraModel& camera, const std::vector<RenderItem>& items, RenderedImage* out,
-                             const RenderedImage* background, bool with_mask) {
+                             const RenderedImage* background, bool with_mask, const RenderRegion* region) {
   const int W = camera.config().width, H = camera.config().height;
   if (background) {
     background->bgr.copyTo(out->bgr);
@@ -123,6 +160,13 @@ RenderStats Renderer::Render(const CameraModel& camera, const std::vector<Render
         // Back faces (closed meshes): the camera sees the inside.
         const Eigen::Vector3d n_C = (tri[1] - tri[0]).cross(tri[2] - tri[0]);
         if (n_C.dot(tri[0]) >= 0.0) continue;
+        const int n_front = (tri[0].z() > near_) + (tri[1].z() > near_) + (tri[2].z() > near_);
+        if (n_front == 0) continue;
+        if (region && n_front == 3) {  // nothing of the region under it: not shaded at all
+          const Eigen::Vector2d uv[3] = {uv_[front_index[i0]], uv_[front_index[i1]], uv_[front_index[i2]]};
+          int x0, x1, y0, y1;
+          if (!Bounds(uv, W, H, &x0, &x1, &y0, &y1) || !Touches(*region, x0, x1, y0, y1)) continue;
+        }
         // Flat shading in the world frame.
         const Eigen::Vector3d n_W = (camera.X_WC().linear() * n_C).normalized();
         const double shade = 0.35 + 0.65 * std::max(0.0, n_W.dot(light_W));
@@ -130,12 +174,10 @@ RenderStats Renderer::Render(const CameraModel& camera, const std::vector<Render
                               static_cast<uchar>(std::clamp(255.0 * it.rgb.y() * shade, 0.0, 255.0)),
                               static_cast<uchar>(std::clamp(255.0 * it.rgb.x() * shade, 0.0, 255.0)));
         const uint16_t inst = static_cast<uint16_t>(it.instance);
-        const int n_front = (tri[0].z() > near_) + (tri[1].z() > near_) + (tri[2].z() > near_);
-        if (n_front == 0) continue;
         if (n_front == 3) {
           const Eigen::Vector2d uv[3] = {uv_[front_index[i0]], uv_[front_index[i1]], uv_[front_index[i2]]};
           const double z[3] = {tri[0].z(), tri[1].z(), tri[2].z()};
-          Raster(uv, z, color, inst, out, with_mask);
+          Raster(uv, z, color, inst, out, with_mask, region);
           ++stats.triangles_drawn;
           continue;
         }
@@ -147,7 +189,7 @@ RenderStats Renderer::Render(const CameraModel& camera, const std::vector<Render
         for (int f = 1; f + 1 < n; ++f) {
           const Eigen::Vector2d uv[3] = {puv[0], puv[static_cast<size_t>(f)], puv[static_cast<size_t>(f + 1)]};
           const double z[3] = {poly[0].z(), poly[f].z(), poly[f + 1].z()};
-          Raster(uv, z, color, inst, out, with_mask);
+          Raster(uv, z, color, inst, out, with_mask, region);
         }
         ++stats.clipped;
         ++stats.triangles_drawn;

@@ -28,6 +28,16 @@ struct RenderedImage {
   cv::Mat instance;  // CV_16UC1, 0 where nothing
 };
 
+// A partial render: every pixel inside `rect`, and outside it only the
+// pixels (x, y) with x % step == offset and y % step == offset (the
+// auto-exposure's metering grid, image_noise.h); the other pixels keep the
+// background. Each pixel drawn has exactly the value a whole render gives
+// it (every pixel is decided on its own, from its own centre).
+struct RenderRegion {
+  cv::Rect rect;
+  int step = 8, offset = 4;
+};
+
 struct RenderStats {
   long triangles_in = 0, triangles_drawn = 0, clipped = 0;
 };
@@ -40,12 +50,18 @@ class Renderer {
   // over an empty scene when `background` is null.
   // `with_mask` false leaves out->instance empty (the watchers' detection
   // does not read it; it is for tests and debug images).
+  // `region`, when given, draws only its pixels (RenderRegion).
   RenderStats Render(const CameraModel& camera, const std::vector<RenderItem>& items, RenderedImage* out,
-                     const RenderedImage* background = nullptr, bool with_mask = true);
+                     const RenderedImage* background = nullptr, bool with_mask = true,
+                     const RenderRegion* region = nullptr);
 
  private:
+  // The triangle's pixel bounding box clipped to the image (empty: false).
+  static bool Bounds(const Eigen::Vector2d uv[3], int W, int H, int* x0, int* x1, int* y0, int* y1);
+  // Whether the box [x0, x1] x [y0, y1] holds a pixel of the region.
+  static bool Touches(const RenderRegion& region, int x0, int x1, int y0, int y1);
   void Raster(const Eigen::Vector2d uv[3], const double z[3], const cv::Vec3b& color, uint16_t instance,
-              RenderedImage* out, bool with_mask) const;
+              RenderedImage* out, bool with_mask, const RenderRegion* region) const;
   double near_;
   std::vector<Eigen::Vector3d> p_C_;  // scratch: all vertices in the camera frame
   std::vector<Eigen::Vector2d> uv_;

@@ -123,8 +123,8 @@ int WatcherObserver::StaticBlocker(int i, const Eigen::Vector3d& p_W) const {
   return body;
 }
 
-void WatcherObserver::RenderInto(int i, bool noisy, long frame, RenderedImage* out) {
-  renderers_[static_cast<size_t>(i)].Render(cameras_[static_cast<size_t>(i)], items_, out, BackgroundOf(i));
+void WatcherObserver::RenderInto(int i, bool noisy, long frame, RenderedImage* out, const RenderRegion* region) {
+  renderers_[static_cast<size_t>(i)].Render(cameras_[static_cast<size_t>(i)], items_, out, BackgroundOf(i), true, region);
   if (noisy) {
     cv::Mat formed;
     noise_.Form(NoiseFrame(frame, i), params_.cameras[static_cast<size_t>(i)].psf_sigma_px,
@@ -133,9 +133,9 @@ void WatcherObserver::RenderInto(int i, bool noisy, long frame, RenderedImage* o
   }
 }
 
-void WatcherObserver::RenderView(int i, bool noisy, long frame, RenderedImage* out) {
+void WatcherObserver::RenderView(int i, bool noisy, long frame, RenderedImage* out, const RenderRegion* region) {
   BuildItems();
-  RenderInto(i, noisy, frame, out);
+  RenderInto(i, noisy, frame, out, region);
 }
 
 bool WatcherObserver::Fuse(const std::vector<VestDetection>& det, Eigen::Vector3d* p_W, Eigen::Matrix3d* R,
@@ -164,15 +164,17 @@ bool WatcherObserver::Fuse(const std::vector<VestDetection>& det, Eigen::Vector3
   return true;
 }
 
-void WatcherObserver::DetectAll(int i, long frame, std::vector<VestDetection>* det) {
+cv::Rect WatcherObserver::SearchWindow(const VestDetection& last) {
+  return cv::Rect(static_cast<int>(last.uv.x()) - 120, static_cast<int>(last.uv.y()) - 120, 240, 240);
+}
+
+void WatcherObserver::DetectAll(int i, long frame, bool partial, std::vector<VestDetection>* det) {
   const size_t k = static_cast<size_t>(i);
   const cv::Mat& clean = images_[k].bgr;
   cv::Mat& img = sensor_[k];
   const double psf = params_.cameras[k].psf_sigma_px;
   const double exposure = exposure_ms_[k];
-  auto window_of = [&](const VestDetection& last) {
-    return cv::Rect(static_cast<int>(last.uv.x()) - 120, static_cast<int>(last.uv.y()) - 120, 240, 240);
-  };
+  auto window_of = [](const VestDetection& last) { return SearchWindow(last); };
   if (tracks_.size() == 1) {
     // One vest: form (optics, noise) and search first the window around the
     // last detection, then (if the vest is not there) the rest of the image.
@@ -186,6 +188,9 @@ void WatcherObserver::DetectAll(int i, long frame, std::vector<VestDetection>* d
       d = tr.detector.Detect(img, &window);
     }
     if (!d.found) {
+      // The rest of the image: drawn whole now if only the window was (its
+      // pixels come out the same), then formed around the window.
+      if (partial) renderers_[k].Render(cameras_[k], items_, &images_[k], BackgroundOf(i), /*with_mask=*/false);
       if (windowed) {
         noise_.FormOutside(frame, psf, exposure, clean, &img, window);
       } else {
@@ -332,8 +337,23 @@ void WatcherObserver::Observe(double t, const std::vector<twin::OperatorState>& 
         for (auto& b : frozen_blobs_[k]) b.clear();
         return;
       }
-      renderers_[k].Render(cameras_[k], items_, &images_[k], BackgroundOf(i), /*with_mask=*/false);
-      DetectAll(i, frame, &det[k]);
+      // While one vest is tracked in this camera, only its search window
+      // (grown by the PSF's reach) and the auto-exposure's metering grid are
+      // drawn: those pixels are the whole render's, so the detections and
+      // the exposure are too. A miss in the window draws the rest (DetectAll).
+      RenderRegion window;
+      const bool partial = params_.render_windows && tracks_.size() == 1 && tracks_[0].last_detection[k].found;
+      if (partial) {
+        window.rect = ImageNoise::Footprint(SearchWindow(tracks_[0].last_detection[k]),
+                                            params_.cameras[k].psf_sigma_px, images_[k].bgr.empty()
+                                                ? cv::Size(cameras_[k].config().width, cameras_[k].config().height)
+                                                : images_[k].bgr.size());
+        window.step = ImageNoise::kMeterStep;
+        window.offset = ImageNoise::kMeterOffset;
+      }
+      renderers_[k].Render(cameras_[k], items_, &images_[k], BackgroundOf(i), /*with_mask=*/false,
+                           partial ? &window : nullptr);
+      DetectAll(i, frame, partial, &det[k]);
       frozen_[k] = det[k];
       frozen_blobs_[k] = blobs_[k];
       exposure_ms_[k] = noise_.NextExposure(images_[k].bgr, exposure_ms_[k], period);

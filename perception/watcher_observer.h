@@ -73,6 +73,9 @@ struct WatcherParams {
   double link_drop_probability = 0.0;  // ... or lost with this probability (seeded)
   std::uint64_t seed = 1;
   bool parallel_cameras = true;  // the cameras due at one tick on threads of their own
+  // While one vest is tracked, draw only its search window and the metering
+  // grid (the same pixels, the same results; false: every frame whole).
+  bool render_windows = true;
 };
 
 // What a camera delivered (over all persons).
@@ -126,9 +129,12 @@ class WatcherObserver final : public OperatorObserver {
   // camera's first frame). A diagnostic of the truth (the stage's, never
   // the estimate's): why a camera cannot see a person.
   int StaticBlocker(int i, const Eigen::Vector3d& p_W) const;
+  // The 240 x 240 px window searched first around a vest's last detection.
+  static cv::Rect SearchWindow(const VestDetection& last);
   // Renders camera i at the world's current poses; `noisy` applies the
   // optics and the sensor (at the camera's current exposure) of frame `frame`.
-  void RenderView(int i, bool noisy, long frame, RenderedImage* out);
+  // `region`: only its pixels (the rest is the static cell).
+  void RenderView(int i, bool noisy, long frame, RenderedImage* out, const RenderRegion* region = nullptr);
   // Fuses one set of detections of one vest (one per camera, same capture
   // time): returns false when no camera saw it.
   // `person` gives the one-view height prior.
@@ -189,13 +195,15 @@ class WatcherObserver final : public OperatorObserver {
   double Uniform(std::uint64_t stream, long a, long b) const;
   int FaultAt(int camera, double t) const;  // -1 or the kind in force at t
   // Detects every person's vest in camera k's fresh image (noise applied as
-  // the windows need it), into det[person].
-  void DetectAll(int k, long frame, std::vector<VestDetection>* det);
+  // the windows need it), into det[person]. `partial`: only the search
+  // window and the metering grid were drawn (the rest is drawn on a miss).
+  void DetectAll(int k, long frame, bool partial, std::vector<VestDetection>* det);
+
   // Fuses a tick's detections of person p, updates her filter, queues her estimate.
   void UpdateTrack(double t, const std::vector<VestDetection>& det, int person);
   control::OperatorEstimate Deliver(double t, Track* track);
   void BuildItems();
-  void RenderInto(int i, bool noisy, long frame, RenderedImage* out);
+  void RenderInto(int i, bool noisy, long frame, RenderedImage* out, const RenderRegion* region = nullptr);
   // The static part of camera i's view, rendered on first use. The cameras'
   // backgrounds are made before the threads start (see Observe).
   const RenderedImage* BackgroundOf(int i);

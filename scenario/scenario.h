@@ -114,6 +114,7 @@ struct PerceptionConfig {
   // threads of their own (false: one after another, as a sweep runs them, its
   // parallelism being the runs). Not a scenario field; the numbers are the same.
   bool parallel_cameras = true;
+  bool render_windows = true;  // not a scenario field: WatcherParams::render_windows (false for its test and benchmark)
 };
 
 // Stage 8: the truth checked against the beliefs (needs world.enabled).

@@ -53,6 +53,7 @@ PerceptionStage::PerceptionStage(const CellModel& model, const twin::CellWorld* 
   wp.link_drop_probability = config.perception.link_drop_probability;
   wp.seed = seed ^ 0x5bd1e995ULL;
   wp.parallel_cameras = config.perception.parallel_cameras;
+  wp.render_windows = config.perception.render_windows;
   wp.persons.clear();
   for (const auto& p : config.persons) {
     const auto dims = twin::HumanBodyDims::FromStature(p.stature);

@@ -1,10 +1,15 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# safecell_test(NAME source.cc LIBS...): one GoogleTest executable, its tests
-# registered with CTest one by one.
+# safecell_test(NAME source.cc LIBS... [COST C]): one GoogleTest executable,
+# its tests registered with CTest one by one. COST: CTest starts tests of a
+# higher cost first (a fresh clone has no timings of its own), so the
+# whole-run tests do not end the suite alone on one core.
 function(safecell_test name)
-  cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "COST" "LIBS" ${ARGN})
+  if(NOT T_COST)
+    set(T_COST 0)
+  endif()
   add_executable(${name} ${T_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main safecell_warnings)
   safecell_pch(${name} <gtest/gtest.h>)
@@ -15,7 +20,7 @@ function(safecell_test name)
   # GoogleTest's own "[  SKIPPED ]" also marks the tests of a suite whose
   # SetUpTestSuite failed, which must fail, not pass as skipped.
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "safecell-skip:")
+    PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "safecell-skip:" COST ${T_COST})
 endfunction()
 
 safecell_test(control_test
@@ -87,7 +92,8 @@ add_dependencies(runner_test safecell)
 safecell_test(golden_test
   golden/golden_test.cc
   golden/determinism_test.cc
-  LIBS safecell_runner nlohmann_json::nlohmann_json)
+  LIBS safecell_runner nlohmann_json::nlohmann_json
+  COST 100)
 
 safecell_test(sweep_test
   sweep/sweep_test.cc

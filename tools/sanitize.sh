@@ -5,11 +5,12 @@
 #   - the unit tests there (the module suites; the whole-run suites of
 #     runner/ stay in the Release build);
 #   - each libFuzzer harness of tests/fuzz/ for RUNS executions (at most
-#     MAX_SECONDS each) on a copy of its committed seed corpus: three one
-#     after another on one core while the suites use the other, the fourth
-#     on that core once the suites are done; the mesh harness
-#     twice, under ASan and in its UBSan-only build (tests/fuzz/CMakeLists.txt
-#     says why). Any crash fails the script and leaves the input in
+#     MAX_SECONDS each) on a copy of its committed seed corpus: the scenario
+#     and URDF harnesses one after another on one core while the suites use
+#     the other, the mesh harness on that core once the suites are done,
+#     twice: in its UBSan-only build and under ASan (tests/fuzz/CMakeLists.txt
+#     says why). Measured here: suites 203 s then mesh 98 + 61 s on one
+#     core, scenario 201 s + URDF 109 s on the other. Any crash fails the script and leaves the input in
 #     build-san/fuzz-crashes/.
 # usage: tools/sanitize.sh [RUNS] [MAX_SECONDS]   (default 100000 300: CI;
 #        a longer run: tools/sanitize.sh 1000000 3600)
@@ -19,6 +20,7 @@ runs=${1:-100000}
 max_secs=${2:-300}
 tools/setup.sh
 CC=clang CXX=clang++ cmake -S . -B build-san -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS="-O1" \
+  -DCMAKE_CXX_FLAGS_DEBUG="-gline-tables-only" \
   -DSAFECELL_FUZZ=ON -DSAFECELL_WERROR=OFF -DSAFECELL_BUILD_BENCH=OFF >/dev/null
 suites=(control_test scenario_test twin_test perception_test validation_test sim_test)
 cmake --build build-san -j"$(nproc)" --target "${suites[@]}" fuzz_scenario fuzz_urdf fuzz_mesh fuzz_mesh_ubsan >/dev/null
@@ -48,13 +50,17 @@ fuzz() {
     echo "  fuzz_$h: $execs executions in $(( $(date +%s) - start )) s, coverage $cov edges, 0 crashes"
   done
 }
-fuzz scenario urdf mesh > build-san/fuzz.summary 2>&1 &
+fuzz scenario urdf > build-san/fuzz.summary 2>&1 &
 fuzz_pid=$!
 
 echo "== unit tests under ASan + UBSan"
 # The whole-run tests of sim_test (a 150 s scenario each, minutes under
 # ASan) run in the Release suite; the sanitizers see the stages' own tests.
-declare -A filter=([sim_test]="-FormationGeometry.TheEnvelopePosedFromTheReferenceHoldsTheRobotsOverAWholeRun:TwoPersons.*")
+# Likewise perception_test's two-vest sweep over the cell (24 layouts,
+# several renders and detections each: 55 s under ASan): the other Watchers tests run
+# the same renderer, detector and fusion under the sanitizers.
+declare -A filter=([sim_test]="-FormationGeometry.TheEnvelopePosedFromTheReferenceHoldsTheRobotsOverAWholeRun:TwoPersons.*"
+                   [perception_test]="-Watchers.EachVestColourFindsItsOwnPersonAndNeverTheOther")
 for t in "${suites[@]}"; do
   start=$(date +%s)
   if ! build-san/tests/"$t" --gtest_brief=1 --gtest_filter="${filter[$t]:-*}" > build-san/"$t".log 2>&1; then
@@ -68,7 +74,7 @@ for t in "${suites[@]}"; do
 done
 
 
-fuzz mesh_ubsan > build-san/fuzz2.summary 2>&1 &
+fuzz mesh_ubsan mesh > build-san/fuzz2.summary 2>&1 &
 fuzz2_pid=$!
 
 echo "== fuzzers, $runs executions each (at most $max_secs s)"

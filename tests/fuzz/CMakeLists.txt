@@ -19,5 +19,5 @@ add_executable(fuzz_mesh_ubsan fuzz_mesh.cc ${PROJECT_SOURCE_DIR}/twin/mesh_io.c
 target_include_directories(fuzz_mesh_ubsan PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(fuzz_mesh_ubsan PRIVATE Eigen3::Eigen assimp::assimp)
 set(ubsan_only -fsanitize=fuzzer,undefined,float-cast-overflow -fno-sanitize-recover=all)
-set_property(TARGET fuzz_mesh_ubsan PROPERTY COMPILE_OPTIONS ${ubsan_only} -fno-omit-frame-pointer -g)
+set_property(TARGET fuzz_mesh_ubsan PROPERTY COMPILE_OPTIONS ${ubsan_only} -fno-omit-frame-pointer -gline-tables-only)
 set_property(TARGET fuzz_mesh_ubsan PROPERTY LINK_OPTIONS ${ubsan_only})

@@ -57,6 +57,32 @@ TEST(Determinism, OneSeedGivesByteIdenticalOutputs) {
   fs::remove_all(b);
 }
 
+// The watchers draw only the search window and the metering grid while they
+// track (WatcherParams::render_windows): a pure saving. On the paper cell
+// and on the pillar cell (where wa2 loses her behind the pillar and draws
+// the rest of its frames on each miss), every output is the same byte for
+// byte as with every frame drawn whole.
+TEST(Determinism, DrawingOnlyTheSearchWindowsChangesNoNumber) {
+  // (The pillar hides her from wa2 again at 13.3 s: 15 s include that miss.)
+  for (const auto& [file, duration] : {std::pair<const char*, const char*>{"scenarios/paper.yaml", "12.0"},
+                                       {"tests/scenarios/pillar_at_bs1.yaml", "15.0"}}) {
+    SCOPED_TRACE(file);
+    scenario::ScenarioConfig c = scenario::LoadScenario(testing::SourcePath(file), {{"duration", duration}});
+    ASSERT_EQ(c.perception.mode, "watchers");
+    const fs::path a = RunWithSeed(c, 5, "windows");
+    c.perception.render_windows = false;
+    const fs::path b = RunWithSeed(c, 5, "whole");
+    for (const char* f : {"timeseries.csv", "events.csv"}) {
+      const std::string x = testing::ReadFile((a / f).string()), y = testing::ReadFile((b / f).string());
+      EXPECT_GT(x.size(), 100u) << f;
+      EXPECT_TRUE(x == y) << f << " differs between windowed and whole frames";
+    }
+    EXPECT_EQ(SummaryWithoutClock(a), SummaryWithoutClock(b));
+    fs::remove_all(a);
+    fs::remove_all(b);
+  }
+}
+
 TEST(Determinism, AnotherSeedChangesEverySeededStream) {
   const auto c = Noisy();
   const fs::path a = RunWithSeed(c, 5, "s5"), b = RunWithSeed(c, 6, "s6");

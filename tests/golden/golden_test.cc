@@ -17,6 +17,7 @@
 
 #include "runner/run.h"
 #include "scenario/scenario.h"
+#include "tests/runner/paper_results.h"
 #include "tests/runner/protective_family.h"
 #include "tests/test_util.h"
 
@@ -112,6 +113,8 @@ TEST_P(Golden, KeyFiguresMatchTheGoldenFile) {
   if (config.controller.method == control::SafetyMethod::kProtective) {
     runner::ExpectKeptSafeAndTaskDone(config, summary, replay);
   }
+  // The shipped default also shows the paper's results with the watchers.
+  if (name == "paper") runner::ExpectThePapersResultsWithTheWatchers(config, summary, replay);
   std::ifstream in(out / "summary.json");
   const json now = Figures(json::parse(in));
   fs::remove_all(out);

@@ -236,6 +236,54 @@ TEST(Watchers, ALinkBetweenCameraAndOperatorRemovesTheDetection) {
   EXPECT_FALSE(det.Detect(img.bgr).found);
 }
 
+// A partial render (a window and the metering grid, as the watchers draw
+// while tracking) gives each of its pixels the whole render's value, colour
+// and depth, on every pixel, and leaves every other pixel to the background;
+// windows at the image's corners and edges, off the image and inside the operator.
+TEST(Renderer, APartialRenderDrawsItsPixelsAsTheWholeRenderDoes) {
+  const CameraModel cam(PaperCamera(Eigen::Vector3d(-7.5, 5.5, 3.5), Eigen::Vector3d(0, 0, 0.8)));
+  const OperatorScene scene(Eigen::Vector2d(1, 1));
+  const twin::MeshSet chassis = twin::LoadMeshSet(kMeshes + "worker/base_link.obj", "base_link");
+  auto items = scene.Items();
+  for (int k = 0; k < 6; ++k) {  // robots' chassis over the floor, some near the window, some far
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.translation() << -4.0 + 1.6 * k, -2.0 + 0.7 * k, 0.0;
+    items.push_back({&chassis, X, Eigen::Vector3d(0.35, 0.37, 0.40), 10 + k});
+  }
+  Renderer r;
+  RenderedImage background, whole, part;
+  background.bgr = cv::Mat(480, 640, CV_8UC3, cv::Scalar(90, 91, 92));
+  background.depth = cv::Mat(480, 640, CV_32FC1, cv::Scalar(30.0f));
+  background.instance = cv::Mat(480, 640, CV_16UC1, cv::Scalar(1));
+  r.Render(cam, items, &whole, &background);
+  const cv::Point2d vest = [&] {
+    const Eigen::Vector2d uv = cam.ProjectWorld(Eigen::Vector3d(1, 1, 1.3));
+    return cv::Point2d(uv.x(), uv.y());
+  }();
+  for (const cv::Rect& rect : {cv::Rect(static_cast<int>(vest.x) - 120, static_cast<int>(vest.y) - 120, 240, 240),
+                               cv::Rect(-50, -40, 200, 150), cv::Rect(560, 400, 200, 200), cv::Rect(700, 10, 50, 50),
+                               cv::Rect(static_cast<int>(vest.x) - 3, static_cast<int>(vest.y) - 3, 7, 7)}) {
+    SCOPED_TRACE(::testing::Message() << rect);
+    RenderRegion region;
+    region.rect = rect;
+    r.Render(cam, items, &part, &background, true, &region);
+    long drawn = 0, differ = 0;
+    for (int y = 0; y < 480; ++y) {
+      for (int x = 0; x < 640; ++x) {
+        const bool in = rect.contains(cv::Point(x, y)) || (x % 8 == 4 && y % 8 == 4);
+        const RenderedImage& expected = in ? whole : background;
+        const bool same = part.bgr.at<cv::Vec3b>(y, x) == expected.bgr.at<cv::Vec3b>(y, x) &&
+                          part.depth.at<float>(y, x) == expected.depth.at<float>(y, x) &&
+                          part.instance.at<uint16_t>(y, x) == expected.instance.at<uint16_t>(y, x);
+        differ += !same;
+        drawn += in && whole.instance.at<uint16_t>(y, x) != 1;
+      }
+    }
+    EXPECT_EQ(differ, 0);
+    EXPECT_GT(drawn, 0);  // the grid at least meets the scene
+  }
+}
+
 TEST(Watchers, TheSameSeedGivesTheSameImages) {
   const CameraModel cam(PaperCamera(Eigen::Vector3d(-7.5, 5.5, 3.5), Eigen::Vector3d(0, 0, 0.8)));
   const OperatorScene scene(Eigen::Vector2d(1, 1));

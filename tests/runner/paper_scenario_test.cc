@@ -248,50 +248,8 @@ TEST_F(PaperScenario, WatchersEstimateTheOperatorWithinFiveCentimetres) {
   fs::remove_all(opt.out_dir);
 }
 
-// The default: the leader sees the operator through the watchers, and the
-// paper's results still hold: a scaling phase while she steps towards the
-// load, later an impedance phase when she crosses, the task completed, no
-// contact, position RMSE under 5 cm.
-// With the watchers, the operator's turn back towards BS1 at 12.5 s (she
-// turns while setting off, as a person does) shifts the vest the cameras
-// see; the constant-acceleration tracker read it as an acceleration of
-// -8.5 m/s^2, the paper's f dipped below f_min, the leader went to
-// impedance for good and a base later touched her. With the IMM tracker
-// (perception/chest_tracker.h) the paper's results hold with the cameras too.
-TEST_F(PaperScenario, WithTheWatchersThePhasesOccurAndTheTaskCompletes) {
-  scenario::ScenarioConfig c = *config_;
-  c.perception.mode = "watchers";
-  RunOptions opt;
-  opt.out_dir = (fs::temp_directory_path() / ("safecell_paper_test_watchers_full_" + std::to_string(getpid()))).string();
-  const RunSummary s = RunScenario(c, opt);
-  // A scaling phase after the first second (until the first estimate
-  // arrives the operator is unknown and the leader holds the task), and the
-  // impedance phase when she crosses the second carry's path (after 50 s).
-  bool scaling = false, impedance = false;
-  for (const auto& p : s.phases) {
-    scaling = scaling || (p.t_start >= 1.0 && p.state == "scaling");
-    impedance = impedance || (p.t_start >= 50.0 && p.state == "impedance");
-  }
-  EXPECT_TRUE(scaling);
-  EXPECT_TRUE(impedance);
-  EXPECT_TRUE(s.task_completed) << "completion " << s.completion_time_s;
-  const double rmse = s.perception.position_rmse();
-  EXPECT_LT(rmse, 0.05);
-  std::printf("watchers: position RMSE %.4f m, max %.4f m, acceleration RMSE %.3f m/s^2\n", rmse,
-              s.perception.max_position_error, s.perception.acceleration_rmse());
-  const long contacts = s.contact_onsets.count("robot-human") ? s.contact_onsets.at("robot-human") : 0;
-  EXPECT_EQ(contacts, 0);
-  ASSERT_TRUE(s.clearance.human.value.has_value());
-  EXPECT_GE(*s.clearance.human.value, c.validation.min_human_clearance);
-  EXPECT_EQ(s.ssm.violations, 0);
-  // Whatever happens, the verdict tells it: a contact is never a pass.
-  if (contacts > 0 || !s.task_completed) {
-    EXPECT_FALSE(s.verdict.pass);
-  }
-  std::printf("watchers: %ld robot-human contacts, min clearance %.3f m, %ld SSM violations, verdict %s\n",
-              contacts, *s.clearance.human.value, s.ssm.violations, s.verdict.pass ? "PASS" : "FAIL");
-  fs::remove_all(opt.out_dir);
-}
+// The paper's results with the watchers (the shipped default) are checked on
+// the golden test's run of paper.yaml: tests/runner/paper_results.h.
 
 // A slower, lossy network: five-tick delay, 5 % of messages dropped (seeded).
 TEST_F(PaperScenario, ToleratesDelayAndDrops) {
