@@ -6,6 +6,7 @@ add_library(safecell_runner STATIC
   runner/run.cc
   runner/run_folder.cc
   runner/snapshot.cc
+  runner/summary_json.cc
   runner/timeseries.cc)
 add_library(safecell::safecell_runner ALIAS safecell_runner)
 target_compile_definitions(safecell_runner PRIVATE SAFECELL_VERSION="${PROJECT_VERSION}")

@@ -1,0 +1,183 @@
+// summary.json from a run's RunSummary (docs: README, "What a run writes").
+#include "runner/summary_json.h"
+
+#include <cmath>
+
+#include "twin/cell_world.h"
+
+namespace safecell::runner {
+
+namespace {
+
+// The cell's layout for the report's top view.
+nlohmann::json CellJson(const scenario::ScenarioConfig& c) {
+  nlohmann::json stations = nlohmann::json::array(), watchers = nlohmann::json::array(), workers = nlohmann::json::array();
+  for (const auto& st : c.stations) {
+    using Kind = scenario::StationConfig::Kind;
+    const char* kind = st.kind == Kind::kPicking      ? "picking"
+                       : st.kind == Kind::kDepositing ? "depositing"
+                       : st.kind == Kind::kOperatorBase ? "operator_base"
+                                                        : "waypoint";
+    const bool solid = st.kind == Kind::kPicking || st.kind == Kind::kDepositing;
+    stations.push_back({{"name", st.name}, {"kind", kind}, {"x", st.position.x()}, {"y", st.position.y()},
+                        {"size", solid ? nlohmann::json(0.7) : nlohmann::json(nullptr)}});
+  }
+  nlohmann::json occluders = nlohmann::json::array();
+  for (const auto& oc : c.occluders) {
+    occluders.push_back({{"name", oc.name}, {"x", oc.position.x()}, {"y", oc.position.y()}, {"size_x", oc.size.x()},
+                         {"size_y", oc.size.y()}, {"height", oc.size.z()}, {"yaw_deg", oc.yaw * 180.0 / M_PI}});
+  }
+  for (const auto& w : c.watchers) {
+    watchers.push_back({{"name", w.name}, {"x", w.position.x()}, {"y", w.position.y()}, {"z", w.position.z()}});
+  }
+  for (const auto& w : c.workers) workers.push_back(w.name);
+  return {{"floor_size", {c.floor_size.x(), c.floor_size.y()}}, {"stations", stations}, {"occluders", occluders},
+          {"watchers", watchers}, {"workers", workers}};
+}
+
+}  // namespace
+
+nlohmann::json SummaryJson(const RunSummary& s, const scenario::ScenarioConfig& config) {
+  nlohmann::json j;
+  j["scenario"] = s.scenario;
+  j["seed"] = s.seed;
+  j["duration_s"] = s.duration_s;
+  j["phases"] = nlohmann::json::array();
+  for (const auto& p : s.phases) j["phases"].push_back({{"state", p.state}, {"t_start", p.t_start}, {"t_end", p.t_end}});
+  j["f_min"] = s.f_min;
+  j["f_min_observed"] = s.f_min_observed;
+  j["f_min_observed_scaling"] = s.f_min_observed_scaling;
+  j["worst_scaling_undershoot"] = s.worst_scaling_undershoot;
+  j["task_completed"] = s.task_completed;
+  j["completion_time_s"] = s.completion_time_s;
+  j["nominal_completion_time_s"] = s.nominal_completion_time_s;
+  j["task_error_final"] = s.task_error_final;
+  j["task_error_max"] = s.task_error_max;
+  j["observer_error_initial"] = s.observer_error_initial;
+  j["observer_error_final"] = s.observer_error_final;
+  j["gain_condition"] = {{"lambda_L", s.gain_condition.lambda_L},
+                         {"bound", s.gain_condition.bound},
+                         {"k_sigma", s.gain_condition.k_sigma},
+                         {"satisfied", s.gain_condition.satisfied}};
+  j["limit_hits"] = s.limit_hits;
+  j["damping_events"] = s.damping_events;
+  j["messages_dropped"] = s.messages_dropped;
+  j["messages_delivered"] = s.messages_delivered;
+  // The paper's d (the leader's reference centroid to the chest estimate),
+  // not a clearance: that is clearance.min_human_m. Null when never known.
+  j["min_centroid_chest_distance_m"] =
+      std::isfinite(s.min_operator_distance) ? nlohmann::json(s.min_operator_distance) : nlohmann::json(nullptr);
+  j["safety_method"] = s.safety_method;
+  j["separation_rule"] = {{"min_margin_m", std::isnan(s.sep_margin_min) ? nlohmann::json() : nlohmann::json(s.sep_margin_min)},
+                          {"short_s", s.sep_short_s},
+                          {"short_moving_s", s.sep_short_moving_s}};
+  j["world"] = s.world_enabled;
+  nlohmann::json contacts = nlohmann::json::object();
+  for (const char* kind : twin::kContactKinds) {
+    const auto on = s.contact_onsets.find(kind);
+    const auto ti = s.contact_ticks.find(kind);
+    contacts[kind] = {{"count", on == s.contact_onsets.end() ? 0 : on->second},
+                      {"ticks", ti == s.contact_ticks.end() ? 0 : ti->second}};
+  }
+  j["contacts"] = contacts;
+  const auto& p = s.perception;
+  // No valid estimate in the whole run: the errors are unknown (null), not 0.
+  auto known = [&](double v) { return p.valid_ticks > 0 ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  nlohmann::json per = {{"mode", p.mode},
+                        {"position_rmse_m", known(p.position_rmse())},
+                        {"velocity_rmse_m_s", known(p.velocity_rmse())},
+                        {"acceleration_rmse_m_s2", known(p.acceleration_rmse())},
+                        {"max_position_error_m", known(p.max_position_error)},
+                        {"mean_latency_s", known(p.mean_latency())},
+                        {"time_lost_s", p.lost_s}};
+  nlohmann::json rates = nlohmann::json::object();
+  for (const auto& [name, rate] : p.detection_rate) rates[name] = rate;
+  per["detection_rate"] = rates;
+  nlohmann::json frames = nlohmann::json::object();  // the rate's denominator: a rate from 1 frame says little
+  for (const auto& [name, n] : p.frames) frames[name] = n;
+  per["frames"] = frames;
+  nlohmann::json cams = nlohmann::json::object();
+  for (const auto& [name, c] : p.cameras) {
+    cams[name] = {{"frames_dropped", c.dropped}, {"frames_dark", c.dark},     {"frames_frozen", c.frozen},
+                  {"time_blind_s", c.blind_s},   {"time_frozen_s", c.frozen_s}, {"exposure_ms", c.exposure_ms}};
+    nlohmann::json hidden = nlohmann::json::object();
+    for (const auto& [person, sec] : c.hidden_s) hidden[person] = sec;
+    cams[name]["time_hidden_s"] = hidden;
+  }
+  per["watchers"] = cams;
+  if (p.mode == "watchers") {
+    per["link"] = {{"sent", p.link_sent}, {"dropped", p.link_dropped}};
+    per["track_births"] = p.track_births;  // persons in look-alike vests (0 when every vest is distinct)
+    per["id_swaps"] = p.id_swaps;
+  }
+  per["fused_two_views"] = p.fused_two;
+  per["fused_one_view"] = p.fused_one;
+  j["perception"] = per;
+  auto opt = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
+  auto extreme = [&](const RunSummary::Extreme& e) -> nlohmann::json {
+    if (!e.value) return nullptr;
+    return {{"min_m", *e.value}, {"t_s", opt(e.t)}, {"pair", {e.body_a, e.body_b}}};
+  };
+  auto vec = [](const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); };
+  const auto& c = s.clearance;
+  if (c.ran) {
+    nlohmann::json per_robot = nlohmann::json::object();
+    for (const auto& [name, e] : c.per_robot) per_robot[name] = extreme(e);
+    nlohmann::json per_person = nlohmann::json::object();
+    for (const auto& [name, e] : c.per_person) per_person[name] = extreme(e);
+    j["clearance"] = {{"backend", c.backend},
+                      {"min_human_m", opt(c.human.value)},
+                      {"min_human_t_s", opt(c.human.t)},
+                      {"min_human_pair", c.human.value ? nlohmann::json({c.human.body_a, c.human.body_b}) : nullptr},
+                      {"min_human_witness_robot", c.human.value ? vec(c.human.p_WA) : nullptr},
+                      {"min_human_witness_human", c.human.value ? vec(c.human.p_WB) : nullptr},
+                      {"per_robot", per_robot},
+                      {"per_person", per_person},
+                      {"load", extreme(c.load)},
+                      {"min_station_m", opt(c.station.value)},
+                      {"min_station_t_s", opt(c.station.t)},
+                      {"min_station_pair", c.station.value ? nlohmann::json({c.station.body_a, c.station.body_b}) : nullptr},
+                      {"min_carried_load_station_m", opt(c.load_station.value)},
+                      {"unknown_ticks", c.unknown_ticks},
+                      {"ticks_checked", c.ticks_checked},
+                      {"ticks_bounded", c.ticks_bounded}};
+    const auto& sp = s.ssm.params;
+    j["ssm"] = {{"worst_margin_m", opt(s.ssm.worst_margin)},
+                {"worst_t_s", opt(s.ssm.worst_t)},
+                {"worst_sp_m", opt(s.ssm.worst_sp)},
+                {"violations", s.ssm.violations},
+                {"violation_time_s", s.ssm.violation_time_s},
+                {"params",
+                 {{"human_speed_m_s", sp.human_speed},
+                  {"reaction_time_s", sp.reaction_time},
+                  {"robot_deceleration_m_s2", sp.robot_deceleration},
+                  {"intrusion_c_m", sp.intrusion},
+                  {"z_d", s.ssm.z_d},
+                  {"z_r_m", sp.robot_uncertainty},
+                  {"standstill_speed_m_s", sp.standstill_speed}}}};
+    j["belief_vs_truth"] = {{"events", s.belief_events}, {"time_s", s.belief_time_s}};
+  } else {
+    j["clearance"] = nullptr;
+    j["ssm"] = nullptr;
+    j["belief_vs_truth"] = nullptr;
+  }
+  nlohmann::json criteria = nlohmann::json::array();
+  for (const auto& cr : s.verdict.criteria) {
+    criteria.push_back({{"name", cr.name},
+                        {"threshold", cr.threshold},
+                        {"value", cr.value},
+                        {"pass", cr.pass ? nlohmann::json(*cr.pass) : nlohmann::json(nullptr)}});
+  }
+  j["verdict"] = {{"result", s.verdict.pass ? "PASS" : "FAIL"}, {"criteria", criteria}};
+  j["program"] = {{"name", "safecell"}, {"version", SAFECELL_VERSION}};
+  j["date"] = s.date;
+  j["scenario_file"] = s.scenario_file;
+  j["cell"] = CellJson(config);
+  j["scenario_sha256"] = s.scenario_sha256;
+  j["ticks"] = s.ticks;
+  j["wall_time_s"] = s.wall_time_s;
+  j["real_time_factor"] = s.real_time_factor;
+  return j;
+}
+
+}  // namespace safecell::runner
