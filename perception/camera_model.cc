@@ -19,6 +19,7 @@ CameraModel::CameraModel(const CameraConfig& c) : config_(c) {
   X_WC_.translation() = c.position;
   X_CW_ = X_WC_.inverse();
   fy_ = 0.5 * c.height / std::tan(0.5 * c.fov_y_rad);
+  if (c.pixel_samples < 1) throw std::invalid_argument("camera '" + c.name + "': pixel_samples must be >= 1");
   fx_ = fy_;
   cx_ = c.cx >= 0.0 ? c.cx : 0.5 * c.width;
   cy_ = c.cy >= 0.0 ? c.cy : 0.5 * c.height;
@@ -60,6 +61,18 @@ Eigen::Vector3d CameraModel::PixelRay_W(const Eigen::Vector2d& uv) const {
   cv::undistortPoints(in, out, K, dist, cv::noArray(), cv::noArray(),
                           cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 50, 1e-12));
   return (X_WC_.linear() * Eigen::Vector3d(out[0].x, out[0].y, 1.0)).normalized();
+}
+
+CameraConfig SampleCameraConfig(const CameraConfig& c) {
+  const CameraModel coarse(c);
+  const int S = c.pixel_samples;
+  CameraConfig f = c;
+  f.width = S * c.width;
+  f.height = S * c.height;  // the same vertical field of view: fy times S
+  f.cx = S * coarse.cx() + 0.5 * (S - 1);
+  f.cy = S * coarse.cy() + 0.5 * (S - 1);
+  f.pixel_samples = 1;
+  return f;
 }
 
 }  // namespace safecell::perception

@@ -21,7 +21,17 @@ struct CameraConfig {
   // The lens's point-spread function: a Gaussian of this std, px (0: a
   // perfect lens). Applied by the image formation (image_noise.h).
   double psf_sigma_px = 0.0;
+  // Samples per pixel along each axis, S: a pixel reads the mean of S x S
+  // samples over its area (a sensor integrates over its pixels: edges are
+  // anti-aliased); 1: one sample at the pixel's centre.
+  int pixel_samples = 1;
 };
+
+// The camera that takes camera c's samples as its pixels: S times the
+// resolution and the focal length, the principal point where each sample's
+// centre falls (fine pixel S u + (S - 1) / 2 + j is the j-th sample of
+// coarse pixel u), the same pose and distortion; pixel_samples 1.
+CameraConfig SampleCameraConfig(const CameraConfig& c);
 
 class CameraModel {
  public:

@@ -37,14 +37,65 @@ bool Renderer::Bounds(const Eigen::Vector2d uv[3], int W, int H, int* x0, int* x
 }
 
 namespace {
-// The first n >= lo with n % step == offset.
-int FirstOnGrid(int lo, int step, int offset) { return lo + ((offset - lo % step) % step + step) % step; }
+// The first n >= lo on the region's grid.
+int FirstOnGrid(int lo, const RenderRegion& g) {
+  const int m = ((lo - g.offset) % g.step + g.step) % g.step;
+  return m < g.run ? lo : lo + g.step - m;
+}
 }  // namespace
 
 bool Renderer::Touches(const RenderRegion& region, int x0, int x1, int y0, int y1) {
   const cv::Rect& r = region.rect;
   if (x0 < r.x + r.width && x1 >= r.x && y0 < r.y + r.height && y1 >= r.y) return true;
-  return FirstOnGrid(x0, region.step, region.offset) <= x1 && FirstOnGrid(y0, region.step, region.offset) <= y1;
+  return FirstOnGrid(x0, region) <= x1 && FirstOnGrid(y0, region) <= y1;
+}
+
+void Renderer::CopyRegion(const RenderedImage& from, const RenderRegion& region, bool with_mask, RenderedImage* out) {
+  const cv::Rect r = region.rect & cv::Rect(0, 0, from.bgr.cols, from.bgr.rows);
+  if (!r.empty()) {
+    from.bgr(r).copyTo(out->bgr(r));
+    from.depth(r).copyTo(out->depth(r));
+    if (with_mask) from.instance(r).copyTo(out->instance(r));
+  }
+  for (int y = FirstOnGrid(0, region); y < from.bgr.rows; y = FirstOnGrid(y + 1, region)) {
+    const auto* b = from.bgr.ptr<cv::Vec3b>(y);
+    const auto* d = from.depth.ptr<float>(y);
+    auto* ob = out->bgr.ptr<cv::Vec3b>(y);
+    auto* od = out->depth.ptr<float>(y);
+    for (int x = FirstOnGrid(0, region); x < from.bgr.cols; x = FirstOnGrid(x + 1, region)) {
+      ob[x] = b[x];
+      od[x] = d[x];
+      if (with_mask) out->instance.at<uint16_t>(y, x) = from.instance.at<uint16_t>(y, x);
+    }
+  }
+}
+
+void AverageSamples(const cv::Mat& fine, int S, cv::Mat* coarse, const RenderRegion* region) {
+  const int W = fine.cols / S, H = fine.rows / S, n = S * S;
+  coarse->create(H, W, CV_8UC3);
+  auto average = [&](int x, int y) {
+    int sum[3] = {0, 0, 0};
+    for (int j = 0; j < S; ++j) {
+      const auto* row = fine.ptr<cv::Vec3b>(S * y + j) + S * x;
+      for (int i = 0; i < S; ++i)
+        for (int c = 0; c < 3; ++c) sum[c] += row[i][c];
+    }
+    auto& out = coarse->at<cv::Vec3b>(y, x);
+    for (int c = 0; c < 3; ++c) out[c] = static_cast<uchar>((sum[c] + n / 2) / n);
+  };
+  if (!region) {
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x) average(x, y);
+    return;
+  }
+  const cv::Rect r = region->rect & cv::Rect(0, 0, W, H);
+  for (int y = r.y; y < r.y + r.height; ++y)
+    for (int x = r.x; x < r.x + r.width; ++x) average(x, y);
+  for (int y = FirstOnGrid(0, *region); y < H; y = FirstOnGrid(y + 1, *region)) {
+    for (int x = FirstOnGrid(0, *region); x < W; x = FirstOnGrid(x + 1, *region)) {
+      if (!r.contains(cv::Point(x, y))) average(x, y);
+    }
+  }
 }
 
 void Renderer::Raster(const Eigen::Vector2d uv[3], const double z[3], const cv::Vec3b& color, uint16_t instance,
@@ -99,8 +150,8 @@ void Renderer::Raster(const Eigen::Vector2d uv[3], const double z[3], const cv::
     if (in_rows) {
       for (int x = xa; x <= xb; ++x) fill(x);
     }
-    if ((y - region->offset) % region->step != 0) continue;
-    for (int x = FirstOnGrid(x0, region->step, region->offset); x <= x1; x += region->step) {
+    if (!region->OnGrid(y)) continue;
+    for (int x = FirstOnGrid(x0, *region); x <= x1; x = FirstOnGrid(x + 1, *region)) {
       if (in_rows && x >= xa && x <= xb) continue;  // drawn above
       fill(x);
     }
@@ -110,7 +161,14 @@ void Renderer::Raster(const Eigen::Vector2d uv[3], const double z[3], const cv::
 RenderStats Renderer::Render(const CameraModel& camera, const std::vector<RenderItem>& items, RenderedImage* out,
                              const RenderedImage* background, bool with_mask, const RenderRegion* region) {
   const int W = camera.config().width, H = camera.config().height;
-  if (background) {
+  const bool reuse = region && background && out->bgr.size() == background->bgr.size() &&
+                     out->bgr.type() == background->bgr.type() && out->depth.size() == background->depth.size() &&
+                     out->depth.type() == background->depth.type() &&
+                     (!with_mask || (out->instance.size() == background->instance.size() &&
+                                     out->instance.type() == background->instance.type()));
+  if (reuse) {
+    CopyRegion(*background, *region, with_mask, out);  // the rest of `out` stays as it was
+  } else if (background) {
     background->bgr.copyTo(out->bgr);
     background->depth.copyTo(out->depth);
     if (with_mask) background->instance.copyTo(out->instance);

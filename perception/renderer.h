@@ -29,14 +29,27 @@ struct RenderedImage {
 };
 
 // A partial render: every pixel inside `rect`, and outside it only the
-// pixels (x, y) with x % step == offset and y % step == offset (the
-// auto-exposure's metering grid, image_noise.h); the other pixels keep the
-// background. Each pixel drawn has exactly the value a whole render gives
-// it (every pixel is decided on its own, from its own centre).
+// pixels (x, y) with (x - offset) mod step < run and the same for y (the
+// auto-exposure's metering grid, image_noise.h; run > 1: each grid pixel's
+// samples, SampleCameraConfig). Each pixel drawn has exactly the value a
+// whole render gives it (every pixel is decided on its own, from its own
+// centre); the others are left as the output held them (the background
+// when the output was empty or of another size).
 struct RenderRegion {
   cv::Rect rect;
-  int step = 8, offset = 4;
+  int step = 8, offset = 4, run = 1;
+  bool OnGrid(int n) const { return ((n - offset) % step + step) % step < run; }
+  // The same region in the samples of a camera with `samples` per pixel along each axis.
+  RenderRegion Sampled(int samples) const {
+    return {cv::Rect(rect.x * samples, rect.y * samples, rect.width * samples, rect.height * samples), step * samples,
+            offset * samples, run * samples};
+  }
 };
+
+// The box mean of each pixel's S x S samples (`fine`, S times `coarse`'s
+// size, CV_8UC3), rounded to the nearest level, into `coarse`: every pixel,
+// or only `region`'s.
+void AverageSamples(const cv::Mat& fine, int samples, cv::Mat* coarse, const RenderRegion* region = nullptr);
 
 struct RenderStats {
   long triangles_in = 0, triangles_drawn = 0, clipped = 0;
@@ -58,6 +71,8 @@ class Renderer {
  private:
   // The triangle's pixel bounding box clipped to the image (empty: false).
   static bool Bounds(const Eigen::Vector2d uv[3], int W, int H, int* x0, int* x1, int* y0, int* y1);
+  // The region's pixels of `from` into `out` (both of one size).
+  static void CopyRegion(const RenderedImage& from, const RenderRegion& region, bool with_mask, RenderedImage* out);
   // Whether the box [x0, x1] x [y0, y1] holds a pixel of the region.
   static bool Touches(const RenderRegion& region, int x0, int x1, int y0, int y1);
   void Raster(const Eigen::Vector2d uv[3], const double z[3], const cv::Vec3b& color, uint16_t instance,

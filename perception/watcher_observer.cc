@@ -41,7 +41,12 @@ int WatcherObserver::FaultAt(int camera, double t) const {
 
 WatcherObserver::WatcherObserver(const twin::CellWorld& world, const WatcherParams& params)
     : world_(world), params_(params), noise_(params.sensor, params.seed) {
-  for (const auto& c : params.cameras) cameras_.emplace_back(c);
+  for (const auto& c : params.cameras) {
+    cameras_.emplace_back(c);
+    sample_cameras_.push_back(c.pixel_samples > 1 ? std::make_unique<CameraModel>(SampleCameraConfig(c)) : nullptr);
+  }
+  samples_.resize(cameras_.size());
+  sample_backgrounds_.resize(cameras_.size());
   renderers_.resize(cameras_.size());
   images_.resize(cameras_.size());
   sensor_.resize(cameras_.size());
@@ -101,9 +106,34 @@ const RenderedImage* WatcherObserver::BackgroundOf(int i) {
   const size_t k = static_cast<size_t>(i);
   if (!have_background_[k]) {
     renderers_[k].Render(cameras_[k], static_items_, &backgrounds_[k]);
+    if (sample_cameras_[k]) renderers_[k].Render(*sample_cameras_[k], static_items_, &sample_backgrounds_[k]);
     have_background_[k] = true;
   }
   return &backgrounds_[k];
+}
+
+void WatcherObserver::DrawColour(int i, const RenderRegion* region, bool with_mask, RenderedImage* out) {
+  const size_t k = static_cast<size_t>(i);
+  const RenderedImage* background = BackgroundOf(i);
+  if (!sample_cameras_[k]) {
+    renderers_[k].Render(cameras_[k], items_, out, background, with_mask, region);
+    return;
+  }
+  // S x S samples per pixel: the samples drawn (the region's own samples
+  // only, for a partial render), then each pixel their mean; depth and mask
+  // (when asked for) from one sample at each pixel's centre, the coarse render.
+  const int S = cameras_[k].config().pixel_samples;
+  const RenderRegion sampled = region ? region->Sampled(S) : RenderRegion{};
+  renderers_[k].Render(*sample_cameras_[k], items_, &samples_[k], &sample_backgrounds_[k], /*with_mask=*/false,
+                       region ? &sampled : nullptr);
+  if (with_mask) {
+    renderers_[k].Render(cameras_[k], items_, out, background, true, region);
+  } else if (!region || out->bgr.size() != background->bgr.size()) {
+    background->bgr.copyTo(out->bgr);
+    background->depth.copyTo(out->depth);
+    out->instance.release();
+  }  // else: a partial frame; the pixels outside the region are not read
+  AverageSamples(samples_[k].bgr, S, &out->bgr, region);
 }
 
 int WatcherObserver::StaticBlocker(int i, const Eigen::Vector3d& p_W) const {
@@ -124,7 +154,7 @@ int WatcherObserver::StaticBlocker(int i, const Eigen::Vector3d& p_W) const {
 }
 
 void WatcherObserver::RenderInto(int i, bool noisy, long frame, RenderedImage* out, const RenderRegion* region) {
-  renderers_[static_cast<size_t>(i)].Render(cameras_[static_cast<size_t>(i)], items_, out, BackgroundOf(i), true, region);
+  DrawColour(i, region, /*with_mask=*/true, out);
   if (noisy) {
     cv::Mat formed;
     noise_.Form(NoiseFrame(frame, i), params_.cameras[static_cast<size_t>(i)].psf_sigma_px,
@@ -190,7 +220,7 @@ void WatcherObserver::DetectAll(int i, long frame, bool partial, std::vector<Ves
     if (!d.found) {
       // The rest of the image: drawn whole now if only the window was (its
       // pixels come out the same), then formed around the window.
-      if (partial) renderers_[k].Render(cameras_[k], items_, &images_[k], BackgroundOf(i), /*with_mask=*/false);
+      if (partial) DrawColour(i, nullptr, /*with_mask=*/false, &images_[k]);
       if (windowed) {
         noise_.FormOutside(frame, psf, exposure, clean, &img, window);
       } else {
@@ -351,8 +381,7 @@ void WatcherObserver::Observe(double t, const std::vector<twin::OperatorState>& 
         window.step = ImageNoise::kMeterStep;
         window.offset = ImageNoise::kMeterOffset;
       }
-      renderers_[k].Render(cameras_[k], items_, &images_[k], BackgroundOf(i), /*with_mask=*/false,
-                           partial ? &window : nullptr);
+      DrawColour(i, partial ? &window : nullptr, /*with_mask=*/false, &images_[k]);
       DetectAll(i, frame, partial, &det[k]);
       frozen_[k] = det[k];
       frozen_blobs_[k] = blobs_[k];

@@ -156,6 +156,14 @@ class WatcherObserver final : public OperatorObserver {
   // every frame draws the moving bodies over them.
   std::vector<RenderItem> static_items_;
   std::vector<RenderedImage> backgrounds_;
+  // Cameras with pixel_samples S > 1: the camera of their samples
+  // (SampleCameraConfig), its static cell and its latest samples (null, empty: S = 1).
+  std::vector<std::unique_ptr<CameraModel>> sample_cameras_;
+  std::vector<RenderedImage> sample_backgrounds_, samples_;
+  // Camera i's colour image of the moving bodies over the static cell
+  // (S x S samples per pixel when its pixel_samples say so), the whole image
+  // or `region`'s pixels.
+  void DrawColour(int i, const RenderRegion* region, bool with_mask, RenderedImage* out);
   std::vector<bool> have_background_;
   ImageNoise noise_;
   // One person: her vest's detector, her filter, what reaches the leader.

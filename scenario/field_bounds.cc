@@ -148,6 +148,7 @@ const std::vector<FieldBound> kBounds = {
     {"watchers[].fps", 0.1, 1000, "Hz", kReal, "a camera's frame rate"},
     {"watchers[].distortion[]", -10, 10, "", kReal, "OpenCV's k1 k2 p1 p2 k3"},
     {"watchers[].psf_sigma_px", 0, 5, "px", kReal, "the lens's blur (0: a perfect lens)"},
+    {"watchers[].pixel_samples", 1, 4, "", kInt, "samples per pixel along each axis (anti-aliasing)"},
     {"watchers[].drop_probability", 0, 1, "", kReal, "a probability"},
     {"watchers[].faults[].from", 0, 86400, "s", kReal, "within a day"},
     {"watchers[].faults[].to", 0, 86400, "s", kReal, "within a day"},

@@ -90,6 +90,10 @@ struct WatcherConfig {
   // pixels, as a machine-vision lens on a 5-6 um pixel does (an assumption,
   // to be replaced by a measured MTF).
   double psf_sigma_px = 0.6;
+  // Samples per pixel along each axis (a pixel reads the mean of S x S
+  // samples over its area: anti-aliased edges). 1 by default: with the PSF
+  // the edges are mixed already; 2 costs about half a frame's render more.
+  int pixel_samples = 1;
   // Faults, declared: the camera goes dark (black frames) or freezes (it
   // sends its last image again, with fresh timestamps) over [from, to) s.
   struct Fault {

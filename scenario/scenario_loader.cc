@@ -75,6 +75,8 @@ struct Loader {
       Positive(w, "fps", &wc.fps, false);
       if (w.Vector("distortion", 5, &v, false)) wc.distortion = v;
       w.Number("psf_sigma_px", &wc.psf_sigma_px, false);
+      long samples = 1;
+      if (w.Integer("pixel_samples", &samples, false)) wc.pixel_samples = static_cast<int>(samples);
       if (w.Number("drop_probability", &wc.drop_probability, false) &&
           !(wc.drop_probability >= 0.0 && wc.drop_probability <= 1.0)) {
         w.Problem("drop_probability", "must be a probability in [0, 1]");

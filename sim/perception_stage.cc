@@ -18,6 +18,7 @@ perception::CameraConfig CameraConfigOf(const scenario::WatcherConfig& w) {
   cam.fps = w.fps;
   cam.distortion = w.distortion;
   cam.psf_sigma_px = w.psf_sigma_px;
+  cam.pixel_samples = w.pixel_samples;
   return cam;
 }
 

@@ -63,11 +63,18 @@ TEST(Determinism, OneSeedGivesByteIdenticalOutputs) {
 // the rest of its frames on each miss), every output is the same byte for
 // byte as with every frame drawn whole.
 TEST(Determinism, DrawingOnlyTheSearchWindowsChangesNoNumber) {
-  // (The pillar hides her from wa2 again at 13.3 s: 15 s include that miss.)
-  for (const auto& [file, duration] : {std::pair<const char*, const char*>{"scenarios/paper.yaml", "12.0"},
-                                       {"tests/scenarios/pillar_at_bs1.yaml", "15.0"}}) {
-    SCOPED_TRACE(file);
-    scenario::ScenarioConfig c = scenario::LoadScenario(testing::SourcePath(file), {{"duration", duration}});
+  // (The pillar hides her from wa2 again at 13.3 s: 15 s include that miss;
+  // with 2 x 2 samples per pixel the samples are drawn in the windows.)
+  struct Case {
+    const char* file;
+    std::vector<scenario::FieldOverride> set;
+  };
+  for (const Case& run : {Case{"scenarios/paper.yaml", {{"duration", "12.0"}}},
+                          Case{"tests/scenarios/pillar_at_bs1.yaml", {{"duration", "15.0"}}},
+                          Case{"scenarios/paper.yaml",
+                               {{"duration", "8.0"}, {"watchers[0].pixel_samples", "2"}, {"watchers[1].pixel_samples", "2"}}}}) {
+    SCOPED_TRACE(run.file + std::string(" ") + run.set.back().path);
+    scenario::ScenarioConfig c = scenario::LoadScenario(testing::SourcePath(run.file), run.set);
     ASSERT_EQ(c.perception.mode, "watchers");
     const fs::path a = RunWithSeed(c, 5, "windows");
     c.perception.render_windows = false;

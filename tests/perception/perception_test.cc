@@ -92,6 +92,77 @@ TEST(Renderer, AUnitCubeCoversItsAnalyticArea) {
   EXPECT_LT(hi, 6.0);
 }
 
+// Anti-aliasing: with S x S samples per pixel (SampleCameraConfig, then the
+// samples' mean) a pixel reads the fraction of its area a surface covers.
+// A square plate facing an undistorted camera, turned 20 degrees about the
+// optical axis: each pixel's coverage (its level between the background's
+// and the plate's) against the exact area of the pixel inside the projected
+// square (OpenCV's convex intersection). One sample at the centre makes an
+// edge pixel all or nothing (up to half a pixel's area off); S x S samples,
+// each the centre of its sub-pixel, err by up to about half a sub-pixel
+// row, 0.5 / S (measured: 0.497, 0.159, 0.053 for S = 1, 2, 4); the total
+// area's error falls likewise.
+TEST(Renderer, SamplesPerPixelGiveEachPixelTheAreaItsSurfaceCovers) {
+  CameraConfig c;
+  c.position = Eigen::Vector3d(0, 0, 0);
+  c.look_at = Eigen::Vector3d(1, 0, 0);
+  twin::MeshSet plate;
+  twin::TriangleMesh quad;
+  quad.name = "plate";
+  for (const auto& yz : {Eigen::Vector2d(-0.5, -0.5), Eigen::Vector2d(0.5, -0.5), Eigen::Vector2d(0.5, 0.5),
+                         Eigen::Vector2d(-0.5, 0.5)}) {
+    quad.vertices.emplace_back(0.0, yz.x(), yz.y());
+  }
+  quad.triangles = {Eigen::Vector3i(0, 2, 1), Eigen::Vector3i(0, 3, 2)};  // facing -x, the camera
+  plate.parts.push_back(quad);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() << 5.0, 0.13, -0.07;
+  X.linear() = Eigen::AngleAxisd(20.0 * M_PI / 180.0, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const CameraModel cam(c);
+  std::vector<cv::Point2f> square;
+  for (const auto& v : plate.parts[0].vertices) {
+    const Eigen::Vector2d uv = cam.ProjectWorld(X * v);
+    square.emplace_back(static_cast<float>(uv.x()), static_cast<float>(uv.y()));
+  }
+  const double area = cv::contourArea(square), perimeter = cv::arcLength(square, true);
+  ASSERT_GT(area, 5000.0);
+  Renderer r;
+  double worst_at_one = 0.0;
+  for (int S : {1, 2, 4}) {
+    SCOPED_TRACE(S);
+    c.pixel_samples = S;
+    RenderedImage fine;
+    r.Render(CameraModel(SampleCameraConfig(c)), {{&plate, X, Eigen::Vector3d(1, 0, 0), 7}}, &fine);
+    cv::Mat img;
+    AverageSamples(fine.bgr, S, &img);
+    ASSERT_EQ(img.size(), cv::Size(c.width, c.height));
+    // The plate's level and the background's (a pixel well inside, one well outside).
+    const cv::Point centre(static_cast<int>(std::lround(0.5 * static_cast<double>(square[0].x + square[2].x))),
+                           static_cast<int>(std::lround(0.5 * static_cast<double>(square[0].y + square[2].y))));
+    const double fg = img.at<cv::Vec3b>(centre)[2], bg = img.at<cv::Vec3b>(0, 0)[2];
+    ASSERT_GT(std::abs(fg - bg), 100.0);
+    double worst = 0.0, sum = 0.0;
+    for (int y = 0; y < img.rows; ++y) {
+      for (int x = 0; x < img.cols; ++x) {
+        const double coverage = (img.at<cv::Vec3b>(y, x)[2] - bg) / (fg - bg);
+        const float fx = static_cast<float>(x), fy = static_cast<float>(y);
+        std::vector<cv::Point2f> pixel = {{fx - 0.5f, fy - 0.5f}, {fx + 0.5f, fy - 0.5f}, {fx + 0.5f, fy + 0.5f},
+                                          {fx - 0.5f, fy + 0.5f}}, inside;
+        const double exact = cv::intersectConvexConvex(pixel, square, inside);
+        worst = std::max(worst, std::abs(coverage - exact));
+        sum += coverage;
+      }
+    }
+    if (S == 1) worst_at_one = worst;
+    std::printf("samples %d x %d: worst pixel coverage error %.3f, area %.1f px^2 (exact %.1f)\n", S, S, worst, sum, area);
+    if (S > 1) {
+      EXPECT_LE(worst, 0.5 / S + 0.02);  // + the levels' rounding
+      EXPECT_NEAR(sum, area, 0.5 * perimeter / S);
+    }
+  }
+  EXPECT_GT(worst_at_one, 0.4);  // one sample per pixel: an edge pixel is all or nothing (up to 0.5 off)
+}
+
 // Rendering a standing operator for a pair of cameras.
 struct OperatorScene {
   explicit OperatorScene(const Eigen::Vector2d& at, twin::Vest vest_in = twin::Vest::kOrange) : vest(vest_in) {
@@ -266,21 +337,31 @@ TEST(Renderer, APartialRenderDrawsItsPixelsAsTheWholeRenderDoes) {
     SCOPED_TRACE(::testing::Message() << rect);
     RenderRegion region;
     region.rect = rect;
-    r.Render(cam, items, &part, &background, true, &region);
-    long drawn = 0, differ = 0;
-    for (int y = 0; y < 480; ++y) {
-      for (int x = 0; x < 640; ++x) {
-        const bool in = rect.contains(cv::Point(x, y)) || (x % 8 == 4 && y % 8 == 4);
-        const RenderedImage& expected = in ? whole : background;
-        const bool same = part.bgr.at<cv::Vec3b>(y, x) == expected.bgr.at<cv::Vec3b>(y, x) &&
-                          part.depth.at<float>(y, x) == expected.depth.at<float>(y, x) &&
-                          part.instance.at<uint16_t>(y, x) == expected.instance.at<uint16_t>(y, x);
-        differ += !same;
-        drawn += in && whole.instance.at<uint16_t>(y, x) != 1;
+    // Into an image held already (a sentinel: left as it was outside the
+    // region), and into an empty one (the background outside).
+    for (const bool held : {true, false}) {
+      RenderedImage before;
+      before.bgr = cv::Mat(480, 640, CV_8UC3, cv::Scalar(7, 8, 9));
+      before.depth = cv::Mat(480, 640, CV_32FC1, cv::Scalar(99.0f));
+      before.instance = cv::Mat(480, 640, CV_16UC1, cv::Scalar(3));
+      part = RenderedImage{};
+      if (held) part = RenderedImage{before.bgr.clone(), before.depth.clone(), before.instance.clone()};
+      r.Render(cam, items, &part, &background, true, &region);
+      long drawn = 0, differ = 0;
+      for (int y = 0; y < 480; ++y) {
+        for (int x = 0; x < 640; ++x) {
+          const bool in = rect.contains(cv::Point(x, y)) || (x % 8 == 4 && y % 8 == 4);
+          const RenderedImage& expected = in ? whole : held ? before : background;
+          const bool same = part.bgr.at<cv::Vec3b>(y, x) == expected.bgr.at<cv::Vec3b>(y, x) &&
+                            part.depth.at<float>(y, x) == expected.depth.at<float>(y, x) &&
+                            part.instance.at<uint16_t>(y, x) == expected.instance.at<uint16_t>(y, x);
+          differ += !same;
+          drawn += in && whole.instance.at<uint16_t>(y, x) != 1;
+        }
       }
+      EXPECT_EQ(differ, 0) << (held ? "into a held image" : "into an empty one");
+      EXPECT_GT(drawn, 0);  // the grid at least meets the scene
     }
-    EXPECT_EQ(differ, 0);
-    EXPECT_GT(drawn, 0);  // the grid at least meets the scene
   }
 }
 
