@@ -324,7 +324,7 @@ TEST(Renderer, APartialRenderDrawsItsPixelsAsTheWholeRenderDoes) {
   Renderer r;
   RenderedImage background, whole, part;
   background.bgr = cv::Mat(480, 640, CV_8UC3, cv::Scalar(90, 91, 92));
-  background.depth = cv::Mat(480, 640, CV_32FC1, cv::Scalar(30.0f));
+  background.depth = cv::Mat(480, 640, CV_32FC1, cv::Scalar(30.0));
   background.instance = cv::Mat(480, 640, CV_16UC1, cv::Scalar(1));
   r.Render(cam, items, &whole, &background);
   const cv::Point2d vest = [&] {
@@ -342,7 +342,7 @@ TEST(Renderer, APartialRenderDrawsItsPixelsAsTheWholeRenderDoes) {
     for (const bool held : {true, false}) {
       RenderedImage before;
       before.bgr = cv::Mat(480, 640, CV_8UC3, cv::Scalar(7, 8, 9));
-      before.depth = cv::Mat(480, 640, CV_32FC1, cv::Scalar(99.0f));
+      before.depth = cv::Mat(480, 640, CV_32FC1, cv::Scalar(99.0));
       before.instance = cv::Mat(480, 640, CV_16UC1, cv::Scalar(3));
       part = RenderedImage{};
       if (held) part = RenderedImage{before.bgr.clone(), before.depth.clone(), before.instance.clone()};
