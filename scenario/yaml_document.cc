@@ -87,13 +87,28 @@ void FindDuplicateKeys(const YAML::Node& root, std::vector<std::string>* problem
   WalkForDuplicateKeys(root, "", 0, &visited, problems);
 }
 
+// Whether the text can hold more than one document: a YAML stream's second
+// document follows a line that starts with "---" or "..." (or a directive,
+// "%"); without one there is one document, and no second parse is needed.
+namespace {
+bool MayHoldSeveralDocuments(const std::string& yaml) {
+  for (size_t pos = 0; pos < yaml.size();) {
+    if (yaml.compare(pos, 3, "---") == 0 || yaml.compare(pos, 3, "...") == 0 || yaml[pos] == '%') return true;
+    const size_t nl = yaml.find_first_of("\n\r", pos);
+    if (nl == std::string::npos) break;
+    pos = nl + 1;
+  }
+  return false;
+}
+}  // namespace
+
 YAML::Node ParseScenarioDocument(const std::string& yaml, const std::string& source) {
   YAML::Node root;
   try {
     // A second document is an error. Not YAML::LoadAll: on some invalid
     // input (", x") yaml-cpp 0.7's LoadAll yields documents without end
     // (found by tests/fuzz; TheParserCannotLoopOnAnInvalidStream).
-    const int second = SecondDocumentLine(yaml);
+    const int second = MayHoldSeveralDocuments(yaml) ? SecondDocumentLine(yaml) : 0;
     if (second > 0) {
       throw ScenarioError(source, {"line " + std::to_string(second) +
                                    ": a second YAML document ('---'); a scenario is one document: remove the rest "

@@ -298,10 +298,19 @@ TEST(HostileInput, DuplicateKeysAreAnErrorNotTheFirstValueWinning) {
   ExpectOneProblem(testing::Replace(Paper(), "  k_o: 20.0", "  k_o: 20.0\n  k_o: 5.0"), "control.k_o", "given twice");
 }
 
+// After "---", after a document end "..." (CRLF lines too), and after a
+// directive; a "---" inside a block scalar is text, not a document.
 TEST(HostileInput, ASecondYamlDocumentIsAnError) {
-  const auto p = Problems(Paper() + "\n---\nscenario: other\n");
-  ASSERT_EQ(p.size(), 1u);
-  EXPECT_NE(p[0].find("second YAML document"), std::string::npos) << p[0];
+  for (const std::string& tail : {std::string("\n---\nscenario: other\n"), std::string("\n...\nscenario: other\n"),
+                                  std::string("\r\n...\r\n--- {scenario: other}\r\n"),
+                                  std::string("\n...\n%YAML 1.2\n---\nscenario: other\n")}) {
+    const auto p = Problems(Paper() + tail);
+    ASSERT_EQ(p.size(), 1u) << tail;
+    EXPECT_NE(p[0].find("second YAML document"), std::string::npos) << p[0];
+  }
+  const auto text = Problems(testing::Replace(Paper(), "scenario: paper", "scenario: paper\nnotes: |\n  ---\n  text"));
+  ASSERT_EQ(text.size(), 1u);
+  EXPECT_EQ(text[0].rfind("notes: unknown key", 0), 0u) << text[0];  // one document, with an unknown key
 }
 
 TEST(HostileInput, IntegerFieldsRejectOutOfRangeAndNonIntegersInsteadOfTruncating) {
