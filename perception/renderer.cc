@@ -42,6 +42,16 @@ int FirstOnGrid(int lo, const RenderRegion& g) {
   const int m = ((lo - g.offset) % g.step + g.step) % g.step;
   return m < g.run ? lo : lo + g.step - m;
 }
+
+// f(x, y) for each grid pixel of a W x H image outside the region's rect.
+template <class F>
+void ForEachGridPixelOutside(const RenderRegion& g, const cv::Rect& rect, int W, int H, F f) {
+  for (int y = FirstOnGrid(0, g); y < H; y = FirstOnGrid(y + 1, g)) {
+    for (int x = FirstOnGrid(0, g); x < W; x = FirstOnGrid(x + 1, g)) {
+      if (!rect.contains(cv::Point(x, y))) f(x, y);
+    }
+  }
+}
 }  // namespace
 
 bool Renderer::Touches(const RenderRegion& region, int x0, int x1, int y0, int y1) {
@@ -57,17 +67,11 @@ void Renderer::CopyRegion(const RenderedImage& from, const RenderRegion& region,
     from.depth(r).copyTo(out->depth(r));
     if (with_mask) from.instance(r).copyTo(out->instance(r));
   }
-  for (int y = FirstOnGrid(0, region); y < from.bgr.rows; y = FirstOnGrid(y + 1, region)) {
-    const auto* b = from.bgr.ptr<cv::Vec3b>(y);
-    const auto* d = from.depth.ptr<float>(y);
-    auto* ob = out->bgr.ptr<cv::Vec3b>(y);
-    auto* od = out->depth.ptr<float>(y);
-    for (int x = FirstOnGrid(0, region); x < from.bgr.cols; x = FirstOnGrid(x + 1, region)) {
-      ob[x] = b[x];
-      od[x] = d[x];
-      if (with_mask) out->instance.at<uint16_t>(y, x) = from.instance.at<uint16_t>(y, x);
-    }
-  }
+  ForEachGridPixelOutside(region, r, from.bgr.cols, from.bgr.rows, [&](int x, int y) {
+    out->bgr.at<cv::Vec3b>(y, x) = from.bgr.at<cv::Vec3b>(y, x);
+    out->depth.at<float>(y, x) = from.depth.at<float>(y, x);
+    if (with_mask) out->instance.at<uint16_t>(y, x) = from.instance.at<uint16_t>(y, x);
+  });
 }
 
 void AverageSamples(const cv::Mat& fine, int S, cv::Mat* coarse, const RenderRegion* region) {
@@ -91,11 +95,7 @@ void AverageSamples(const cv::Mat& fine, int S, cv::Mat* coarse, const RenderReg
   const cv::Rect r = region->rect & cv::Rect(0, 0, W, H);
   for (int y = r.y; y < r.y + r.height; ++y)
     for (int x = r.x; x < r.x + r.width; ++x) average(x, y);
-  for (int y = FirstOnGrid(0, *region); y < H; y = FirstOnGrid(y + 1, *region)) {
-    for (int x = FirstOnGrid(0, *region); x < W; x = FirstOnGrid(x + 1, *region)) {
-      if (!r.contains(cv::Point(x, y))) average(x, y);
-    }
-  }
+  ForEachGridPixelOutside(*region, r, W, H, average);
 }
 
 void Renderer::Raster(const Eigen::Vector2d uv[3], const double z[3], const cv::Vec3b& color, uint16_t instance,

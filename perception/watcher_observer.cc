@@ -204,7 +204,6 @@ void WatcherObserver::DetectAll(int i, long frame, bool partial, std::vector<Ves
   cv::Mat& img = sensor_[k];
   const double psf = params_.cameras[k].psf_sigma_px;
   const double exposure = exposure_ms_[k];
-  auto window_of = [](const VestDetection& last) { return SearchWindow(last); };
   if (tracks_.size() == 1) {
     // One vest: form (optics, noise) and search first the window around the
     // last detection, then (if the vest is not there) the rest of the image.
@@ -213,7 +212,7 @@ void WatcherObserver::DetectAll(int i, long frame, bool partial, std::vector<Ves
     cv::Rect window;
     VestDetection& d = (*det)[0];
     if (windowed) {
-      window = window_of(tr.last_detection[k]);
+      window = SearchWindow(tr.last_detection[k]);
       noise_.Form(frame, psf, exposure, clean, &img, &window);
       d = tr.detector.Detect(img, &window);
     }
@@ -242,7 +241,7 @@ void WatcherObserver::DetectAll(int i, long frame, bool partial, std::vector<Ves
     if (tr.group >= 0) continue;
     VestDetection& d = (*det)[p];
     if (tr.last_detection[k].found) {
-      const cv::Rect window = window_of(tr.last_detection[k]);
+      const cv::Rect window = SearchWindow(tr.last_detection[k]);
       d = tr.detector.Detect(img, &window);
     }
     if (!d.found) d = tr.detector.Detect(img);
@@ -374,10 +373,8 @@ void WatcherObserver::Observe(double t, const std::vector<twin::OperatorState>& 
       RenderRegion window;
       const bool partial = params_.render_windows && tracks_.size() == 1 && tracks_[0].last_detection[k].found;
       if (partial) {
-        window.rect = ImageNoise::Footprint(SearchWindow(tracks_[0].last_detection[k]),
-                                            params_.cameras[k].psf_sigma_px, images_[k].bgr.empty()
-                                                ? cv::Size(cameras_[k].config().width, cameras_[k].config().height)
-                                                : images_[k].bgr.size());
+        window.rect = ImageNoise::Footprint(SearchWindow(tracks_[0].last_detection[k]), params_.cameras[k].psf_sigma_px,
+                                            cv::Size(cameras_[k].config().width, cameras_[k].config().height));
         window.step = ImageNoise::kMeterStep;
         window.offset = ImageNoise::kMeterOffset;
       }

@@ -88,10 +88,7 @@ CellWorld::CellWorld(const RobotModel& model, const std::vector<std::string>& ro
     floor.name = "floor";
     floor.mesh = LoadMeshSet(spec.floor_mesh, "the floor");
     floor.rgb = Eigen::Vector3d(0.75, 0.75, 0.72);
-    const Eigen::Vector3d s(spec.floor_size.x(), spec.floor_size.y(), 1.0);
-    for (auto& p : floor.mesh.parts)
-      for (auto& v : p.vertices) v = v.cwiseProduct(s);
-    AddBody(floor, Eigen::Isometry3d::Identity(), one);
+    AddBody(floor, Eigen::Isometry3d::Identity(), Eigen::Vector3d(spec.floor_size.x(), spec.floor_size.y(), 1.0));
   }
   for (const auto& st : spec.stations) {
     WorldBody b;

@@ -9,6 +9,7 @@ safecell_module(safecell_validation_report
     html.cc
     report.cc
     report_figures.cc
+    csv_table.cc
     run_reader.cc
   PUBLIC_DEPS safecell_validation
   PRIVATE_DEPS nlohmann_json::nlohmann_json)

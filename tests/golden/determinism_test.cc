@@ -44,17 +44,24 @@ std::string SummaryWithoutClock(const fs::path& dir) {
   return j.dump(1);
 }
 
-TEST(Determinism, OneSeedGivesByteIdenticalOutputs) {
-  const auto c = Noisy();
-  const fs::path a = RunWithSeed(c, 5, "a"), b = RunWithSeed(c, 5, "b");
-  for (const char* f : {"timeseries.csv", "events.csv", "scenario.resolved.yaml"}) {
+// Runs a and b wrote the same `files` byte for byte and the same
+// summary.json but for the clock; then both folders are removed.
+void ExpectSameOutputs(const fs::path& a, const fs::path& b, const std::vector<const char*>& files,
+                       const std::string& between) {
+  for (const char* f : files) {
     const std::string x = testing::ReadFile((a / f).string()), y = testing::ReadFile((b / f).string());
     EXPECT_GT(x.size(), 100u) << f;
-    EXPECT_TRUE(x == y) << f << " differs between two runs with seed 5";
+    EXPECT_TRUE(x == y) << f << " differs between " << between;
   }
   EXPECT_EQ(SummaryWithoutClock(a), SummaryWithoutClock(b));
   fs::remove_all(a);
   fs::remove_all(b);
+}
+
+TEST(Determinism, OneSeedGivesByteIdenticalOutputs) {
+  const auto c = Noisy();
+  const fs::path a = RunWithSeed(c, 5, "a"), b = RunWithSeed(c, 5, "b");
+  ExpectSameOutputs(a, b, {"timeseries.csv", "events.csv", "scenario.resolved.yaml"}, "two runs with seed 5");
 }
 
 // The watchers draw only the search window and the metering grid while they
@@ -79,14 +86,7 @@ TEST(Determinism, DrawingOnlyTheSearchWindowsChangesNoNumber) {
     const fs::path a = RunWithSeed(c, 5, "windows");
     c.perception.render_windows = false;
     const fs::path b = RunWithSeed(c, 5, "whole");
-    for (const char* f : {"timeseries.csv", "events.csv"}) {
-      const std::string x = testing::ReadFile((a / f).string()), y = testing::ReadFile((b / f).string());
-      EXPECT_GT(x.size(), 100u) << f;
-      EXPECT_TRUE(x == y) << f << " differs between windowed and whole frames";
-    }
-    EXPECT_EQ(SummaryWithoutClock(a), SummaryWithoutClock(b));
-    fs::remove_all(a);
-    fs::remove_all(b);
+    ExpectSameOutputs(a, b, {"timeseries.csv", "events.csv"}, "windowed and whole frames");
   }
 }
 

@@ -15,6 +15,7 @@
 #include "perception/fusion.h"
 #include "runner/coverage.h"
 #include "scenario/scenario.h"
+#include "tests/geometry_util.h"
 #include "tests/test_util.h"
 
 namespace safecell::runner {
@@ -73,22 +74,7 @@ TEST(Coverage, TheExpectedErrorIsTheFusionsUnderTheSameNoise) {
   EXPECT_GE(one, 1);
 }
 
-// Whether the segment a-b passes through the box (slabs).
-bool SegmentHitsBox(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::AlignedBox3d& box) {
-  double t0 = 0.0, t1 = 1.0;
-  for (int k = 0; k < 3; ++k) {
-    const double d = b[k] - a[k];
-    if (std::abs(d) < 1e-12) {
-      if (a[k] < box.min()[k] || a[k] > box.max()[k]) return false;
-      continue;
-    }
-    double lo = (box.min()[k] - a[k]) / d, hi = (box.max()[k] - a[k]) / d;
-    if (lo > hi) std::swap(lo, hi);
-    t0 = std::max(t0, lo);
-    t1 = std::min(t1, hi);
-  }
-  return t0 <= t1;
-}
+using testing::SegmentHitsBox;
 
 // A low camera beyond the depositing station: a chest whose line of sight
 // crosses the station (its bounding box) is hidden; beside it or above it,

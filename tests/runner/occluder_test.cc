@@ -17,6 +17,7 @@
 #include "sim/formation_geometry.h"
 #include "sim/perception_stage.h"
 #include "sim/world_stage.h"
+#include "tests/geometry_util.h"
 #include "tests/test_util.h"
 
 namespace safecell::runner {
@@ -27,23 +28,12 @@ namespace fs = std::filesystem;
 using testing::Event;
 using testing::ReadEvents;
 
-// Whether the segment p0 -> p1 passes through the occluder (slab test in its frame).
+// Whether the segment p0 -> p1 passes through the occluder (the slab test in its frame).
 bool SegmentHits(const scenario::OccluderConfig& oc, const Eigen::Vector3d& p0, const Eigen::Vector3d& p1) {
   const Eigen::Matrix3d R = Eigen::AngleAxisd(oc.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   const Eigen::Vector3d c(oc.position.x(), oc.position.y(), 0.5 * oc.size.z());
-  const Eigen::Vector3d a = R.transpose() * (p0 - c), d = R.transpose() * (p1 - p0), h = 0.5 * oc.size;
-  double t0 = 0.0, t1 = 1.0;
-  for (int i = 0; i < 3; ++i) {
-    if (std::abs(d(i)) < 1e-12) {
-      if (std::abs(a(i)) > h(i)) return false;
-      continue;
-    }
-    double lo = (-h(i) - a(i)) / d(i), hi = (h(i) - a(i)) / d(i);
-    if (lo > hi) std::swap(lo, hi);
-    t0 = std::max(t0, lo);
-    t1 = std::min(t1, hi);
-  }
-  return t0 <= t1;
+  const Eigen::AlignedBox3d box(-0.5 * oc.size, 0.5 * oc.size);
+  return testing::SegmentHitsBox(R.transpose() * (p0 - c), R.transpose() * (p1 - c), box);
 }
 
 struct Layout {
