@@ -237,8 +237,8 @@ void BM_RenderFrame(benchmark::State& state) {
 }
 BENCHMARK(BM_RenderFrame)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
-// The same frame drawn as the watchers draw it while tracking: the 240 px
-// search window round the vest (grown by the PSF) and the metering grid.
+// The same frame drawn as the watchers draw it while tracking: the
+// search window round the vest (its box + 24 px, grown by the PSF) and the metering grid.
 void BM_RenderFrameWindow(benchmark::State& state) {
   auto sim = WatcherCell(8.0);
   perception::WatcherObserver& w = *sim->watchers();

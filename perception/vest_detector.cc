@@ -54,7 +54,7 @@ std::vector<VestDetection> VestDetector::DetectAll(const cv::Mat& image, const c
   // beyond a passing pixel, so every pixel they can set, and its rim, lies
   // inside, and where the box meets no image border the pixels next to its
   // edge are all clear: the result equals the whole search area's.
-  const int grow = 2 * params_.open_px + 2;
+  const int grow = reach_px();
   const cv::Rect crop = cv::Rect(lo_x - grow, lo_y - grow, hi_x - lo_x + 1 + 2 * grow,
                                  hi_y - lo_y + 1 + 2 * grow) &
                         cv::Rect(0, 0, bgr.cols, bgr.rows);
@@ -81,6 +81,8 @@ std::vector<VestDetection> VestDetector::DetectAll(const cv::Mat& image, const c
         cv::Rect(stats.at<int>(best, cv::CC_STAT_LEFT) - 1, stats.at<int>(best, cv::CC_STAT_TOP) - 1,
                  stats.at<int>(best, cv::CC_STAT_WIDTH) + 2, stats.at<int>(best, cv::CC_STAT_HEIGHT) + 2) &
         cv::Rect(0, 0, pixels.cols, pixels.rows);
+    d.box = cv::Rect(stats.at<int>(best, cv::CC_STAT_LEFT) + crop.x + roi.x, stats.at<int>(best, cv::CC_STAT_TOP) + crop.y + roi.y,
+                     stats.at<int>(best, cv::CC_STAT_WIDTH), stats.at<int>(best, cv::CC_STAT_HEIGHT));
     double sw = 0.0, sx = 0.0, sy = 0.0;
     for (int y = box.y; y < box.y + box.height; ++y) {
       const auto* p = pixels.ptr<cv::Vec3b>(y);
@@ -96,11 +98,11 @@ std::vector<VestDetection> VestDetector::DetectAll(const cv::Mat& image, const c
         const double w = std::min({soft(r - key_min, 20.0), soft(g / rr - params_.g_lo, 0.1),
                                    soft(params_.g_hi - g / rr, 0.1), soft(params_.b_hi - b / rr, 0.1)});
         sw += w;
-        sx += w * (x + crop.x);  // in the search area's pixels
-        sy += w * (y + crop.y);
+        sx += w * (x + crop.x + roi.x);  // in the image's pixels: the same sums in any window
+        sy += w * (y + crop.y + roi.y);
       }
     }
-    d.uv = sw > 0.0 ? Eigen::Vector2d(sx / sw + roi.x, sy / sw + roi.y)
+    d.uv = sw > 0.0 ? Eigen::Vector2d(sx / sw, sy / sw)
                     : Eigen::Vector2d(centroids.at<double>(best, 0) + crop.x + roi.x,
                                       centroids.at<double>(best, 1) + crop.y + roi.y);
     out.push_back(d);

@@ -35,6 +35,7 @@ struct VestDetection {
   bool found = false;
   Eigen::Vector2d uv = Eigen::Vector2d::Zero();  // chest pixel (blob centroid)
   int area_px = 0;
+  cv::Rect box;   // the blob's bounding box, image pixels
   int blobs = 0;  // plausible blobs seen
 };
 
@@ -47,6 +48,9 @@ class VestDetector {
   // Every plausible blob (persons in look-alike vests: the watchers
   // associate them with their tracks), in no particular order.
   std::vector<VestDetection> DetectAll(const cv::Mat& bgr, const cv::Rect* window = nullptr) const;
+  // How far beyond a blob's box the clean-up and the rim reach (px): a
+  // window edge closer than this may have cut the blob.
+  int reach_px() const { return 2 * params_.open_px + 2; }
 
  private:
   VestDetectorParams params_;

@@ -195,7 +195,19 @@ bool WatcherObserver::Fuse(const std::vector<VestDetection>& det, Eigen::Vector3
 }
 
 cv::Rect WatcherObserver::SearchWindow(const VestDetection& last) {
-  return cv::Rect(static_cast<int>(last.uv.x()) - 120, static_cast<int>(last.uv.y()) - 120, 240, 240);
+  const cv::Rect& b = last.box;
+  return cv::Rect(b.x - kSearchMarginPx, b.y - kSearchMarginPx, b.width + 2 * kSearchMarginPx,
+                  b.height + 2 * kSearchMarginPx);
+}
+
+bool WatcherObserver::WindowCuts(const cv::Rect& window, const VestDetection& found, const cv::Size& image,
+                                 int reach_px) {
+  if (!found.found) return false;
+  const cv::Rect w = window & cv::Rect(0, 0, image.width, image.height);
+  const cv::Rect& b = found.box;
+  return (w.x > 0 && b.x - reach_px < w.x) || (w.y > 0 && b.y - reach_px < w.y) ||
+         (w.x + w.width < image.width && b.x + b.width + reach_px > w.x + w.width) ||
+         (w.y + w.height < image.height && b.y + b.height + reach_px > w.y + w.height);
 }
 
 void WatcherObserver::DetectAll(int i, long frame, bool partial, std::vector<VestDetection>* det) {
@@ -215,6 +227,7 @@ void WatcherObserver::DetectAll(int i, long frame, bool partial, std::vector<Ves
       window = SearchWindow(tr.last_detection[k]);
       noise_.Form(frame, psf, exposure, clean, &img, &window);
       d = tr.detector.Detect(img, &window);
+      if (WindowCuts(window, d, img.size(), tr.detector.reach_px())) d = VestDetection{};
     }
     if (!d.found) {
       // The rest of the image: drawn whole now if only the window was (its
@@ -243,6 +256,7 @@ void WatcherObserver::DetectAll(int i, long frame, bool partial, std::vector<Ves
     if (tr.last_detection[k].found) {
       const cv::Rect window = SearchWindow(tr.last_detection[k]);
       d = tr.detector.Detect(img, &window);
+      if (WindowCuts(window, d, img.size(), tr.detector.reach_px())) d = VestDetection{};
     }
     if (!d.found) d = tr.detector.Detect(img);
   }

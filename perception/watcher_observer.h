@@ -129,8 +129,15 @@ class WatcherObserver final : public OperatorObserver {
   // camera's first frame). A diagnostic of the truth (the stage's, never
   // the estimate's): why a camera cannot see a person.
   int StaticBlocker(int i, const Eigen::Vector3d& p_W) const;
-  // The 240 x 240 px window searched first around a vest's last detection.
+  // The window searched first around a vest's last detection: its blob's
+  // box grown by kSearchMarginPx on each side (a person crosses a few
+  // pixels per frame: 1.6 m/s at 30 Hz is under 5 px at 2 m from a 640 px
+  // camera). A blob found there that comes within the detector's reach of
+  // the window's edge inside the image may be cut by it (WindowCuts): the
+  // whole image is searched then, so a window never changes a detection.
+  static constexpr int kSearchMarginPx = 24;
   static cv::Rect SearchWindow(const VestDetection& last);
+  static bool WindowCuts(const cv::Rect& window, const VestDetection& found, const cv::Size& image, int reach_px);
   // Renders camera i at the world's current poses; `noisy` applies the
   // optics and the sensor (at the camera's current exposure) of frame `frame`.
   // `region`: only its pixels (the rest is the static cell).
