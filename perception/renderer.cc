@@ -214,11 +214,14 @@ RenderStats Renderer::Render(const CameraModel& camera, const std::vector<Render
         ++stats.triangles_in;
         const size_t i0 = b + static_cast<size_t>(t(0)), i1 = b + static_cast<size_t>(t(1)),
                      i2 = b + static_cast<size_t>(t(2));
-        const Eigen::Vector3d tri[3] = {p_C_[i0], p_C_[i1], p_C_[i2]};
+        // By reference: a copy of the corners onto the stack, read back in
+        // other widths, stalled the loads (store forwarding) and cost a
+        // quarter of the frame.
+        const Eigen::Vector3d &p0 = p_C_[i0], &p1 = p_C_[i1], &p2 = p_C_[i2];
         // Back faces (closed meshes): the camera sees the inside.
-        const Eigen::Vector3d n_C = (tri[1] - tri[0]).cross(tri[2] - tri[0]);
-        if (n_C.dot(tri[0]) >= 0.0) continue;
-        const int n_front = (tri[0].z() > near_) + (tri[1].z() > near_) + (tri[2].z() > near_);
+        const Eigen::Vector3d n_C = (p1 - p0).cross(p2 - p0);
+        if (n_C.dot(p0) >= 0.0) continue;
+        const int n_front = (p0.z() > near_) + (p1.z() > near_) + (p2.z() > near_);
         if (n_front == 0) continue;
         if (region && n_front == 3) {  // nothing of the region under it: not shaded at all
           const Eigen::Vector2d uv[3] = {uv_[front_index[i0]], uv_[front_index[i1]], uv_[front_index[i2]]};
@@ -234,12 +237,13 @@ RenderStats Renderer::Render(const CameraModel& camera, const std::vector<Render
         const uint16_t inst = static_cast<uint16_t>(it.instance);
         if (n_front == 3) {
           const Eigen::Vector2d uv[3] = {uv_[front_index[i0]], uv_[front_index[i1]], uv_[front_index[i2]]};
-          const double z[3] = {tri[0].z(), tri[1].z(), tri[2].z()};
+          const double z[3] = {p0.z(), p1.z(), p2.z()};
           Raster(uv, z, color, inst, out, with_mask, region);
           ++stats.triangles_drawn;
           continue;
         }
         // Crosses the near plane: clip, project the new polygon, fan it.
+        const Eigen::Vector3d tri[3] = {p0, p1, p2};
         Eigen::Vector3d poly[4];
         const int n = ClipNear(tri, near_, poly);
         std::vector<Eigen::Vector2d> puv;
