@@ -65,8 +65,10 @@ WatcherObserver::WatcherObserver(const twin::CellWorld& world, const WatcherPara
   dropped_now_.assign(cameras_.size(), 0);
   if (params.faults.size() > cameras_.size()) throw std::invalid_argument("WatcherObserver: more fault lists than cameras");
   for (const WatchedPerson& person : params.persons) {
-    Track tr{VestDetector(VestDetectorParams::ForVest(person.vest)), ChestTracker(params.tracker), {}, -1e9, {}, {}, false, {}};
+    Track tr{VestDetector(VestDetectorParams::ForVest(person.vest)), ChestTracker(params.tracker), {}, {}, {}, -1e9, {}, {}, false, {}};
     tr.last_detection.resize(cameras_.size());
+    tr.last_seen.resize(cameras_.size());
+    tr.predicted_searches.assign(cameras_.size(), 0);
     tr.stats.frames.assign(cameras_.size(), 0);
     tr.stats.detections.assign(cameras_.size(), 0);
     tr.delivered.valid = false;
@@ -210,24 +212,65 @@ bool WatcherObserver::WindowCuts(const cv::Rect& window, const VestDetection& fo
          (w.y + w.height < image.height && b.y + b.height + reach_px > w.y + w.height);
 }
 
-void WatcherObserver::DetectAll(int i, long frame, bool partial, std::vector<VestDetection>* det) {
+WatcherObserver::Search WatcherObserver::SearchFor(int i, double t) const {
+  const size_t k = static_cast<size_t>(i);
+  Search s;
+  if (tracks_.size() != 1) return s;
+  const Track& tr = tracks_[0];
+  if (tr.last_detection[k].found) {
+    s.kind = Search::Kind::kTracked;
+    s.window = SearchWindow(tr.last_detection[k]);
+    return s;
+  }
+  if (!tr.tracker.initialized() || t - tr.last_detection_time > params_.lost_after ||
+      tr.predicted_searches[k] + 1 >= params_.full_search_every) {
+    return s;
+  }
+  Eigen::Matrix<double, 9, 1> x;
+  Eigen::Matrix<double, 9, 9> P;
+  tr.tracker.PredictTo(t, &x, &P);
+  const CameraModel& cam = cameras_[k];
+  const double z = (cam.X_CW() * x.head<3>()).z();
+  if (!(z > 0.3)) return s;  // at or behind the camera: the whole image
+  const Eigen::Vector2d uv = cam.ProjectWorld(x.head<3>());
+  const double f = std::max(cam.fx(), cam.fy());
+  const VestDetection& seen = tr.last_seen[k];
+  const double vest = seen.found ? 0.5 * std::max(seen.box.width, seen.box.height) : f * 0.3 / z;
+  const double half = vest + 3.0 * f * std::sqrt(std::max(P.block<3, 3>(0, 0).trace(), 0.0)) / z + kSearchMarginPx;
+  const cv::Size size(cam.config().width, cam.config().height);
+  if (!uv.allFinite() || !(half < 4.0 * (size.width + size.height))) return s;
+  s.kind = Search::Kind::kPredicted;
+  s.window = cv::Rect(static_cast<int>(std::floor(uv.x() - half)), static_cast<int>(std::floor(uv.y() - half)),
+                      static_cast<int>(std::ceil(2.0 * half)), static_cast<int>(std::ceil(2.0 * half))) &
+             cv::Rect(0, 0, size.width, size.height);
+  return s;
+}
+
+void WatcherObserver::DetectAll(int i, long frame, const Search& search, bool partial, std::vector<VestDetection>* det) {
   const size_t k = static_cast<size_t>(i);
   const cv::Mat& clean = images_[k].bgr;
   cv::Mat& img = sensor_[k];
   const double psf = params_.cameras[k].psf_sigma_px;
   const double exposure = exposure_ms_[k];
   if (tracks_.size() == 1) {
-    // One vest: form (optics, noise) and search first the window around the
-    // last detection, then (if the vest is not there) the rest of the image.
+    // One vest: form (optics, noise) and search first the window, then (if
+    // the vest is not there, or the window may have cut her blob) the rest
+    // of the image; a predicted window that holds no blob is a miss.
     Track& tr = tracks_[0];
-    const bool windowed = tr.last_detection[k].found;
-    cv::Rect window;
+    const bool windowed = search.kind != Search::Kind::kWhole;
+    const cv::Rect& window = search.window;
     VestDetection& d = (*det)[0];
+    bool cut = false;
     if (windowed) {
-      window = SearchWindow(tr.last_detection[k]);
       noise_.Form(frame, psf, exposure, clean, &img, &window);
       d = tr.detector.Detect(img, &window);
-      if (WindowCuts(window, d, img.size(), tr.detector.reach_px())) d = VestDetection{};
+      cut = WindowCuts(window, d, img.size(), tr.detector.reach_px());
+      if (cut) d = VestDetection{};
+      if (!d.found && !cut && search.kind == Search::Kind::kPredicted) {
+        ++tr.predicted_searches[k];
+        ++camera_stats_[k].searched_predicted;
+        return;
+      }
     }
     if (!d.found) {
       // The rest of the image: drawn whole now if only the window was (its
@@ -239,6 +282,8 @@ void WatcherObserver::DetectAll(int i, long frame, bool partial, std::vector<Ves
         noise_.Form(frame, psf, exposure, clean, &img);
       }
       d = tr.detector.Detect(img);
+      tr.predicted_searches[k] = 0;
+      ++camera_stats_[k].searched_whole;
     }
     return;
   }
@@ -246,6 +291,7 @@ void WatcherObserver::DetectAll(int i, long frame, bool partial, std::vector<Ves
   // in its window first, then in the whole image; a look-alike group's
   // blobs are all kept, for the association.
   noise_.Form(frame, psf, exposure, clean, &img);
+  ++camera_stats_[k].searched_whole;
   for (size_t g = 0; g < groups_.size(); ++g) {
     blobs_[k][g] = tracks_[static_cast<size_t>(groups_[g][0])].detector.DetectAll(img);
   }
@@ -384,16 +430,17 @@ void WatcherObserver::Observe(double t, const std::vector<twin::OperatorState>& 
       // (grown by the PSF's reach) and the auto-exposure's metering grid are
       // drawn: those pixels are the whole render's, so the detections and
       // the exposure are too. A miss in the window draws the rest (DetectAll).
+      const Search search = SearchFor(i, t);
       RenderRegion window;
-      const bool partial = params_.render_windows && tracks_.size() == 1 && tracks_[0].last_detection[k].found;
+      const bool partial = params_.render_windows && search.kind != Search::Kind::kWhole;
       if (partial) {
-        window.rect = ImageNoise::Footprint(SearchWindow(tracks_[0].last_detection[k]), params_.cameras[k].psf_sigma_px,
+        window.rect = ImageNoise::Footprint(search.window, params_.cameras[k].psf_sigma_px,
                                             cv::Size(cameras_[k].config().width, cameras_[k].config().height));
         window.step = ImageNoise::kMeterStep;
         window.offset = ImageNoise::kMeterOffset;
       }
       DrawColour(i, partial ? &window : nullptr, /*with_mask=*/false, &images_[k]);
-      DetectAll(i, frame, partial, &det[k]);
+      DetectAll(i, frame, search, partial, &det[k]);
       frozen_[k] = det[k];
       frozen_blobs_[k] = blobs_[k];
       exposure_ms_[k] = noise_.NextExposure(images_[k].bgr, exposure_ms_[k], period);
@@ -438,6 +485,7 @@ void WatcherObserver::Observe(double t, const std::vector<twin::OperatorState>& 
       for (size_t p = 0; p < n_persons; ++p) {
         Track& tr = tracks_[p];
         if (!dropped_now_[k]) tr.last_detection[k] = det[k][p];  // a lost frame: the search window stays
+        if (det[k][p].found) tr.last_seen[k] = det[k][p];
         ++tr.stats.frames[k];
         tr.stats.detections[k] += det[k][p].found;
       }

@@ -73,6 +73,10 @@ struct WatcherParams {
   double link_drop_probability = 0.0;  // ... or lost with this probability (seeded)
   std::uint64_t seed = 1;
   bool parallel_cameras = true;  // the cameras due at one tick on threads of their own
+  // One vest, lost in a camera while the other views keep her track: that
+  // camera searches where the track predicts her chest (PredictedWindow),
+  // and the whole image every full_search_every-th frame (1: every frame whole).
+  int full_search_every = 10;
   // While one vest is tracked, draw only its search window and the metering
   // grid (the same pixels, the same results; false: every frame whole).
   bool render_windows = true;
@@ -85,6 +89,9 @@ struct CameraStats {
   long dark = 0, frozen = 0; // frames in a dark or frozen window
   double blind_s = 0.0;      // time without a fresh image: dropped and dark frames, frame periods
   double frozen_s = 0.0;     // time sending a frozen image
+  // Frames whose image was searched whole, and frames of a lost vest
+  // searched only where her track predicted her (WatcherParams::full_search_every).
+  long searched_whole = 0, searched_predicted = 0;
 };
 
 struct WatcherStats {
@@ -138,6 +145,19 @@ class WatcherObserver final : public OperatorObserver {
   static constexpr int kSearchMarginPx = 24;
   static cv::Rect SearchWindow(const VestDetection& last);
   static bool WindowCuts(const cv::Rect& window, const VestDetection& found, const cv::Size& image, int reach_px);
+  // Where camera i looks for the one vest this frame: round its last
+  // detection there (kTracked); else, while her track holds (a detection in
+  // some camera within lost_after) and fewer than full_search_every - 1
+  // frames were searched so since the last whole one, round her chest as the
+  // track predicts it at t, projected: half-width the vest's last box in
+  // this camera (0.3 m at that depth before one), plus three standard
+  // deviations of the predicted position and kSearchMarginPx (kPredicted,
+  // the window empty when she is predicted off the image); else the whole image.
+  struct Search {
+    enum class Kind { kWhole, kTracked, kPredicted } kind = Kind::kWhole;
+    cv::Rect window;
+  };
+  Search SearchFor(int i, double t) const;
   // Renders camera i at the world's current poses; `noisy` applies the
   // optics and the sensor (at the camera's current exposure) of frame `frame`.
   // `region`: only its pixels (the rest is the static cell).
@@ -178,6 +198,8 @@ class WatcherObserver final : public OperatorObserver {
     VestDetector detector;
     ChestTracker tracker;
     std::vector<VestDetection> last_detection;  // per camera
+    std::vector<VestDetection> last_seen;       // per camera: the last found
+    std::vector<int> predicted_searches;        // per camera: frames searched by prediction since a whole one
     double last_detection_time = -1e9;
     std::deque<Pending> queue;
     control::OperatorEstimate delivered;
@@ -212,7 +234,7 @@ class WatcherObserver final : public OperatorObserver {
   // Detects every person's vest in camera k's fresh image (noise applied as
   // the windows need it), into det[person]. `partial`: only the search
   // window and the metering grid were drawn (the rest is drawn on a miss).
-  void DetectAll(int k, long frame, bool partial, std::vector<VestDetection>* det);
+  void DetectAll(int k, long frame, const Search& search, bool partial, std::vector<VestDetection>* det);
 
   // Fuses a tick's detections of person p, updates her filter, queues her estimate.
   void UpdateTrack(double t, const std::vector<VestDetection>& det, int person);

@@ -119,6 +119,7 @@ struct PerceptionConfig {
   // parallelism being the runs). Not a scenario field; the numbers are the same.
   bool parallel_cameras = true;
   bool render_windows = true;  // not a scenario field: WatcherParams::render_windows (false for its test and benchmark)
+  int full_search_every = 10;  // not a scenario field: WatcherParams::full_search_every (1 for its test)
 };
 
 // Stage 8: the truth checked against the beliefs (needs world.enabled).

@@ -55,6 +55,7 @@ PerceptionStage::PerceptionStage(const CellModel& model, const twin::CellWorld* 
   wp.seed = seed ^ 0x5bd1e995ULL;
   wp.parallel_cameras = config.perception.parallel_cameras;
   wp.render_windows = config.perception.render_windows;
+  wp.full_search_every = config.perception.full_search_every;
   wp.persons.clear();
   for (const auto& p : config.persons) {
     const auto dims = twin::HumanBodyDims::FromStature(p.stature);

@@ -204,7 +204,8 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
       s.perception.frames[w.camera(i).config().name] = w.stats(0).frames[static_cast<size_t>(i)];
       const perception::CameraStats& cs = w.camera_stats(i);
       auto& cam = s.perception.cameras[w.camera(i).config().name];
-      cam = {cs.dropped, cs.dark, cs.frozen, cs.blind_s, cs.frozen_s, w.exposure_ms(i), {}};
+      cam = {cs.dropped, cs.dark, cs.frozen, cs.blind_s, cs.frozen_s, w.exposure_ms(i), {}, cs.searched_whole,
+             cs.searched_predicted};
       for (int person = 0; person < w.num_persons(); ++person) {
         cam.hidden_s[config.persons[static_cast<size_t>(person)].name] = sim.perception().hidden_s(i, person);
       }

@@ -80,6 +80,7 @@ struct RunSummary {
       long dropped = 0, dark = 0, frozen = 0;
       double blind_s = 0.0, frozen_s = 0.0, exposure_ms = 0.0;
       std::map<std::string, double> hidden_s;  // per person: her chest behind a fixed solid in its frames
+      long searched_whole = 0, searched_predicted = 0;  // frames searched whole; lost frames searched only where predicted
     };
     std::map<std::string, Camera> cameras;
     long link_sent = 0, link_dropped = 0;  // estimates to the leader, and those the link lost

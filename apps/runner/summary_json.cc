@@ -103,6 +103,8 @@ nlohmann::json SummaryJson(const RunSummary& s, const scenario::ScenarioConfig& 
     nlohmann::json hidden = nlohmann::json::object();
     for (const auto& [person, sec] : c.hidden_s) hidden[person] = sec;
     cams[name]["time_hidden_s"] = hidden;
+    cams[name]["frames_searched_whole"] = c.searched_whole;
+    cams[name]["frames_searched_predicted"] = c.searched_predicted;
   }
   per["watchers"] = cams;
   if (p.mode == "watchers") {

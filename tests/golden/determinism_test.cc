@@ -36,24 +36,35 @@ fs::path RunWithSeed(const scenario::ScenarioConfig& c, std::uint64_t seed, cons
   return opt.out_dir;
 }
 
-// summary.json without what the clock writes.
-std::string SummaryWithoutClock(const fs::path& dir) {
+nlohmann::json Summary(const fs::path& dir) {
   std::ifstream in(dir / "summary.json");
-  nlohmann::json j = nlohmann::json::parse(in);
+  return nlohmann::json::parse(in);
+}
+
+// summary.json without what the clock writes (and, with `searches`, without
+// how each watcher searched its images).
+std::string SummaryWithoutClock(const fs::path& dir, bool searches = true) {
+  nlohmann::json j = Summary(dir);
   for (const char* k : {"wall_time_s", "real_time_factor", "date"}) j.erase(k);
+  if (!searches) {
+    for (auto& [name, w] : j["perception"]["watchers"].items()) {
+      w.erase("frames_searched_whole");
+      w.erase("frames_searched_predicted");
+    }
+  }
   return j.dump(1);
 }
 
 // Runs a and b wrote the same `files` byte for byte and the same
 // summary.json but for the clock; then both folders are removed.
 void ExpectSameOutputs(const fs::path& a, const fs::path& b, const std::vector<const char*>& files,
-                       const std::string& between) {
+                       const std::string& between, bool searches = true) {
   for (const char* f : files) {
     const std::string x = testing::ReadFile((a / f).string()), y = testing::ReadFile((b / f).string());
     EXPECT_GT(x.size(), 100u) << f;
     EXPECT_TRUE(x == y) << f << " differs between " << between;
   }
-  EXPECT_EQ(SummaryWithoutClock(a), SummaryWithoutClock(b));
+  EXPECT_EQ(SummaryWithoutClock(a, searches), SummaryWithoutClock(b, searches));
   fs::remove_all(a);
   fs::remove_all(b);
 }
@@ -87,6 +98,43 @@ TEST(Determinism, DrawingOnlyTheSearchWindowsChangesNoNumber) {
     c.perception.render_windows = false;
     const fs::path b = RunWithSeed(c, 5, "whole");
     ExpectSameOutputs(a, b, {"timeseries.csv", "events.csv"}, "windowed and whole frames");
+  }
+}
+
+// A camera that lost the one vest while the other view keeps her track
+// searches only where the track predicts her, and the whole image every 10th
+// frame (WatcherParams::full_search_every). On the pillar cell (the pillar
+// hides her from wa2 for most of the first 20 s) and the paper cell's first
+// 25 s (wa2 loses her behind the robots three times), nothing it skipped
+// held her vest: every number is the same byte for byte as with every such
+// frame searched whole.
+TEST(Determinism, SearchingWhereTheTrackPredictsHerChangesNoNumberHere) {
+  struct Case {
+    const char* file;
+    const char* duration;
+    long min_predicted;  // frames searched by prediction: the test shows something
+  };
+  for (const Case& run : {Case{"tests/scenarios/pillar_at_bs1.yaml", "20.0", 200}, Case{"scenarios/paper.yaml", "25.0", 3}}) {
+    SCOPED_TRACE(run.file);
+    scenario::ScenarioConfig c = scenario::LoadScenario(testing::SourcePath(run.file), {{"duration", run.duration}});
+    ASSERT_EQ(c.perception.mode, "watchers");
+    ASSERT_EQ(c.perception.full_search_every, 10);
+    const fs::path a = RunWithSeed(c, 5, "predicted");
+    c.perception.full_search_every = 1;
+    const fs::path b = RunWithSeed(c, 5, "whole_search");
+    auto count = [](const fs::path& dir, const char* key) {
+      const nlohmann::json j = Summary(dir);
+      long n = 0;
+      for (const auto& w : j["perception"]["watchers"]) n += w[key].get<long>();
+      return n;
+    };
+    const long predicted = count(a, "frames_searched_predicted"), whole = count(a, "frames_searched_whole");
+    EXPECT_GE(predicted, run.min_predicted);
+    EXPECT_EQ(count(b, "frames_searched_predicted"), 0);
+    // Each frame searched by prediction alone was searched whole in the
+    // other run (and so were those where the prediction found her again).
+    EXPECT_GE(count(b, "frames_searched_whole"), whole + predicted);
+    ExpectSameOutputs(a, b, {"timeseries.csv", "events.csv"}, "predicted and whole searches", /*searches=*/false);
   }
 }
 
