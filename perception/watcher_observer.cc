@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <stdexcept>
 #include <string>
-#include <thread>
 
 namespace safecell::perception {
 
@@ -448,11 +447,9 @@ void WatcherObserver::Observe(double t, const std::vector<twin::OperatorState>& 
     if (dark_.empty() && !cameras_.empty()) {
       dark_ = cv::Mat::zeros(cameras_[0].config().height, cameras_[0].config().width, CV_8UC3);
     }
-    if (params_.parallel_cameras) {
-      std::vector<std::thread> threads;
-      for (size_t n = 1; n < due.size(); ++n) threads.emplace_back(work, due[n]);
-      work(due[0]);
-      for (auto& th : threads) th.join();
+    if (params_.parallel_cameras && due.size() > 1) {
+      if (!pool_) pool_ = std::make_unique<WorkerPool>(static_cast<int>(cameras_.size()) - 1);
+      pool_->Run(static_cast<int>(due.size()), [&](int j) { work(due[static_cast<size_t>(j)]); });
     } else {
       for (int i : due) work(i);
     }

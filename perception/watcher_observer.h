@@ -12,9 +12,9 @@
 // Every estimate carries its capture time and reaches the leader `latency`
 // later, extrapolated to the leader's time by the filter's model. With no
 // detection for `lost_after` the estimate is declared lost (valid = false).
-// Cameras due at the same tick render and detect in parallel (one thread
-// each beyond the first); each has its own buffers, so results do not
-// depend on the scheduling.
+// Cameras due at the same tick render and detect in parallel (the first on
+// the caller's thread, the others on a WorkerPool made once); each has its
+// own buffers, so results do not depend on the scheduling.
 
 #include <deque>
 #include <memory>
@@ -28,6 +28,7 @@
 #include "perception/operator_observer.h"
 #include "perception/renderer.h"
 #include "perception/vest_detector.h"
+#include "perception/worker_pool.h"
 #include "twin/cell_world.h"
 
 namespace safecell::perception {
@@ -208,6 +209,7 @@ class WatcherObserver final : public OperatorObserver {
     int group = -1;  // its look-alike group (several persons in one vest colour), -1 when its vest is its own
     int hits = 0;    // fused frames since the track was born (a look-alike group's)
   };
+  std::unique_ptr<WorkerPool> pool_;  // the cameras' threads beyond the caller's (parallel_cameras), made at the first shared tick
   std::vector<Track> tracks_;
   std::vector<std::vector<int>> groups_;  // look-alike groups: persons sharing a vest colour
   std::vector<double> prior_height_;      // per person (track): the one-view fusion's chest height

@@ -56,6 +56,7 @@ safecell_test(perception_test
   perception/sensor_test.cc
   perception/tracker_onset_test.cc
   perception/association_test.cc
+  perception/worker_pool_test.cc
   LIBS safecell_perception safecell_scenario opencv_imgproc opencv_calib3d)
 
 safecell_test(scenario_test
