@@ -43,6 +43,9 @@ int FirstOnGrid(int lo, const RenderRegion& g) {
   return m < g.run ? lo : lo + g.step - m;
 }
 
+// The next n on the region's grid after n, itself on it.
+int NextOnGrid(int n, const RenderRegion& g) { return g.run == 1 ? n + g.step : FirstOnGrid(n + 1, g); }
+
 // f(x, y) for each grid pixel of a W x H image outside the region's rect.
 template <class F>
 void ForEachGridPixelOutside(const RenderRegion& g, const cv::Rect& rect, int W, int H, F f) {
@@ -99,13 +102,17 @@ void AverageSamples(const cv::Mat& fine, int S, cv::Mat* coarse, const RenderReg
 }
 
 void Renderer::Raster(const Eigen::Vector2d uv[3], const double z[3], const cv::Vec3b& color, uint16_t instance,
-                      RenderedImage* out, bool with_mask, const RenderRegion* region) const {
+                      RenderedImage* out, bool with_mask, const RenderRegion* region, const int* box) const {
   const int W = out->bgr.cols, H = out->bgr.rows;
   const double area = (uv[1] - uv[0]).x() * (uv[2] - uv[0]).y() - (uv[1] - uv[0]).y() * (uv[2] - uv[0]).x();
   if (std::abs(area) < 1e-12 || !std::isfinite(area)) return;
   int x0, x1, y0, y1;
-  if (!Bounds(uv, W, H, &x0, &x1, &y0, &y1)) return;
-  if (region && !Touches(*region, x0, x1, y0, y1)) return;
+  if (box) {  // the caller's Bounds, which touched the region
+    x0 = box[0], x1 = box[1], y0 = box[2], y1 = box[3];
+  } else {
+    if (!Bounds(uv, W, H, &x0, &x1, &y0, &y1)) return;
+    if (region && !Touches(*region, x0, x1, y0, y1)) return;
+  }
   const double inv_area = 1.0 / area;
   const double iz0 = 1.0 / z[0], iz1 = 1.0 / z[1], iz2 = 1.0 / z[2];
   // Barycentric weights as affine functions of the pixel centre,
@@ -125,7 +132,16 @@ void Renderer::Raster(const Eigen::Vector2d uv[3], const double z[3], const cv::
   const double az = a0 * iz0 + a1 * iz1 + a2 * iz2, bz = b0 * iz0 + b1 * iz1 + b2 * iz2,
                cz = c0 * iz0 + c1 * iz1 + c2 * iz2;
   constexpr double kEps = -1e-12;  // pixel centres on an edge belong to both triangles
-  for (int y = y0; y <= y1; ++y) {
+  // A partial render visits only the rect's rows and the grid's.
+  int next_grid_row = region ? FirstOnGrid(y0, *region) : 0;
+  const int first_row = region ? std::max(y0, std::min(region->rect.y, next_grid_row)) : y0;
+  for (int y = first_row; y <= y1; ++y) {
+    if (region && y != next_grid_row && !(y >= region->rect.y && y < region->rect.y + region->rect.height)) {
+      // Neither in the rect nor on the grid: on to whichever comes first.
+      const int rect_row = y < region->rect.y ? region->rect.y : y1 + 1;
+      y = std::min(next_grid_row, rect_row) - 1;
+      continue;
+    }
     const double py = y;  // OpenCV convention: pixel (x, y) is centred at integer coordinates
     const double r0 = b0 * py + c0, r1 = b1 * py + c1, r2 = b2 * py + c2, rz = bz * py + cz;
     auto* bgr = out->bgr.ptr<cv::Vec3b>(y);
@@ -144,14 +160,18 @@ void Renderer::Raster(const Eigen::Vector2d uv[3], const double z[3], const cv::
       for (int x = x0; x <= x1; ++x) fill(x);
       continue;
     }
+    // A partial render: the rect's pixels in this row, and the grid's
+    // outside it when the row is on the grid (each pixel is its own, so
+    // the order they are drawn in changes nothing).
     const cv::Rect& r = region->rect;
     const bool in_rows = y >= r.y && y < r.y + r.height;
     const int xa = std::max(x0, r.x), xb = std::min(x1, r.x + r.width - 1);
     if (in_rows) {
       for (int x = xa; x <= xb; ++x) fill(x);
     }
-    if (!region->OnGrid(y)) continue;
-    for (int x = FirstOnGrid(x0, *region); x <= x1; x = FirstOnGrid(x + 1, *region)) {
+    if (y != next_grid_row) continue;
+    next_grid_row = NextOnGrid(y, *region);
+    for (int x = FirstOnGrid(x0, *region); x <= x1; x = NextOnGrid(x, *region)) {
       if (in_rows && x >= xa && x <= xb) continue;  // drawn above
       fill(x);
     }
@@ -223,10 +243,11 @@ RenderStats Renderer::Render(const CameraModel& camera, const std::vector<Render
         if (n_C.dot(p0) >= 0.0) continue;
         const int n_front = (p0.z() > near_) + (p1.z() > near_) + (p2.z() > near_);
         if (n_front == 0) continue;
+        int box[4];  // x0, x1, y0, y1
         if (region && n_front == 3) {  // nothing of the region under it: not shaded at all
           const Eigen::Vector2d uv[3] = {uv_[front_index[i0]], uv_[front_index[i1]], uv_[front_index[i2]]};
-          int x0, x1, y0, y1;
-          if (!Bounds(uv, W, H, &x0, &x1, &y0, &y1) || !Touches(*region, x0, x1, y0, y1)) continue;
+          if (!Bounds(uv, W, H, &box[0], &box[1], &box[2], &box[3]) || !Touches(*region, box[0], box[1], box[2], box[3]))
+            continue;
         }
         // Flat shading in the world frame.
         const Eigen::Vector3d n_W = (camera.X_WC().linear() * n_C).normalized();
@@ -238,7 +259,7 @@ RenderStats Renderer::Render(const CameraModel& camera, const std::vector<Render
         if (n_front == 3) {
           const Eigen::Vector2d uv[3] = {uv_[front_index[i0]], uv_[front_index[i1]], uv_[front_index[i2]]};
           const double z[3] = {p0.z(), p1.z(), p2.z()};
-          Raster(uv, z, color, inst, out, with_mask, region);
+          Raster(uv, z, color, inst, out, with_mask, region, region ? box : nullptr);
           ++stats.triangles_drawn;
           continue;
         }

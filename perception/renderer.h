@@ -75,8 +75,9 @@ class Renderer {
   static void CopyRegion(const RenderedImage& from, const RenderRegion& region, bool with_mask, RenderedImage* out);
   // Whether the box [x0, x1] x [y0, y1] holds a pixel of the region.
   static bool Touches(const RenderRegion& region, int x0, int x1, int y0, int y1);
+  // `box`: the triangle's Bounds, known to touch `region` (null: found here).
   void Raster(const Eigen::Vector2d uv[3], const double z[3], const cv::Vec3b& color, uint16_t instance,
-              RenderedImage* out, bool with_mask, const RenderRegion* region) const;
+              RenderedImage* out, bool with_mask, const RenderRegion* region, const int* box = nullptr) const;
   double near_;
   std::vector<Eigen::Vector3d> p_C_;  // scratch: all vertices in the camera frame
   std::vector<Eigen::Vector2d> uv_;
