@@ -207,7 +207,8 @@ RenderStats Renderer::Render(const CameraModel& camera, const std::vector<Render
 
   // All vertices to the camera frame, then one projection for those in front.
   p_C_.clear();
-  std::vector<size_t> base;  // first vertex of each (item, part)
+  std::vector<size_t>& base = base_;  // first vertex of each (item, part)
+  base.clear();
   for (const RenderItem& it : items) {
     const Eigen::Isometry3d X_CB = camera.X_CW() * it.X_WB;
     for (const auto& part : it.mesh->parts) {
@@ -215,13 +216,14 @@ RenderStats Renderer::Render(const CameraModel& camera, const std::vector<Render
       for (const auto& v : part.vertices) p_C_.push_back(X_CB * v);
     }
   }
-  std::vector<Eigen::Vector3d> front;
-  std::vector<size_t> front_index(p_C_.size(), static_cast<size_t>(-1));
+  std::vector<Eigen::Vector3d>& front = front_;
+  std::vector<size_t>& front_index = front_index_;
+  front.clear();
+  front_index.resize(p_C_.size());
   for (size_t i = 0; i < p_C_.size(); ++i) {
-    if (p_C_[i].z() > near_) {
-      front_index[i] = front.size();
-      front.push_back(p_C_[i]);
-    }
+    // (An index behind the near plane is never read: such a corner sends its triangle to the clipping.)
+    front_index[i] = p_C_[i].z() > near_ ? front.size() : static_cast<size_t>(-1);
+    if (p_C_[i].z() > near_) front.push_back(p_C_[i]);
   }
   camera.ProjectCamera(front, &uv_);
 

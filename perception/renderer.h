@@ -79,7 +79,13 @@ class Renderer {
   void Raster(const Eigen::Vector2d uv[3], const double z[3], const cv::Vec3b& color, uint16_t instance,
               RenderedImage* out, bool with_mask, const RenderRegion* region, const int* box = nullptr) const;
   double near_;
-  std::vector<Eigen::Vector3d> p_C_;  // scratch: all vertices in the camera frame
+  // Scratch, kept between frames: all vertices in the camera frame, the
+  // first vertex of each (item, part), those in front of the near plane,
+  // each vertex's index among them, and their pixels.
+  std::vector<Eigen::Vector3d> p_C_;
+  std::vector<size_t> base_;
+  std::vector<Eigen::Vector3d> front_;
+  std::vector<size_t> front_index_;
   std::vector<Eigen::Vector2d> uv_;
 };
 
