@@ -261,11 +261,11 @@ void BM_DetectAndFuse(benchmark::State& state) {
   perception::VestDetector detector;
   Eigen::Vector3d p;
   Eigen::Matrix3d R;
-  // Arg 0: search the whole images; 1: a 240 px window around the last detection.
+  // Arg 0: search the whole images; 1: the watchers' search window round the last detection.
   const bool windowed = state.range(0) != 0;
   const auto first_a = detector.Detect(a.bgr), first_b = detector.Detect(b.bgr);
-  const cv::Rect wa(static_cast<int>(first_a.uv.x()) - 120, static_cast<int>(first_a.uv.y()) - 120, 240, 240);
-  const cv::Rect wb(static_cast<int>(first_b.uv.x()) - 120, static_cast<int>(first_b.uv.y()) - 120, 240, 240);
+  const cv::Rect wa = perception::WatcherObserver::SearchWindow(first_a);
+  const cv::Rect wb = perception::WatcherObserver::SearchWindow(first_b);
   for (auto _ : state) {
     std::vector<perception::VestDetection> det = {detector.Detect(a.bgr, windowed ? &wa : nullptr),
                                                   detector.Detect(b.bgr, windowed ? &wb : nullptr)};
