@@ -130,6 +130,11 @@ TEST(Determinism, SearchingWhereTheTrackPredictsHerChangesNoNumberHere) {
     };
     const long predicted = count(a, "frames_searched_predicted"), whole = count(a, "frames_searched_whole");
     EXPECT_GE(predicted, run.min_predicted);
+    // At most 9 frames searched by prediction between two whole searches, per watcher.
+    const nlohmann::json summary_a = Summary(a);
+    for (const auto& w : summary_a["perception"]["watchers"]) {
+      EXPECT_LE(w["frames_searched_predicted"].get<long>(), 9 * w["frames_searched_whole"].get<long>());
+    }
     EXPECT_EQ(count(b, "frames_searched_predicted"), 0);
     // Each frame searched by prediction alone was searched whole in the
     // other run (and so were those where the prediction found her again).
