@@ -196,7 +196,7 @@ RenderStats Renderer::Render(const CameraModel& camera, const std::vector<Render
     out->bgr.create(H, W, CV_8UC3);
     out->bgr.setTo(cv::Scalar(235, 235, 235));  // light background (walls, far away)
     out->depth.create(H, W, CV_32FC1);
-    out->depth.setTo(std::numeric_limits<float>::infinity());
+    out->depth.setTo(static_cast<double>(std::numeric_limits<float>::infinity()));
     if (with_mask) {
       out->instance.create(H, W, CV_16UC1);
       out->instance.setTo(0);

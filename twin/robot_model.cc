@@ -216,12 +216,15 @@ RobotModel RobotModel::FromUrdfFile(const std::string& urdf_path, const std::str
       g.X_LV = ToEigen(link->visual->origin);
       if (link->visual->material) {
         const auto& c = link->visual->material->color;
-        g.rgba << c.r, c.g, c.b, c.a;
+        g.rgba << static_cast<double>(c.r), static_cast<double>(c.g), static_cast<double>(c.b), static_cast<double>(c.a);
         // urdfdom resolves named materials defined at the robot level.
         if (link->visual->material->color.r == 0 && link->visual->material->color.g == 0 &&
             link->visual->material->color.b == 0) {
           const auto named = model->getMaterial(link->visual->material_name);
-          if (named) g.rgba << named->color.r, named->color.g, named->color.b, named->color.a;
+          if (named) {
+            const auto& n = named->color;
+            g.rgba << static_cast<double>(n.r), static_cast<double>(n.g), static_cast<double>(n.b), static_cast<double>(n.a);
+          }
         }
       }
     }

@@ -148,7 +148,7 @@ TEST(Renderer, SamplesPerPixelGiveEachPixelTheAreaItsSurfaceCovers) {
         const float fx = static_cast<float>(x), fy = static_cast<float>(y);
         std::vector<cv::Point2f> pixel = {{fx - 0.5f, fy - 0.5f}, {fx + 0.5f, fy - 0.5f}, {fx + 0.5f, fy + 0.5f},
                                           {fx - 0.5f, fy + 0.5f}}, inside;
-        const double exact = cv::intersectConvexConvex(pixel, square, inside);
+        const double exact = static_cast<double>(cv::intersectConvexConvex(pixel, square, inside));
         worst = std::max(worst, std::abs(coverage - exact));
         sum += coverage;
       }

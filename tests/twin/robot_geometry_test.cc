@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <unistd.h>
@@ -80,7 +81,7 @@ TEST(RobotGeometry, MeshFramesAgreeWithTheKinematics) {
     auto origin = [&](const char* link) {
       for (const auto& g : model.link_geometry())
         if (g.link == link) return Eigen::Vector3d(X[g.segment].translation());
-      return Eigen::Vector3d(Eigen::Vector3d::Constant(NAN));
+      return Eigen::Vector3d(Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()));
     };
     auto inside = [&](const char* link, const Eigen::Vector3d& p) {
       return world_box[link].exteriorDistance(p) < 1e-6;
