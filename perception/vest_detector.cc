@@ -17,8 +17,10 @@ VestDetectorParams VestDetectorParams::ForVest(twin::Vest vest) {
   return p;
 }
 
-std::vector<VestDetection> VestDetector::DetectAll(const cv::Mat& image, const cv::Rect* window) const {
+std::vector<VestDetection> VestDetector::DetectAll(const cv::Mat& image, const cv::Rect* window,
+                                                   cv::Rect* passing) const {
   std::vector<VestDetection> out;
+  if (passing) *passing = cv::Rect();
   const cv::Rect roi = window ? (*window & cv::Rect(0, 0, image.cols, image.rows)) : cv::Rect(0, 0, image.cols, image.rows);
   if (roi.empty()) return out;
   const cv::Mat bgr = image(roi);
@@ -49,6 +51,7 @@ std::vector<VestDetection> VestDetector::DetectAll(const cv::Mat& image, const c
     }
   }
   if (hi_x < 0) return out;  // no pixel passes: no blob (the clean-up and the labelling would find none)
+  if (passing) *passing = cv::Rect(lo_x + roi.x, lo_y + roi.y, hi_x - lo_x + 1, hi_y - lo_y + 1);
   // The clean-up and the labelling on the passing pixels' box grown by twice
   // the kernel's size: the opening and the closing reach at most one kernel
   // beyond a passing pixel, so every pixel they can set, and its rim, lies
@@ -111,8 +114,8 @@ std::vector<VestDetection> VestDetector::DetectAll(const cv::Mat& image, const c
   return out;
 }
 
-VestDetection VestDetector::Detect(const cv::Mat& image, const cv::Rect* window) const {
-  const std::vector<VestDetection> all = DetectAll(image, window);
+VestDetection VestDetector::Detect(const cv::Mat& image, const cv::Rect* window, cv::Rect* passing) const {
+  const std::vector<VestDetection> all = DetectAll(image, window, passing);
   VestDetection best;
   for (const VestDetection& d : all) {
     if (d.area_px > best.area_px) best = d;

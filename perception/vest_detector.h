@@ -44,10 +44,13 @@ class VestDetector {
   explicit VestDetector(const VestDetectorParams& params = {}) : params_(params) {}
   // Searches the whole image, or only `window` (clipped to the image) when
   // given: a watcher looks first where it saw the vest last.
-  VestDetection Detect(const cv::Mat& bgr, const cv::Rect* window = nullptr) const;
+  // `passing`, when given, receives the box of the pixels that pass the
+  // colour test (image pixels; empty when none does), blob or not.
+  VestDetection Detect(const cv::Mat& bgr, const cv::Rect* window = nullptr, cv::Rect* passing = nullptr) const;
   // Every plausible blob (persons in look-alike vests: the watchers
   // associate them with their tracks), in no particular order.
-  std::vector<VestDetection> DetectAll(const cv::Mat& bgr, const cv::Rect* window = nullptr) const;
+  std::vector<VestDetection> DetectAll(const cv::Mat& bgr, const cv::Rect* window = nullptr,
+                                       cv::Rect* passing = nullptr) const;
   // How far beyond a blob's box the clean-up and the rim reach (px): a
   // window edge closer than this may have cut the blob.
   int reach_px() const { return 2 * params_.open_px + 2; }

@@ -201,11 +201,11 @@ cv::Rect WatcherObserver::SearchWindow(const VestDetection& last) {
                   b.height + 2 * kSearchMarginPx);
 }
 
-bool WatcherObserver::WindowCuts(const cv::Rect& window, const VestDetection& found, const cv::Size& image,
+bool WatcherObserver::WindowCuts(const cv::Rect& window, const cv::Rect& passing, const cv::Size& image,
                                  int reach_px) {
-  if (!found.found) return false;
+  if (passing.empty()) return false;
   const cv::Rect w = window & cv::Rect(0, 0, image.width, image.height);
-  const cv::Rect& b = found.box;
+  const cv::Rect& b = passing;
   return (w.x > 0 && b.x - reach_px < w.x) || (w.y > 0 && b.y - reach_px < w.y) ||
          (w.x + w.width < image.width && b.x + b.width + reach_px > w.x + w.width) ||
          (w.y + w.height < image.height && b.y + b.height + reach_px > w.y + w.height);
@@ -237,7 +237,8 @@ WatcherObserver::Search WatcherObserver::SearchFor(int i, double t) const {
   const double vest = seen.found ? 0.5 * std::max(seen.box.width, seen.box.height) : f * 0.3 / z;
   const double half = vest + 3.0 * f * std::sqrt(std::max(P.block<3, 3>(0, 0).trace(), 0.0)) / z + kSearchMarginPx;
   const cv::Size size(cam.config().width, cam.config().height);
-  if (!uv.allFinite() || !(half < 4.0 * (size.width + size.height))) return s;
+  const double reach = 4.0 * (size.width + size.height);  // beyond: no window, the whole image
+  if (!uv.allFinite() || !(std::abs(uv.x()) < reach && std::abs(uv.y()) < reach && half < reach)) return s;
   s.kind = Search::Kind::kPredicted;
   s.window = cv::Rect(static_cast<int>(std::floor(uv.x() - half)), static_cast<int>(std::floor(uv.y() - half)),
                       static_cast<int>(std::ceil(2.0 * half)), static_cast<int>(std::ceil(2.0 * half))) &
@@ -262,8 +263,9 @@ void WatcherObserver::DetectAll(int i, long frame, const Search& search, bool pa
     bool cut = false;
     if (windowed) {
       noise_.Form(frame, psf, exposure, clean, &img, &window);
-      d = tr.detector.Detect(img, &window);
-      cut = WindowCuts(window, d, img.size(), tr.detector.reach_px());
+      cv::Rect passing;
+      d = tr.detector.Detect(img, &window, &passing);
+      cut = WindowCuts(window, passing, img.size(), tr.detector.reach_px());
       if (cut) d = VestDetection{};
       if (!d.found && !cut && search.kind == Search::Kind::kPredicted) {
         ++tr.predicted_searches[k];
@@ -300,8 +302,9 @@ void WatcherObserver::DetectAll(int i, long frame, const Search& search, bool pa
     VestDetection& d = (*det)[p];
     if (tr.last_detection[k].found) {
       const cv::Rect window = SearchWindow(tr.last_detection[k]);
-      d = tr.detector.Detect(img, &window);
-      if (WindowCuts(window, d, img.size(), tr.detector.reach_px())) d = VestDetection{};
+      cv::Rect passing;
+      d = tr.detector.Detect(img, &window, &passing);
+      if (WindowCuts(window, passing, img.size(), tr.detector.reach_px())) d = VestDetection{};
     }
     if (!d.found) d = tr.detector.Detect(img);
   }

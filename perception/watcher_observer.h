@@ -140,12 +140,13 @@ class WatcherObserver final : public OperatorObserver {
   // The window searched first around a vest's last detection: its blob's
   // box grown by kSearchMarginPx on each side (a person crosses a few
   // pixels per frame: 1.6 m/s at 30 Hz is under 5 px at 2 m from a 640 px
-  // camera). A blob found there that comes within the detector's reach of
-  // the window's edge inside the image may be cut by it (WindowCuts): the
-  // whole image is searched then, so a window never changes a detection.
+  // camera). When any pixel passing the colour test there (`passing`, its
+  // box) comes within the detector's reach of the window's edge inside the
+  // image, a blob may continue beyond the edge (WindowCuts): the whole image
+  // is searched then, so the window changes no detection of a blob it holds.
   static constexpr int kSearchMarginPx = 24;
   static cv::Rect SearchWindow(const VestDetection& last);
-  static bool WindowCuts(const cv::Rect& window, const VestDetection& found, const cv::Size& image, int reach_px);
+  static bool WindowCuts(const cv::Rect& window, const cv::Rect& passing, const cv::Size& image, int reach_px);
   // Where camera i looks for the one vest this frame: round its last
   // detection there (kTracked); else, while her track holds (a detection in
   // some camera within lost_after) and fewer than full_search_every - 1

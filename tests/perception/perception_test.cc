@@ -13,6 +13,7 @@
 #include "perception/image_noise.h"
 #include "perception/renderer.h"
 #include "perception/vest_detector.h"
+#include "perception/watcher_observer.h"
 #include "twin/human_avatar.h"
 #include "twin/mesh_io.h"
 #include "twin/shape_builder.h"
@@ -474,6 +475,57 @@ TEST(ImageFormation, WithThePsfAnotherSeedMovesTheDetection) {
 
 // The filter on a known trajectory (walking at 1.3 m/s with a 1.5 cm bob at
 // 1.7 Hz) with 1 cm measurement noise per axis at 30 Hz.
+// The detector's search in a window: the clean-up and the labelling run
+// only round the pixels that pass, so a window that holds a blob with room
+// to spare finds it exactly as the whole image does; a window whose inner
+// edge cuts a vest, even to a sliver too small to be a blob, says so
+// (WindowCuts on the passing pixels' box), and the watchers search the whole
+// image then. Speckle elsewhere in the image, and a second vest, do not
+// change the window's answer.
+TEST(VestDetector, AWindowFindsWhatTheWholeImageFindsOrSaysItMayHaveCutIt) {
+  cv::Mat img(480, 640, CV_8UC3, cv::Scalar(120, 120, 120));
+  const cv::Vec3b orange(0, 115, 255);  // BGR: G / R = 0.45, no blue
+  // A shaded vest (two levels, so the rim weighting matters) at x 300-329, y 200-239.
+  img(cv::Rect(300, 200, 30, 40)).setTo(cv::Scalar(orange[0], orange[1], orange[2]));
+  img(cv::Rect(300, 200, 30, 10)).setTo(cv::Scalar(0, 90, 200));
+  img.at<cv::Vec3b>(50, 50) = orange;  // a lone speck far away (opened away)
+  const VestDetector detector;
+  const int reach = detector.reach_px();
+  const cv::Size size = img.size();
+  cv::Rect passing_whole;
+  const VestDetection whole = detector.Detect(img, nullptr, &passing_whole);
+  ASSERT_TRUE(whole.found);
+  EXPECT_EQ(whole.box, cv::Rect(300, 200, 30, 40));
+  EXPECT_EQ(passing_whole, cv::Rect(50, 50, 280, 190));  // the speck included
+
+  // A window round the vest with 24 px to spare: the same detection, to the bit.
+  VestDetection last = whole;
+  const cv::Rect around = WatcherObserver::SearchWindow(last);
+  EXPECT_EQ(around, cv::Rect(276, 176, 78, 88));
+  cv::Rect passing;
+  const VestDetection in_window = detector.Detect(img, &around, &passing);
+  ASSERT_TRUE(in_window.found);
+  EXPECT_EQ(in_window.uv.x(), whole.uv.x());
+  EXPECT_EQ(in_window.uv.y(), whole.uv.y());
+  EXPECT_EQ(in_window.area_px, whole.area_px);
+  EXPECT_FALSE(WatcherObserver::WindowCuts(around, passing, size, reach));
+
+  // Windows whose inner edge cuts the vest: to a part that is still a blob,
+  // and to a 1 px sliver that the opening removes (no blob at all).
+  for (const int inside : {12, 1}) {
+    SCOPED_TRACE(inside);
+    const cv::Rect cutting(200, 150, 100 + inside, 150);  // its right edge at x = 300 + inside
+    const VestDetection part = detector.Detect(img, &cutting, &passing);
+    EXPECT_EQ(part.found, inside == 12);
+    EXPECT_TRUE(WatcherObserver::WindowCuts(cutting, passing, size, reach));
+  }
+  // A window edge on the image's border cuts nothing.
+  const cv::Rect at_border(300 - reach - 1, 200 - reach - 1, 640, 480);
+  EXPECT_FALSE(WatcherObserver::WindowCuts(at_border, cv::Rect(300, 200, 30, 40), size, reach));
+  // Nothing passes: nothing cut.
+  EXPECT_FALSE(WatcherObserver::WindowCuts(cv::Rect(0, 300, 100, 100), cv::Rect(), size, reach));
+}
+
 TEST(ChestTracker, TracksAWalkingTrajectory) {
   ChestTracker tracker;
   std::mt19937_64 rng(9);
