@@ -13,6 +13,7 @@ safecell_module(safecell_perception
     vest_detector.cc
     watcher_association.cc
     watcher_observer.cc
+    watcher_search.cc
     worker_pool.cc
   PUBLIC_DEPS safecell_control safecell_twin opencv_core
   PRIVATE_DEPS opencv_imgproc opencv_calib3d Threads::Threads)

@@ -136,7 +136,8 @@ void Renderer::Raster(const Eigen::Vector2d uv[3], const double z[3], const cv::
   int next_grid_row = region ? FirstOnGrid(y0, *region) : 0;
   const int first_row = region ? std::max(y0, std::min(region->rect.y, next_grid_row)) : y0;
   for (int y = first_row; y <= y1; ++y) {
-    if (region && y != next_grid_row && !(y >= region->rect.y && y < region->rect.y + region->rect.height)) {
+    const bool in_rows = region && y >= region->rect.y && y < region->rect.y + region->rect.height;
+    if (region && !in_rows && y != next_grid_row) {
       // Neither in the rect nor on the grid: on to whichever comes first.
       const int rect_row = y < region->rect.y ? region->rect.y : y1 + 1;
       y = std::min(next_grid_row, rect_row) - 1;
@@ -164,7 +165,6 @@ void Renderer::Raster(const Eigen::Vector2d uv[3], const double z[3], const cv::
     // outside it when the row is on the grid (each pixel is its own, so
     // the order they are drawn in changes nothing).
     const cv::Rect& r = region->rect;
-    const bool in_rows = y >= r.y && y < r.y + r.height;
     const int xa = std::max(x0, r.x), xb = std::min(x1, r.x + r.width - 1);
     if (in_rows) {
       for (int x = xa; x <= xb; ++x) fill(x);
@@ -221,9 +221,9 @@ RenderStats Renderer::Render(const CameraModel& camera, const std::vector<Render
   front.clear();
   front_index.resize(p_C_.size());
   for (size_t i = 0; i < p_C_.size(); ++i) {
-    // (An index behind the near plane is never read: such a corner sends its triangle to the clipping.)
-    front_index[i] = p_C_[i].z() > near_ ? front.size() : static_cast<size_t>(-1);
-    if (p_C_[i].z() > near_) front.push_back(p_C_[i]);
+    const bool in_front = p_C_[i].z() > near_;
+    front_index[i] = in_front ? front.size() : static_cast<size_t>(-1);
+    if (in_front) front.push_back(p_C_[i]);
   }
   camera.ProjectCamera(front, &uv_);
 

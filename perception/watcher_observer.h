@@ -238,6 +238,9 @@ class WatcherObserver final : public OperatorObserver {
   // the windows need it), into det[person]. `partial`: only the search
   // window and the metering grid were drawn (the rest is drawn on a miss).
   void DetectAll(int k, long frame, const Search& search, bool partial, std::vector<VestDetection>* det);
+  // `detector` on `window` of `img`; empty, with *cut, when WindowCuts says the window may have cut a blob.
+  static VestDetection DetectInWindow(const VestDetector& detector, const cv::Mat& img, const cv::Rect& window,
+                                      bool* cut);
 
   // Fuses a tick's detections of person p, updates her filter, queues her estimate.
   void UpdateTrack(double t, const std::vector<VestDetection>& det, int person);
