@@ -8,6 +8,7 @@ safecell_module(safecell_perception
     chest_tracker.cc
     fusion.cc
     image_noise.cc
+    motion_blur.cc
     operator_observer.cc
     renderer.cc
     vest_detector.cc

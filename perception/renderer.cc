@@ -49,6 +49,7 @@ int NextOnGrid(int n, const RenderRegion& g) { return g.run == 1 ? n + g.step : 
 // f(x, y) for each grid pixel of a W x H image outside the region's rect.
 template <class F>
 void ForEachGridPixelOutside(const RenderRegion& g, const cv::Rect& rect, int W, int H, F f) {
+  if (!g.has_grid()) return;
   for (int y = FirstOnGrid(0, g); y < H; y = FirstOnGrid(y + 1, g)) {
     for (int x = FirstOnGrid(0, g); x < W; x = FirstOnGrid(x + 1, g)) {
       if (!rect.contains(cv::Point(x, y))) f(x, y);
@@ -60,7 +61,7 @@ void ForEachGridPixelOutside(const RenderRegion& g, const cv::Rect& rect, int W,
 bool Renderer::Touches(const RenderRegion& region, int x0, int x1, int y0, int y1) {
   const cv::Rect& r = region.rect;
   if (x0 < r.x + r.width && x1 >= r.x && y0 < r.y + r.height && y1 >= r.y) return true;
-  return FirstOnGrid(x0, region) <= x1 && FirstOnGrid(y0, region) <= y1;
+  return region.has_grid() && FirstOnGrid(x0, region) <= x1 && FirstOnGrid(y0, region) <= y1;
 }
 
 void Renderer::CopyRegion(const RenderedImage& from, const RenderRegion& region, bool with_mask, RenderedImage* out) {
@@ -133,7 +134,7 @@ void Renderer::Raster(const Eigen::Vector2d uv[3], const double z[3], const cv::
                cz = c0 * iz0 + c1 * iz1 + c2 * iz2;
   constexpr double kEps = -1e-12;  // pixel centres on an edge belong to both triangles
   // A partial render visits only the rect's rows and the grid's.
-  int next_grid_row = region ? FirstOnGrid(y0, *region) : 0;
+  int next_grid_row = region && region->has_grid() ? FirstOnGrid(y0, *region) : std::numeric_limits<int>::max();
   const int first_row = region ? std::max(y0, std::min(region->rect.y, next_grid_row)) : y0;
   for (int y = first_row; y <= y1; ++y) {
     const bool in_rows = region && y >= region->rect.y && y < region->rect.y + region->rect.height;
@@ -179,7 +180,8 @@ void Renderer::Raster(const Eigen::Vector2d uv[3], const double z[3], const cv::
 }
 
 RenderStats Renderer::Render(const CameraModel& camera, const std::vector<RenderItem>& items, RenderedImage* out,
-                             const RenderedImage* background, bool with_mask, const RenderRegion* region) {
+                             const RenderedImage* background, bool with_mask, const RenderRegion* region,
+                             std::vector<cv::Rect>* item_bounds) {
   const int W = camera.config().width, H = camera.config().height;
   const bool reuse = region && background && out->bgr.size() == background->bgr.size() &&
                      out->bgr.type() == background->bgr.type() && out->depth.size() == background->depth.size() &&
@@ -205,27 +207,10 @@ RenderStats Renderer::Render(const CameraModel& camera, const std::vector<Render
   if (!with_mask) out->instance.release();
   RenderStats stats;
 
-  // All vertices to the camera frame, then one projection for those in front.
-  p_C_.clear();
-  std::vector<size_t>& base = base_;  // first vertex of each (item, part)
-  base.clear();
-  for (const RenderItem& it : items) {
-    const Eigen::Isometry3d X_CB = camera.X_CW() * it.X_WB;
-    for (const auto& part : it.mesh->parts) {
-      base.push_back(p_C_.size());
-      for (const auto& v : part.vertices) p_C_.push_back(X_CB * v);
-    }
-  }
-  std::vector<Eigen::Vector3d>& front = front_;
-  std::vector<size_t>& front_index = front_index_;
-  front.clear();
-  front_index.resize(p_C_.size());
-  for (size_t i = 0; i < p_C_.size(); ++i) {
-    const bool in_front = p_C_[i].z() > near_;
-    front_index[i] = in_front ? front.size() : static_cast<size_t>(-1);
-    if (in_front) front.push_back(p_C_[i]);
-  }
-  camera.ProjectCamera(front, &uv_);
+  Project(camera, items);
+  if (item_bounds) ItemBounds(camera, items, item_bounds);
+  const std::vector<size_t>& base = base_;
+  const std::vector<size_t>& front_index = front_index_;
 
   const Eigen::Vector3d light_W = Eigen::Vector3d(0.3, 0.5, 0.8).normalized();
   size_t k = 0;
@@ -282,6 +267,67 @@ RenderStats Renderer::Render(const CameraModel& camera, const std::vector<Render
     }
   }
   return stats;
+}
+
+void Renderer::Project(const CameraModel& camera, const std::vector<RenderItem>& items) {
+  // All vertices to the camera frame, then one projection for those in front.
+  p_C_.clear();
+  base_.clear();
+  for (const RenderItem& it : items) {
+    const Eigen::Isometry3d X_CB = camera.X_CW() * it.X_WB;
+    for (const auto& part : it.mesh->parts) {
+      base_.push_back(p_C_.size());
+      for (const auto& v : part.vertices) p_C_.push_back(X_CB * v);
+    }
+  }
+  front_.clear();
+  front_index_.resize(p_C_.size());
+  for (size_t i = 0; i < p_C_.size(); ++i) {
+    const bool in_front = p_C_[i].z() > near_;
+    front_index_[i] = in_front ? front_.size() : static_cast<size_t>(-1);
+    if (in_front) front_.push_back(p_C_[i]);
+  }
+  camera.ProjectCamera(front_, &uv_);
+}
+
+void Renderer::ItemBounds(const CameraModel& camera, const std::vector<RenderItem>& items,
+                          std::vector<cv::Rect>* bounds) const {
+  const int W = camera.config().width, H = camera.config().height;
+  const cv::Rect image(0, 0, W, H);
+  bounds->assign(items.size(), cv::Rect());
+  size_t k = 0;
+  for (size_t n = 0; n < items.size(); ++n) {
+    double lo_x = std::numeric_limits<double>::infinity(), lo_y = lo_x, hi_x = -lo_x, hi_y = -lo_x;
+    bool whole = false;
+    for (const auto& part : items[n].mesh->parts) {
+      const size_t b = base_[k++];
+      for (size_t v = 0; v < part.vertices.size() && !whole; ++v) {
+        const size_t f = front_index_[b + v];
+        if (f == static_cast<size_t>(-1) || !uv_[f].allFinite()) {
+          whole = true;  // clipped triangles get corners of their own: no bound from these
+          break;
+        }
+        lo_x = std::min(lo_x, uv_[f].x()), hi_x = std::max(hi_x, uv_[f].x());
+        lo_y = std::min(lo_y, uv_[f].y()), hi_y = std::max(hi_y, uv_[f].y());
+      }
+    }
+    if (whole) {
+      (*bounds)[n] = image;
+    } else if (lo_x <= hi_x && lo_x <= W && hi_x >= -1.0 && lo_y <= H && hi_y >= -1.0) {
+      // As Bounds does for a triangle: the pixels whose centres the box may hold.
+      const int x0 = static_cast<int>(std::floor(std::max(lo_x, 0.0)));
+      const int x1 = static_cast<int>(std::ceil(std::min(hi_x, W - 1.0)));
+      const int y0 = static_cast<int>(std::floor(std::max(lo_y, 0.0)));
+      const int y1 = static_cast<int>(std::ceil(std::min(hi_y, H - 1.0)));
+      (*bounds)[n] = cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1) & image;
+    }
+  }
+}
+
+void Renderer::Footprints(const CameraModel& camera, const std::vector<RenderItem>& items,
+                          std::vector<cv::Rect>* bounds) {
+  Project(camera, items);
+  ItemBounds(camera, items, bounds);
 }
 
 }  // namespace safecell::perception

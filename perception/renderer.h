@@ -34,11 +34,12 @@ struct RenderedImage {
 // samples, SampleCameraConfig). Each pixel drawn has exactly the value a
 // whole render gives it (every pixel is decided on its own, from its own
 // centre); the others are left as the output held them (the background
-// when the output was empty or of another size).
+// when the output was empty or of another size). run = 0: no grid, the rect only.
 struct RenderRegion {
   cv::Rect rect;
   int step = 8, offset = 4, run = 1;
   bool OnGrid(int n) const { return ((n - offset) % step + step) % step < run; }
+  bool has_grid() const { return run > 0; }
   // The same region in the samples of a camera with `samples` per pixel along each axis.
   RenderRegion Sampled(int samples) const {
     return {cv::Rect(rect.x * samples, rect.y * samples, rect.width * samples, rect.height * samples), step * samples,
@@ -64,9 +65,16 @@ class Renderer {
   // `with_mask` false leaves out->instance empty (the watchers' detection
   // does not read it; it is for tests and debug images).
   // `region`, when given, draws only its pixels (RenderRegion).
+  // `item_bounds`, when given, receives each item's footprint: the pixel box
+  // of its projected vertices (clipped to the image; empty when off it; the
+  // whole image when a vertex lies behind the near plane). The renderer
+  // fills a triangle between its projected corners, so no pixel of the item
+  // lies outside it, lens distortion or not.
   RenderStats Render(const CameraModel& camera, const std::vector<RenderItem>& items, RenderedImage* out,
                      const RenderedImage* background = nullptr, bool with_mask = true,
-                     const RenderRegion* region = nullptr);
+                     const RenderRegion* region = nullptr, std::vector<cv::Rect>* item_bounds = nullptr);
+  // The items' footprints alone (as Render gives them), without drawing.
+  void Footprints(const CameraModel& camera, const std::vector<RenderItem>& items, std::vector<cv::Rect>* bounds);
 
  private:
   // The triangle's pixel bounding box clipped to the image (empty: false).
@@ -87,6 +95,9 @@ class Renderer {
   std::vector<Eigen::Vector3d> front_;
   std::vector<size_t> front_index_;
   std::vector<Eigen::Vector2d> uv_;
+  // The items' vertices into p_C_ (base_ their parts' first), those in front into uv_ (front_index_).
+  void Project(const CameraModel& camera, const std::vector<RenderItem>& items);
+  void ItemBounds(const CameraModel& camera, const std::vector<RenderItem>& items, std::vector<cv::Rect>* bounds) const;
 };
 
 }  // namespace safecell::perception

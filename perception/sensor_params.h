@@ -45,6 +45,11 @@ struct SensorParams {
   double ae_target = 0.4;
   double ae_time_constant_s = 0.3;
   double exposure_min_ms = 0.02, exposure_max_ms = 30.0;
+  // Motion blur over the exposure (motion_blur.h): bodies whose image moves
+  // by more than motion_blur_step_px during it are drawn at sub-frames that
+  // far apart, and the pixel reads their mean.
+  bool motion_blur = true;
+  double motion_blur_step_px = 0.25;
 
   // K, output DN per electron.
   double SystemGain() const;

@@ -59,6 +59,12 @@ WatcherObserver::WatcherObserver(const twin::CellWorld& world, const WatcherPara
                                  params.sensor.LongestExposure(1.0 / cameras_[k].config().fps));
   }
   camera_stats_.assign(cameras_.size(), CameraStats{});
+  blur_.assign(cameras_.size(), MotionBlur(params.sensor.motion_blur_step_px));
+  item_bounds_.resize(cameras_.size());
+  blur_now_.resize(cameras_.size());
+  for (size_t k = 0; k < cameras_.size(); ++k) {
+    keep_s_ = std::max(keep_s_, 1e-3 * params.sensor.LongestExposure(1.0 / cameras_[k].config().fps));
+  }
   fault_state_.assign(cameras_.size(), -1);
   frozen_.assign(cameras_.size(), std::vector<VestDetection>(params.persons.size()));
   dropped_now_.assign(cameras_.size(), 0);
@@ -115,11 +121,30 @@ const RenderedImage* WatcherObserver::BackgroundOf(int i) {
   return &backgrounds_[k];
 }
 
+void WatcherObserver::RecordPoses(double t) {
+  poses_now_.clear();
+  for (const twin::WorldBody& b : world_.bodies()) {
+    if (b.kind != twin::BodyKind::kFloor && b.kind != twin::BodyKind::kStation) poses_now_.push_back(b.X_WB);
+  }
+  history_.Record(t, poses_now_, keep_s_ + 1e-6);
+}
+
 void WatcherObserver::DrawColour(int i, const RenderRegion* region, bool with_mask, RenderedImage* out) {
   const size_t k = static_cast<size_t>(i);
   const RenderedImage* background = BackgroundOf(i);
+  // Blur only at the poses last recorded (RenderView may come after the world moved on).
+  bool blur = params_.sensor.motion_blur && !history_.empty() && history_.newest_poses().size() == items_.size();
+  for (size_t n = 0; blur && n < items_.size(); ++n) blur = items_[n].X_WB.matrix() == history_.newest_poses()[n].matrix();
+  std::vector<cv::Rect>* bounds = blur ? &item_bounds_[k] : nullptr;
+  const auto pose = [this](size_t n, double s) { return history_.At(n, s); };
+  const double exposure_s = 1e-3 * exposure_ms_[k];
+  blur_now_[k] = MotionBlurStats{};
   if (!sample_cameras_[k]) {
-    renderers_[k].Render(cameras_[k], items_, out, background, with_mask, region);
+    renderers_[k].Render(cameras_[k], items_, out, background, with_mask, region, bounds);
+    if (blur) {
+      blur_now_[k] = blur_[k].Apply(cameras_[k], 1, items_, *bounds, pose, history_.newest(), exposure_s, *background,
+                                    region, &out->bgr);
+    }
     return;
   }
   // S x S samples per pixel: the samples drawn (the region's own samples
@@ -128,7 +153,7 @@ void WatcherObserver::DrawColour(int i, const RenderRegion* region, bool with_ma
   const int S = cameras_[k].config().pixel_samples;
   const RenderRegion sampled = region ? region->Sampled(S) : RenderRegion{};
   renderers_[k].Render(*sample_cameras_[k], items_, &samples_[k], &sample_backgrounds_[k], /*with_mask=*/false,
-                       region ? &sampled : nullptr);
+                       region ? &sampled : nullptr, bounds);
   if (with_mask) {
     renderers_[k].Render(cameras_[k], items_, out, background, true, region);
   } else if (!region || out->bgr.size() != background->bgr.size()) {
@@ -137,6 +162,10 @@ void WatcherObserver::DrawColour(int i, const RenderRegion* region, bool with_ma
     out->instance.release();
   }  // else: a partial frame; the pixels outside the region are not read
   AverageSamples(samples_[k].bgr, S, &out->bgr, region);
+  if (blur) {
+    blur_now_[k] = blur_[k].Apply(*sample_cameras_[k], S, items_, *bounds, pose, history_.newest(), exposure_s,
+                                  sample_backgrounds_[k], region, &out->bgr);
+  }
 }
 
 int WatcherObserver::StaticBlocker(int i, const Eigen::Vector3d& p_W) const {
@@ -282,6 +311,7 @@ control::OperatorEstimate WatcherObserver::Deliver(double t, Track* track) {
 
 void WatcherObserver::Observe(double t, const std::vector<twin::OperatorState>& /*truths*/,
                               std::vector<control::OperatorEstimate>* estimates) {
+  RecordPoses(t);  // every tick: the exposures of the frames to come reach back over them
   // Frames due now: render, noise, detect (the cameras in parallel).
   std::vector<int> due;
   for (size_t i = 0; i < cameras_.size(); ++i) {
@@ -368,6 +398,11 @@ void WatcherObserver::Observe(double t, const std::vector<twin::OperatorState>& 
       } else if (fault == static_cast<int>(CameraFault::Kind::kFreeze)) {
         ++cs.frozen;
         cs.frozen_s += period;
+      }
+      if (!dropped_now_[k] && fault < 0 && blur_now_[k].subframes > 0) {
+        ++cs.blurred;
+        cs.subframes += blur_now_[k].subframes;
+        cs.max_motion_px = std::max(cs.max_motion_px, blur_now_[k].motion_px);
       }
       for (size_t p = 0; p < n_persons; ++p) {
         Track& tr = tracks_[p];

@@ -25,6 +25,7 @@
 #include "perception/camera_model.h"
 #include "perception/chest_tracker.h"
 #include "perception/image_noise.h"
+#include "perception/motion_blur.h"
 #include "perception/operator_observer.h"
 #include "perception/renderer.h"
 #include "perception/vest_detector.h"
@@ -93,6 +94,9 @@ struct CameraStats {
   // Frames whose image was searched whole, and frames of a lost vest
   // searched only where her track predicted her (WatcherParams::full_search_every).
   long searched_whole = 0, searched_predicted = 0;
+  // Frames drawn with motion blur (motion_blur.h), their sub-frames in all, and the largest image motion seen (px).
+  long blurred = 0, subframes = 0;
+  double max_motion_px = 0.0;
 };
 
 struct WatcherStats {
@@ -162,6 +166,8 @@ class WatcherObserver final : public OperatorObserver {
   Search SearchFor(int i, double t) const;
   // Renders camera i at the world's current poses; `noisy` applies the
   // optics and the sensor (at the camera's current exposure) of frame `frame`.
+  // When those poses are the last tick's Observe saw, the moving bodies are
+  // blurred over the exposure as in the watchers' own frames.
   // `region`: only its pixels (the rest is the static cell).
   void RenderView(int i, bool noisy, long frame, RenderedImage* out, const RenderRegion* region = nullptr);
   // Fuses one set of detections of one vest (one per camera, same capture
@@ -192,7 +198,17 @@ class WatcherObserver final : public OperatorObserver {
   // Camera i's colour image of the moving bodies over the static cell
   // (S x S samples per pixel when its pixel_samples say so), the whole image
   // or `region`'s pixels.
+  // Moving bodies are blurred over the exposure (blur_, history_) when the
+  // sensor says so and the world stands at the last recorded poses.
   void DrawColour(int i, const RenderRegion* region, bool with_mask, RenderedImage* out);
+  // The moving bodies' poses (items_' order) over the longest exposure, recorded each tick by Observe.
+  PoseHistory history_;
+  std::vector<Eigen::Isometry3d> poses_now_;
+  double keep_s_ = 0.0;
+  std::vector<MotionBlur> blur_;      // per camera
+  std::vector<std::vector<cv::Rect>> item_bounds_;  // per camera: the moving bodies' footprints at t
+  std::vector<MotionBlurStats> blur_now_;           // per camera: its latest frame's blur
+  void RecordPoses(double t);
   std::vector<bool> have_background_;
   ImageNoise noise_;
   // One person: her vest's detector, her filter, what reaches the leader.

@@ -139,6 +139,7 @@ const std::vector<FieldBound> kBounds = {
     {"perception.sensor.ae_time_constant_s", 0, 60, "s", kReal, "a lag (> 0)"},
     {"perception.sensor.exposure_min_ms", 0, 1000, "ms", kReal, "an exposure (> 0)"},
     {"perception.sensor.exposure_max_ms", 0, 1000, "ms", kReal, "an exposure (> 0)"},
+    {"perception.sensor.motion_blur_step_px", 0.05, 4, "px", kReal, "the image motion between sub-frames"},
     {"perception.link.jitter", 0, 10, "s", kReal, "a delay"},
     {"perception.link.drop_probability", 0, 1, "", kReal, "a probability"},
     {"watchers[].position[]", -1000, 1000, "m", kReal, "near the cell"},

@@ -65,6 +65,11 @@ void ReadPerceptionSection(const YAML::Node &n, const std::string &path,
     Positive(r, "ae_time_constant_s", &q.ae_time_constant_s, false);
     Positive(r, "exposure_min_ms", &q.exposure_min_ms, false);
     Positive(r, "exposure_max_ms", &q.exposure_max_ms, false);
+    r.Bool("motion_blur", &q.motion_blur, false);
+    if (r.Number("motion_blur_step_px", &q.motion_blur_step_px, false) &&
+        !(q.motion_blur_step_px >= 0.05 && q.motion_blur_step_px <= 4.0))
+      r.Problem("motion_blur_step_px",
+                "must be in [0.05, 4] px (the image motion between sub-frames)");
     if (q.exposure_max_ms < q.exposure_min_ms) {
       r.Problem("exposure_max_ms",
                 "(" + std::to_string(q.exposure_max_ms) +

@@ -57,6 +57,7 @@ safecell_test(perception_test
   perception/tracker_onset_test.cc
   perception/association_test.cc
   perception/worker_pool_test.cc
+  perception/motion_blur_test.cc
   LIBS safecell_perception safecell_scenario opencv_imgproc opencv_calib3d)
 
 safecell_test(scenario_test

@@ -205,7 +205,7 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
       const perception::CameraStats& cs = w.camera_stats(i);
       auto& cam = s.perception.cameras[w.camera(i).config().name];
       cam = {cs.dropped, cs.dark, cs.frozen, cs.blind_s, cs.frozen_s, w.exposure_ms(i), {}, cs.searched_whole,
-             cs.searched_predicted};
+             cs.searched_predicted, cs.blurred, cs.subframes, cs.max_motion_px};
       for (int person = 0; person < w.num_persons(); ++person) {
         cam.hidden_s[config.persons[static_cast<size_t>(person)].name] = sim.perception().hidden_s(i, person);
       }

@@ -81,6 +81,8 @@ struct RunSummary {
       double blind_s = 0.0, frozen_s = 0.0, exposure_ms = 0.0;
       std::map<std::string, double> hidden_s;  // per person: her chest behind a fixed solid in its frames
       long searched_whole = 0, searched_predicted = 0;  // frames searched whole; lost frames searched only where predicted
+      long blurred = 0, subframes = 0;  // frames drawn with motion blur, and their sub-frames
+      double max_motion_px = 0.0;       // the largest image motion over an exposure
     };
     std::map<std::string, Camera> cameras;
     long link_sent = 0, link_dropped = 0;  // estimates to the leader, and those the link lost

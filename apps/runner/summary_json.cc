@@ -105,6 +105,11 @@ nlohmann::json SummaryJson(const RunSummary& s, const scenario::ScenarioConfig& 
     cams[name]["time_hidden_s"] = hidden;
     cams[name]["frames_searched_whole"] = c.searched_whole;
     cams[name]["frames_searched_predicted"] = c.searched_predicted;
+    cams[name]["frames_motion_blurred"] = c.blurred;
+    // Unknown without a blurred frame: null, not 0.
+    cams[name]["subframes_per_blurred_frame"] =
+        c.blurred > 0 ? nlohmann::json(static_cast<double>(c.subframes) / static_cast<double>(c.blurred)) : nlohmann::json();
+    cams[name]["max_image_motion_px"] = c.blurred > 0 ? nlohmann::json(c.max_motion_px) : nlohmann::json();
   }
   per["watchers"] = cams;
   if (p.mode == "watchers") {

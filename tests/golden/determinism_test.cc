@@ -78,8 +78,9 @@ TEST(Determinism, OneSeedGivesByteIdenticalOutputs) {
 // The watchers draw only the search window and the metering grid while they
 // track (WatcherParams::render_windows): a pure saving. On the paper cell
 // and on the pillar cell (where wa2 loses her behind the pillar and draws
-// the rest of its frames on each miss), every output is the same byte for
-// byte as with every frame drawn whole.
+// the rest of its frames on each miss), with 2 x 2 samples per pixel, and in
+// a dim cell (long exposures, heavy motion blur), every output is the same
+// byte for byte as with every frame drawn whole.
 TEST(Determinism, DrawingOnlyTheSearchWindowsChangesNoNumber) {
   // (The pillar hides her from wa2 again at 13.3 s: 15 s include that miss;
   // with 2 x 2 samples per pixel the samples are drawn in the windows.)
@@ -90,13 +91,17 @@ TEST(Determinism, DrawingOnlyTheSearchWindowsChangesNoNumber) {
   for (const Case& run : {Case{"scenarios/paper.yaml", {{"duration", "12.0"}}},
                           Case{"tests/scenarios/pillar_at_bs1.yaml", {{"duration", "15.0"}}},
                           Case{"scenarios/paper.yaml",
-                               {{"duration", "8.0"}, {"watchers[0].pixel_samples", "2"}, {"watchers[1].pixel_samples", "2"}}}}) {
+                               {{"duration", "8.0"}, {"watchers[0].pixel_samples", "2"}, {"watchers[1].pixel_samples", "2"}}},
+                          // A dim cell: exposures of 30 ms, every step she takes blurred over many sub-frames.
+                          Case{"scenarios/paper.yaml", {{"duration", "10.0"}, {"perception.sensor.photons_white_per_ms", "500"}}}}) {
     SCOPED_TRACE(run.file + std::string(" ") + run.set.back().path);
     scenario::ScenarioConfig c = scenario::LoadScenario(testing::SourcePath(run.file), run.set);
     ASSERT_EQ(c.perception.mode, "watchers");
     const fs::path a = RunWithSeed(c, 5, "windows");
     c.perception.render_windows = false;
     const fs::path b = RunWithSeed(c, 5, "whole");
+    // She walks from 6 s on: the windows hold blurred frames (motion_blur.h) too.
+    for (const auto& w : Summary(a)["perception"]["watchers"]) EXPECT_GT(w["frames_motion_blurred"].get<long>(), 10);
     ExpectSameOutputs(a, b, {"timeseries.csv", "events.csv"}, "windowed and whole frames");
   }
 }
