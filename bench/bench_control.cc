@@ -214,8 +214,8 @@ BENCHMARK(BM_WorldTick)->Arg(1)->Arg(8)->Arg(36)->Unit(benchmark::kMicrosecond);
 
 // The watchers: one 640 x 480 frame of the paper cell at t = 8 s (render,
 // then render + noise), and detection + fusion of the two views.
-std::unique_ptr<sim::CellSimulation> WatcherCell(double t) {
-  auto config = scenario::LoadScenario(Source("scenarios/paper.yaml"));
+std::unique_ptr<sim::CellSimulation> WatcherCell(double t, const std::vector<scenario::FieldOverride>& set = {}) {
+  auto config = scenario::LoadScenario(Source("scenarios/paper.yaml"), set);
   config.perception.mode = "watchers";
   static control::NullEventSink events;
   auto sim = std::make_unique<sim::CellSimulation>(config, config.seed, &events);
@@ -236,6 +236,24 @@ void BM_RenderFrame(benchmark::State& state) {
   state.counters["noise"] = noisy;
 }
 BENCHMARK(BM_RenderFrame)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// A frame with motion blur (perception/motion_blur.h): the paper cell at
+// t = 8 s, she walks at 0.8 m/s; arg 0: the default lighting (about 3 ms
+// exposures), 1: a dim cell (500 photons/ms from white, 30 ms exposures).
+void BM_RenderFrameBlurred(benchmark::State& state) {
+  const bool dim = state.range(0) != 0;
+  auto sim = WatcherCell(8.0, dim ? std::vector<scenario::FieldOverride>{{"perception.sensor.photons_white_per_ms", "500"}}
+                                  : std::vector<scenario::FieldOverride>{});
+  perception::WatcherObserver& w = *sim->watchers();
+  perception::RenderedImage img;
+  for (auto _ : state) w.RenderView(0, false, 0, &img);
+  state.counters["subframes"] = w.last_blur(0).subframes;
+  state.counters["motion_px"] = w.last_blur(0).motion_px;
+  state.counters["exposure_ms"] = w.exposure_ms(0);
+  state.counters["bodies"] = w.last_blur(0).bodies;
+  state.counters["footprint_px"] = w.last_blur(0).footprint.area();
+}
+BENCHMARK(BM_RenderFrameBlurred)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // The same frame drawn as the watchers draw it while tracking: the
 // search window round the vest (its box + 24 px, grown by the PSF) and the metering grid.
@@ -279,6 +297,7 @@ void BM_PaperScenario(benchmark::State& state) {
   config.perception.mode = state.range(0) ? "watchers" : "ideal";
   config.validation.enabled = state.range(1) != 0;
   config.perception.render_windows = state.range(2) != 0;  // 0: every watcher frame drawn whole (the numbers are the same)
+  config.perception.sensor.motion_blur = state.range(4) != 0;  // 0: no motion blur (what it costs)
 
   const auto dir = std::filesystem::temp_directory_path() / "safecell_bench_paper";
   runner::RunSummary s;
@@ -298,18 +317,21 @@ void BM_PaperScenario(benchmark::State& state) {
   state.counters["validation"] = static_cast<double>(state.range(1));
   state.counters["render_windows"] = static_cast<double>(state.range(2));
   state.counters["parallel_cameras"] = static_cast<double>(state.range(3));
+  state.counters["motion_blur"] = static_cast<double>(state.range(4));
   state.counters["clearance_queries"] = static_cast<double>(s.clearance.ticks_checked);
 }
-// Args: watchers, validation, render_windows, parallel_cameras.
+// Args: watchers, validation, render_windows, parallel_cameras, motion_blur.
 BENCHMARK(BM_PaperScenario)
-    ->Args({0, 0, 1, 1})
-    ->Args({0, 1, 1, 1})
-    ->Args({1, 0, 0, 1})
-    ->Args({1, 0, 1, 1})
-    ->Args({1, 1, 0, 1})
-    ->Args({1, 1, 1, 1})
-    ->Args({1, 1, 0, 0})
-    ->Args({1, 1, 1, 0})
+    ->Args({0, 0, 1, 1, 1})
+    ->Args({0, 1, 1, 1, 1})
+    ->Args({1, 0, 0, 1, 1})
+    ->Args({1, 0, 1, 1, 1})
+    ->Args({1, 1, 0, 1, 1})
+    ->Args({1, 1, 1, 1, 1})
+    ->Args({1, 1, 1, 1, 0})
+    ->Args({1, 1, 0, 0, 1})
+    ->Args({1, 1, 1, 0, 1})
+    ->Args({1, 1, 1, 0, 0})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(2);
 

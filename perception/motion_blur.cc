@@ -30,6 +30,7 @@ Eigen::Isometry3d PoseHistory::At(size_t b, double s) const {
   const Sample &a = samples_[hi - 1], &c = samples_[hi];
   const double w = (s - a.t) / (c.t - a.t);
   const Eigen::Isometry3d &X_a = a.X_WB[b], &X_c = c.X_WB[b];
+  if (X_a.matrix() == X_c.matrix()) return X_a;  // still: the pose itself, to the bit
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.linear() = Eigen::Quaterniond(X_a.linear()).slerp(w, Eigen::Quaterniond(X_c.linear())).toRotationMatrix();
   X.translation() = (1.0 - w) * X_a.translation() + w * X_c.translation();
@@ -75,7 +76,7 @@ MotionBlurStats MotionBlur::Apply(const CameraModel& camera, int S, const std::v
     stats.motion_px = std::max(stats.motion_px, m);
   }
   if (moving.empty()) return stats;
-  const int K = std::min(kMaxSubframes, static_cast<int>(std::ceil(stats.motion_px / step_px_)));
+  const int K = static_cast<int>(std::min<double>(kMaxSubframes, std::ceil(stats.motion_px / step_px_)));
   std::vector<double> when(static_cast<size_t>(K));
   for (int j = 0; j < K; ++j) when[static_cast<size_t>(j)] = t - exposure_s * (j + 0.5) / K;
 
@@ -99,9 +100,10 @@ MotionBlurStats MotionBlur::Apply(const CameraModel& camera, int S, const std::v
   const int x0 = F.x / S * S, y0 = F.y / S * S;
   F = cv::Rect(x0, y0, (F.x + F.width - x0 + S - 1) / S * S, (F.y + F.height - y0 + S - 1) / S * S) & image;
   // The other bodies that can touch it (at their poses at t).
-  std::vector<size_t> near;
+  role_.assign(items.size(), kCulled);
+  for (size_t n : moving) role_[n] = kMoving;
   for (size_t n = 0; n < items.size(); ++n) {
-    if (std::find(moving.begin(), moving.end(), n) == moving.end() && (bounds[n] & F).area() > 0) near.push_back(n);
+    if (role_[n] == kCulled && (bounds[n] & F).area() > 0) role_[n] = kStill;
   }
 
   RenderRegion sub_region;
@@ -114,15 +116,19 @@ MotionBlurStats MotionBlur::Apply(const CameraModel& camera, int S, const std::v
   }
   acc_.create(F.height, F.width, CV_32SC3);
   acc_.setTo(cv::Scalar::all(0));
+  // The still bodies once, over the static scene (in the items' order);
+  // each sub-frame draws the moving ones over them.
+  sub_items_.clear();
+  for (size_t n = 0; n < items.size(); ++n)
+    if (role_[n] == kStill) sub_items_.push_back(items[n]);
+  renderer_.Render(camera, sub_items_, &still_, &background, /*with_mask=*/false, &sub_region);
   for (size_t j = 0; j < when.size(); ++j) {
     sub_items_.clear();
     for (size_t n : moving) {
-      RenderItem it = items[n];
-      it.X_WB = pose(n, when[j]);
-      sub_items_.push_back(it);
+      sub_items_.push_back(items[n]);
+      sub_items_.back().X_WB = pose(n, when[j]);
     }
-    for (size_t n : near) sub_items_.push_back(items[n]);
-    renderer_.Render(camera, sub_items_, &sub_, &background, /*with_mask=*/false, &sub_region);
+    renderer_.Render(camera, sub_items_, &sub_, &still_, /*with_mask=*/false, &sub_region);
     for (int y = 0; y < F.height; ++y) {
       const auto* from = sub_.bgr.ptr<cv::Vec3b>(F.y + y) + F.x;
       auto* sum = acc_.ptr<cv::Vec3i>(y);

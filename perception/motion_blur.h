@@ -3,19 +3,23 @@
 // over the exposure [t - e, t]; a body that moves meanwhile smears along its
 // image motion. The frame at t is drawn as usual; then, when some body's
 // image moves by more than `step_px` over the exposure (its bounding box's
-// corners, through the pinhole), the colour of every pixel that body covers
-// at t or during the exposure (the footprint) is replaced by the mean of K
+// corners, through the pinhole), the colour of every pixel in the box of
+// what such bodies cover at t or during the exposure (the footprint: whole
+// pixels of the image when it has several samples each) is the mean of K
 // sub-frames drawn at the midpoints of K equal slices of the exposure,
 // K = ceil(largest motion / step_px) (at most kMaxSubframes): the bodies
 // that move so at their poses then, every other body at its pose at t.
 // A sub-frame draws only the footprint and only the bodies that can touch it
-// (their footprints, Renderer::Render's item_bounds, are exact: no pixel of
-// an item lies outside its projected vertices' box), so a pixel comes out
-// as a whole-image sub-frame gives it, and a region's pixels as the whole
-// image's. Depth and mask stay those of the frame at t (the truth then).
+// (their footprints, Renderer::Render's item_bounds, are conservative: no
+// pixel of an item lies outside its projected vertices' box): the still ones
+// once, then the moving ones at each sub-frame's poses over them. So a
+// pixel comes out as a whole-image sub-frame that draws the still bodies
+// first gives it (the order matters only where a moving and a still surface
+// meet at the same depth, to the last bit), and a region's pixels as the
+// whole image's. Depth and mask stay those of the frame at t (the truth then).
 // Not modelled: the rolling shutter (the cameras are global-shutter) and the
-// blur of bodies moving by `step_px` or less (a quarter pixel by default,
-// under the sensor's own sampling).
+// blur of bodies moving by `step_px` or less (half a pixel by default: see
+// SensorParams::motion_blur_step_px).
 
 #include <Eigen/Geometry>
 #include <deque>
@@ -60,7 +64,7 @@ struct MotionBlurStats {
 class MotionBlur {
  public:
   static constexpr int kMaxSubframes = 16;
-  explicit MotionBlur(double step_px = 0.25) : step_px_(step_px) {}
+  explicit MotionBlur(double step_px = 0.5) : step_px_(step_px) {}
 
   // `camera` draws `samples` x `samples` samples per pixel of the image
   // `bgr` (a sample camera when samples > 1, SampleCameraConfig); `items`
@@ -84,9 +88,11 @@ class MotionBlur {
  private:
   double step_px_;
   Renderer renderer_;
-  RenderedImage sub_;
+  RenderedImage still_, sub_;  // the still bodies over the static scene; a sub-frame
   cv::Mat acc_;  // CV_32SC3 over the footprint: the sub-frames' sum
   std::vector<RenderItem> sub_items_;
+  enum Role : char { kCulled, kMoving, kStill };  // per item: left out of the sub-frames, posed at each, or at t
+  std::vector<char> role_;
   std::vector<cv::Rect> sub_bounds_;
   std::unordered_map<const twin::MeshSet*, Eigen::AlignedBox3d> boxes_;
 };

@@ -46,10 +46,14 @@ struct SensorParams {
   double ae_time_constant_s = 0.3;
   double exposure_min_ms = 0.02, exposure_max_ms = 30.0;
   // Motion blur over the exposure (motion_blur.h): bodies whose image moves
-  // by more than motion_blur_step_px during it are drawn at sub-frames that
-  // far apart, and the pixel reads their mean.
+  // by more than motion_blur_step_px during it are drawn at sub-frames at
+  // most that far apart, and the pixel reads their mean. Half a pixel: under
+  // the default lens's PSF (sigma 0.6 px) sub-frames that close blur as a
+  // continuous motion does (the comb's ripple, exp(-2 pi^2 sigma^2 / step^2),
+  // is 4e-13 of the level), and a smear of half a pixel left out widens the
+  // PSF by 3 % (a box's std, step / sqrt(12), added in quadrature).
   bool motion_blur = true;
-  double motion_blur_step_px = 0.25;
+  double motion_blur_step_px = 0.5;
 
   // K, output DN per electron.
   double SystemGain() const;

@@ -131,6 +131,8 @@ class WatcherObserver final : public OperatorObserver {
   long link_dropped() const { return link_dropped_; }
   // Where the faults, the lost frames and the lost estimates are reported (may be null).
   void set_events(control::EventSink* events) { events_ = events; }
+  // Camera i's latest frame's motion blur (subframes 0: none).
+  const MotionBlurStats& last_blur(int i) const { return blur_now_[static_cast<size_t>(i)]; }
   // Camera i's exposure for its next frame (ms): the auto-exposure's state.
   double exposure_ms(int i) const { return exposure_ms_[static_cast<size_t>(i)]; }
 
@@ -167,7 +169,8 @@ class WatcherObserver final : public OperatorObserver {
   // Renders camera i at the world's current poses; `noisy` applies the
   // optics and the sensor (at the camera's current exposure) of frame `frame`.
   // When those poses are the last tick's Observe saw, the moving bodies are
-  // blurred over the exposure as in the watchers' own frames.
+  // blurred over the camera's current exposure (the one its next frame will
+  // use: the auto-exposure has moved on since its last).
   // `region`: only its pixels (the rest is the static cell).
   void RenderView(int i, bool noisy, long frame, RenderedImage* out, const RenderRegion* region = nullptr);
   // Fuses one set of detections of one vest (one per camera, same capture

@@ -177,7 +177,7 @@ perception:
   sensor: {quantum_efficiency: 0.65, dark_noise_e: 10.0, saturation_e: 22000, bit_depth: 12, gain_db: 0.0,
            black_level_dn: 0.0, photons_white_per_ms: 5500, exposure_ms: 4.0, auto_exposure: true,
            ae_target: 0.4, ae_time_constant_s: 0.3, exposure_min_ms: 0.02, exposure_max_ms: 30.0,
-           motion_blur: true, motion_blur_step_px: 0.25}   # blur over the exposure: sub-frames 1/4 px apart
+           motion_blur: true, motion_blur_step_px: 0.5}   # blur over the exposure: sub-frames <= 1/2 px apart
 
 world:                    # the Bullet collision world
   enabled: true

@@ -75,6 +75,7 @@ safecell_test(sim_test
   sim/validation_stage_test.cc
   sim/two_persons_test.cc
   sim/divergence_check_test.cc
+  sim/motion_blur_frames_test.cc
   LIBS safecell_sim)
 
 safecell_test(runner_test

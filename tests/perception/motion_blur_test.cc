@@ -15,8 +15,10 @@ namespace {
 
 // A camera at the origin looking along +x (image u grows towards -y), a
 // plate of 1 x 1 m facing it 5 m away that moves along -y (rightwards in
-// the image) at `speed`, and a still box 3 m away in front of part of the
-// plate's path, over an empty background.
+// the image) at `speed`, a still box 3 m away in front of part of the
+// plate's path (drawn in the sub-frames), and a still box well away from it
+// (left out of them), over an empty background. The still box in front is
+// the first item: the sub-frames keep the items' order.
 struct MovingPlate {
   explicit MovingPlate(double speed_in, int samples = 1) : speed(speed_in) {
     config.look_at = Eigen::Vector3d(1, 0, 0);
@@ -25,6 +27,7 @@ struct MovingPlate {
     box.parts.push_back(twin::MakeBox("box", Eigen::Vector3d(0.05, 0.08, 0.3), Eigen::Isometry3d::Identity()));
     X_plate.translation() << 5.0, 0.1, 0.05;
     X_box.translation() << 3.0, -0.24, 0.0;
+    X_far.translation() << 4.0, 1.2, -0.6;
   }
   CameraModel Camera() const { return CameraModel(config.pixel_samples > 1 ? SampleCameraConfig(config) : config); }
   Eigen::Isometry3d PlateAt(double s) const {
@@ -33,9 +36,11 @@ struct MovingPlate {
     return X;
   }
   std::vector<RenderItem> Items(double s) const {
-    return {{&plate, PlateAt(s), Eigen::Vector3d(0.9, 0.2, 0.1), 1}, {&box, X_box, Eigen::Vector3d(0.1, 0.3, 0.8), 2}};
+    return {{&box, X_box, Eigen::Vector3d(0.1, 0.3, 0.8), 1},
+            {&plate, PlateAt(s), Eigen::Vector3d(0.9, 0.2, 0.1), 2},
+            {&box, X_far, Eigen::Vector3d(0.2, 0.7, 0.2), 3}};
   }
-  Eigen::Isometry3d Pose(size_t n, double s) const { return n == 0 ? PlateAt(s) : X_box; }
+  Eigen::Isometry3d Pose(size_t n, double s) const { return n == 0 ? X_box : n == 1 ? PlateAt(s) : X_far; }
   // The frame at t (colour of the image), its items' footprints, the static background.
   void FrameAtT(cv::Mat* bgr, std::vector<cv::Rect>* bounds) {
     Renderer r;
@@ -75,13 +80,14 @@ struct MovingPlate {
     return mean;
   }
   MotionBlurStats Blur(cv::Mat* bgr, const std::vector<cv::Rect>& bounds, const RenderRegion* region = nullptr) {
-    MotionBlur blur;
+    MotionBlur blur(0.25);  // a quarter pixel: K = 16 for the 3.98 px below
     return blur.Apply(Camera(), config.pixel_samples, Items(t), bounds,
                       [this](size_t n, double s) { return Pose(n, s); }, t, exposure, background, region, bgr);
   }
   CameraConfig config;
   twin::MeshSet plate, box;
-  Eigen::Isometry3d X_plate = Eigen::Isometry3d::Identity(), X_box = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d X_plate = Eigen::Isometry3d::Identity(), X_box = Eigen::Isometry3d::Identity(),
+                    X_far = Eigen::Isometry3d::Identity();
   double speed, t = 2.0, exposure = 0.02;
   RenderedImage background;
 };
@@ -110,6 +116,11 @@ TEST(MotionBlur, IsTheMeanOfWholeSubframesAtTheExposuresMidpoints) {
     EXPECT_NEAR(st.motion_px, f * 2.0 * scene.exposure / 5.0, 0.1);  // the plate's corners, 5 +- 0.01 m away
     ASSERT_EQ(st.subframes, 16);
     EXPECT_EQ(st.bodies, 1);
+    // The box in front overlaps the footprint (drawn in the sub-frames), the far one does not (left out).
+    const cv::Rect fine_fp(st.footprint.x * S, st.footprint.y * S, st.footprint.width * S, st.footprint.height * S);
+    EXPECT_GT((bounds[0] & fine_fp).area(), 0);
+    EXPECT_GT(bounds[2].area(), 0);
+    EXPECT_EQ((bounds[2] & fine_fp).area(), 0);
     EXPECT_GT(Differences(blurred, at_t), 100);  // the blur changed the plate's edges
     EXPECT_EQ(Differences(blurred, scene.MeanOfWholeSubframes(st.subframes)), 0);
 
@@ -132,6 +143,29 @@ TEST(MotionBlur, IsTheMeanOfWholeSubframesAtTheExposuresMidpoints) {
   }
 }
 
+// A moving body that reaches behind the camera's near plane (a rod from
+// beside the lens to 2 m away, sweeping sideways): its triangles are
+// clipped, its footprint is the whole image, and the frame is still the
+// mean of the whole sub-frames.
+TEST(MotionBlur, ABodyCrossingTheNearPlaneIsBlurredOverTheWholeImage) {
+  for (int S : {1, 2}) {
+    SCOPED_TRACE(S);
+    MovingPlate scene(2.0, S);
+    scene.plate.parts[0] = twin::MakeBox("rod", Eigen::Vector3d(1.0, 0.05, 0.05), Eigen::Isometry3d::Identity());
+    scene.X_plate.translation() << 0.98, 0.1, -0.1;  // from x = -0.02 (behind the near plane) to 1.98 m
+    cv::Mat blurred;
+    std::vector<cv::Rect> bounds;
+    scene.FrameAtT(&blurred, &bounds);
+    EXPECT_EQ(bounds[1], cv::Rect(0, 0, scene.config.width * S, scene.config.height * S));
+    const cv::Mat at_t = blurred.clone();
+    const MotionBlurStats st = scene.Blur(&blurred, bounds);
+    ASSERT_EQ(st.subframes, 16);
+    EXPECT_EQ(st.footprint, cv::Rect(0, 0, scene.config.width, scene.config.height));
+    EXPECT_GT(Differences(blurred, at_t), 100);
+    EXPECT_EQ(Differences(blurred, scene.MeanOfWholeSubframes(st.subframes)), 0);
+  }
+}
+
 // A straight edge moving L px over the exposure smears into a linear ramp
 // L px long, centred where the edge was at mid-exposure: a pixel centre at
 // u reads the fraction of the exposure the plate covered it, clamp((u_t - u)
@@ -141,6 +175,7 @@ TEST(MotionBlur, IsTheMeanOfWholeSubframesAtTheExposuresMidpoints) {
 TEST(MotionBlur, AMovingEdgeSmearsIntoTheRampTheExposureSweeps) {
   MovingPlate scene(2.0);
   scene.X_box.translation() << 3.0, 3.0, 0.0;  // out of sight
+  scene.X_far = scene.X_box;
   cv::Mat bgr;
   std::vector<cv::Rect> bounds;
   scene.FrameAtT(&bgr, &bounds);
@@ -198,7 +233,7 @@ TEST(MotionBlur, AnItemsFootprintHoldsEveryPixelItDraws) {
     RenderedImage img;
     std::vector<cv::Rect> bounds;
     r.Render(scene.Camera(), scene.Items(scene.t), &img, nullptr, true, nullptr, &bounds);
-    ASSERT_EQ(bounds.size(), 2u);
+    ASSERT_EQ(bounds.size(), 3u);
     for (int n = 0; n < 2; ++n) {
       cv::Mat mine = img.instance == (n + 1);
       const cv::Rect drawn = cv::boundingRect(mine);
