@@ -370,6 +370,19 @@ void FiguresTable(const RunFolder& run, Page* p) {
       }
     }
     if (!hidden.empty()) row("Persons hidden from a watcher by a station or an occluder", hidden);
+    std::string blur;
+    for (const auto& [name, w] : s.perception.watchers) {
+      if (!w.frames_motion_blurred) continue;  // a run from before the blur was modelled
+      if (!blur.empty()) blur += "; ";
+      blur += name + ": " + std::to_string(*w.frames_motion_blurred) + " frames";
+      if (w.subframes_per_blurred_frame && w.max_image_motion_px) {
+        char detail[96];
+        std::snprintf(detail, sizeof(detail), " (%.1f sub-frames each, up to %.1f px)", *w.subframes_per_blurred_frame,
+                      *w.max_image_motion_px);
+        blur += detail;
+      }
+    }
+    if (!blur.empty()) row("Frames blurred by motion over the exposure", blur);
   }
   if (s.perception.link_sent) {
     row("Estimates the link to the leader lost",

@@ -344,7 +344,12 @@ SummaryRecord ParseSummary(const std::string& json_text, const std::string& sour
     for (const auto& [name, value] : (*p)["watchers"].items()) {
       const Fields w(&value, "perception.watchers." + name, &s.problems);
       auto& rec = s.perception.watchers[name];
-      rec = {w.Number("time_blind_s"), w.Number("time_frozen_s"), w.Integer("frames_dropped"), {}};
+      rec.time_blind_s = w.Number("time_blind_s");
+      rec.time_frozen_s = w.Number("time_frozen_s");
+      rec.frames_dropped = w.Integer("frames_dropped");
+      rec.frames_motion_blurred = w.Integer("frames_motion_blurred");
+      rec.subframes_per_blurred_frame = w.Number("subframes_per_blurred_frame");
+      rec.max_image_motion_px = w.Number("max_image_motion_px");
       if (value.is_object() && value.contains("time_hidden_s") && value["time_hidden_s"].is_object()) {
         for (const auto& [person, sec] : value["time_hidden_s"].items()) {
           if (sec.is_number()) rec.time_hidden_s[person] = sec.get<double>();

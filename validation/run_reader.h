@@ -119,6 +119,9 @@ struct SummaryRecord {
       std::optional<double> time_blind_s, time_frozen_s;
       std::optional<long> frames_dropped;
       std::map<std::string, double> time_hidden_s;  // per person: behind a fixed solid (a station, an occluder)
+      // Motion blur: frames blurred, their mean sub-frames and the largest image motion (px).
+      std::optional<long> frames_motion_blurred;
+      std::optional<double> subframes_per_blurred_frame, max_image_motion_px;
     };
     std::map<std::string, Watcher> watchers;
     std::optional<long> link_sent, link_dropped, id_swaps;

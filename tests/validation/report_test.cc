@@ -106,7 +106,9 @@ std::string SummaryJson(const std::string& scenario_sha) {
   "task_error_final": 1.2e-4, "observer_error_final": 3e-5,
   "contacts": {"robot-human": {"count": 1, "ticks": 14}, "load-human": {"count": 0, "ticks": 0}},
   "perception": {"mode": "watchers", "position_rmse_m": 0.025, "max_position_error_m": 0.31,
-                 "watchers": {"wa1": {"time_blind_s": 2.3, "time_frozen_s": 0.0, "frames_dropped": 9}},
+                 "watchers": {"wa1": {"time_blind_s": 2.3, "time_frozen_s": 0.0, "frames_dropped": 9,
+                                          "frames_motion_blurred": 42, "subframes_per_blurred_frame": 2.5,
+                                          "max_image_motion_px": 1.25}},
                  "link": {"sent": 400, "dropped": 12}, "id_swaps": 1},
   "cell": {"floor_size": [12.0, 10.0],
            "stations": [{"name": "ps1", "kind": "picking", "x": -4.0, "y": 0.0, "size": 0.7},
@@ -335,6 +337,8 @@ TEST_F(ReportTest, WritesTheVerdictEveryCriterionAndTheStatement) {
   EXPECT_NE(h.find("Task NOT completed"), std::string::npos);
   // The watchers' faults, the link and the identity switches are in the report.
   EXPECT_NE(h.find("wa1: blind 2.30 s, frozen 0.00 s, 9 frames dropped"), std::string::npos);
+  EXPECT_NE(h.find("Frames blurred by motion over the exposure</th><td>wa1: 42 frames (2.5 sub-frames each, up to 1.2 px)"),
+            std::string::npos);
   EXPECT_NE(h.find("lost</th><td>12 of 400"), std::string::npos);
   EXPECT_NE(h.find("Identity switches (persons in one vest)</th><td>1"), std::string::npos);
 }
