@@ -85,15 +85,15 @@ MotionBlurStats MotionBlur::Apply(const CameraModel& camera, int S, const std::v
   const cv::Rect image(0, 0, camera.config().width, camera.config().height);
   cv::Rect F;
   for (size_t n : moving) F |= bounds[n];
-  sub_items_.clear();
+  // The moving bodies at each sub-frame's poses (sub-frame j: posed_[j * |moving|, ...)).
+  posed_.clear();
   for (double s : when) {
     for (size_t n : moving) {
-      RenderItem it = items[n];
-      it.X_WB = pose(n, s);
-      sub_items_.push_back(it);
+      posed_.push_back(items[n]);
+      posed_.back().X_WB = pose(n, s);
     }
   }
-  renderer_.Footprints(camera, sub_items_, &sub_bounds_);
+  renderer_.Footprints(camera, posed_, &sub_bounds_);
   for (const cv::Rect& b : sub_bounds_) F |= b;
   F &= image;
   if (F.empty()) return stats;
@@ -123,11 +123,8 @@ MotionBlurStats MotionBlur::Apply(const CameraModel& camera, int S, const std::v
     if (role_[n] == kStill) sub_items_.push_back(items[n]);
   renderer_.Render(camera, sub_items_, &still_, &background, /*with_mask=*/false, &sub_region);
   for (size_t j = 0; j < when.size(); ++j) {
-    sub_items_.clear();
-    for (size_t n : moving) {
-      sub_items_.push_back(items[n]);
-      sub_items_.back().X_WB = pose(n, when[j]);
-    }
+    const auto first = posed_.begin() + static_cast<std::ptrdiff_t>(j * moving.size());
+    sub_items_.assign(first, first + static_cast<std::ptrdiff_t>(moving.size()));
     renderer_.Render(camera, sub_items_, &sub_, &still_, /*with_mask=*/false, &sub_region);
     for (int y = 0; y < F.height; ++y) {
       const auto* from = sub_.bgr.ptr<cv::Vec3b>(F.y + y) + F.x;

@@ -90,7 +90,7 @@ class MotionBlur {
   Renderer renderer_;
   RenderedImage still_, sub_;  // the still bodies over the static scene; a sub-frame
   cv::Mat acc_;  // CV_32SC3 over the footprint: the sub-frames' sum
-  std::vector<RenderItem> sub_items_;
+  std::vector<RenderItem> posed_, sub_items_;  // the moving bodies at every sub-frame's poses; one draw's items
   enum Role : char { kCulled, kMoving, kStill };  // per item: left out of the sub-frames, posed at each, or at t
   std::vector<char> role_;
   std::vector<cv::Rect> sub_bounds_;
