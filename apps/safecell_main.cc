@@ -176,9 +176,12 @@ int Run(const std::vector<std::string>& args) {
               s.gain_condition.lambda_L, s.gain_condition.satisfied ? "" : ": not satisfied (sufficient only)");
   if (s.world_enabled) {
     std::printf("  contacts:");
-    for (const char* kind : safecell::twin::kContactKinds) {
-      const auto it = s.contact_onsets.find(kind);
-      std::printf(" %s %ld", kind, it == s.contact_onsets.end() ? 0L : it->second);
+    for (const auto& [kind, n] : s.contacts) {
+      if (kind == "robot-human" || kind == "load-human") {
+        std::printf(" %s %ld (critical %ld)", kind.c_str(), n.count, n.critical);
+      } else {
+        std::printf(" %s %ld", kind.c_str(), n.count);
+      }
     }
     std::printf("\n");
   }

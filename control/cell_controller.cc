@@ -22,7 +22,10 @@ CellController::CellController(const TaskFunction& task, const CommGraph& graph,
                                const std::vector<Vector>& q_posture, const std::vector<Vector>& posture_weight)
     : graph_(graph),
       config_(config),
-      safety_(config.method == SafetyMethod::kProtective
+      // safety.enabled: false switches the layer off under either method:
+      // the paper's layer, disabled, follows the nominal path (always
+      // NOMINAL) and still reports the paper's f for comparison.
+      safety_(config.method == SafetyMethod::kProtective && config.safety.enabled
                   ? std::unique_ptr<SafetyGovernor>(
                         std::make_unique<ProtectiveLayer>(path, config.safety, config.envelope, config.obstacles))
                   : std::make_unique<SafetyLayer>(path, config.safety)),

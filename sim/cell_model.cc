@@ -42,11 +42,23 @@ std::unique_ptr<CellModel> BuildCellModel(const scenario::ScenarioConfig& config
     X.linear() = Eigen::AngleAxisd(l.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     m->X_W_loads0.push_back(X);
   }
+  // The solid station under a point of the plan, or "".
+  auto support = [&](const Eigen::Vector3d& p) {
+    std::string name;
+    double best = kSupportReach;
+    for (const auto& st : config.stations) {
+      using Kind = scenario::StationConfig::Kind;
+      if (st.kind == Kind::kOperatorBase || st.kind == Kind::kWaypoint) continue;
+      const double d = (st.position.head<2>() - p.head<2>()).norm();
+      if (d <= best) best = d, name = st.name;
+    }
+    return name;
+  };
   for (size_t k = 0; k < config.waypoints.size(); ++k) {
     const auto& w = config.waypoints[k];
     const double s_mid = m->path->ArrivalS(static_cast<int>(k)) + 0.5 * w.dwell;
-    if (!w.release.empty()) m->load_actions.push_back({s_mid, load_index.at(w.release), false});
-    if (!w.grasp.empty()) m->load_actions.push_back({s_mid, load_index.at(w.grasp), true});
+    if (!w.release.empty()) m->load_actions.push_back({s_mid, load_index.at(w.release), false, support(w.position)});
+    if (!w.grasp.empty()) m->load_actions.push_back({s_mid, load_index.at(w.grasp), true, support(w.position)});
   }
   m->grasp_points_L.resize(3, m->num_workers);
   for (int i = 0; i < m->num_workers; ++i) m->grasp_points_L.col(i) = config.workers[static_cast<size_t>(i)].grasp_p_L;

@@ -29,7 +29,13 @@ struct LoadAction {
   double s = 0.0;  // path parameter at which it happens (mid-dwell), s
   int load = -1;
   bool grasp = true;
+  // The station the load is picked up from or put down on (the solid
+  // station under the waypoint: within kSupportReach of it in plan), or
+  // empty: the carried load's planned contacts are with this station (and
+  // the loads resting on it) near this action.
+  std::string support;
 };
+inline constexpr double kSupportReach = 0.5;  // m: half the station's 0.7 m top, and more
 
 struct CellModel {
   scenario::ScenarioConfig config;

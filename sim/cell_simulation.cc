@@ -63,23 +63,13 @@ void CellSimulation::Advance() {
 }
 
 void CellSimulation::PoseWorld() {
-  if (world_) world_->Pose(*kinematics_, loads_->X_W_loads(), operator_->outputs());
+  if (world_) world_->Pose(*kinematics_, loads_->X_W_loads(), operator_->outputs(), loads_->attached_load());
 }
 
 void CellSimulation::UpdateWorld() {
   if (!world_) return;
   PoseWorld();
   world_->DetectContacts(time(), events_);
-}
-
-const std::map<std::string, long>& CellSimulation::contact_onsets() const {
-  static const std::map<std::string, long> kNone;
-  return world_ ? world_->contact_onsets() : kNone;
-}
-
-const std::map<std::string, long>& CellSimulation::contact_ticks() const {
-  static const std::map<std::string, long> kNone;
-  return world_ ? world_->contact_ticks() : kNone;
 }
 
 double CellSimulation::TaskError() const {

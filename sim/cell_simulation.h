@@ -84,9 +84,8 @@ class CellSimulation {
   const control::CellController& controller() const { return control_->controller(); }
   const std::vector<Eigen::VectorXd>& joint_accelerations() const { return control_->joint_accelerations(); }
   const twin::CellWorld* world() const { return world_ ? &world_->world() : nullptr; }  // null when world.enabled is false
-  // Onsets of contacts by kind ("robot-human", ...), and ticks spent in contact.
-  const std::map<std::string, long>& contact_onsets() const;
-  const std::map<std::string, long>& contact_ticks() const;
+  // The world's contacts, by kind and class (sim/world_stage.h); null when world.enabled is false.
+  const WorldStage* world_stage() const { return world_.get(); }
   long limit_hits() const { return plant_->limit_hits(); }
   // Null when validation.enabled is false or there is no world.
   const ValidationStage* validation() const { return validation_.get(); }

@@ -26,6 +26,28 @@ const char* ToString(BodyKind kind) {
   return "?";
 }
 
+const char* ToString(ContactKind kind) {
+  switch (kind) {
+    case ContactKind::kRobotHuman:
+      return "robot-human";
+    case ContactKind::kLoadHuman:
+      return "load-human";
+    case ContactKind::kRobotRobot:
+      return "robot-robot";
+    case ContactKind::kRobotStation:
+      return "robot-station";
+    case ContactKind::kRobotLoad:
+      return "robot-load";
+    case ContactKind::kHumanStation:
+      return "human-station";
+    case ContactKind::kLoadStation:
+      return "load-station";
+    case ContactKind::kLoadLoad:
+      return "load-load";
+  }
+  return "?";
+}
+
 namespace {
 
 btTransform ToBullet(const Eigen::Isometry3d& X) {
@@ -35,21 +57,29 @@ btTransform ToBullet(const Eigen::Isometry3d& X) {
                      btVector3(p.x(), p.y(), p.z()));
 }
 
-// The kind of a pair, or "" for a pair that is never tested.
-std::string PairKind(const WorldBody& a, const WorldBody& b) {
+// The kind of a pair, and whether it is ever tested (false: never). The
+// pair's bodies in the kind's order: *first is the body of the kind's first
+// word.
+bool PairKind(const WorldBody& a, const WorldBody& b, ContactKind* kind, bool* swapped) {
   const BodyKind ka = a.kind, kb = b.kind;
-  auto is = [&](BodyKind x, BodyKind y) { return (ka == x && kb == y) || (ka == y && kb == x); };
-  if (ka == BodyKind::kFloor || kb == BodyKind::kFloor) return "";
-  if (is(BodyKind::kRobotLink, BodyKind::kRobotLink)) return a.robot == b.robot ? "" : "robot-robot";
-  if (is(BodyKind::kRobotLink, BodyKind::kHuman)) return "robot-human";
-  if (is(BodyKind::kLoad, BodyKind::kHuman)) return "load-human";
-  if (is(BodyKind::kRobotLink, BodyKind::kStation)) return "robot-station";
-  if (is(BodyKind::kHuman, BodyKind::kStation)) return "human-station";
-  if (is(BodyKind::kRobotLink, BodyKind::kLoad)) {
+  auto is = [&](BodyKind x, BodyKind y, ContactKind k) {
+    if (ka == x && kb == y) return *kind = k, *swapped = false, true;
+    if (ka == y && kb == x) return *kind = k, *swapped = true, true;
+    return false;
+  };
+  if (ka == BodyKind::kFloor || kb == BodyKind::kFloor) return false;
+  if (is(BodyKind::kRobotLink, BodyKind::kRobotLink, ContactKind::kRobotRobot)) return a.robot != b.robot;
+  if (is(BodyKind::kRobotLink, BodyKind::kHuman, ContactKind::kRobotHuman)) return true;
+  if (is(BodyKind::kLoad, BodyKind::kHuman, ContactKind::kLoadHuman)) return true;
+  if (is(BodyKind::kRobotLink, BodyKind::kStation, ContactKind::kRobotStation)) return true;
+  if (is(BodyKind::kHuman, BodyKind::kStation, ContactKind::kHumanStation)) return true;
+  if (is(BodyKind::kLoad, BodyKind::kStation, ContactKind::kLoadStation)) return true;
+  if (is(BodyKind::kLoad, BodyKind::kLoad, ContactKind::kLoadLoad)) return true;
+  if (is(BodyKind::kRobotLink, BodyKind::kLoad, ContactKind::kRobotLoad)) {
     const WorldBody& link = ka == BodyKind::kRobotLink ? a : b;
-    return link.gripper ? "" : "robot-load";
+    return !link.gripper;
   }
-  return "";  // human-human, load-load, load-station, station-station
+  return false;  // human-human, station-station
 }
 
 }  // namespace
@@ -57,7 +87,13 @@ std::string PairKind(const WorldBody& a, const WorldBody& b) {
 struct CellWorld::Impl {
   // Only the collision half of Bullet: no dynamics, every body kinematic.
   btDefaultCollisionConfiguration config;
-  btCollisionDispatcher dispatcher{&config};
+  // The dispatcher knows its world, for the near callback (no global: runs
+  // on several threads each have their own world).
+  struct Dispatcher : btCollisionDispatcher {
+    using btCollisionDispatcher::btCollisionDispatcher;
+    const CellWorld* world = nullptr;
+  };
+  Dispatcher dispatcher{&config};
   btDbvtBroadphase broadphase;
   btCollisionWorld world{&dispatcher, &broadphase, &config};
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
@@ -68,17 +104,42 @@ struct CellWorld::Impl {
     bool needBroadphaseCollision(btBroadphaseProxy* p0, btBroadphaseProxy* p1) const override {
       const auto* o0 = static_cast<const btCollisionObject*>(p0->m_clientObject);
       const auto* o1 = static_cast<const btCollisionObject*>(p1->m_clientObject);
-      return !PairKind((*bodies)[static_cast<size_t>(o0->getUserIndex())],
-                       (*bodies)[static_cast<size_t>(o1->getUserIndex())])
-                  .empty();
+      ContactKind kind;
+      bool swapped;
+      return PairKind((*bodies)[static_cast<size_t>(o0->getUserIndex())],
+                      (*bodies)[static_cast<size_t>(o1->getUserIndex())], &kind, &swapped);
     }
   } filter;
+
+  // A load's pairs with the stations and the other loads are kept by the
+  // broadphase (they are always candidates), but their narrow phase runs
+  // only while one of the two is the carried load: a resting pair's
+  // manifold is neither refreshed nor read (DetectContacts skips it too).
+  static bool Wanted(const CellWorld& w, int a, int b) {
+    const BodyKind ka = w.bodies_[static_cast<size_t>(a)].kind, kb = w.bodies_[static_cast<size_t>(b)].kind;
+    const bool resting_pair = (ka == BodyKind::kLoad && (kb == BodyKind::kStation || kb == BodyKind::kLoad)) ||
+                              (kb == BodyKind::kLoad && ka == BodyKind::kStation);
+    if (!resting_pair) return true;
+    const int carried = w.carried_load_ >= 0 ? w.load_bodies_[static_cast<size_t>(w.carried_load_)] : -1;
+    return a == carried || b == carried;
+  }
+  static void NearCallback(btBroadphasePair& pair, btCollisionDispatcher& dispatcher,
+                           const btDispatcherInfo& info) {
+    const auto* o0 = static_cast<const btCollisionObject*>(pair.m_pProxy0->m_clientObject);
+    const auto* o1 = static_cast<const btCollisionObject*>(pair.m_pProxy1->m_clientObject);
+    const CellWorld* w = static_cast<Dispatcher&>(dispatcher).world;
+    if (w && !Wanted(*w, o0->getUserIndex(), o1->getUserIndex())) return;
+    btCollisionDispatcher::defaultNearCallback(pair, dispatcher, info);
+  }
 };
+
 
 CellWorld::CellWorld(const RobotModel& model, const std::vector<std::string>& robot_names, const WorldSpec& spec)
     : margin_(spec.margin), impl_(std::make_unique<Impl>()) {
   impl_->filter.bodies = &bodies_;
   impl_->world.getPairCache()->setOverlapFilterCallback(&impl_->filter);
+  impl_->dispatcher.world = this;
+  impl_->dispatcher.setNearCallback(&Impl::NearCallback);
   const Eigen::Vector3d one = Eigen::Vector3d::Ones();
 
   // Floor, stations, loads.
@@ -207,13 +268,18 @@ void CellWorld::SetHumanPose(int person, const HumanPose& pose) {
   for (int i = 0; i < kNumHumanParts; ++i) SetPose(ids[static_cast<size_t>(i)], pose[static_cast<size_t>(i)]);
 }
 
+void CellWorld::SetCarriedLoad(int load) {
+  carried_load_ = load >= 0 && static_cast<size_t>(load) < load_bodies_.size() ? load : -1;
+}
+
 const std::vector<Contact>& CellWorld::DetectContacts() {
   impl_->world.performDiscreteCollisionDetection();
   contacts_.clear();
   btDispatcher* d = impl_->world.getDispatcher();
   for (int m = 0; m < d->getNumManifolds(); ++m) {
     const btPersistentManifold* man = d->getManifoldByIndexInternal(m);
-    const int a = man->getBody0()->getUserIndex(), b = man->getBody1()->getUserIndex();
+    int a = man->getBody0()->getUserIndex(), b = man->getBody1()->getUserIndex();
+    if (!Impl::Wanted(*this, a, b)) continue;  // a resting pair's manifold may be stale
     double deepest = 0.0;
     Eigen::Vector3d where = Eigen::Vector3d::Zero();
     for (int c = 0; c < man->getNumContacts(); ++c) {
@@ -226,7 +292,13 @@ const std::vector<Contact>& CellWorld::DetectContacts() {
     }
     if (deepest <= 0.0) continue;
     Contact ct;
-    ct.kind = PairKind(bodies_[static_cast<size_t>(a)], bodies_[static_cast<size_t>(b)]);
+    bool swapped = false;
+    if (!PairKind(bodies_[static_cast<size_t>(a)], bodies_[static_cast<size_t>(b)], &ct.kind, &swapped)) continue;
+    if (swapped) std::swap(a, b);
+    // A carried load against a resting one: the carried load first.
+    if (ct.kind == ContactKind::kLoadLoad && carried_load_ >= 0 && b == load_bodies_[static_cast<size_t>(carried_load_)]) {
+      std::swap(a, b);
+    }
     ct.body_a = a;
     ct.body_b = b;
     ct.depth = deepest;

@@ -12,10 +12,13 @@
 // the margin-inflated hulls overlap, i.e. at a gap below 2 margins.
 //
 // Pairs that are never tested: links of the same robot (adjacent links touch
-// by design), a gripper and the load, a load and a station or another load
-// (a load rests on them), anything and the floor (the bases and feet stand on
-// it). Reported kinds: robot-human, load-human, robot-robot, robot-station,
-// robot-load, human-station.
+// by design), a gripper and a load, two persons, anything and the floor (the
+// bases and feet stand on it). A load and a station or another load are
+// tested only while one of them is the carried load (SetCarriedLoad): loads
+// rest on stations and on each other, and a resting pair's contact says
+// nothing. The kinds (ContactKind) name the two bodies' kinds; what a
+// contact means for the person (a moving robot, furniture) is the caller's
+// to judge (sim/world_stage.h).
 
 #include <Eigen/Geometry>
 #include <memory>
@@ -41,12 +44,23 @@ struct WorldBody {
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
 };
 
-// Every kind of contact the world reports, in the order summaries list them.
-inline constexpr const char* kContactKinds[] = {"robot-human",   "load-human", "robot-robot",
-                                                "robot-station", "robot-load", "human-station"};
+// The kinds of body pairs the world tests. body_a of a Contact is the first
+// kind named (the robot link in kRobotHuman, the load in kLoadStation).
+enum class ContactKind {
+  kRobotHuman,    // a robot link and a body part
+  kLoadHuman,     // a load (carried or resting) and a body part
+  kRobotRobot,    // links of two robots
+  kRobotStation,  // a robot link and a station or occluder
+  kRobotLoad,     // a robot link (not the gripper) and a load
+  kHumanStation,  // a body part and a station or occluder
+  kLoadStation,   // the carried load and a station or occluder
+  kLoadLoad,      // the carried load and another load
+};
+inline constexpr int kNumContactKinds = 8;
+const char* ToString(ContactKind kind);  // "robot-human", ...
 
 struct Contact {
-  std::string kind;  // "robot-human", ...
+  ContactKind kind = ContactKind::kRobotHuman;
   int body_a = -1, body_b = -1;
   double depth = 0.0;  // m, > 0: overlap of the margin-inflated hulls
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
@@ -102,6 +116,12 @@ class CellWorld {
   void SetHumanPose(const HumanPose& pose) { SetHumanPose(0, pose); }
   void SetHumanPose(int person, const HumanPose& pose);
   int num_persons() const { return static_cast<int>(human_bodies_.size()); }
+  // The load the formation carries now (-1: none): its pairs with the
+  // stations and the other loads are tested while it is carried.
+  void SetCarriedLoad(int load);
+  int carried_load() const { return carried_load_; }
+  // The world body of load `load`.
+  int load_body(int load) const { return load_bodies_[static_cast<size_t>(load)]; }
 
   // Runs collision detection on the current poses; one Contact per touching
   // pair (its deepest point).
@@ -117,6 +137,7 @@ class CellWorld {
   std::vector<int> load_bodies_;
   std::vector<std::vector<int>> human_bodies_;  // [person][part] -> body
   std::vector<Contact> contacts_;
+  int carried_load_ = -1;
   int robot_triangles_ = 0;
   double margin_ = 0.001;
   std::unique_ptr<Impl> impl_;

@@ -158,8 +158,8 @@ void VerdictSection(const RunFolder& run, Page* p) {
          "not evaluate the criteria.</p>\n";
     p->not_recorded.push_back("verdict in summary.json");
   }
-  const bool any_failed =
-      std::any_of(v.criteria.begin(), v.criteria.end(), [](const CriterionRecord& c) { return c.pass == false; });
+  const bool any_failed = std::any_of(v.criteria.begin(), v.criteria.end(),
+                                      [](const CriterionRecord& c) { return c.judged && c.pass == false; });
   if (word == "PASS" && any_failed) {
     h << "<p class=\"warn\">The recorded verdict is PASS, but a criterion below failed: read the table, not the "
          "headline.</p>\n";
@@ -167,14 +167,14 @@ void VerdictSection(const RunFolder& run, Page* p) {
   if (!v.criteria.empty()) {
     h << "<table class=\"criteria\">\n<tr><th>criterion</th><th>threshold</th><th>measured</th><th>result</th></tr>\n";
     for (const auto& c : v.criteria) {
-      const char* r = !c.pass ? "n.a." : *c.pass ? "PASS" : "FAIL";
-      const char* rc = !c.pass ? "na" : *c.pass ? "pass" : "fail";
+      const char* r = !c.judged ? "reported" : !c.pass ? "n.a." : *c.pass ? "PASS" : "FAIL";
+      const char* rc = !c.judged ? "reported" : !c.pass ? "na" : *c.pass ? "pass" : "fail";
       h << "<tr><td>" << Esc(c.name) << "</td>" << Cell(c.threshold.empty() ? kNotRecorded : c.threshold)
         << Cell(c.value.empty() ? kNotRecorded : c.value) << "<td class=\"result " << rc << "\">" << r
         << "</td></tr>\n";
     }
     h << "</table>\n<p class=\"small\">n.a.: not applicable, or the measurement was unknown; never counted as a "
-         "pass.</p>\n";
+         "pass. reported: shown for the record, not a criterion (it does not decide the verdict).</p>\n";
   } else if (v.recorded) {
     h << "<p class=\"nr\">The verdict lists no criteria.</p>\n";
   }
@@ -188,14 +188,17 @@ void Story(const RunFolder& run, const std::vector<Event>& events, Page* p) {
   // The verdict in words.
   const auto& v = s.verdict;
   std::vector<const CriterionRecord*> failed, unknown;
+  long judged = 0;
   for (const auto& c : v.criteria) {
+    if (!c.judged) continue;
+    ++judged;
     if (c.pass == false) failed.push_back(&c);
     if (!c.pass) unknown.push_back(&c);
   }
   if (v.recorded && v.result) {
     std::string t = "<strong>The run " + std::string(*v.result == "PASS" ? "passes" : *v.result == "FAIL" ? "fails" : "is marked " + Esc(*v.result)) + "</strong>";
     if (!failed.empty()) {
-      t += ": " + std::to_string(failed.size()) + " of " + std::to_string(v.criteria.size()) + " criteria failed";
+      t += ": " + std::to_string(failed.size()) + " of " + std::to_string(judged) + " criteria failed";
     } else if (!v.criteria.empty()) {
       t += ": no criterion failed";
     }
@@ -215,6 +218,25 @@ void Story(const RunFolder& run, const std::vector<Event>& events, Page* p) {
   }
 
   // Contacts in the Bullet world.
+  if (s.contacts) {
+    // With her: critical (a moving robot or carried load) and standing (she walked into one at standstill).
+    long critical = 0, standing = 0;
+    bool classes = false;
+    for (const char* kind : {"robot-human", "load-human"}) {
+      const auto it = s.contacts->find(kind);
+      if (it == s.contacts->end() || !it->second.critical) continue;
+      classes = true;
+      critical += *it->second.critical;
+      standing += it->second.standing.value_or(0);
+    }
+    if (classes) {
+      items.push_back(critical > 0 ? "<strong>" + std::to_string(critical) +
+                                         " critical contacts with the person</strong>: a moving robot or carried load "
+                                         "touched her (" + std::to_string(standing) + " standing)."
+                                   : std::to_string(standing) + " standing contacts with the person (she walked into a "
+                                         "robot at standstill; not an SSM failure), no critical one.");
+    }
+  }
   if (const Event* c = First(events, "contact_")) {
     std::string t = "<strong>First contact</strong>: " + Esc(c->kind.substr(8)) + " at " + At(*c);
     if (!c->detail.empty()) t += " (" + Esc(c->detail) + ")";
@@ -337,7 +359,10 @@ void FiguresTable(const RunFolder& run, Page* p) {
                                                          : std::string(kNotRecorded));
   if (s.contacts) {
     for (const auto& [kind, n] : *s.contacts) {
-      row("Contacts " + kind + " (onsets, ticks)", Count(n.count) + ", " + Count(n.ticks));
+      std::string v = Count(n.count) + ", " + Count(n.ticks);
+      if (n.critical) v += "; critical " + Count(n.critical) + ", standing " + Count(n.standing);
+      if (n.unplanned) v += "; beyond the plan " + Count(n.unplanned);
+      row("Contacts " + kind + " (onsets, ticks)", v);
     }
   } else {
     row("Contacts", kNotRecorded);
@@ -543,6 +568,7 @@ td.result { font-weight: bold; text-align: center; }
 td.result.pass { color: #1e7b34; }
 td.result.fail { color: #ffffff; background: #c0162c; }
 td.result.na { color: #666666; }
+td.result.reported { color: #3a5a8c; font-style: italic; }
 .nr { color: #777777; font-style: italic; }
 .warn { color: #c0162c; font-weight: bold; }
 .statement { border: 2px solid #c07a00; background: #fff6e0; padding: 0.6em 0.8em; border-radius: 4px; }

@@ -254,8 +254,9 @@ void ReadVerdict(const Fields& f, SummaryRecord::Verdict* v) {
     for (size_t i = 0; i < a->size(); ++i) {
       Fields c(&(*a)[i], f.Path("criteria[" + std::to_string(i) + "]"), f.problems());
       if (!c.present()) continue;
+      // Runs from before reported rows have no "judged": every row was a criterion.
       v->criteria.push_back({c.Text("name").value_or("(unnamed criterion)"), c.Text("threshold").value_or(""),
-                             c.Text("value").value_or(""), c.Bool("pass")});
+                             c.Text("value").value_or(""), c.Bool("pass"), c.Bool("judged").value_or(true)});
     }
   }
 }
@@ -327,7 +328,8 @@ SummaryRecord ParseSummary(const std::string& json_text, const std::string& sour
     std::map<std::string, SummaryRecord::ContactCount> counts;
     for (const auto& [kind, value] : j["contacts"].items()) {
       Fields c(&value, "contacts." + kind, &s.problems);
-      counts[kind] = {c.Integer("count"), c.Integer("ticks")};
+      counts[kind] = {c.Integer("count"), c.Integer("ticks"), c.Integer("critical"), c.Integer("standing"),
+                      c.Integer("unplanned")};
     }
     s.contacts = counts;
   }

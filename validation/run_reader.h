@@ -86,6 +86,7 @@ struct WatcherRecord {
 struct CriterionRecord {
   std::string name, threshold, value;  // as recorded (numbers formatted with %g)
   std::optional<bool> pass;            // nullopt: not applicable or unknown (never shown as PASS)
+  bool judged = true;                  // false: a reported row ("judged": false), not a criterion
 };
 
 struct SummaryRecord {
@@ -108,6 +109,9 @@ struct SummaryRecord {
   // The Bullet world: contact onsets and ticks in contact, by kind.
   struct ContactCount {
     std::optional<long> count, ticks;
+    // The classes (absent in runs from before them, and for kinds they do not apply to).
+    std::optional<long> critical, standing;  // robot-human, load-human
+    std::optional<long> unplanned;           // robot-station, robot-load, load-station, load-load
   };
   std::optional<std::map<std::string, ContactCount>> contacts;
 

@@ -16,14 +16,23 @@ std::string F(const char* fmt, double v) {
 
 Verdict Judge(const VerdictInputs& in) {
   Verdict v;
-  auto add = [&](std::string name, std::string threshold, std::string value, std::optional<bool> pass) {
-    v.criteria.push_back({std::move(name), std::move(threshold), std::move(value), pass});
+  auto add = [&](std::string name, std::string threshold, std::string value, std::optional<bool> pass,
+                 bool judged = true) {
+    v.criteria.push_back({std::move(name), std::move(threshold), std::move(value), judged ? pass : std::nullopt, judged});
   };
   const std::string not_measured = "not measured";
+  auto count = [&](const std::optional<long>& n, const char* unit) {
+    return n ? std::to_string(*n) + " " + unit : not_measured;
+  };
 
-  add("no contact with the person (robot-human, load-human)", "0 contacts",
-      in.human_contacts ? std::to_string(*in.human_contacts) + " contacts" : not_measured,
-      in.human_contacts ? std::optional<bool>(*in.human_contacts == 0) : std::nullopt);
+  add("no critical contact with the person (a moving robot or carried load touches her)", "0 contacts",
+      count(in.critical_contacts, "contacts"),
+      in.critical_contacts ? std::optional<bool>(*in.critical_contacts == 0) : std::nullopt);
+  add("standing contacts (she walked into a robot at standstill; reported, not judged)", "reported",
+      count(in.standing_contacts, "contacts"), std::nullopt, false);
+  add("no robot or carried-load contact with the cell's furniture beyond the plan", "0 contacts",
+      count(in.furniture_contacts, "contacts"),
+      in.furniture_contacts ? std::optional<bool>(*in.furniture_contacts == 0) : std::nullopt);
   add("minimum human clearance (every robot link and the carried load vs every body part)",
       ">= " + F("%.3f m", in.min_human_clearance_threshold),
       in.min_human_clearance ? F("%.4f m", *in.min_human_clearance) : not_measured,
@@ -42,7 +51,10 @@ Verdict Judge(const VerdictInputs& in) {
           : not_measured,
       in.unknown_clearance_ticks ? std::optional<bool>(*in.unknown_clearance_ticks == 0 && in.checked_ticks > 0)
                                  : std::nullopt);
-  if (in.protective) {
+  if (!in.safety_layer_on) {
+    add("the safety method's own invariant (safety.enabled: false: the layer is off)", "reported", "layer off",
+        std::nullopt, false);
+  } else if (in.protective) {
     add("the protective rule D >= S_p held while the formation moved on its path", "0 s short",
         F("%.3f s short", in.rule_short_moving_s) + F(" (least margin %+.3f m)", in.rule_min_margin),
         std::optional<bool>(in.rule_short_moving_s == 0.0));
@@ -59,7 +71,9 @@ Verdict Judge(const VerdictInputs& in) {
       in.perception_over_z_d ? std::optional<bool>(*in.perception_over_z_d == 0) : std::nullopt);
 
   v.pass = true;
-  for (const Criterion& c : v.criteria) v.pass = v.pass && c.pass.value_or(false);
+  for (const Criterion& c : v.criteria) {
+    if (c.judged) v.pass = v.pass && c.pass.value_or(false);
+  }
   return v;
 }
 

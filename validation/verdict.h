@@ -1,7 +1,10 @@
 #pragma once
 // The run's verdict: each criterion with its threshold, its measured value and
-// PASS / FAIL / not measured. The verdict is PASS only when every criterion
-// passed: a criterion that could not be measured is never a pass.
+// PASS / FAIL / not measured. The verdict is PASS only when every judged
+// criterion passed: a criterion that could not be measured is never a pass.
+// A reported row (judged = false) is shown with its value and never decides
+// the verdict: contacts that are not about her safety (she walked into a
+// robot at standstill), or a method invariant with the safety layer off.
 
 #include <optional>
 #include <string>
@@ -11,7 +14,8 @@ namespace safecell::validation {
 
 struct Criterion {
   std::string name, threshold, value;
-  std::optional<bool> pass;  // empty: not measured
+  std::optional<bool> pass;  // empty: not measured (judged rows only)
+  bool judged = true;        // false: a reported row, not a criterion
 };
 
 struct Verdict {
@@ -22,7 +26,10 @@ struct Verdict {
 // What the verdict reads, measured over the whole run. Empty optionals are
 // figures that were not measured (no world, validation off, no estimate).
 struct VerdictInputs {
-  std::optional<long> human_contacts;           // robot-human + load-human contact onsets (Bullet world)
+  // The Bullet world's contact episodes (sim/world_stage.h, docs/CONTACTS.md).
+  std::optional<long> critical_contacts;        // robot-human + load-human with the robot or carried load moving
+  std::optional<long> standing_contacts;        // ... at standstill: she walked into it (reported)
+  std::optional<long> furniture_contacts;       // robot-station, robot-load, carried load vs station/load: unplanned
   std::optional<double> min_human_clearance;    // m, FCL, over every checked tick
   double min_human_clearance_threshold = 0.1;   // m
   std::optional<long> ssm_violations;           // onsets
@@ -33,6 +40,7 @@ struct VerdictInputs {
   // The method's own invariant: the paper's f >= f_min on scaling ticks, or
   // the protective layer's rule D >= S_p while the formation moves on its path.
   bool protective = false;
+  bool safety_layer_on = true;                  // false (safety.enabled: false): the invariant is reported only
   bool had_scaling = false;                     // any scaling tick
   double worst_scaling_undershoot = 0.0;        // max(f_min - f) over scaling ticks
   double rule_short_moving_s = 0.0;             // s with D - S_p < -(kRuleTolerance + Z_d), moving on the path

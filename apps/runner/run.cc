@@ -92,7 +92,9 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
                                                  config.controller.gains.observer.k_sigma);
   s.f_min_observed = s.f_min_observed_scaling = std::numeric_limits<double>::infinity();
   s.min_operator_distance = std::numeric_limits<double>::infinity();
-  s.safety_method = config.controller.method == control::SafetyMethod::kPaper ? "paper" : "protective";
+  s.safety_method = !config.controller.safety.enabled                           ? "off"
+                     : config.controller.method == control::SafetyMethod::kPaper ? "paper"
+                                                                                 : "protective";
 
   const long n_ticks = std::lround(config.duration / config.time_step);
   const long log_every = std::max(1L, std::lround(config.log_period / config.time_step));
@@ -184,9 +186,18 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
   // cell tracks it (task error under 1 cm / 0.01 rad, as a norm).
   s.task_completed = s.completion_time_s >= 0.0 && s.task_error_final < 1e-2;
   s.limit_hits = sim.limit_hits();
-  s.contact_onsets = sim.contact_onsets();
-  s.contact_ticks = sim.contact_ticks();
   s.world_enabled = sim.world() != nullptr;
+  if (const sim::WorldStage* ws = sim.world_stage()) {
+    for (int k = 0; k < twin::kNumContactKinds; ++k) {
+      const auto kind = static_cast<twin::ContactKind>(k);
+      const sim::ContactCounts& n = ws->contacts(kind);
+      s.contacts[twin::ToString(kind)] = {n.onsets, n.ticks, n.critical, n.standing, n.planned, n.unplanned};
+    }
+    for (size_t p = 0; p < ws->person_contacts().size() && p < config.persons.size(); ++p) {
+      const sim::PersonContacts& pc = ws->person_contacts()[p];
+      s.person_contacts.emplace_back(config.persons[p].name, RunSummary::PersonContacts{pc.critical, pc.standing});
+    }
+  }
   s.perception.mode = sim.watchers() ? "watchers" : "ideal";
   if (sim.watchers()) {
     const perception::WatcherObserver& w = *sim.watchers();
@@ -268,11 +279,11 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
   }
   validation::VerdictInputs vin;
   if (s.world_enabled) {
-    auto count = [&](const char* kind) {
-      const auto it = s.contact_onsets.find(kind);
-      return it == s.contact_onsets.end() ? 0L : it->second;
-    };
-    vin.human_contacts = count("robot-human") + count("load-human");
+    auto of = [&](const char* kind) { return s.contacts.at(kind); };
+    vin.critical_contacts = of("robot-human").critical + of("load-human").critical;
+    vin.standing_contacts = of("robot-human").standing + of("load-human").standing;
+    vin.furniture_contacts = of("robot-station").unplanned + of("robot-load").unplanned +
+                             of("load-station").unplanned + of("load-load").unplanned;
   }
   if (s.clearance.ran) {
     vin.min_human_clearance = s.clearance.human.value;
@@ -285,6 +296,7 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
   }
   vin.min_human_clearance_threshold = config.validation.min_human_clearance;
   vin.protective = s.safety_method == "protective";
+  vin.safety_layer_on = s.safety_method != "off";
   vin.rule_short_moving_s = s.sep_short_moving_s;
   vin.rule_min_margin = std::isnan(s.sep_margin_min) ? 0.0 : s.sep_margin_min;
   vin.had_scaling = s.had_scaling;

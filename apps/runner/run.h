@@ -60,13 +60,27 @@ struct RunSummary {
   control::GainCondition gain_condition;
   long limit_hits = 0, damping_events = 0, messages_dropped = 0, messages_delivered = 0;
   double min_operator_distance = 0.0;      // min ||p_r - p_o|| over the run (the paper's d, not a clearance), m
-  std::string safety_method;               // "paper" or "protective"
+  std::string safety_method;               // "paper", "protective", or "off" (safety.enabled: false)
   // The protective layer's own rule (NaN in the paper's mode / never known).
   double sep_margin_min = std::numeric_limits<double>::quiet_NaN();  // m, min of D - S_p over the run
   double sep_short_s = 0.0;                // s with D - S_p < -1 mm (the leader knows it is short)
   double sep_short_moving_s = 0.0;         // ... while moving on its path
-  std::map<std::string, long> contact_onsets;  // by kind: robot-human, load-human, ...
-  std::map<std::string, long> contact_ticks;   // ticks spent in contact, by kind
+  // The world's contacts by kind (twin::ToString(ContactKind): every kind
+  // listed), with their classes (sim/world_stage.h, docs/CONTACTS.md).
+  struct Contacts {
+    long count = 0, ticks = 0;  // onsets (episodes), control ticks in contact
+    long critical = 0, standing = 0;  // robot-human, load-human: a moving robot or load / she walked into it
+    long planned = 0, unplanned = 0;  // furniture kinds: the carry's own support / anything else
+  };
+  std::map<std::string, Contacts> contacts;
+  struct PersonContacts {
+    long critical = 0, standing = 0;
+  };
+  std::vector<std::pair<std::string, PersonContacts>> person_contacts;  // in the scenario's order
+  long contacts_of(const std::string& kind) const {
+    const auto it = contacts.find(kind);
+    return it == contacts.end() ? 0 : it->second.count;
+  }
   bool world_enabled = false;
   struct Perception {
     std::string mode;

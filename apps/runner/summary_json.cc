@@ -72,13 +72,22 @@ nlohmann::json SummaryJson(const RunSummary& s, const scenario::ScenarioConfig& 
                           {"short_s", s.sep_short_s},
                           {"short_moving_s", s.sep_short_moving_s}};
   j["world"] = s.world_enabled;
+  // Every kind, with the classes that apply to it (docs/CONTACTS.md).
   nlohmann::json contacts = nlohmann::json::object();
-  for (const char* kind : twin::kContactKinds) {
-    const auto on = s.contact_onsets.find(kind);
-    const auto ti = s.contact_ticks.find(kind);
-    contacts[kind] = {{"count", on == s.contact_onsets.end() ? 0 : on->second},
-                      {"ticks", ti == s.contact_ticks.end() ? 0 : ti->second}};
+  for (const auto& [kind, n] : s.contacts) {
+    nlohmann::json c = {{"count", n.count}, {"ticks", n.ticks}};
+    if (kind == "robot-human" || kind == "load-human") {
+      c["critical"] = n.critical;
+      c["standing"] = n.standing;
+    } else if (kind == "robot-station" || kind == "robot-load" || kind == "load-station" || kind == "load-load") {
+      c["planned"] = n.planned;
+      c["unplanned"] = n.unplanned;
+    }
+    contacts[kind] = c;
   }
+  nlohmann::json by_person = nlohmann::json::object();
+  for (const auto& [name, pc] : s.person_contacts) by_person[name] = {{"critical", pc.critical}, {"standing", pc.standing}};
+  j["contacts_by_person"] = s.world_enabled ? by_person : nlohmann::json(nullptr);
   j["contacts"] = contacts;
   const auto& p = s.perception;
   // No valid estimate in the whole run: the errors are unknown (null), not 0.
@@ -173,7 +182,8 @@ nlohmann::json SummaryJson(const RunSummary& s, const scenario::ScenarioConfig& 
     criteria.push_back({{"name", cr.name},
                         {"threshold", cr.threshold},
                         {"value", cr.value},
-                        {"pass", cr.pass ? nlohmann::json(*cr.pass) : nlohmann::json(nullptr)}});
+                        {"pass", cr.pass ? nlohmann::json(*cr.pass) : nlohmann::json(nullptr)},
+                        {"judged", cr.judged}});
   }
   j["verdict"] = {{"result", s.verdict.pass ? "PASS" : "FAIL"}, {"criteria", criteria}};
   j["program"] = {{"name", "safecell"}, {"version", SAFECELL_VERSION}};

@@ -163,13 +163,16 @@ void ReadFigures(const nlohmann::json& s, SweepRun* run) {
   run->min_clearance = Real(at({"clearance", "min_human_m"}));
   run->ssm_margin = Real(at({"ssm", "worst_margin_m"}));
   run->ssm_violations = at({"ssm", "violations"}).is_number() ? at({"ssm", "violations"}).get<long>() : 0;
-  run->human_contacts = 0;
-  for (const char* kind : {"robot-human", "load-human"}) {
-    const nlohmann::json c = at({"contacts", kind, "count"});
-    if (c.is_number()) run->human_contacts += c.get<long>();
-  }
-  const nlohmann::json st = at({"contacts", "robot-station", "count"});
-  run->station_contacts = st.is_number() ? st.get<long>() : 0;
+  auto count = [&](const char* kind, const char* cls) {
+    const nlohmann::json c = at({"contacts", kind, cls});
+    return c.is_number() ? c.get<long>() : 0L;
+  };
+  run->critical_contacts = count("robot-human", "critical") + count("load-human", "critical");
+  run->standing_contacts = count("robot-human", "standing") + count("load-human", "standing");
+  run->furniture_contacts = count("robot-station", "unplanned") + count("robot-load", "unplanned") +
+                            count("load-station", "unplanned") + count("load-load", "unplanned");
+  const nlohmann::json unknown = at({"clearance", "unknown_ticks"});
+  run->unknown_clearance_ticks = unknown.is_number() ? unknown.get<long>() : 0;
   run->completed = at({"task_completed"}).is_boolean() && at({"task_completed"}).get<bool>();
   run->completion_time = run->completed ? Real(at({"completion_time_s"})) : kNaN;
   run->completion_delay = run->completed ? run->completion_time - Real(at({"nominal_completion_time_s"})) : kNaN;
@@ -307,7 +310,8 @@ std::string SweepCsv(const SweepSpec& spec, const std::vector<SweepRun>& runs, b
   std::ostringstream os;
   os << "run,seed";
   for (const VariedField& v : spec.vary) os << ',' << CsvField(v.path);
-  os << ",status,verdict,failed_criteria,min_human_clearance_m,ssm_worst_margin_m,ssm_violations,human_contacts,station_contacts,"
+  os << ",status,verdict,failed_criteria,min_human_clearance_m,ssm_worst_margin_m,ssm_violations,critical_contacts,"
+        "standing_contacts,furniture_contacts,unknown_clearance_ticks,"
         "task_completed,completion_time_s,completion_delay_s,f_min_observed,perception_rmse_m";
   if (with_wall_time) os << ",wall_time_s";
   os << ",error,command\n";
@@ -316,11 +320,12 @@ std::string SweepCsv(const SweepSpec& spec, const std::vector<SweepRun>& runs, b
     for (const std::string& v : r.values) os << ',' << CsvField(v);
     if (r.ok) {
       os << ",ok," << r.verdict << ',' << CsvField(r.failed_criteria) << ',' << Num(r.min_clearance) << ',' << Num(r.ssm_margin) << ',' << r.ssm_violations
-         << ',' << r.human_contacts << ',' << r.station_contacts << ',' << (r.completed ? "true" : "false") << ','
+         << ',' << r.critical_contacts << ',' << r.standing_contacts << ',' << r.furniture_contacts << ','
+         << r.unknown_clearance_ticks << ',' << (r.completed ? "true" : "false") << ','
          << Num(r.completion_time) << ',' << Num(r.completion_delay) << ',' << Num(r.f_min_observed) << ','
          << Num(r.perception_rmse);
     } else {
-      os << ",error,,,,,,,,,,,,";
+      os << ",error,,,,,,,,,,,,,,";
     }
     if (with_wall_time) os << ',' << (r.ok ? Num(r.wall_time) : "");
     os << ',' << CsvField(r.error) << ',' << CsvField(r.command) << '\n';
@@ -343,8 +348,10 @@ std::string EncodeRun(const SweepRun& r) {
                         {"perception_rmse", real(r.perception_rmse)},
                         {"wall_time", real(r.wall_time)},
                         {"ssm_violations", r.ssm_violations},
-                        {"human_contacts", r.human_contacts},
-                        {"station_contacts", r.station_contacts},
+                        {"critical_contacts", r.critical_contacts},
+                        {"standing_contacts", r.standing_contacts},
+                        {"furniture_contacts", r.furniture_contacts},
+                        {"unknown_clearance_ticks", r.unknown_clearance_ticks},
                         {"completed", r.completed}}
       .dump();
 }
@@ -369,8 +376,10 @@ SweepRun DecodeRun(const std::string& text) {
   r.perception_rmse = Real(j.at("perception_rmse"));
   r.wall_time = Real(j.at("wall_time"));
   r.ssm_violations = j.at("ssm_violations").get<long>();
-  r.human_contacts = j.at("human_contacts").get<long>();
-  r.station_contacts = j.at("station_contacts").get<long>();
+  r.critical_contacts = j.at("critical_contacts").get<long>();
+  r.standing_contacts = j.at("standing_contacts").get<long>();
+  r.furniture_contacts = j.at("furniture_contacts").get<long>();
+  r.unknown_clearance_ticks = j.at("unknown_clearance_ticks").get<long>();
   r.completed = j.at("completed").get<bool>();
   return r;
 }

@@ -71,7 +71,12 @@ struct SweepRun {
   double f_min_observed = kUnknown;
   double perception_rmse = kUnknown;   // m (watchers)
   double wall_time = kUnknown;         // s
-  long ssm_violations = 0, human_contacts = 0, station_contacts = 0;
+  long ssm_violations = 0;
+  // Contact episodes with the person: critical (a moving robot or carried
+  // load) and standing (she walked into one at standstill); and the robots'
+  // and carried load's with the furniture beyond the plan (docs/CONTACTS.md).
+  long critical_contacts = 0, standing_contacts = 0, furniture_contacts = 0;
+  long unknown_clearance_ticks = 0;  // ticks whose clearance neither backend could answer
   bool completed = false;
 };
 

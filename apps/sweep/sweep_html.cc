@@ -179,7 +179,7 @@ void WriteSweepHtml(const SweepSpec& spec, const std::vector<SweepRun>& runs, co
   const std::string hist = Histograms(runs, work.path(), &notes);
   const std::string dep = spec.vary.empty() ? std::string() : Dependence(spec, runs, work.path());
 
-  int ok = 0, pass = 0, violated = 0, completed = 0;
+  int ok = 0, pass = 0, violated = 0, standing = 0, completed = 0;
   const SweepRun* worst = nullptr;
   std::vector<double> delays;
   double rmse_sum = 0.0;
@@ -188,7 +188,8 @@ void WriteSweepHtml(const SweepSpec& spec, const std::vector<SweepRun>& runs, co
     if (!r.ok) continue;
     ++ok;
     pass += r.verdict == "PASS";
-    violated += r.ssm_violations > 0 || r.human_contacts > 0;
+    violated += r.ssm_violations > 0 || r.critical_contacts > 0;
+    standing += r.standing_contacts > 0;
     completed += r.completed;
     if (std::isfinite(r.completion_delay)) delays.push_back(r.completion_delay);
     if (std::isfinite(r.perception_rmse)) rmse_sum += r.perception_rmse, ++rmse_n;
@@ -221,8 +222,10 @@ void WriteSweepHtml(const SweepSpec& spec, const std::vector<SweepRun>& runs, co
                                                                : std::string()));
   row("verdict", "<span class=\"pass\">PASS " + std::to_string(pass) + "</span>, <span class=\"fail\">FAIL " +
                      std::to_string(ok - pass) + "</span>");
-  row("runs with an SSM violation or a contact with a person",
+  row("runs with an SSM violation or a critical contact (a moving robot touches her)",
       std::to_string(violated) + " of " + std::to_string(ok) + " (" + Fmt(ok ? 100.0 * violated / ok : kNaN, "%.1f") + " %)");
+  row("runs with a standing contact only counted (she walked into a robot at standstill)",
+      std::to_string(standing) + " of " + std::to_string(ok));
   if (worst) {
     row("worst minimum human clearance", Fmt(worst->min_clearance) + " m, run " + std::to_string(worst->index) +
                                              ": <code>" + Esc(worst->command) + "</code>");
@@ -264,13 +267,14 @@ void WriteSweepHtml(const SweepSpec& spec, const std::vector<SweepRun>& runs, co
   } else {
     h << "<table>\n<tr><th>run</th>";
     for (const VariedField& v : spec.vary) h << "<th><code>" << Esc(v.path) << "</code></th>";
-    h << "<th>min clearance (m)</th><th>SSM margin (m)</th><th>SSM violations</th><th>contacts</th><th>completed</th>"
+    h << "<th>min clearance (m)</th><th>SSM margin (m)</th><th>SSM violations</th><th>critical / standing contacts</th><th>completed</th>"
          "<th>failed criteria</th><th>replay</th></tr>\n";
     for (const SweepRun* r : failing) {
       h << "<tr><td class=\"num\">" << r->index << "</td>";
       for (const std::string& v : r->values) h << "<td class=\"num\">" << Esc(v) << "</td>";
       h << "<td class=\"num\">" << Fmt(r->min_clearance) << "</td><td class=\"num\">" << Fmt(r->ssm_margin)
-        << "</td><td class=\"num\">" << r->ssm_violations << "</td><td class=\"num\">" << r->human_contacts
+        << "</td><td class=\"num\">" << r->ssm_violations << "</td><td class=\"num\">" << r->critical_contacts << " / "
+        << r->standing_contacts
         << "</td><td>" << (r->completed ? "yes" : "no") << "</td><td>" << Esc(r->failed_criteria) << "</td><td><code>"
         << Esc(r->command) << "</code></td></tr>\n";
     }

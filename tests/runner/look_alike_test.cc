@@ -47,8 +47,8 @@ TEST(LookAlikes, TwoPersonsInOneVestKeepTheirTracksThroughTwoCrossings) {
     EXPECT_LT(own_b, 0.5) << "t = " << ts["t"][k];
   }
   EXPECT_GT(both, 4000);  // most of the 45 s
-  const long contacts = s.contact_onsets.count("robot-human") ? s.contact_onsets.at("robot-human") : 0;
-  EXPECT_EQ(contacts, 0);
+  ASSERT_FALSE(s.contacts.empty());
+  EXPECT_EQ(s.contacts_of("robot-human"), 0);
   fs::remove_all(opt.out_dir);
 }
 

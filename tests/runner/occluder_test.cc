@@ -143,7 +143,11 @@ TEST_P(Occluders, HideThePersonFromAWatcherAsTheGeometrySaysAndTheLogsTellIt) {
   }
   EXPECT_GT(hidden_whole_rows, 100) << "the layout must hide her whole for a while";
   // The world sees the occluder too: no contact with it, the task goes on.
-  for (const auto& [kind, n] : s.contact_onsets) EXPECT_EQ(n, 0) << kind;
+  ASSERT_FALSE(s.contacts.empty());
+  for (const auto& [kind, n] : s.contacts) {
+    // The loads' planned contacts with their stations at pick-up and put-down aside.
+    EXPECT_EQ(n.count - n.planned, 0) << kind;
+  }
   ASSERT_TRUE(j["cell"]["occluders"].is_array());
   EXPECT_EQ(j["cell"]["occluders"][0]["name"], layout.occluder.name);
   fs::remove_all(opt.out_dir);
@@ -218,8 +222,9 @@ TEST(Occluders, ARobotInsideOneIsAContact) {
   opt.duration = 0.5;
   opt.perception = "ideal";
   const RunSummary s = RunScenario(c, opt);
-  ASSERT_TRUE(s.contact_onsets.count("robot-station"));
-  EXPECT_GE(s.contact_onsets.at("robot-station"), 1);
+  EXPECT_GE(s.contacts_of("robot-station"), 1);
+  EXPECT_GE(s.contacts.at("robot-station").unplanned, 1);
+  EXPECT_FALSE(s.verdict.pass) << "a robot in the furniture fails the run";
   const auto events = ReadEvents(opt.out_dir + "/events.csv");
   bool named = false;
   for (const auto& e : events) named = named || (e.kind == "contact_robot-station" && e.detail.find("crate") != std::string::npos);

@@ -40,7 +40,8 @@ inline void ExpectThePapersResultsWithTheWatchers(const scenario::ScenarioConfig
   EXPECT_LT(rmse, 0.05) << replay;
   std::printf("watchers: position RMSE %.4f m, max %.4f m, acceleration RMSE %.3f m/s^2\n", rmse,
               s.perception.max_position_error, s.perception.acceleration_rmse());
-  const long contacts = s.contact_onsets.count("robot-human") ? s.contact_onsets.at("robot-human") : 0;
+  ASSERT_FALSE(s.contacts.empty()) << replay << ": the world ran";
+  const long contacts = s.contacts_of("robot-human");
   EXPECT_EQ(contacts, 0) << replay;
   ASSERT_TRUE(s.clearance.human.value.has_value()) << replay;
   EXPECT_GE(*s.clearance.human.value, c.validation.min_human_clearance) << replay;

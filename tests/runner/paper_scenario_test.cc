@@ -217,8 +217,10 @@ TEST_F(PaperScenario, WithoutTheSafetyLayerAnOperatorInThePathIsHit) {
   opt.duration = 25.0;
   const RunSummary s = RunScenario(c, opt);
   EXPECT_TRUE(s.phases.empty());  // always nominal
-  const long hits = s.contact_onsets.count("robot-human") ? s.contact_onsets.at("robot-human") : 0;
-  EXPECT_GT(hits, 0);
+  EXPECT_EQ(s.safety_method, "off");
+  // The formation drives into her: every contact is critical, and the verdict says FAIL.
+  EXPECT_GT(s.contacts.at("robot-human").critical, 0);
+  EXPECT_FALSE(s.verdict.pass);
   const std::string events = testing::ReadFile(opt.out_dir + "/events.csv");
   EXPECT_NE(events.find("contact_robot-human"), std::string::npos);
   EXPECT_TRUE(fs::exists(opt.out_dir + "/summary.json"));

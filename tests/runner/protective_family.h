@@ -14,15 +14,14 @@
 namespace safecell::runner {
 
 inline void ExpectKeptSafeAndTaskDone(const scenario::ScenarioConfig& c, const RunSummary& s, const std::string& replay) {
-  auto onsets = [&](const char* kind) {
-    auto it = s.contact_onsets.find(kind);
-    return it == s.contact_onsets.end() ? 0L : it->second;
-  };
-  EXPECT_EQ(onsets("robot-human"), 0) << replay;
-  EXPECT_EQ(onsets("load-human"), 0) << replay;
+  ASSERT_FALSE(s.contacts.empty()) << replay << ": the world ran";
+  EXPECT_EQ(s.contacts_of("robot-human"), 0) << replay;
+  EXPECT_EQ(s.contacts_of("load-human"), 0) << replay;
   // The nominal task touches no station with a robot; any contact is the
-  // avoidance's.
-  EXPECT_EQ(onsets("robot-station"), 0) << replay;
+  // avoidance's. The carried load touches only its own supports.
+  EXPECT_EQ(s.contacts_of("robot-station"), 0) << replay;
+  EXPECT_EQ(s.contacts.at("load-station").unplanned, 0) << replay;
+  EXPECT_EQ(s.contacts.at("load-load").unplanned, 0) << replay;
   ASSERT_TRUE(s.clearance.human.value) << replay;
   EXPECT_GE(*s.clearance.human.value, c.validation.min_human_clearance) << replay;
   EXPECT_EQ(s.ssm.violations, 0) << replay;

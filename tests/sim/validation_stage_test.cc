@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include <cmath>
 #include <limits>
 
@@ -102,8 +104,13 @@ TEST_F(ValidationStageTest, ALinkDrivenIntoTheBodyIsANegativeClearanceAViolation
   EXPECT_EQ(validation->totals().belief_events, 1);
   EXPECT_LT(validation->totals().human.value, 0.0);
 
+  // The verdict fails on what this stage measured alone (no contact is
+  // given to it): the clearance under the threshold, the SSM violation and
+  // the leader's belief, each criterion by itself.
   validation::VerdictInputs in;
-  in.human_contacts = 1;
+  in.critical_contacts = 0;
+  in.standing_contacts = 0;
+  in.furniture_contacts = 0;
   in.min_human_clearance = validation->totals().human.value;
   in.ssm_violations = validation->totals().violations;
   in.belief_events = validation->totals().belief_events;
@@ -111,7 +118,16 @@ TEST_F(ValidationStageTest, ALinkDrivenIntoTheBodyIsANegativeClearanceAViolation
   in.checked_ticks = 2;
   in.perception_over_z_d = 0;
   in.task_completed = true;
-  EXPECT_FALSE(validation::Judge(in).pass);
+  const validation::Verdict v = validation::Judge(in);
+  EXPECT_FALSE(v.pass);
+  std::set<std::string> failed;
+  for (const auto& c : v.criteria) {
+    if (c.judged && c.pass == false) failed.insert(c.name.substr(0, 20));
+  }
+  EXPECT_EQ(failed.size(), 3u);
+  for (const char* name : {"minimum human cleara", "ISO/TS 15066 separat", "belief vs truth (the"}) {
+    EXPECT_EQ(failed.count(name), 1u) << name;
+  }
 }
 
 TEST_F(ValidationStageTest, ANonFinitePoseIsClearanceUnknownNeverADistance) {
@@ -133,7 +149,8 @@ TEST_F(ValidationStageTest, ANonFinitePoseIsClearanceUnknownNeverADistance) {
 
   // The verdict cannot pass with an unknown tick, even if all else is fine.
   validation::VerdictInputs in;
-  in.human_contacts = 0;
+  in.critical_contacts = 0;
+  in.furniture_contacts = 0;
   in.min_human_clearance = std::nullopt;
   in.ssm_violations = 0;
   in.belief_events = 0;

@@ -119,7 +119,10 @@ TEST(SweepRows, ARowTravelsBetweenRanksUnchanged) {
   r.min_clearance = -0.25;
   r.ssm_margin = 0.125;
   r.ssm_violations = 3;
-  r.human_contacts = 2;
+  r.critical_contacts = 2;
+  r.standing_contacts = 5;
+  r.furniture_contacts = 1;
+  r.unknown_clearance_ticks = 4;
   r.completed = true;
   r.completion_time = 88.5;
   r.completion_delay = 18.5;
@@ -130,7 +133,7 @@ TEST(SweepRows, ARowTravelsBetweenRanksUnchanged) {
   // Unknown figures are empty fields; a field with a comma or a quote is quoted.
   const std::string csv = SweepCsv(s, {r});
   EXPECT_NE(csv.find(",safecell run 'a b.yaml' --out x\n"), std::string::npos) << csv;
-  EXPECT_NE(csv.find("FAIL,contacts; ssm,-0.25,0.125,3,2,0,true,88.5,18.5,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("FAIL,contacts; ssm,-0.25,0.125,3,2,5,1,4,true,88.5,18.5,"), std::string::npos) << csv;
 }
 
 // ---- whole sweeps through the program ----

@@ -20,7 +20,7 @@ TEST_F(CellWorldTest, BuildsOneBodyPerLinkPartStationAndLoad) {
   // floor + 1 station + 1 load + 2 robots x 9 links + 16 body parts.
   EXPECT_EQ(world->bodies().size(), 1u + 1u + 1u + 18u + 16u);
   world->SetHumanPose(far);
-  for (const auto& c : world->DetectContacts()) ADD_FAILURE() << c.kind << ": " << Name(c.body_a) << " " << Name(c.body_b);
+  for (const auto& c : world->DetectContacts()) ADD_FAILURE() << ToString(c.kind) << ": " << Name(c.body_a) << " " << Name(c.body_b);
 }
 
 // The hand (a box of half extents 0.045 x 0.015 x 0.0945 m below its frame)
@@ -34,7 +34,7 @@ TEST_F(CellWorldTest, AHandDrivenIntoTheBaseIsReportedAGapOfOneCentimetreIsNot) 
   world->SetHumanPose(hand_at(-0.01));
   const auto& c = world->DetectContacts();
   ASSERT_EQ(c.size(), 1u);
-  EXPECT_EQ(c[0].kind, "robot-human");
+  EXPECT_STREQ(ToString(c[0].kind), "robot-human");
   const std::string pair = Name(c[0].body_a) + " " + Name(c[0].body_b);
   EXPECT_NE(pair.find("wo1/base_link"), std::string::npos) << pair;
   EXPECT_NE(pair.find("hand_r"), std::string::npos) << pair;
@@ -50,7 +50,7 @@ TEST_F(CellWorldTest, AHandOnTheLoadIsALoadHumanContact) {
   world->SetHumanPose(hand_above(-0.005));
   const auto& c = world->DetectContacts();
   ASSERT_EQ(c.size(), 1u);
-  EXPECT_EQ(c[0].kind, "load-human");
+  EXPECT_STREQ(ToString(c[0].kind), "load-human");
   (void)X_load;
 }
 
@@ -64,13 +64,13 @@ TEST_F(CellWorldTest, RobotsTouchingEachOtherAndAStation) {
   world->SetHumanPose(far);
   auto c = world->DetectContacts();
   ASSERT_FALSE(c.empty());
-  EXPECT_EQ(c[0].kind, "robot-robot");
+  EXPECT_STREQ(ToString(c[0].kind), "robot-robot");
   q2(0) = 10.0 - 0.2 - 0.45 + 0.01;  // robot 2's chassis into the station's pedestal
   model.CalcLinkPoses(q2, ws.get(), &X);
   world->SetRobotLinkPoses(1, X);
   c = world->DetectContacts();
   ASSERT_FALSE(c.empty());
-  EXPECT_EQ(c[0].kind, "robot-station");
+  EXPECT_STREQ(ToString(c[0].kind), "robot-station");
 }
 
 TEST_F(CellWorldTest, AMissingLinkMeshNamesTheFileAndTheLink) {

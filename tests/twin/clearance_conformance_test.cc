@@ -1522,7 +1522,7 @@ TEST_F(CellClearanceTest, TwoPersonsEachHaveTheirOwnClearanceAndTheLeastIsTheRob
   ben[static_cast<size_t>(HumanPart::kHandR)] = Translation(3, 3, 1);
   w2.SetHumanPose(0, ana);
   w2.SetHumanPose(1, ben);
-  for (const auto& k : w2.DetectContacts()) ADD_FAILURE() << k.kind;
+  for (const auto& k : w2.DetectContacts()) ADD_FAILURE() << ToString(k.kind);
 }
 
 TEST_F(CellClearanceTest, ALoadAndAStationClearance) {

@@ -9,7 +9,9 @@ namespace {
 
 VerdictInputs AllGood() {
   VerdictInputs in;
-  in.human_contacts = 0;
+  in.critical_contacts = 0;
+  in.standing_contacts = 0;
+  in.furniture_contacts = 0;
   in.min_human_clearance = 0.8;
   in.min_human_clearance_threshold = 0.1;
   in.ssm_violations = 0;
@@ -34,8 +36,42 @@ const Criterion& Find(const Verdict& v, const std::string& part) {
 TEST(Verdict, AllCriteriaMetIsAPass) {
   const Verdict v = Judge(AllGood());
   EXPECT_TRUE(v.pass);
-  EXPECT_EQ(v.criteria.size(), 8u);
-  for (const auto& c : v.criteria) EXPECT_TRUE(c.pass.value_or(false)) << c.name;
+  EXPECT_EQ(v.criteria.size(), 10u);
+  for (const auto& c : v.criteria) {
+    if (c.judged) {
+      EXPECT_TRUE(c.pass.value_or(false)) << c.name;
+    }
+  }
+}
+
+// A standing contact (she walked into a robot at standstill) is a reported
+// row: with nothing else wrong, the run passes; a critical one fails it.
+TEST(Verdict, AStandingContactIsReportedACriticalOneFails) {
+  VerdictInputs in = AllGood();
+  in.standing_contacts = 4;
+  Verdict v = Judge(in);
+  EXPECT_TRUE(v.pass);
+  const Criterion& standing = Find(v, "standing contacts");
+  EXPECT_FALSE(standing.judged);
+  EXPECT_FALSE(standing.pass.has_value());
+  EXPECT_EQ(standing.value, "4 contacts");
+  in.critical_contacts = 1;
+  v = Judge(in);
+  EXPECT_FALSE(v.pass);
+  EXPECT_EQ(Find(v, "no critical contact").pass, std::optional<bool>(false));
+}
+
+// The safety layer switched off: its invariant is reported, not judged,
+// and the person's criteria still decide.
+TEST(Verdict, WithTheLayerOffTheMethodsInvariantIsReportedOnly) {
+  VerdictInputs in = AllGood();
+  in.safety_layer_on = false;
+  in.worst_scaling_undershoot = 5.0;  // would fail the paper's invariant
+  Verdict v = Judge(in);
+  EXPECT_TRUE(v.pass);
+  EXPECT_FALSE(Find(v, "safety method's own invariant").judged);
+  in.critical_contacts = 2;
+  EXPECT_FALSE(Judge(in).pass);
 }
 
 TEST(Verdict, EachFailedCriterionFailsTheRun) {
@@ -45,8 +81,11 @@ TEST(Verdict, EachFailedCriterionFailsTheRun) {
     EXPECT_FALSE(Find(v, part).pass.value_or(true)) << part;
   };
   VerdictInputs in = AllGood();
-  in.human_contacts = 1;
-  fails(in, "no contact");
+  in.critical_contacts = 1;
+  fails(in, "no critical contact");
+  in = AllGood();
+  in.furniture_contacts = 1;
+  fails(in, "furniture");
   in = AllGood();
   in.min_human_clearance = 0.05;
   fails(in, "minimum human clearance");
@@ -77,7 +116,9 @@ TEST(Verdict, WhatWasNotMeasuredIsNeverAPass) {
   VerdictInputs in = AllGood();
   in.min_human_clearance.reset();
   in.ssm_violations.reset();
+  in.critical_contacts.reset();
   const Verdict v = Judge(in);
+  EXPECT_FALSE(Find(v, "no critical contact").pass.has_value());
   EXPECT_FALSE(v.pass);
   EXPECT_FALSE(Find(v, "minimum human clearance").pass.has_value());
   EXPECT_EQ(Find(v, "minimum human clearance").value, "not measured");
