@@ -289,12 +289,26 @@ void ValidationStage::Query(const Clock& clock, int attached_load, double z_d, c
     return clearance_.BodyName(m.pair.body_a) + " <-> " + clearance_.BodyName(m.pair.body_b);
   };
   if (!out_.known && !unknown_before_ && events) {
+    // Each pair neither backend answered, with both backends' reasons.
+    std::string why;
+    const auto& failures = clearance_.failures();
+    for (size_t k = 0; k < failures.size() && k < 4; ++k) why += (k ? "; " : ": ") + clearance_.Describe(failures[k]);
+    if (failures.size() > 4) why += Fmt("; and %d more", static_cast<int>(failures.size() - 4));
     events->Emit(t, "clearance_unknown",
-                 Fmt("%d clearance queries failed or met a non-finite pose: the clearance is unknown (never taken as "
-                     "safe)",
-                     c.unknown));
+                 Fmt("%d clearances unknown (never taken as safe)", c.unknown) + why);
   }
   unknown_before_ = !out_.known;
+  // Pairs the first backend failed and the second answered: named (the
+  // first kMaxFallbackEvents of the run), so a user sees what FCL could not do.
+  for (const twin::ClearanceFailureRecord& r : clearance_.rescues()) {
+    if (!events || fallback_events_ >= kMaxFallbackEvents) break;
+    ++fallback_events_;
+    events->Emit(t, "clearance_fallback",
+                 clearance_.Describe(r) + "; answered by " +
+                     (clearance_.query().fallback() ? twin::ToString(clearance_.query().fallback()->backend()) : "?") +
+                     (fallback_events_ == kMaxFallbackEvents ? " (the last such event; summary.json counts them all)"
+                                                             : ""));
+  }
   if (out_.violation && !violation_before_ && w) {
     ++totals_.violations;
     if (events) {

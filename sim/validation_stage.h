@@ -129,6 +129,8 @@ class ValidationStage {
   std::vector<double> step_;                // per group: this tick's displacement bound, m
   bool must_query_ = true;                  // first tick, or the last answer was unknown
   bool unknown_before_ = false, violation_before_ = false, belief_before_ = false;
+  static constexpr int kMaxFallbackEvents = 20;
+  int fallback_events_ = 0;
 };
 
 }  // namespace safecell::sim

@@ -41,6 +41,7 @@ safecell_test(control_test
 safecell_test(twin_test
   twin/cell_world_test.cc
   twin/clearance_conformance_test.cc
+  twin/clearance_fallback_test.cc
   twin/euler_zyx_test.cc
   twin/human_avatar_test.cc
   twin/mesh_test.cc

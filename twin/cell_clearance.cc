@@ -6,6 +6,9 @@ namespace safecell::twin {
 
 CellClearanceQuery::CellClearanceQuery(const CellWorld& world, ClearanceBackend backend)
     : world_(world), query_(MakeClearanceQuery(backend)) {
+  // The other backend answers the shape pairs this one fails.
+  query_->SetFallback(MakeClearanceQuery(backend == ClearanceBackend::kFcl ? ClearanceBackend::kBullet
+                                                                             : ClearanceBackend::kFcl));
   const auto& bodies = world.bodies();
   for (size_t w = 0; w < bodies.size(); ++w) {
     const WorldBody& b = bodies[w];
@@ -74,7 +77,16 @@ SignedDistancePair CellClearanceQuery::Minimum(const std::vector<int>& group_a, 
   return r;
 }
 
+std::string CellClearanceQuery::Describe(const ClearanceFailureRecord& r) const {
+  auto name = [&](int id) {
+    return id < 0 || static_cast<size_t>(id) >= world_body_.size() ? std::string("a group")
+                                                                    : BodyName(world_body_[static_cast<size_t>(id)]);
+  };
+  return r.Describe(name(r.body_a), name(r.body_b));
+}
+
 CellClearance CellClearanceQuery::Compute(int only_load) {
+  query_->ClearFailureLog();
   CellClearance c;
   c.human.valid = false;
   bool human_known = true;

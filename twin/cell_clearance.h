@@ -72,6 +72,12 @@ class CellClearanceQuery {
   // The world body's name ("wo1/upper_arm", "chest", "ps1"), or "?" for -1.
   const std::string& BodyName(int world_body) const;
   const ClearanceQuery& query() const { return *query_; }
+  // The shape pairs of the last Compute() that neither backend answered
+  // (each backend's record in turn; query().failure_log()), in words with
+  // the world's body names.
+  const std::vector<ClearanceFailureRecord>& failures() const { return query_->failure_log(); }
+  const std::vector<ClearanceFailureRecord>& rescues() const { return query_->rescue_log(); }
+  std::string Describe(const ClearanceFailureRecord& r) const;
 
  private:
   SignedDistancePair Minimum(const std::vector<int>& group_a, const std::vector<int>& group_b);

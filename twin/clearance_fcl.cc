@@ -86,6 +86,7 @@
 #include <fcl/narrowphase/distance.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <map>
 #include <utility>
@@ -157,6 +158,7 @@ class FclClearanceQuery final : public ClearanceQueryBase {
 
   void OnBodyAdded(int id) override;
   void OnPoseChanged(int id) override;
+  std::string overlap_detail_;  // why the overlap path had no answer (for the failure record)
   bool CalcShapeDistance(int a, int sa, int b, int sb, RawDistance* out) override;
   // The signed distance of two polytopes (A possibly a core): GJK (libccd,
   // then GST_INDEP) if certified, then the overlap path, then GJK's
@@ -268,6 +270,7 @@ bool FclClearanceQuery::CalcPolytopes(const Side& A, const Side& B, const Accept
     apart[num_apart++] = r;
   }
   CountOverlapQuery();
+  overlap_detail_.clear();
   RawDistance r;
   double upper = 0.0;  // the least of GJK's distances, if apart
   Vector3d hint = Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
@@ -283,11 +286,21 @@ bool FclClearanceQuery::CalcPolytopes(const Side& A, const Side& B, const Accept
     bool confirmed = true;
     for (int i = 0; i < num_apart; ++i) confirmed = confirmed && r.distance >= apart[i].distance - kWitnessAbsTolerance;
     if (confirmed && accept(r)) return true;
+    char buf[120];
+    std::snprintf(buf, sizeof(buf), confirmed ? "gap %.6g m, its witnesses failing the checks"
+                                              : "gap %.6g m, not confirmed by GJK's distance", r.distance);
+    overlap_detail_ = buf;
   }
   // GJK's uncertified answers, within the checks' tolerance (kWitnessAbsTolerance).
   for (int i = 0; i < num_apart; ++i) {
     if (accept(apart[i])) return true;
   }
+  char buf[200];
+  std::snprintf(buf, sizeof(buf),
+                "GJK found them %s (%d uncertified answers, least %.6g m, none passing the checks); the "
+                "separating-axis path: %s",
+                num_apart > 0 ? "apart" : "touching or overlapping", num_apart, upper, overlap_detail_.c_str());
+  SetNoAnswerDetail(buf);
   return false;
 }
 
@@ -295,7 +308,10 @@ bool FclClearanceQuery::CalcOverlap(const Side& A, const Side& B, double upper, 
                                      RawDistance* out) {
   Vector3d n;
   const double d = sat_.Compute(upper, hint, &n);
-  if (!std::isfinite(d) || !n.allFinite()) return false;
+  if (!std::isfinite(d) || !n.allFinite()) {
+    overlap_detail_ = "no finite depth or direction";
+    return false;
+  }
   // A moved by (s - d) n is exactly s from B, along n, if d and n are
   // exact: every other direction m gains (s - d) m.n <= s - d on a gap <= d.
   Isometry3d X_moved = A.X_WS;
@@ -314,6 +330,10 @@ bool FclClearanceQuery::CalcOverlap(const Side& A, const Side& B, double upper, 
     out->nhat_BA_W = n;
     return true;
   }
+  char buf[120];
+  std::snprintf(buf, sizeof(buf), "gap %.6g m, but GJK on the pair moved %.3g m apart does not confirm it", d,
+                kOverlapShift);
+  overlap_detail_ = buf;
   return false;
 }
 
@@ -332,7 +352,10 @@ bool FclClearanceQuery::CalcShapeDistance(int a, int sa, int b, int sb, RawDista
     // Both smooth: the cores (points or segments) never overlap in volume.
     double d = 0.0;
     Vector3d p_WC, p_WQ;
-    if (!Query(*A.core, *B.core, false, &d, &p_WC, &p_WQ) || !(d > 0.0)) return false;  // the cores touch
+    if (!Query(*A.core, *B.core, false, &d, &p_WC, &p_WQ) || !(d > 0.0)) {
+      SetNoAnswerDetail("the two smooth shapes' cores touch: no direction between them");
+      return false;
+    }
     const Vector3d n = (p_WC - p_WQ) / d;
     RawDistance r;
     r.distance = d - A.radius - B.radius;

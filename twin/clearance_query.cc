@@ -1,5 +1,6 @@
 #include "twin/clearance_query.h"
 
+#include <cstdio>
 #include <stdexcept>
 
 #include "twin/clearance_query_base.h"
@@ -57,6 +58,59 @@ const char* ToString(ClearanceBackend backend) {
       return "bullet";
   }
   return "?";
+}
+
+const char* ToString(ClearanceFailure reason) {
+  switch (reason) {
+    case ClearanceFailure::kBadPose:
+      return "bad_pose";
+    case ClearanceFailure::kThrew:
+      return "threw";
+    case ClearanceFailure::kNoAnswer:
+      return "no_answer";
+    case ClearanceFailure::kNonFinite:
+      return "non_finite";
+    case ClearanceFailure::kOutOfBounds:
+      return "out_of_bounds";
+    case ClearanceFailure::kWitnessDistance:
+      return "witness_distance";
+    case ClearanceFailure::kWitnessPlane:
+      return "witness_plane";
+  }
+  return "?";
+}
+
+std::string ClearanceFailureRecord::Describe(const std::string& name_a, const std::string& name_b) const {
+  char buf[320];
+  const char* who = backend == ClearanceBackend::kFcl ? "FCL" : "Bullet";
+  switch (reason) {
+    case ClearanceFailure::kBadPose:
+      std::snprintf(buf, sizeof(buf), "a pose that is not finite or not rigid");
+      break;
+    case ClearanceFailure::kThrew:
+      std::snprintf(buf, sizeof(buf), "%s threw: %.160s", who, what.c_str());
+      break;
+    case ClearanceFailure::kNoAnswer:
+      std::snprintf(buf, sizeof(buf), "%s had no answer%s%.180s", who, what.empty() ? "" : ": ", what.c_str());
+      break;
+    case ClearanceFailure::kNonFinite:
+      std::snprintf(buf, sizeof(buf), "%s answered a non-finite distance or witness (distance %g m)", who, distance);
+      break;
+    case ClearanceFailure::kOutOfBounds:
+      std::snprintf(buf, sizeof(buf), "%s answered %g m, outside what the bounding spheres allow", who, distance);
+      break;
+    case ClearanceFailure::kWitnessDistance:
+      std::snprintf(buf, sizeof(buf), "%s: witnesses %.6g m apart for a distance of %.6g m", who, witness_gap, distance);
+      break;
+    case ClearanceFailure::kWitnessPlane:
+      std::snprintf(buf, sizeof(buf), "%s: distance %.6g m, witnesses %.3g m off the shapes' supporting planes", who,
+                    distance, plane_error);
+      break;
+  }
+  std::string out = buf;
+  out += " (" + name_a + (shape_a >= 0 ? " #" + std::to_string(shape_a) : std::string()) + " vs " + name_b +
+         (shape_b >= 0 ? " #" + std::to_string(shape_b) : std::string()) + ")";
+  return out;
 }
 
 std::unique_ptr<ClearanceQuery> MakeClearanceQuery(ClearanceBackend backend) {

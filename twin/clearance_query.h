@@ -91,6 +91,33 @@ struct SignedDistancePair {
 enum class ClearanceBackend { kFcl, kBullet };
 const char* ToString(ClearanceBackend backend);
 
+// Why a query has no answer (each failure is counted by its reason).
+enum class ClearanceFailure {
+  kBadPose,          // a body's pose is not finite or not rigid
+  kThrew,            // the backend threw
+  kNoAnswer,         // the backend said it has none (e.g. touching cores, no direction)
+  kNonFinite,        // a distance or witness that is not finite
+  kOutOfBounds,      // a distance beyond what the bounding spheres allow (FCL's DBL_MAX for an unsupported pair)
+  kWitnessDistance,  // |p_WA - p_WB| is not |distance|
+  kWitnessPlane,     // the witnesses are not on the shapes' supporting planes across their direction
+};
+inline constexpr int kNumClearanceFailures = 7;
+const char* ToString(ClearanceFailure reason);  // "bad_pose", "threw", ...
+
+// One failed shape-pair query, with what it answered.
+struct ClearanceFailureRecord {
+  ClearanceFailure reason = ClearanceFailure::kNoAnswer;
+  ClearanceBackend backend = ClearanceBackend::kFcl;
+  int body_a = -1, body_b = -1;    // ids as registered (-1: the pose check of a group)
+  int shape_a = -1, shape_b = -1;  // shape indices within the bodies
+  double distance = std::numeric_limits<double>::quiet_NaN();     // what the backend answered, m
+  double witness_gap = std::numeric_limits<double>::quiet_NaN();  // |p_WA - p_WB|, m
+  double plane_error = std::numeric_limits<double>::quiet_NaN();  // the witnesses' worst offset from their supporting planes, m
+  std::string what;                                               // the exception's message (kThrew)
+  // e.g. "FCL: witnesses 0.0123 m apart for a distance of 0.0101 m (wo1/base_link #0 vs ps1 #0)".
+  std::string Describe(const std::string& name_a, const std::string& name_b) const;
+};
+
 class ClearanceQuery {
  public:
   virtual ~ClearanceQuery() = default;
@@ -130,6 +157,13 @@ class ClearanceQuery {
   // std::out_of_range for an unknown id.
   virtual SignedDistancePair ComputeMinimum(const std::vector<int>& group_a, const std::vector<int>& group_b) = 0;
 
+  // A second backend asked for every shape pair this one fails (its own
+  // checks apply): the pair is unknown only when both fail. Must be set
+  // before the first AddBody (the bodies are registered with both); it is
+  // posed lazily, the two bodies of a failed pair at a time.
+  virtual void SetFallback(std::unique_ptr<ClearanceQuery> fallback) = 0;
+  virtual const ClearanceQuery* fallback() const = 0;
+
   // Counters since construction.
   // Exact shape-pair queries run (what the broadphase did not prune).
   virtual long pair_queries() const = 0;
@@ -143,6 +177,17 @@ class ClearanceQuery {
   // overlapping or its distance could not be certified (see
   // clearance_fcl.cc); Bullet has none (0).
   virtual long overlap_queries() const = 0;
+  // This backend's failures by reason (indexed by ClearanceFailure), the
+  // fallback's answers to them, and the failures neither answered.
+  virtual long failures(ClearanceFailure reason) const = 0;
+  virtual long rescued() const = 0;
+  virtual long unanswered() const = 0;
+  // The failures neither backend answered since the last ClearFailureLog()
+  // (at most 16 kept; this backend's record, then the fallback's, per pair).
+  virtual const std::vector<ClearanceFailureRecord>& failure_log() const = 0;
+  // This backend's failures the fallback answered since the last ClearFailureLog() (at most 16).
+  virtual const std::vector<ClearanceFailureRecord>& rescue_log() const = 0;
+  virtual void ClearFailureLog() = 0;
 };
 
 std::unique_ptr<ClearanceQuery> MakeClearanceQuery(ClearanceBackend backend);

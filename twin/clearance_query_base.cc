@@ -156,6 +156,8 @@ int ClearanceQueryBase::AddBody(std::string name, std::vector<PosedShape> shapes
                                 "); body names must be unique");
   }
   if (shapes.empty()) throw std::invalid_argument(who + " has no shape");
+  std::vector<PosedShape> for_fallback;
+  if (fallback_) for_fallback = shapes;
 
   Body b;
   b.name = name;
@@ -242,6 +244,18 @@ int ClearanceQueryBase::AddBody(std::string name, std::vector<PosedShape> shapes
     first_shape_.pop_back();
     throw std::invalid_argument(who + ": the " + ToString(backend()) + " backend rejects it: " + e.what());
   }
+  if (fallback_) {
+    // The same body under the same id in the fallback (its own checks).
+    int fid = -1;
+    try {
+      fid = fallback_->AddBody(name, std::move(for_fallback));
+    } catch (const std::exception& e) {
+      bodies_.pop_back();
+      first_shape_.pop_back();
+      throw std::invalid_argument(who + ": the fallback (" + ToString(fallback_->backend()) + ") rejects it: " + e.what());
+    }
+    if (fid != id) throw std::logic_error(who + ": the fallback's id " + std::to_string(fid) + " differs from " + std::to_string(id));
+  }
   num_shapes_ += n_shapes;
   by_name_.emplace(std::move(name), id);
   return id;
@@ -314,17 +328,41 @@ void ClearanceQueryBase::CheckGroups(const char* function, const std::vector<int
   }
 }
 
-bool ClearanceQueryBase::CheckPoses(const std::vector<int>& group_a, const std::vector<int>& group_b) {
-  for (int id : group_a) {
-    if (!body(id).pose_ok) return ++failures_, false;
+void ClearanceQueryBase::SetFallback(std::unique_ptr<ClearanceQuery> fallback) {
+  if (!bodies_.empty() || (fallback && fallback->num_bodies() > 0)) {
+    throw std::logic_error("ClearanceQuery::SetFallback: set the fallback before the first AddBody, on an empty query");
   }
-  for (int id : group_b) {
-    if (!body(id).pose_ok) return ++failures_, false;
+  if (fallback && !dynamic_cast<ClearanceQueryBase*>(fallback.get())) {
+    throw std::invalid_argument("ClearanceQuery::SetFallback: the fallback must be made by MakeClearanceQuery");
+  }
+  fallback_ = std::move(fallback);
+}
+
+void ClearanceQueryBase::CountBadPose(int a, int b) {
+  ++failures_;
+  ++failures_by_[static_cast<size_t>(ClearanceFailure::kBadPose)];
+  ++unanswered_;  // no backend answers for a body without a pose
+  if (failure_log_.size() < kFailureLogSize) {
+    ClearanceFailureRecord r;
+    r.reason = ClearanceFailure::kBadPose;
+    r.backend = backend();
+    r.body_a = a;
+    r.body_b = b;
+    failure_log_.push_back(r);
+  }
+}
+
+bool ClearanceQueryBase::CheckPoses(const std::vector<int>& group_a, const std::vector<int>& group_b) {
+  for (const std::vector<int>* group : {&group_a, &group_b}) {
+    for (int id : *group) {
+      if (!body(id).pose_ok) return CountBadPose(group == &group_a ? id : -1, group == &group_b ? id : -1), false;
+    }
   }
   return true;
 }
 
-bool ClearanceQueryBase::IsConsistent(int a, int sa, int b, int sb, const RawDistance& raw) const {
+bool ClearanceQueryBase::IsConsistent(int a, int sa, int b, int sb, const RawDistance& raw,
+                                      ClearanceFailureRecord* why) const {
   const Shape& A = body(a).shapes[static_cast<size_t>(sa)];
   const Shape& B = body(b).shapes[static_cast<size_t>(sb)];
   const Eigen::Vector3d& c_WA = A.bounds.center_W;
@@ -336,11 +374,19 @@ bool ClearanceQueryBase::IsConsistent(int a, int sa, int b, int sb, const RawDis
   // (no two points are farther apart), and at least D - rA - rB (moving A
   // that far along the centres' line separates the spheres). FCL answers an
   // unsupported pair with DBL_MAX: caught here.
-  if (!(std::isfinite(d) && raw.p_WA.allFinite() && raw.p_WB.allFinite() &&
-        d <= D + A.bounds.radius + B.bounds.radius + tol && d >= D - A.bounds.radius - B.bounds.radius - tol)) {
+  auto fail = [&](ClearanceFailure reason) {
+    if (why) {
+      why->reason = reason;
+      why->distance = d;
+      why->witness_gap = (raw.p_WA - raw.p_WB).norm();
+    }
     return false;
+  };
+  if (!(std::isfinite(d) && raw.p_WA.allFinite() && raw.p_WB.allFinite())) return fail(ClearanceFailure::kNonFinite);
+  if (!(d <= D + A.bounds.radius + B.bounds.radius + tol && d >= D - A.bounds.radius - B.bounds.radius - tol)) {
+    return fail(ClearanceFailure::kOutOfBounds);
   }
-  if (std::abs((raw.p_WA - raw.p_WB).norm() - std::abs(d)) > tol) return false;
+  if (std::abs((raw.p_WA - raw.p_WB).norm() - std::abs(d)) > tol) return fail(ClearanceFailure::kWitnessDistance);
   if (std::abs(d) <= kNhatMinDistance) return true;  // touching: no direction to check against
   // The witnesses on the shapes' supporting planes across n: p_WA the point
   // of A least far along n, p_WB the point of B farthest along n. Then d is
@@ -350,22 +396,68 @@ bool ClearanceQueryBase::IsConsistent(int a, int sa, int b, int sb, const RawDis
   const Eigen::Vector3d n = (raw.p_WA - raw.p_WB) / d;
   const double min_A = n.dot(c_WA) - SupportS(A.posed.shape, A.X_WS.linear().transpose() * -n);
   const double max_B = n.dot(c_WB) + SupportS(B.posed.shape, B.X_WS.linear().transpose() * n);
-  return std::abs(n.dot(raw.p_WA) - min_A) <= tol && std::abs(n.dot(raw.p_WB) - max_B) <= tol;
+  const double plane_error = std::max(std::abs(n.dot(raw.p_WA) - min_A), std::abs(n.dot(raw.p_WB) - max_B));
+  if (plane_error <= tol) return true;
+  fail(ClearanceFailure::kWitnessPlane);
+  if (why) why->plane_error = plane_error;
+  return false;
 }
 
 SignedDistancePair ClearanceQueryBase::CalcCheckedShapeDistance(int a, int sa, int b, int sb) {
+  ClearanceFailureRecord why;
+  SignedDistancePair own = CalcOwnShapeDistance(a, sa, b, sb, &why);
+  if (own.valid) return own;
+  ++failures_;
+  ++failures_by_[static_cast<size_t>(why.reason)];
+  ClearanceFailureRecord fallback_why;
+  if (fallback_) {
+    // The fallback poses the two bodies as here (lazily: only for the pairs this backend fails).
+    auto* fb = static_cast<ClearanceQueryBase*>(fallback_.get());
+    fb->SetPose(a, body(a).X_WB);
+    fb->SetPose(b, body(b).X_WB);
+    const SignedDistancePair r = fb->CalcOwnShapeDistance(a, sa, b, sb, &fallback_why);
+    if (r.valid) {
+      ++rescued_;
+      if (rescue_log_.size() < kFailureLogSize) rescue_log_.push_back(why);
+      return r;
+    }
+    ++fb->failures_;
+    ++fb->failures_by_[static_cast<size_t>(fallback_why.reason)];
+  }
+  ++unanswered_;
+  if (failure_log_.size() < kFailureLogSize) failure_log_.push_back(why);
+  if (fallback_ && failure_log_.size() < kFailureLogSize) failure_log_.push_back(fallback_why);
+  return own;
+}
+
+SignedDistancePair ClearanceQueryBase::CalcOwnShapeDistance(int a, int sa, int b, int sb, ClearanceFailureRecord* why) {
   ++pair_queries_;
+  *why = ClearanceFailureRecord{};
+  why->backend = backend();
+  why->body_a = a;
+  why->body_b = b;
+  why->shape_a = sa;
+  why->shape_b = sb;
   RawDistance raw;
   bool ok = false;
   try {
-    ok = CalcShapeDistance(a, sa, b, sb, &raw) && IsConsistent(a, sa, b, sb, raw);
-  } catch (...) {
+    no_answer_detail_.clear();
+    ok = CalcShapeDistance(a, sa, b, sb, &raw);
+    if (!ok) {
+      why->reason = ClearanceFailure::kNoAnswer;
+      why->what = no_answer_detail_;
+    }
+    ok = ok && IsConsistent(a, sa, b, sb, raw, why);
+  } catch (const std::exception& e) {
     ok = false;  // a backend's exception is a failed query, never a distance
+    why->reason = ClearanceFailure::kThrew;
+    why->what = e.what();
+  } catch (...) {
+    ok = false;
+    why->reason = ClearanceFailure::kThrew;
+    why->what = "an exception not derived from std::exception";
   }
-  if (!ok) {
-    ++failures_;
-    return Unknown(a, b);
-  }
+  if (!ok) return Unknown(a, b);
   SignedDistancePair out = Unknown(a, b);
   out.distance = raw.distance;
   out.p_WA = raw.p_WA;
@@ -394,7 +486,7 @@ SignedDistancePair ClearanceQueryBase::ComputePair(int a, int b) {
                                 "') given twice (a body's distance to itself is not defined)");
   }
   if (!body(a).pose_ok || !body(b).pose_ok) {
-    ++failures_;
+    CountBadPose(a, b);
     return Unknown(a, b);
   }
   // One body pair: its shape pairs by increasing lower bound.

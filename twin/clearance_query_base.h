@@ -5,6 +5,7 @@
 // broadphase by bounding-sphere lower bounds. A backend supplies the narrow
 // phase of one shape pair and may replace the broadphase of ComputeMinimum.
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <unordered_map>
@@ -64,6 +65,17 @@ class ClearanceQueryBase : public ClearanceQuery {
   long pair_queries() const final { return pair_queries_; }
   long failures() const final { return failures_; }
   long overlap_queries() const final { return overlap_queries_; }
+  void SetFallback(std::unique_ptr<ClearanceQuery> fallback) final;
+  const ClearanceQuery* fallback() const final { return fallback_.get(); }
+  long failures(ClearanceFailure reason) const final { return failures_by_[static_cast<size_t>(reason)]; }
+  long rescued() const final { return rescued_; }
+  long unanswered() const final { return unanswered_; }
+  const std::vector<ClearanceFailureRecord>& failure_log() const final { return failure_log_; }
+  const std::vector<ClearanceFailureRecord>& rescue_log() const final { return rescue_log_; }
+  void ClearFailureLog() final {
+    failure_log_.clear();
+    rescue_log_.clear();
+  }
 
  protected:
   struct Shape {
@@ -95,11 +107,15 @@ class ClearanceQueryBase : public ClearanceQuery {
   // bounding spheres' bounds, witnesses as far apart as the distance says
   // and (unless touching) on the shapes' supporting planes across their
   // direction. A backend may use it to choose between solvers.
-  bool IsConsistent(int a, int sa, int b, int sb, const RawDistance& raw) const;
+  bool IsConsistent(int a, int sa, int b, int sb, const RawDistance& raw, ClearanceFailureRecord* why = nullptr) const;
   // The narrow phase through IsConsistent (and the counters): unknown
-  // (ids kept, NaN) unless it passes.
+  // (ids kept, NaN) unless it passes or the fallback answers.
   SignedDistancePair CalcCheckedShapeDistance(int a, int sa, int b, int sb);
+  // This backend's own answer, without the fallback; `why` says why not.
+  SignedDistancePair CalcOwnShapeDistance(int a, int sa, int b, int sb, ClearanceFailureRecord* why);
 
+  // Why CalcShapeDistance just returned false, in words (for the failure record).
+  void SetNoAnswerDetail(std::string detail) { no_answer_detail_ = std::move(detail); }
   // Counts one shape-pair query that went to the backend's overlap path.
   void CountOverlapQuery() { ++overlap_queries_; }
 
@@ -108,6 +124,8 @@ class ClearanceQueryBase : public ClearanceQuery {
   // True if every body of both groups has a valid pose; otherwise counts
   // one failure and returns false.
   bool CheckPoses(const std::vector<int>& group_a, const std::vector<int>& group_b);
+  // Counts a failure that no backend can answer (a bad pose) and logs it.
+  void CountBadPose(int a, int b);
   // The answer when a query cannot be answered (ids kept, the rest NaN).
   static SignedDistancePair Unknown(int a, int b);
   const Body& body(int id) const { return bodies_[static_cast<size_t>(id)]; }
@@ -138,6 +156,12 @@ class ClearanceQueryBase : public ClearanceQuery {
   long pair_queries_ = 0;
   long failures_ = 0;
   long overlap_queries_ = 0;
+  std::array<long, kNumClearanceFailures> failures_by_{};
+  long rescued_ = 0, unanswered_ = 0;
+  std::vector<ClearanceFailureRecord> failure_log_, rescue_log_;
+  std::unique_ptr<ClearanceQuery> fallback_;
+  std::string no_answer_detail_;
+  static constexpr size_t kFailureLogSize = 16;
 
   // Scratch buffers of the default broadphase (kept to avoid allocations).
   struct Candidate {

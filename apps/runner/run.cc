@@ -257,6 +257,17 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
     c.station = ToExtreme(tot.robot_station, world);
     c.load_station = ToExtreme(tot.load_station, world);
     c.unknown_ticks = tot.unknown_ticks;
+    for (const twin::ClearanceQuery* q : {&v->clearance().query(), v->clearance().query().fallback()}) {
+      if (!q) continue;
+      auto& by = c.failures[twin::ToString(q->backend())];
+      for (int r = 0; r < twin::kNumClearanceFailures; ++r) {
+        const auto reason = static_cast<twin::ClearanceFailure>(r);
+        by[twin::ToString(reason)] = q->failures(reason);
+      }
+    }
+    if (const twin::ClearanceQuery* fb = v->clearance().query().fallback()) c.fallback = twin::ToString(fb->backend());
+    c.rescued = v->clearance().query().rescued();
+    c.unanswered = v->clearance().query().unanswered();
     c.ticks_checked = tot.ticks_checked;
     c.ticks_bounded = tot.ticks_bounded;
     const auto margin = ToExtreme(tot.ssm_margin, world);

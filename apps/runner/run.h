@@ -122,6 +122,12 @@ struct RunSummary {
     std::map<std::string, Extreme> per_robot;
     std::vector<std::pair<std::string, Extreme>> per_person;  // in the scenario's order
     long unknown_ticks = 0, ticks_checked = 0, ticks_bounded = 0;
+    // Failed shape-pair queries by backend ("fcl", "bullet") and reason
+    // (twin::ToString(ClearanceFailure)); those the fallback answered, and
+    // those neither did.
+    std::map<std::string, std::map<std::string, long>> failures;
+    std::string fallback;  // the second backend
+    long rescued = 0, unanswered = 0;
   } clearance;
   struct Ssm {
     std::optional<double> worst_margin, worst_t, worst_sp;

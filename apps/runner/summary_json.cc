@@ -155,6 +155,10 @@ nlohmann::json SummaryJson(const RunSummary& s, const scenario::ScenarioConfig& 
                       {"min_station_pair", c.station.value ? nlohmann::json({c.station.body_a, c.station.body_b}) : nullptr},
                       {"min_carried_load_station_m", opt(c.load_station.value)},
                       {"unknown_ticks", c.unknown_ticks},
+                      {"failures", {{"by_backend", c.failures},
+                                    {"fallback", c.fallback.empty() ? nlohmann::json(nullptr) : nlohmann::json(c.fallback)},
+                                    {"answered_by_fallback", c.rescued},
+                                    {"unanswered", c.unanswered}}},
                       {"ticks_checked", c.ticks_checked},
                       {"ticks_bounded", c.ticks_bounded}};
     const auto& sp = s.ssm.params;
