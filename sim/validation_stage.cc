@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "control/human_reach.h"
 #include "sim/format.h"
+#include "twin/human_body.h"
 
 namespace safecell::sim {
 
@@ -42,6 +44,44 @@ ValidationStage::ValidationStage(const CellModel& model, const twin::CellWorld& 
     for (const auto& part : b.mesh.parts)
       for (const auto& v : part.vertices) rho = std::max(rho, v.norm());
     rho_.push_back(rho);
+  }
+  // Her body and limbs: the torso parts share the pelvis frame; a limb's
+  // frame is at its proximal joint (twin/human_body.h).
+  const size_t nb = world.bodies().size();
+  pelvis_of_.assign(nb, -1);
+  root_of_.assign(nb, -1);
+  reach_of_.assign(nb, 0.0);
+  for (size_t b = 0; b < nb; ++b) {
+    const twin::WorldBody& body = world.bodies()[b];
+    if (body.kind != twin::BodyKind::kHuman) continue;
+    int pelvis = -1, root = -1;
+    const auto part = static_cast<twin::HumanPart>(body.index);
+    twin::HumanPart root_part = part;
+    bool limb = true, arm = true;
+    using HP = twin::HumanPart;
+    switch (part) {
+      case HP::kUpperArmL: case HP::kForearmL: case HP::kHandL: root_part = HP::kUpperArmL; break;
+      case HP::kUpperArmR: case HP::kForearmR: case HP::kHandR: root_part = HP::kUpperArmR; break;
+      case HP::kThighL: case HP::kShankL: case HP::kFootL: root_part = HP::kThighL, arm = false; break;
+      case HP::kThighR: case HP::kShankR: case HP::kFootR: root_part = HP::kThighR, arm = false; break;
+      default: limb = false;
+    }
+    for (size_t o = 0; o < nb; ++o) {
+      const twin::WorldBody& other = world.bodies()[o];
+      if (other.kind != twin::BodyKind::kHuman || other.robot != body.robot) continue;
+      if (other.index == static_cast<int>(HP::kPelvis)) pelvis = static_cast<int>(o);
+      if (limb && other.index == static_cast<int>(root_part)) root = static_cast<int>(o);
+    }
+    pelvis_of_[b] = pelvis;
+    if (!limb) continue;
+    root_of_[b] = root;
+    const double stature = model.config.persons[static_cast<size_t>(body.robot)].stature;
+    const twin::HumanBodyDims d = twin::HumanBodyDims::FromStature(stature);
+    // Joint to the limb's farthest surface: the segments' lengths, plus the
+    // hand's girth (5 cm) for an arm, the whole foot length for a leg.
+    reach_of_[b] = arm ? d.upper_arm + d.forearm + d.hand + 0.05
+                       : d.thigh + d.shank + d.ankle_height + d.foot_length;
+    max_reach_ = std::max(max_reach_, reach_of_[b]);
   }
   const int groups = n + 1 + std::max(1, world.num_persons());
   travel_.assign(static_cast<size_t>(groups), 0.0);
@@ -90,7 +130,14 @@ bool ValidationStage::NeedsQuery(const Clock& clock, int attached_load, double z
                           double min_so_far) {
     if (!last.valid) return true;
     const double lower = last.distance - travel_mover - d_person;
-    const double sp_upper = validation::ProtectiveSeparation(sp, v_h_bound, v_r_bound, z_d).S_p;
+    // Her approach bounded from above: her body at the larger of the ISO
+    // 13855 speeds and any part's speed, a limb at the larger of its own and
+    // twice that (relative to her moving body), within twice the longest reach.
+    validation::HumanApproach h;
+    h.v_body = std::max({sp.human_speed, sp.human_speed_near, v_h_bound});
+    h.v_limb = std::max(sp.limb_speed, 2.0 * v_h_bound);
+    h.limb_room = 2.0 * max_reach_;
+    const double sp_upper = validation::ProtectiveSeparation(sp, h, v_r_bound, z_d).S_p;
     // ... and when its margin could be below the worst margin so far.
     return !(lower > std::max({threshold, min_so_far, sp_upper})) ||
            !(lower - sp_upper > totals_.ssm_margin.value);
@@ -196,17 +243,40 @@ void ValidationStage::Query(const Clock& clock, int attached_load, double z_d, c
     m.pair = p;
     if (p.valid) {
       const Eigen::Vector3d v_A = PointVelocity(p.body_a, p.p_WA, dt);
-      // The body part's frame origin, not its witness point: a part's frame
-      // may turn fast where its mesh is symmetric (the avatar's limbs), and a
-      // point fixed in it would then seem to fly; the origin moves as the limb does.
-      const Eigen::Vector3d v_B =
-          PointVelocity(p.body_b, world_.bodies()[static_cast<size_t>(p.body_b)].X_WB.translation(), dt);
+      // Frame origins, not witness points: a part's frame may turn fast
+      // where its mesh is symmetric (the avatar's limbs), and a point fixed
+      // in it would then seem to fly; the origin moves as the limb does.
+      auto origin_velocity = [&](int b) {
+        return PointVelocity(b, world_.bodies()[static_cast<size_t>(b)].X_WB.translation(), dt);
+      };
+      const auto part = static_cast<size_t>(p.body_b);
+      const int pelvis = pelvis_of_[part] >= 0 ? pelvis_of_[part] : p.body_b;
+      const Eigen::Vector3d v_body = origin_velocity(pelvis);
       // nhat points from the person (B) to the mover (A): A closes along -nhat, B along +nhat.
       const Eigen::Vector3d n = p.nhat_BA_W;
       m.v_r_toward = -v_A.dot(n);
-      m.v_h_toward = v_B.dot(n);
+      m.v_h_toward = v_body.dot(n);
       m.moving = v_A.norm() > sp.standstill_speed;
-      m.terms = validation::ProtectiveSeparation(sp, m.v_h_toward, m.v_r_toward, z_d);
+      // Her reachable occupancy (control/human_reach.h): her body at the
+      // ISO 13855 speed for this separation or faster when measured so; a
+      // limb within its reach of its root joint.
+      control::HumanReachParams reach;
+      reach.body_speed = sp.human_speed;
+      reach.body_speed_near = sp.human_speed_near;
+      reach.limb_speed = sp.limb_speed;
+      validation::HumanApproach h;
+      h.v_body = control::BodyApproachSpeed(reach, p.distance, m.v_h_toward);
+      m.v_limb_toward = 0.0;
+      m.limb_room = 0.0;
+      if (root_of_[part] >= 0) {
+        const Eigen::Vector3d root = world_.bodies()[static_cast<size_t>(root_of_[part])].X_WB.translation();
+        const double d_root = (p.p_WA - root).norm();
+        m.v_limb_toward = (origin_velocity(p.body_b) - v_body).dot(n);
+        m.limb_room = std::max(0.0, p.distance - d_root + reach_of_[part]);
+        h.v_limb = std::max(sp.limb_speed, m.v_limb_toward);
+        h.limb_room = m.limb_room;
+      }
+      m.terms = validation::ProtectiveSeparation(sp, h, m.v_r_toward, z_d);
       m.margin = p.distance - m.terms.S_p;
     }
     return m;
@@ -313,10 +383,10 @@ void ValidationStage::Query(const Clock& clock, int attached_load, double z_d, c
     ++totals_.violations;
     if (events) {
       events->Emit(t, "ssm_violation",
-                   Fmt("%s: clearance %.3f m < S_p %.3f m (margin %.3f m; v_r %.2f m/s, v_h %.2f m/s toward, Z_d "
-                       "%.3f m)",
+                   Fmt("%s: clearance %.3f m < S_p %.3f m (margin %.3f m; v_r %.2f m/s, her body %.2f m/s toward, "
+                       "S_h %.3f m with a limb's reach of %.3f m, Z_d %.3f m)",
                        pair_text(*w).c_str(), w->pair.distance, w->terms.S_p, w->margin, w->terms.v_r, w->terms.v_h,
-                       w->terms.Z_d));
+                       w->terms.S_h, w->limb_room, w->terms.Z_d));
     }
   }
   violation_before_ = out_.violation;

@@ -50,7 +50,9 @@ struct MoverSsm {
   std::string name;                 // "wo1", or the load's name
   twin::SignedDistancePair pair;    // body_a the mover's body, body_b the body part (world body ids)
   double v_r_toward = kUnknown;     // m/s, the mover's witness point toward the person
-  double v_h_toward = kUnknown;     // m/s, the person's witness point toward the mover (measured)
+  double v_h_toward = kUnknown;     // m/s, her body (pelvis frame) toward the mover (measured)
+  double v_limb_toward = kUnknown;  // m/s, the part's frame relative to her body, toward the mover (limbs; 0 torso)
+  double limb_room = kUnknown;      // m, how much closer the limb can reach than her body (0 torso)
   bool moving = false;              // the witness point is faster than ssm.standstill_speed
   validation::SsmTerms terms;
   double margin = kUnknown;         // m, clearance - S_p
@@ -124,6 +126,11 @@ class ValidationStage {
   long check_every_ = 1;
   std::vector<int> group_of_;               // world body -> 0..N-1 robot, N loads, N+1+p person p, -1 static
   std::vector<double> rho_;                 // world body -> its farthest vertex from the body origin, m
+  // Her reachable occupancy (control/human_reach.h), per world body of a person:
+  std::vector<int> pelvis_of_;   // the body whose frame is her body's (-1: not a body part)
+  std::vector<int> root_of_;     // a limb part's root joint body (upper arm: shoulder; thigh: hip); -1 torso
+  std::vector<double> reach_of_;  // m, the limb's reach from its root joint (0 torso)
+  double max_reach_ = 0.0;        // m, the longest limb's
   std::vector<Eigen::Isometry3d> X_W_tick_;  // every world body's pose at the last tick
   std::vector<double> travel_;              // per group: the displacement bound summed since the last query, m
   std::vector<double> step_;                // per group: this tick's displacement bound, m

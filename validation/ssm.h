@@ -2,12 +2,16 @@
 // ISO/TS 15066 speed and separation monitoring: the protective separation
 // distance S_p = S_h + S_r + S_s + C + Z_d + Z_r (ISO/TS 15066:2016 5.5.4;
 // ISO 13855 for the approach speed), constant-speed form:
-//   v_h  the person's speed toward the robot: never below human_speed
-//        (ISO 13855's 1.6 m/s walking approach) while the measured one is lower
 //   v_r  the robot's speed toward the person at the closest point (>= 0)
-//   S_h = v_h (T_r + T_s)   S_r = v_r T_r   S_s = v_r^2 / (2 a),  T_s = v_r / a
+//   S_h  how far she closes over T_r + T_s: her reachable occupancy
+//        (control/human_reach.h): her body at the ISO 13855 speed (or her
+//        measured body speed when larger), v_h, plus what a limb can add
+//        within its reach; for a torso part S_h = v_h (T_r + T_s)
+//   S_r = v_r T_r   S_s = v_r^2 / (2 a),  T_s = v_r / a
 // The SSM margin is clearance - S_p; a violation is a tick where the robot is
 // not at standstill and the margin is negative. Eigen-free, std only.
+
+#include "control/human_reach.h"
 
 namespace safecell::validation {
 
@@ -20,7 +24,12 @@ struct SsmParams {
   double uncertainty_sigmas = 3.0;  // watchers: Z_d = this x the tracker's position std (SaRA's 3 sigma)
   double robot_uncertainty = 0.001; // m, Z_r [S2]
   double standstill_speed = 1e-3;   // m/s: a robot point slower than this is at standstill
+  // Her reachable occupancy (docs/HUMAN_REACH.md); reach.body_speed is human_speed.
+  double human_speed_near = 2.0;    // m/s, ISO 13855 within 0.5 m
+  double limb_speed = 2.0;          // m/s, a limb relative to her body (SaRA)
 };
+
+using control::HumanApproach;
 
 struct SsmTerms {
   double v_h = 0, v_r = 0, T_s = 0;                          // m/s, m/s, s
@@ -28,9 +37,12 @@ struct SsmTerms {
   double S_p = 0;                                             // m, their sum
 };
 
-// S_p for a pair whose person approaches at `v_h_measured` (m/s, signed,
-// > 0 closing) and whose robot point approaches at `v_r_toward` (m/s, signed,
-// > 0 closing; a robot moving away counts as 0), with sensing uncertainty z_d (m).
+// S_p for a pair whose person approaches as `h` says (h.v_body is v_h) and
+// whose robot point approaches at `v_r_toward` (m/s, signed, > 0 closing; a
+// robot moving away counts as 0), with sensing uncertainty z_d (m).
+SsmTerms ProtectiveSeparation(const SsmParams& p, const HumanApproach& h, double v_r_toward, double z_d);
+// The same for a torso part at the ISO 13855 walking speed: v_h =
+// max(human_speed, v_h_measured), no limb term.
 SsmTerms ProtectiveSeparation(const SsmParams& p, double v_h_measured, double v_r_toward, double z_d);
 
 }  // namespace safecell::validation

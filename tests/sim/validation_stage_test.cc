@@ -9,6 +9,7 @@
 #include <set>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "sim/cell_builder.h"
@@ -165,6 +166,91 @@ TEST_F(ValidationStageTest, ANonFinitePoseIsClearanceUnknownNeverADistance) {
     if (c.name.find("clearance known") != std::string::npos) unknown_failed = c.pass.has_value() && !*c.pass;
   }
   EXPECT_TRUE(unknown_failed);
+}
+
+}  // namespace
+}  // namespace safecell::sim
+
+namespace safecell::sim {
+namespace {
+
+// Her reachable occupancy (control/human_reach.h) in the SSM: a foot
+// swinging at 5 m/s while her body stands is held to its leg's reach from the
+// hip; her whole body running at a moving robot is a violation.
+class ReachTest : public ValidationStageTest {
+ protected:
+  // She stands `gap` m beyond wo1's base (+x), her right foot kicked 0.35 m
+  // toward it; wo1's links move `v_r` m/s toward her and, one 1 ms tick
+  // later, her foot has moved `v_foot` m/s and her whole body `v_body` m/s
+  // toward the base. Returns wo1's SSM entry at the second tick.
+  MoverSsm Approach(double gap, double v_r, double v_foot, double v_body) {
+    const Eigen::Vector2d base = robots[0].q.head<2>();
+    twin::OperatorScriptConfig script;
+    script.start = Eigen::Vector2d(base.x() + gap, base.y());
+    script.chest_height = 1.31;
+    script.actions.push_back({twin::OperatorAction::Kind::kPause, {}, 1.0, 100.0, "stand"});
+    const twin::HumanAvatar avatar(script, 1.75);
+    twin::HumanPose pose = avatar.Pose(0.0);
+    const Eigen::Vector3d toward(-1.0, 0.0, 0.0);
+    const auto foot = static_cast<size_t>(twin::HumanPart::kFootR);
+    pose[foot].translation() += 0.35 * toward;
+    world->SetHumanPose(pose);
+    Run(0);
+    const double dt = model->dt;
+    for (auto& X : pose) X.translation() += v_body * dt * toward;
+    pose[foot].translation() += (v_foot - v_body) * dt * toward;
+    world->SetHumanPose(pose);
+    std::vector<Eigen::Isometry3d> X = kinematics->EvalLinkPoses(0);
+    for (auto& x : X) x.translation() -= v_r * dt * toward;
+    world->SetRobotLinkPoses(0, X);
+    Run(1);
+    const ValidationOutput& o = validation->output();
+    EXPECT_TRUE(o.known);
+    for (const MoverSsm& m : o.movers) {
+      if (m.name == "wo1") return m;
+    }
+    ADD_FAILURE() << "no entry for wo1";
+    return {};
+  }
+};
+
+TEST_F(ReachTest, AFootsSwingAloneIsHeldToTheLegsReach) {
+  const MoverSsm m = Approach(2.6, 0.3, 5.0, 0.0);
+  const std::string part = world->bodies()[static_cast<size_t>(m.pair.body_b)].name;
+  ASSERT_EQ(part, "foot_r") << "the foot must be the nearest part";
+  EXPECT_TRUE(m.moving);
+  EXPECT_NEAR(m.v_r_toward, 0.3, 0.02);
+  EXPECT_NEAR(m.v_limb_toward, 5.0, 0.05);     // measured: the foot relative to her body
+  EXPECT_NEAR(m.v_h_toward, 0.0, 1e-9);        // her body stands
+  EXPECT_DOUBLE_EQ(m.terms.v_h, 1.6);          // ISO 13855's walking speed beyond 0.5 m
+  // The leg reaches at most thigh + shank + ankle + foot = 0.682 x 1.75 m from the hip.
+  EXPECT_GT(m.limb_room, 0.0);
+  EXPECT_LT(m.limb_room, 0.682 * 1.75);
+  const double T = m.terms.T_s + model->config.validation.ssm.reaction_time;
+  EXPECT_NEAR(m.terms.S_h, 1.6 * T + std::min(5.0 * T, m.limb_room), 1e-3);
+  // The foot's speed held over the whole stopping time (the old model)
+  // would call this a violation; her body's motion and reach cannot.
+  const validation::SsmTerms old =
+      validation::ProtectiveSeparation(model->config.validation.ssm, 5.0, m.v_r_toward, m.terms.Z_d);
+  std::printf("foot %.3f m from wo1: S_p %.3f m (S_h %.3f, limb room %.3f); a foot speed held over T: S_p %.3f m\n",
+              m.pair.distance, m.terms.S_p, m.terms.S_h, m.limb_room, old.S_p);
+  EXPECT_LT(m.pair.distance, old.S_p) << "the case must be one the old model failed";
+  EXPECT_GT(m.margin, 0.0);
+  EXPECT_FALSE(validation->output().violation);
+}
+
+TEST_F(ReachTest, HerWholeBodyRunningAtAMovingRobotIsAViolation) {
+  const MoverSsm m = Approach(2.6, 0.3, 3.0, 3.0);
+  EXPECT_NEAR(m.v_h_toward, 3.0, 0.05);
+  EXPECT_NEAR(m.terms.v_h, 3.0, 0.05);  // faster than ISO 13855's figure: the measured speed counts
+  EXPECT_LT(m.margin, 0.0);
+  EXPECT_TRUE(validation->output().violation);
+}
+
+TEST_F(ReachTest, ARobotAtStandstillIsNoViolationWhateverSheDoes) {
+  const MoverSsm m = Approach(1.0, 0.0, 3.0, 3.0);
+  EXPECT_FALSE(m.moving);
+  EXPECT_FALSE(validation->output().violation);
 }
 
 }  // namespace

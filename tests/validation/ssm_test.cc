@@ -54,5 +54,36 @@ TEST(Ssm, GrowsWithTheRobotsSpeedAsTheQuadraticSays) {
   }
 }
 
+// Her reachable occupancy (control/human_reach.h): the body's travel plus
+// the limb's, the limb's capped by its reach.
+TEST(Ssm, ALimbAddsItsSpeedUntilItsReachIsUsedUp) {
+  SsmParams p;
+  p.reaction_time = 0.1;
+  p.intrusion = 0.0;
+  p.robot_uncertainty = 0.0;
+  HumanApproach h;
+  h.v_body = 1.6;
+  h.v_limb = 2.0;
+  h.limb_room = 0.3;
+  EXPECT_NEAR(ProtectiveSeparation(p, h, 0.0, 0.0).S_h, 0.16 + 0.2, 1e-12);  // the limb's 2 m/s x 0.1 s
+  h.limb_room = 0.05;
+  EXPECT_NEAR(ProtectiveSeparation(p, h, 0.0, 0.0).S_h, 0.16 + 0.05, 1e-12);  // its reach is used up
+  // A robot at 1 m/s: T = 0.1 + 1 s.
+  h.limb_room = 0.3;
+  const SsmTerms s = ProtectiveSeparation(p, h, 1.0, 0.0);
+  EXPECT_NEAR(s.S_h, 1.6 * 1.1 + 0.3, 1e-12);
+  EXPECT_NEAR(s.S_p, s.S_h + 0.1 + 0.5, 1e-12);
+  // A torso part: no limb term, the ISO 13855 floor on v_h.
+  EXPECT_NEAR(ProtectiveSeparation(p, 0.0, 0.0, 0.0).S_h, 0.16, 1e-12);
+}
+
+TEST(Ssm, HerBodysApproachSpeedIsIso13855sOrTheMeasuredOne) {
+  control::HumanReachParams r;
+  EXPECT_DOUBLE_EQ(control::BodyApproachSpeed(r, 2.0, 0.3), 1.6);
+  EXPECT_DOUBLE_EQ(control::BodyApproachSpeed(r, 0.5, 0.3), 2.0);  // within 0.5 m: K = 2000 mm/s
+  EXPECT_DOUBLE_EQ(control::BodyApproachSpeed(r, 0.2, -1.0), 2.0);
+  EXPECT_DOUBLE_EQ(control::BodyApproachSpeed(r, 2.0, 2.7), 2.7);  // running: the measured speed
+}
+
 }  // namespace
 }  // namespace safecell::validation
