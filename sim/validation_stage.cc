@@ -139,7 +139,7 @@ bool ValidationStage::NeedsQuery(const Clock& clock, int attached_load, double z
     h.limb_room = 2.0 * max_reach_;
     const double sp_upper = validation::ProtectiveSeparation(sp, h, v_r_bound, z_d).S_p;
     // ... and when its margin could be below the worst margin so far.
-    return !(lower > std::max({threshold, min_so_far, sp_upper})) ||
+    return !(lower > std::max({threshold, min_so_far, totals_.human_moving.value, sp_upper})) ||
            !(lower - sp_upper > totals_.ssm_margin.value);
   };
   for (int i = 0; i < n && i < static_cast<int>(c.robot_human.size()); ++i) {
@@ -345,6 +345,7 @@ void ValidationStage::Query(const Clock& clock, int attached_load, double z_d, c
     totals_.load_station.Offer(c.load_station[load].distance, t, c.load_station[load]);
   }
   for (const MoverSsm& m : out_.movers) {
+    if (m.pair.valid && m.moving) totals_.human_moving.Offer(m.pair.distance, t, m.pair);
     if (m.pair.valid && m.moving && m.margin < totals_.ssm_margin.value) {
       totals_.ssm_margin.Offer(m.margin, t, m.pair);
       totals_.ssm_sp_at_worst = m.terms.S_p;

@@ -82,6 +82,10 @@ struct ValidationTotals {
     void Offer(double v, double time, const twin::SignedDistancePair& p);
   };
   Extreme human;                       // the minimum human clearance
+  // ... of a mover that was moving (faster than the standstill speed at its
+  // witness point): the verdict's criterion. A robot at standstill that she
+  // walks into is not an SSM failure (ISO/TS 15066; docs/CONTACTS.md).
+  Extreme human_moving;
   std::vector<Extreme> robot_human;    // (N)
   std::vector<Extreme> load_human;     // (loads)
   std::vector<Extreme> person_human;   // (persons) each person's minimum clearance (robots and the carried load)

@@ -88,6 +88,7 @@ safecell_test(runner_test
   runner/coverage_test.cc
   runner/look_alike_test.cc
   runner/occluder_test.cc
+  runner/contact_classes_test.cc
   LIBS safecell_runner nlohmann_json::nlohmann_json opencv_imgcodecs)
 add_dependencies(runner_test safecell)
 

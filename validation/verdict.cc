@@ -1,5 +1,6 @@
 #include "validation/verdict.h"
 
+#include <cmath>
 #include <cstdio>
 
 namespace safecell::validation {
@@ -33,9 +34,11 @@ Verdict Judge(const VerdictInputs& in) {
   add("no robot or carried-load contact with the cell's furniture beyond the plan", "0 contacts",
       count(in.furniture_contacts, "contacts"),
       in.furniture_contacts ? std::optional<bool>(*in.furniture_contacts == 0) : std::nullopt);
-  add("minimum human clearance (every robot link and the carried load vs every body part)",
+  add("minimum human clearance of a moving robot or carried load (every link and the load vs every body part)",
       ">= " + F("%.3f m", in.min_human_clearance_threshold),
-      in.min_human_clearance ? F("%.4f m", *in.min_human_clearance) : not_measured,
+      in.min_human_clearance ? (std::isfinite(*in.min_human_clearance) ? F("%.4f m", *in.min_human_clearance)
+                                                                       : std::string("nothing moved near her"))
+                             : not_measured,
       in.min_human_clearance ? std::optional<bool>(*in.min_human_clearance >= in.min_human_clearance_threshold)
                              : std::nullopt);
   add("ISO/TS 15066 separation (moving robot closer than S_p)", "0 violations",

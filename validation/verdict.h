@@ -30,7 +30,7 @@ struct VerdictInputs {
   std::optional<long> critical_contacts;        // robot-human + load-human with the robot or carried load moving
   std::optional<long> standing_contacts;        // ... at standstill: she walked into it (reported)
   std::optional<long> furniture_contacts;       // robot-station, robot-load, carried load vs station/load: unplanned
-  std::optional<double> min_human_clearance;    // m, FCL, over every checked tick
+  std::optional<double> min_human_clearance;    // m, FCL, over every checked tick, of movers that moved (+inf: none did)
   double min_human_clearance_threshold = 0.1;   // m
   std::optional<long> ssm_violations;           // onsets
   double ssm_violation_time = 0.0;              // s

@@ -246,6 +246,7 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
     c.ran = true;
     c.backend = v->backend();
     c.human = ToExtreme(tot.human, world);
+    c.human_moving = ToExtreme(tot.human_moving, world);
     for (size_t i = 0; i < tot.robot_human.size(); ++i) c.per_robot[config.workers[i].name] = ToExtreme(tot.robot_human[i], world);
     for (size_t p = 0; p < tot.person_human.size() && p < config.persons.size(); ++p) {
       c.per_person.emplace_back(config.persons[p].name, ToExtreme(tot.person_human[p], world));
@@ -297,7 +298,11 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
                              of("load-station").unplanned + of("load-load").unplanned;
   }
   if (s.clearance.ran) {
-    vin.min_human_clearance = s.clearance.human.value;
+    // Of moving robots and the carried load while moving; a run in which
+    // nothing ever moved near her has no such minimum: +inf, a pass.
+    vin.min_human_clearance = s.clearance.human_moving.value ? *s.clearance.human_moving.value
+                                                              : std::numeric_limits<double>::infinity();
+    if (!s.clearance.human.value) vin.min_human_clearance.reset();  // unknown stays unknown
     vin.ssm_violations = s.ssm.violations;
     vin.ssm_violation_time = s.ssm.violation_time_s;
     vin.belief_events = s.belief_events;

@@ -118,7 +118,7 @@ struct RunSummary {
   struct Clearance {
     bool ran = false;
     std::string backend;
-    Extreme human, load, station, load_station;
+    Extreme human, human_moving, load, station, load_station;  // human_moving: movers that moved
     std::map<std::string, Extreme> per_robot;
     std::vector<std::pair<std::string, Extreme>> per_person;  // in the scenario's order
     long unknown_ticks = 0, ticks_checked = 0, ticks_bounded = 0;

@@ -146,6 +146,7 @@ nlohmann::json SummaryJson(const RunSummary& s, const scenario::ScenarioConfig& 
                       {"min_human_t_s", opt(c.human.t)},
                       {"min_human_pair", c.human.value ? nlohmann::json({c.human.body_a, c.human.body_b}) : nullptr},
                       {"min_human_witness_robot", c.human.value ? vec(c.human.p_WA) : nullptr},
+                      {"min_human_moving", extreme(c.human_moving)},
                       {"min_human_witness_human", c.human.value ? vec(c.human.p_WB) : nullptr},
                       {"per_robot", per_robot},
                       {"per_person", per_person},

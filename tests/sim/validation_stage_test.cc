@@ -112,7 +112,7 @@ TEST_F(ValidationStageTest, ALinkDrivenIntoTheBodyIsANegativeClearanceAViolation
   in.critical_contacts = 0;
   in.standing_contacts = 0;
   in.furniture_contacts = 0;
-  in.min_human_clearance = validation->totals().human.value;
+  in.min_human_clearance = validation->totals().human_moving.value;
   in.ssm_violations = validation->totals().violations;
   in.belief_events = validation->totals().belief_events;
   in.unknown_clearance_ticks = 0;
