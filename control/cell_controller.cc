@@ -79,7 +79,7 @@ void CellController::Step(long tick, double t, double dt, const std::vector<Agen
       char buf[160];
       std::snprintf(buf, sizeof(buf), "worker %d: sigma_min(J) = %.4f, mu = %.4f", ii + 1, info_[i].local.sigma_min,
                     info_[i].local.mu);
-      events->Emit(t, damped ? "damping_on" : "damping_off", buf);
+      events->Emit(t, damped ? EventKind::kDampingOn : EventKind::kDampingOff, buf);
     }
     damping_on_[i] = damped;
   }

@@ -45,7 +45,7 @@ void MessageBus::Deliver(long tick, double t, EventSink* events) {
       if (params_.drop_probability > 0.0 && drop_(rng_)) {
         ++dropped_;
         if (events) {
-          events->Emit(t, "message_dropped",
+          events->Emit(t, EventKind::kMessageDropped,
                        "link " + std::to_string(nb[k] + 1) + "->" + std::to_string(i + 1) + " (tick " +
                            std::to_string(src_tick) + ")");
         }

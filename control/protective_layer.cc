@@ -106,7 +106,7 @@ ProtectiveLayer::PersonRule ProtectiveLayer::EvalRule(const OperatorEstimate& op
 }
 
 void ProtectiveLayer::Transition(SafetyMode to, double t, const std::string& cause, EventSink* events) {
-  if (events) events->Emit(t, "transition", std::string(ToString(mode_)) + "->" + ToString(to) + ": " + cause);
+  if (events) events->Emit(t, EventKind::kTransition, std::string(ToString(mode_)) + "->" + ToString(to) + ": " + cause);
   mode_ = to;
 }
 
@@ -201,7 +201,7 @@ void ProtectiveLayer::Step(double t, const std::vector<OperatorEstimate>& person
     }
   }
   if (lost != lost_ && events) {
-    events->Emit(t, lost ? "operator_lost" : "operator_found",
+    events->Emit(t, lost ? EventKind::kOperatorLost : EventKind::kOperatorFound,
                  lost ? "a person has no valid estimate: braking to a stop" : "every person's estimate valid again");
   }
   lost_ = lost;
@@ -299,7 +299,7 @@ void ProtectiveLayer::Step(double t, const std::vector<OperatorEstimate>& person
       }
     }
     if (violated != violated_ && events) {
-      events->Emit(t, violated ? "separation_violated" : "separation_restored",
+      events->Emit(t, violated ? EventKind::kSeparationViolated : EventKind::kSeparationRestored,
                    violated ? Fmt("braking cannot keep the rule: rate cap %.3f, s_r_dot %.3f (D = %.3f m)", rate_cap,
                                   s_r_dot_, bind_rule.distance)
                             : std::string("the rule holds again"));
@@ -320,10 +320,10 @@ void ProtectiveLayer::Step(double t, const std::vector<OperatorEstimate>& person
       if (release_since_ < 0.0) release_since_ = t;
       if (!released_ && t - release_since_ >= pp_.release_hold) {
         released_ = true;
-        if (events) events->Emit(t, "release", Fmt("resuming is safe by the rule (worst margin %+.3f m): returning to the path", worst));
+        if (events) events->Emit(t, EventKind::kPathRelease, Fmt("resuming is safe by the rule (worst margin %+.3f m): returning to the path", worst));
       }
     } else {
-      if (released_ && events) events->Emit(t, "release_withdrawn", Fmt("the rule no longer allows resuming (%+.3f m)", worst));
+      if (released_ && events) events->Emit(t, EventKind::kPathReleaseWithdrawn, Fmt("the rule no longer allows resuming (%+.3f m)", worst));
       released_ = false;
       release_since_ = -1.0;
     }

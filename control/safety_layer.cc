@@ -42,7 +42,7 @@ SafetyLayer::SafetyLayer(const ReferencePath& path, const SafetyLayerParams& par
 
 void SafetyLayer::Transition(SafetyMode to, double t, const std::string& cause, EventSink* events) {
   if (events) {
-    events->Emit(t, "transition", std::string(ToString(mode_)) + "->" + ToString(to) + ": " + cause);
+    events->Emit(t, EventKind::kTransition, std::string(ToString(mode_)) + "->" + ToString(to) + ": " + cause);
   }
   mode_ = to;
 }
@@ -119,7 +119,7 @@ void SafetyLayer::Step(double t, const OperatorEstimate& op_in, double dt, Event
   // A lost operator: remember it, use the last position known.
   const bool lost = !op_in.valid;
   if (lost != lost_ && events) {
-    events->Emit(t, lost ? "operator_lost" : "operator_found",
+    events->Emit(t, lost ? EventKind::kOperatorLost : EventKind::kOperatorFound,
                  lost ? "no valid operator estimate: braking to a stop on the path" : "operator estimate valid again");
   }
   lost_ = lost;

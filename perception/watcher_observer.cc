@@ -231,7 +231,7 @@ void WatcherObserver::UpdateTrack(double t, const std::vector<VestDetection>& de
   const bool grouped = track->group >= 0;
   if (grouped && track->tracker.initialized() && t - track->last_detection_time > params_.lost_after) {
     // A look-alike group's track unseen for lost_after is deleted: another may be born in its place.
-    if (events_) events_->Emit(t, "track_deleted", "track " + std::to_string(person + 1) + ": no detection for " +
+    if (events_) events_->Emit(t, control::EventKind::kTrackDeleted, "track " + std::to_string(person + 1) + ": no detection for " +
                                                       std::to_string(params_.lost_after) + " s");
     track->tracker = ChestTracker(params_.tracker);
     track->hits = 0;
@@ -248,10 +248,10 @@ void WatcherObserver::UpdateTrack(double t, const std::vector<VestDetection>& de
       std::snprintf(where, sizeof(where), " at (%.2f, %.2f, %.2f)", p.x(), p.y(), p.z());
       if (born) {
         ++track_births_;
-        if (events_) events_->Emit(t, "track_born", "track " + std::to_string(person + 1) + where);
+        if (events_) events_->Emit(t, control::EventKind::kTrackBorn, "track " + std::to_string(person + 1) + where);
       }
       if (track->hits == params_.confirm_hits && events_) {
-        events_->Emit(t, "track_confirmed", "track " + std::to_string(person + 1) + where);
+        events_->Emit(t, control::EventKind::kTrackConfirmed, "track " + std::to_string(person + 1) + where);
       }
     }
     int n = 0;
@@ -263,7 +263,7 @@ void WatcherObserver::UpdateTrack(double t, const std::vector<VestDetection>& de
   const long n_sent = link_sent_++;
   if (params_.link_drop_probability > 0.0 && Uniform(2, person, n_sent) < params_.link_drop_probability) {
     ++link_dropped_;
-    if (events_) events_->Emit(t, "estimate_dropped", "person " + std::to_string(person + 1) + ": the link lost an estimate");
+    if (events_) events_->Emit(t, control::EventKind::kEstimateDropped, "person " + std::to_string(person + 1) + ": the link lost an estimate");
     return;
   }
   Pending pend;
@@ -383,15 +383,15 @@ void WatcherObserver::Observe(double t, const std::vector<twin::OperatorState>& 
       const int fault = FaultAt(i, t);
       if (fault != fault_state_[k]) {
         if (events_ && fault_state_[k] >= 0) {
-          events_->Emit(t, "watcher_fault_end", name + ": " + FaultName(fault_state_[k]) + " no more");
+          events_->Emit(t, control::EventKind::kWatcherFaultEnd, name + ": " + FaultName(fault_state_[k]) + " no more");
         }
-        if (events_ && fault >= 0) events_->Emit(t, "watcher_fault", name + ": " + FaultName(fault) + " (declared)");
+        if (events_ && fault >= 0) events_->Emit(t, control::EventKind::kWatcherFault, name + ": " + FaultName(fault) + " (declared)");
         fault_state_[k] = fault;
       }
       if (dropped_now_[k]) {
         ++cs.dropped;
         cs.blind_s += period;
-        if (events_) events_->Emit(t, "frame_dropped", name + ": frame " + std::to_string(frame_index_[k]) + " lost");
+        if (events_) events_->Emit(t, control::EventKind::kFrameDropped, name + ": frame " + std::to_string(frame_index_[k]) + " lost");
       } else if (fault == static_cast<int>(CameraFault::Kind::kDark)) {
         ++cs.dark;
         cs.blind_s += period;

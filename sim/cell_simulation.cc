@@ -17,7 +17,7 @@ CellSimulation::CellSimulation(const scenario::ScenarioConfig& config, std::uint
   control_ = std::make_unique<ControlStage>(*model_, *kinematics_, seed, priors.initial, priors.postures, priors.weights);
   const control::GainCondition& gc = model_->gain_condition;
   if (events_) {
-    events_->Emit(0.0, "gain_condition",
+    events_->Emit(0.0, control::EventKind::kGainCondition,
                   Fmt("(15) k_sigma < k_o lambda_L / (2 N^2): lambda_L = %.4f, bound = %.4f, k_sigma = %.4f: %s",
                       gc.lambda_L, gc.bound, gc.k_sigma,
                       gc.satisfied ? "satisfied" : "NOT satisfied (the condition is sufficient only)"));

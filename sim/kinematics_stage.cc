@@ -37,7 +37,7 @@ void KinematicsStage::Run(double t, const std::vector<RobotState>& robots, contr
     out_.x.segment<6>(static_cast<Eigen::Index>(6 * i)) = kin.x;
     const bool near = std::abs(kin.x(4)) > 1.4;
     if (near && !near_chart_singularity_[i] && events) {
-      events->Emit(t, "orientation_chart", Fmt("worker %zu: |pitch| = %.3f rad, near the ZYX chart's singularity at "
+      events->Emit(t, control::EventKind::kOrientationChart, Fmt("worker %zu: |pitch| = %.3f rad, near the ZYX chart's singularity at "
                                                "pi/2; the analytical Jacobian is ill-conditioned there",
                                                i + 1, kin.x(4)));
     }

@@ -14,10 +14,10 @@ void LoadStage::Run(double t, const LoadCommand& command, const Eigen::VectorXd&
     if (a.grasp) {
       attached_load_ = a.load;
       X_fit_load_ = FitGraspFrame(x).inverse() * X_W_loads_[static_cast<size_t>(a.load)];
-      if (events) events->Emit(t, "grasp", Fmt("%s picked up (s_r = %.3f s)", name.c_str(), command.s_r));
+      if (events) events->Emit(t, control::EventKind::kGrasp, Fmt("%s picked up (s_r = %.3f s)", name.c_str(), command.s_r));
     } else {
       if (attached_load_ == a.load) attached_load_ = -1;
-      if (events) events->Emit(t, "release", Fmt("%s put down (s_r = %.3f s)", name.c_str(), command.s_r));
+      if (events) events->Emit(t, control::EventKind::kRelease, Fmt("%s put down (s_r = %.3f s)", name.c_str(), command.s_r));
     }
   }
   if (attached_load_ >= 0) X_W_loads_[static_cast<size_t>(attached_load_)] = FitGraspFrame(x) * X_fit_load_;

@@ -100,11 +100,11 @@ void PerceptionStage::CheckOcclusions(double t, const std::vector<twin::Operator
         if (was >= 0) {
           char held[48];
           std::snprintf(held, sizeof(held), " (%.2f s)", t - hidden_since_[k][p]);
-          events_->Emit(t, "view_clear", cam + ": " + person_names_[p] + "'s chest no more behind '" +
+          events_->Emit(t, control::EventKind::kViewClear, cam + ": " + person_names_[p] + "'s chest no more behind '" +
                                              world_->bodies()[static_cast<size_t>(was)].name + "'" + held);
         }
         if (b >= 0) {
-          events_->Emit(t, "view_blocked", cam + ": " + person_names_[p] + "'s chest behind '" +
+          events_->Emit(t, control::EventKind::kViewBlocked, cam + ": " + person_names_[p] + "'s chest behind '" +
                                                world_->bodies()[static_cast<size_t>(b)].name + "'");
         }
       }
@@ -161,7 +161,7 @@ void PerceptionStage::CheckIdentities(double t, const std::vector<twin::Operator
     if (events_) {
       char closer[64];
       std::snprintf(closer, sizeof(closer), " (%.2f m closer in sum)", now - best_cost);
-      events_->Emit(t, "track_swap", change + closer);
+      events_->Emit(t, control::EventKind::kTrackSwap, change + closer);
     }
   }
 }

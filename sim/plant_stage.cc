@@ -28,7 +28,7 @@ void PlantStage::Run(double t_next, const std::vector<Eigen::VectorXd>& y, std::
       if (v_hit && t_next - r.last_velocity_limit[j] > kRearm_s) {
         ++limit_hits_;
         if (events) {
-          events->Emit(t_next, "velocity_limit", Fmt("worker %zu joint %s at %.4f %s", i + 1, info.name.c_str(),
+          events->Emit(t_next, control::EventKind::kVelocityLimit, Fmt("worker %zu joint %s at %.4f %s", i + 1, info.name.c_str(),
                                                      r.q_dot(jj), info.prismatic ? "m/s" : "rad/s"));
         }
       }
@@ -43,7 +43,7 @@ void PlantStage::Run(double t_next, const std::vector<Eigen::VectorXd>& y, std::
       if (p_hit && t_next - r.last_position_limit[j] > kRearm_s) {
         ++limit_hits_;
         if (events) {
-          events->Emit(t_next, "position_limit",
+          events->Emit(t_next, control::EventKind::kPositionLimit,
                        Fmt("worker %zu joint %s at %.4f %s", i + 1, info.name.c_str(), q_new, info.prismatic ? "m" : "rad"));
         }
       }

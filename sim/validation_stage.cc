@@ -365,7 +365,7 @@ void ValidationStage::Query(const Clock& clock, int attached_load, double z_d, c
     const auto& failures = clearance_.failures();
     for (size_t k = 0; k < failures.size() && k < 4; ++k) why += (k ? "; " : ": ") + clearance_.Describe(failures[k]);
     if (failures.size() > 4) why += Fmt("; and %d more", static_cast<int>(failures.size() - 4));
-    events->Emit(t, "clearance_unknown",
+    events->Emit(t, control::EventKind::kClearanceUnknown,
                  Fmt("%d clearances unknown (never taken as safe)", c.unknown) + why);
   }
   unknown_before_ = !out_.known;
@@ -374,7 +374,7 @@ void ValidationStage::Query(const Clock& clock, int attached_load, double z_d, c
   for (const twin::ClearanceFailureRecord& r : clearance_.rescues()) {
     if (!events || fallback_events_ >= kMaxFallbackEvents) break;
     ++fallback_events_;
-    events->Emit(t, "clearance_fallback",
+    events->Emit(t, control::EventKind::kClearanceFallback,
                  clearance_.Describe(r) + "; answered by " +
                      (clearance_.query().fallback() ? twin::ToString(clearance_.query().fallback()->backend()) : "?") +
                      (fallback_events_ == kMaxFallbackEvents ? " (the last such event; summary.json counts them all)"
@@ -383,7 +383,7 @@ void ValidationStage::Query(const Clock& clock, int attached_load, double z_d, c
   if (out_.violation && !violation_before_ && w) {
     ++totals_.violations;
     if (events) {
-      events->Emit(t, "ssm_violation",
+      events->Emit(t, control::EventKind::kSsmViolation,
                    Fmt("%s: clearance %.3f m < S_p %.3f m (margin %.3f m; v_r %.2f m/s, her body %.2f m/s toward, "
                        "S_h %.3f m with a limb's reach of %.3f m, Z_d %.3f m)",
                        pair_text(*w).c_str(), w->pair.distance, w->terms.S_p, w->margin, w->terms.v_r, w->terms.v_h,
@@ -394,7 +394,7 @@ void ValidationStage::Query(const Clock& clock, int attached_load, double z_d, c
   if (out_.belief_vs_truth && !belief_before_ && w) {
     ++totals_.belief_events;
     if (events) {
-      events->Emit(t, "belief_vs_truth",
+      events->Emit(t, control::EventKind::kBeliefVsTruth,
                    Fmt("the leader believes the person safe (%s, f = %.3f, f_min = %.3f, d = %.3f m) while the true "
                        "SSM margin is %.3f m (%s, clearance %.3f m)",
                        control::ToString(leader.mode), leader.f, f_min, leader.d, w->margin, pair_text(*w).c_str(),

@@ -103,6 +103,11 @@ double WorldStage::PointSpeed(int body, const Eigen::Vector3d& p_W) const {
   return (p_W - X_W_prev_[b] * p_B).norm() / period;
 }
 
+control::EventKind ContactEvent(twin::ContactKind kind) {
+  return static_cast<control::EventKind>(static_cast<int>(control::EventKind::kContactRobotHuman) +
+                                         static_cast<int>(kind));
+}
+
 void WorldStage::DetectContacts(double t, control::EventSink* events) {
   using twin::ContactKind;
   const auto& contacts = world_->DetectContacts();
@@ -148,7 +153,7 @@ void WorldStage::DetectContacts(double t, control::EventSink* events) {
         --n.standing, --pc.standing;
         ++n.critical, ++pc.critical;
         if (events) {
-          events->Emit(t, "contact_critical",
+          events->Emit(t, control::EventKind::kContactCritical,
                        Fmt("%s <-> %s: %s began to move (%s) while touching her: the contact is critical",
                            A.name.c_str(), B.name.c_str(), A.name.c_str(), speed));
         }
@@ -172,7 +177,7 @@ void WorldStage::DetectContacts(double t, control::EventSink* events) {
     if (!onset) continue;
     ++n.onsets;
     if (events) {
-      events->Emit(t, std::string("contact_") + twin::ToString(kind),
+      events->Emit(t, ContactEvent(kind),
                    Fmt("%s <-> %s: depth %.1f mm at (%.3f, %.3f, %.3f)%s%s", A.name.c_str(), B.name.c_str(),
                        1e3 * c.depth, c.p_W.x(), c.p_W.y(), c.p_W.z(), what.empty() ? "" : "; ", what.c_str()));
     }

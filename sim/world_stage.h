@@ -43,6 +43,13 @@ namespace safecell::sim {
 // their start, the body's meshes and stature.
 twin::WorldSpec MakeWorldSpec(const CellModel& model);
 
+// The event of a contact's onset (contact_<kind>).
+control::EventKind ContactEvent(twin::ContactKind kind);
+static_assert(static_cast<int>(control::EventKind::kContactLoadLoad) -
+                      static_cast<int>(control::EventKind::kContactRobotHuman) ==
+                  twin::kNumContactKinds - 1,
+              "one contact event per twin::ContactKind, in its order");
+
 // The counts of one contact kind over a run (episodes: onsets).
 struct ContactCounts {
   long onsets = 0;

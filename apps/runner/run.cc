@@ -7,6 +7,7 @@
 
 #include <unistd.h>
 
+#include <array>
 #include <chrono>
 #include <ctime>
 #include <cmath>
@@ -52,26 +53,24 @@ class CsvEventSink final : public control::EventSink {
     *out_ << "t,kind,detail\n";
     file_->Flush();
   }
-  void Emit(double t, const std::string& kind, const std::string& detail) override {
+  void Emit(double t, control::EventKind kind, const std::string& detail) override {
     std::string d = detail;
     for (char& c : d) {
       if (c == '"') c = '\'';
     }
     char buf[32];
     std::snprintf(buf, sizeof(buf), "%.3f", t);
-    *out_ << buf << ',' << kind << ",\"" << d << "\"\n";
+    *out_ << buf << ',' << control::ToString(kind) << ",\"" << d << "\"\n";
     file_->Flush();
-    ++counts_[kind];
+    ++counts_[static_cast<size_t>(kind)];
   }
-  long count(const std::string& kind) const {
-    auto it = counts_.find(kind);
-    return it == counts_.end() ? 0 : it->second;
-  }
+  long count(control::EventKind kind) const { return counts_[static_cast<size_t>(kind)]; }
+  const std::array<long, control::kNumEventKinds>& counts() const { return counts_; }
 
  private:
   StagedFile* file_;
   std::ofstream* out_;
-  std::map<std::string, long> counts_;
+  std::array<long, control::kNumEventKinds> counts_{};
 };
 
 // The run, its outputs written into `dir` (the partial folder).
@@ -230,7 +229,10 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
       s.perception.fused_one += w.stats(person).fused_one;
     }
   }
-  s.damping_events = events.count("damping_on");
+  s.damping_events = events.count(control::EventKind::kDampingOn);
+  for (int k = 0; k < control::kNumEventKinds; ++k) {
+    s.event_counts[control::kEventKindNames[static_cast<size_t>(k)]] = events.counts()[static_cast<size_t>(k)];
+  }
   s.messages_dropped = sim.controller().bus().dropped();
   s.messages_delivered = sim.controller().bus().delivered();
   s.ticks = n_ticks + 1;

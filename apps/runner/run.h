@@ -59,6 +59,7 @@ struct RunSummary {
   double observer_error_initial = 0.0, observer_error_final = 0.0;
   control::GainCondition gain_condition;
   long limit_hits = 0, damping_events = 0, messages_dropped = 0, messages_delivered = 0;
+  std::map<std::string, long> event_counts;  // events.csv's rows by kind (every kind listed, 0 too)
   double min_operator_distance = 0.0;      // min ||p_r - p_o|| over the run (the paper's d, not a clearance), m
   std::string safety_method;               // "paper", "protective", or "off" (safety.enabled: false)
   // The protective layer's own rule (NaN in the paper's mode / never known).

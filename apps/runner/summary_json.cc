@@ -61,6 +61,7 @@ nlohmann::json SummaryJson(const RunSummary& s, const scenario::ScenarioConfig& 
                          {"satisfied", s.gain_condition.satisfied}};
   j["limit_hits"] = s.limit_hits;
   j["damping_events"] = s.damping_events;
+  j["events"] = s.event_counts;  // every kind (control/event_kind.h), 0 included
   j["messages_dropped"] = s.messages_dropped;
   j["messages_delivered"] = s.messages_delivered;
   // The paper's d (the leader's reference centroid to the chest estimate),

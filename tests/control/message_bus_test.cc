@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+#include <string>
+
 namespace safecell::control {
 namespace {
 
@@ -15,7 +18,7 @@ AgentMessage Msg(double value) {
 
 class CountingSink : public EventSink {
  public:
-  void Emit(double, const std::string& kind, const std::string&) override { count += kind == "message_dropped"; }
+  void Emit(double, EventKind kind, const std::string&) override { count += kind == EventKind::kMessageDropped; }
   int count = 0;
 };
 
@@ -63,6 +66,26 @@ TEST(MessageBus, RejectsBadParameters) {
   const CommGraph g(2, {{0, 1}});
   EXPECT_THROW(MessageBus(g, BusParams{0, 0.0, 0}, {Msg(0), Msg(0)}), std::invalid_argument);
   EXPECT_THROW(MessageBus(g, BusParams{1, 1.0, 0}, {Msg(0), Msg(0)}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace safecell::control
+
+namespace safecell::control {
+namespace {
+
+// Every event kind has one name of its own (a misspelt kind cannot count 0).
+TEST(EventKinds, EachHasItsOwnName) {
+  std::set<std::string> names;
+  for (int k = 0; k < kNumEventKinds; ++k) {
+    const std::string n = ToString(static_cast<EventKind>(k));
+    EXPECT_FALSE(n.empty()) << k;
+    EXPECT_EQ(n.find_first_of(" ,\""), std::string::npos) << n;
+    EXPECT_TRUE(names.insert(n).second) << "twice: " << n;
+  }
+  EXPECT_STREQ(ToString(EventKind::kBeliefVsTruth), "belief_vs_truth");
+  EXPECT_STREQ(ToString(EventKind::kContactRobotHuman), "contact_robot-human");
+  EXPECT_STREQ(ToString(EventKind::kContactLoadLoad), "contact_load-load");
 }
 
 }  // namespace

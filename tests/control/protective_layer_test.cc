@@ -164,9 +164,9 @@ struct Tick {
 
 class Sink : public EventSink {
  public:
-  void Emit(double t, const std::string& kind, const std::string& detail) override {
-    if (kind == "transition") transitions.push_back({t, detail});
-    if (kind == "release") releases.push_back(t);
+  void Emit(double t, EventKind kind, const std::string& detail) override {
+    if (kind == EventKind::kTransition) transitions.push_back({t, detail});
+    if (kind == EventKind::kPathRelease) releases.push_back(t);
   }
   std::vector<std::pair<double, std::string>> transitions;
   std::vector<double> releases;

@@ -16,8 +16,8 @@ struct Recorded {
 };
 class RecordingSink : public EventSink {
  public:
-  void Emit(double t, const std::string& kind, const std::string& detail) override {
-    events.push_back({t, kind, detail});
+  void Emit(double t, EventKind kind, const std::string& detail) override {
+    events.push_back({t, ToString(kind), detail});
   }
   std::vector<std::string> Transitions() const {
     std::vector<std::string> out;

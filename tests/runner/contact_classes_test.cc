@@ -8,6 +8,9 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <map>
+
+#include "control/event_kind.h"
 
 #include "runner/run.h"
 #include "scenario/scenario.h"
@@ -29,6 +32,15 @@ Run RunIt(const scenario::ScenarioConfig& c, const std::string& tag) {
   Run r;
   r.s = RunScenario(c, opt);
   r.events = testing::ReadEvents(opt.out_dir + "/events.csv");
+  // summary.json counts every kind, and the counts are events.csv's rows.
+  std::map<std::string, long> rows;
+  for (const auto& e : r.events) ++rows[e.kind];
+  EXPECT_EQ(r.s.event_counts.size(), static_cast<size_t>(control::kNumEventKinds));
+  for (const auto& [kind, n] : r.s.event_counts) {
+    EXPECT_EQ(n, rows.count(kind) ? rows.at(kind) : 0) << kind;
+    rows.erase(kind);
+  }
+  EXPECT_TRUE(rows.empty()) << "a kind events.csv has and the count table lacks: " << rows.begin()->first;
   fs::remove_all(opt.out_dir);
   return r;
 }
