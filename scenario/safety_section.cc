@@ -24,7 +24,25 @@ void ReadSafetySection(const YAML::Node& n, const std::string& path, ScenarioCon
     }
   }
   cfg.controller.method = method == "paper" ? control::SafetyMethod::kPaper : control::SafetyMethod::kProtective;
+  const bool paper = cfg.controller.method == control::SafetyMethod::kPaper;
+  // A method's own sections are refused under the other: nothing would read
+  // them (docs/SCENARIO_FIELDS.md). Weights, scaling and f_min serve both
+  // (the protective layer's path limits and its f for comparison).
   YAML::Node pr = m.Child("protective", false);
+  YAML::Node im = m.Child("impedance", false);
+  if (paper && pr) {
+    m.Problem("protective", "is read only under method: protective (the separation rule's parameters); under "
+                            "method: paper the paper's law (17)-(32) is used: remove it, or set method: protective "
+                            "(in a scenario with a base, `protective: ~` removes the base's)");
+    pr = YAML::Node(YAML::NodeType::Undefined);
+  }
+  if (!paper && im) {
+    m.Problem("impedance", "is read only under method: paper (the paper's impedance avoidance, (30)-(32)); the "
+                           "protective layer evades by its own rule (safety.protective.evade_speed, evade_accel, "
+                           "evade_gain): remove it, or set method: paper (in a scenario with a base, `impedance: ~` "
+                           "removes the base's)");
+    im = YAML::Node(YAML::NodeType::Undefined);
+  }
   if (pr) {
     MapReader r(pr, m.PathOf("protective"), problems);
     auto& p = s.protective;
@@ -80,7 +98,7 @@ void ReadSafetySection(const YAML::Node& n, const std::string& path, ScenarioCon
     Positive(r, "max_path_accel", &s.max_path_accel, false);
     Positive(r, "return_tol", &s.ds_return_tol, false);
   }
-  YAML::Node im = m.Child("impedance", true);
+  // Under the paper's method; its defaults are the paper's gains (control/impedance_avoidance.h).
   if (im) {
     MapReader r(im, m.PathOf("impedance"), problems);
     auto& ip = s.impedance;

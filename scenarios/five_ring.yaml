@@ -26,6 +26,7 @@ graph: ~
 
 safety:
   method: protective
+  impedance: ~          # the paper's impedance gains, read only under method: paper
 
 task:
   loads:

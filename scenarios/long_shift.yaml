@@ -13,6 +13,7 @@ log_period: 0.1          # one row every 100 ms: 36,000 rows
 
 safety:
   method: protective
+  impedance: ~          # the paper's impedance gains, read only under method: paper
 
 perception:
   mode: ideal

@@ -78,17 +78,6 @@ safety:
     max_accel: 0.5        # catch-up: s_r_ddot <= 0.5 1/s
     max_path_accel: 4.0   # |s_r_ddot| <= 4 1/s in every case (what the robots can follow)
     return_tol: 0.001     # |Ds|, |Ds_dot| below which scaling ends
-  impedance:
-    M: [1.0, 1.0, 1.0]
-    D: [6.5, 6.5, 6.5]
-    K: [10.0, 10.0, 10.0]
-    k_r1: 6.0
-    k_r2: 12.0
-    delta_d: 1.5          # m
-    beta1_width: 0.5      # m, beta1 falls from 1 to 0 over this distance
-    beta2_width: 0.2      # m/s, beta2 falls from 1 to 0 over this range of d_dot
-    return_tol_p: 0.001   # m
-    return_tol_v: 0.001   # m/s
 
 task:
   # Two loads (triangular plates, frame on the top face centre): one on each

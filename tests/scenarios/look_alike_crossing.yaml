@@ -13,7 +13,7 @@
 base: ../../scenarios/paper_west_watchers.yaml
 scenario: look_alike_crossing
 duration: 110.0
-safety: {method: protective}
+safety: {method: protective, impedance: ~}
 operator: ~
 operators:
   - name: ana
