@@ -117,9 +117,18 @@ TEST(Coverage, WritesTheMapAndTheTableWhole) {
   EXPECT_EQ(j["grid"]["nx"].get<int>() * j["grid"]["ny"].get<int>(), static_cast<int>(j["views"].size()));
   EXPECT_EQ(j["views"].size(), j["error_m"].size());
   const auto& sm = j["summary"];
-  EXPECT_NEAR(sm["fraction_no_view"].get<double>() + sm["fraction_one_view"].get<double>() +
-                  sm["fraction_two_or_more_views"].get<double>(),
-              1.0, 1e-12);
+  // The summary's fractions are the map's own counts (recounted here).
+  long none = 0, one = 0, more = 0;
+  for (const auto& v : j["views"]) {
+    const int n = v.get<int>();
+    (n == 0 ? none : n == 1 ? one : more) += 1;
+  }
+  const double cells = static_cast<double>(j["views"].size());
+  EXPECT_NEAR(sm["fraction_no_view"].get<double>(), none / cells, 1e-12);
+  EXPECT_NEAR(sm["fraction_one_view"].get<double>(), one / cells, 1e-12);
+  EXPECT_NEAR(sm["fraction_two_or_more_views"].get<double>(), more / cells, 1e-12);
+  EXPECT_GT(none, 0) << "the stations hide some of the floor";
+  EXPECT_GT(one, 0);
   for (size_t k = 0; k < j["views"].size(); ++k) {
     EXPECT_EQ(j["views"][k].get<int>() == 0, j["error_m"][k].is_null()) << k;  // unknown is null, never a number
   }

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "runner/run.h"
@@ -143,8 +144,21 @@ TEST(ValidationRun, AnUnknownOperatorIsAnEmptyFieldNotAStandIn) {
     }
   }
   EXPECT_GT(unknown_rows, 0u);
-  EXPECT_LT(r.summary["min_centroid_chest_distance_m"].get<double>(), 100.0);
-  EXPECT_LT(r.summary["f_min_observed"].get<double>(), 100.0);
+  // The run's minima are those of the rows where she was known (the log
+  // every 10 ms, the summary every tick: at most the rows' and close to it),
+  // never a stand-in's.
+  double d_rows = std::numeric_limits<double>::infinity(), f_rows = d_rows;
+  for (size_t k = 0; k < r.csv.rows(); ++k) {
+    if (!std::isnan(r.csv["d"][k])) d_rows = std::min(d_rows, r.csv["d"][k]);
+    if (!std::isnan(r.csv["f"][k])) f_rows = std::min(f_rows, r.csv["f"][k]);
+  }
+  ASSERT_TRUE(std::isfinite(d_rows) && std::isfinite(f_rows)) << "she is known in some rows";
+  const double d = r.summary["min_centroid_chest_distance_m"].get<double>();
+  EXPECT_LE(d, d_rows);
+  EXPECT_GT(d, d_rows - 0.05);  // 10 ms at the formation's and her speeds
+  const double f = r.summary["f_min_observed"].get<double>();
+  EXPECT_LE(f, f_rows);
+  EXPECT_GT(f, f_rows - 0.5);
 }
 
 }  // namespace

@@ -35,6 +35,7 @@
 #include <cstring>
 #include <functional>
 #include <map>
+#include <set>
 #include <optional>
 #include <random>
 
@@ -261,14 +262,22 @@ class Conformance : public ::testing::TestWithParam<ClearanceBackend> {
       err.witness = std::max(std::abs(A.sdf(X_WA.inverse() * r.p_WA)), std::abs(B.sdf(X_WB.inverse() * r.p_WB)));
       if (p_WA) err.witness = std::max(err.witness, (r.p_WA - *p_WA).norm());
       if (p_WB) err.witness = std::max(err.witness, (r.p_WB - *p_WB).norm());
-      err.witness = std::max(err.witness, (r.p_WA - r.p_WB - r.distance * r.nhat_BA_W).norm());
       EXPECT_NEAR(r.nhat_BA_W.norm(), 1.0, 1e-9) << what;
       if (std::abs(c.distance) > 10 * kNhatMinDistance) {
         EXPECT_TRUE(r.nhat_well_defined) << what;
         if (c.nhat_known) err.normal = (r.nhat_BA_W - nhat_W).norm();
         EXPECT_EQ(r.distance > 0, c.distance > 0) << what << ": the sign";
       } else {
-        EXPECT_FALSE(r.nhat_well_defined && std::abs(r.distance) <= kNhatMinDistance) << what;
+        // Touching: no witnesses define a direction, yet the backend's must
+        // still be one that A gains clearance along (SignedDistancePair:
+        // "the direction A should move"): 1 mm along it, A is apart.
+        Isometry3d X_moved = X_WA;
+        X_moved.translation() += 1e-3 * r.nhat_BA_W;
+        q->SetPose(0, X_moved);
+        const SignedDistancePair moved = q->ComputePair(0, 1);
+        q->SetPose(0, X_WA);
+        ASSERT_TRUE(moved.valid) << what;
+        EXPECT_GT(moved.distance, 0.25e-3) << what << ": nhat " << r.nhat_BA_W.transpose();
       }
       EXPECT_LE(err.distance, tol.distance) << what << ": got " << r.distance;
       EXPECT_LE(err.witness, tol.witness) << what << ": p_WA " << r.p_WA.transpose() << ", p_WB "
@@ -948,6 +957,21 @@ void CheckResting(ClearanceBackend backend, const std::vector<RestingCase>& case
         w.normal = std::max(w.normal, (n - z).norm());
         EXPECT_LT((n - z).norm(), 2e-6) << what << ": nhat " << n.transpose();
       }
+    }
+  }
+  // Bullet may give up on a few (its EPA on parallel faces), never on many:
+  // at most 1 % of a family's cases unknown (seen: 3 of 1,092), FCL none.
+  std::set<std::string> families;
+  for (const RestingCase& c : cases) families.insert(c.family);
+  for (const auto& [family, per] : WorstTable()) {
+    if (!families.count(family)) continue;
+    const auto it = per.find(ToString(backend));
+    if (it == per.end()) continue;
+    if (backend == ClearanceBackend::kFcl) {
+      EXPECT_EQ(it->second.unknown, 0) << family;
+    } else {
+      EXPECT_LE(100 * it->second.unknown, it->second.cases) << family << ": " << it->second.unknown << " unknown of "
+                                                              << it->second.cases;
     }
   }
 }

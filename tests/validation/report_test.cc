@@ -596,6 +596,31 @@ TEST(Report, RunWithReportWritesTheReportOfARealRun) {
   const SummaryRecord s = ParseSummary(testing::ReadFile((dir / "summary.json").string()), "summary.json");
   EXPECT_TRUE(s.problems.empty()) << s.problems.front();
   EXPECT_GE(ImageSources(h).size(), 9u);
+  // Every field the report reads is found under the name the runner writes
+  // (a renamed key would be "not recorded" here, not a wrong type).
+  EXPECT_TRUE(s.scenario && s.scenario_sha256 && s.program_version && s.seed && s.duration_s && s.ticks);
+  EXPECT_TRUE(s.f_min && s.task_completed && s.completion_time_s && s.nominal_completion_time_s);
+  ASSERT_TRUE(s.contacts.has_value());
+  for (const char* kind : {"robot-human", "load-human", "robot-station", "human-station", "load-station"}) {
+    ASSERT_TRUE(s.contacts->count(kind)) << kind;
+    EXPECT_TRUE(s.contacts->at(kind).count && s.contacts->at(kind).ticks) << kind;
+  }
+  EXPECT_TRUE(s.contacts->at("robot-human").critical && s.contacts->at("robot-human").standing);
+  EXPECT_TRUE(s.contacts->at("robot-station").unplanned);
+  EXPECT_TRUE(s.perception.mode);
+  EXPECT_TRUE(s.clearance.recorded && s.clearance.backend && s.clearance.human.min_m && s.clearance.unknown_ticks &&
+              s.clearance.ticks_checked);
+  EXPECT_FALSE(s.clearance.per_robot.empty());
+  EXPECT_TRUE(s.ssm.recorded && s.ssm.violations && s.ssm.violation_time_s);
+  EXPECT_FALSE(s.ssm.params.empty());
+  EXPECT_TRUE(s.belief_vs_truth.recorded && s.belief_vs_truth.events);
+  EXPECT_TRUE(s.verdict.recorded && s.verdict.result);
+  EXPECT_GE(s.verdict.criteria.size(), 10u);
+  bool reported_row = false;
+  for (const auto& c : s.verdict.criteria) reported_row = reported_row || !c.judged;
+  EXPECT_TRUE(reported_row) << "\"judged\": false rows are read";
+  EXPECT_TRUE(s.cell.recorded);
+  EXPECT_NE(h.find("td class=\"result reported\""), std::string::npos) << "a reported row is shown as such";
 }
 
 }  // namespace
