@@ -451,6 +451,10 @@ struct Loader {
       MapReader r(ssm, m.PathOf("ssm"), &problems);
       auto& p = v.ssm;
       Positive(r, "human_speed", &p.human_speed, false);
+      // Her reachable occupancy (docs/HUMAN_REACH.md): ISO 13855's close-range speed, a limb's relative speed.
+      if (r.Number("human_speed_near", &p.human_speed_near, false) && !(p.human_speed_near >= p.human_speed))
+        r.Problem("human_speed_near", "must be >= human_speed (ISO 13855: 2.0 m/s within 0.5 m, 1.6 m/s beyond)");
+      Positive(r, "limb_speed", &p.limb_speed, false);
       if (r.Number("reaction_time", &p.reaction_time, false) && p.reaction_time < 0.0)
         r.Problem("reaction_time", "must be >= 0 (s)");
       Positive(r, "robot_deceleration", &p.robot_deceleration, false);

@@ -171,6 +171,8 @@ nlohmann::json SummaryJson(const RunSummary& s, const scenario::ScenarioConfig& 
                 {"violation_time_s", s.ssm.violation_time_s},
                 {"params",
                  {{"human_speed_m_s", sp.human_speed},
+                  {"human_speed_near_m_s", sp.human_speed_near},
+                  {"limb_speed_m_s", sp.limb_speed},
                   {"reaction_time_s", sp.reaction_time},
                   {"robot_deceleration_m_s2", sp.robot_deceleration},
                   {"intrusion_c_m", sp.intrusion},

@@ -362,7 +362,8 @@ TEST(HostileInput, EveryNumericFieldHasABoundAndEveryBoundIsUsed) {
   // The optional fields no shipped scenario sets.
   std::string all = testing::Replace(Paper(), "  lost_after: 0.5 ", "  link: {jitter: 0.02, drop_probability: 0.05}\n  lost_after: 0.5 ");
   all = testing::Replace(all, "psf_sigma_px: 0.6}", "psf_sigma_px: 0.6, pixel_samples: 2, drop_probability: 0.01,\n     faults: [{kind: dark, from: 10, to: 12}]}");
-  all += "\nvalidation:\n  min_human_clearance: 0.1\n  ssm: {human_speed: 1.6, reaction_time: 0.1, robot_deceleration: 1.0,"
+  all += "\nvalidation:\n  min_human_clearance: 0.1\n  ssm: {human_speed: 1.6, human_speed_near: 2.0, limb_speed: 2.0, "
+         "reaction_time: 0.1, robot_deceleration: 1.0,"
          " intrusion: 0.1, position_uncertainty: 0.1, uncertainty_sigmas: 3, robot_uncertainty: 0.001}\n";
   // The protective layer's section, read only under method: protective (head_on's).
   const std::string protective = testing::Replace(
