@@ -6,6 +6,18 @@
 
 namespace safecell::sim {
 
+std::string SupportStationAt(const scenario::ScenarioConfig& config, const Eigen::Vector3d& p) {
+  std::string name;
+  double best = kSupportReach;
+  for (const auto& st : config.stations) {
+    using Kind = scenario::StationConfig::Kind;
+    if (st.kind == Kind::kOperatorBase || st.kind == Kind::kWaypoint) continue;
+    const double d = (st.position.head<2>() - p.head<2>()).norm();
+    if (d <= best) best = d, name = st.name;
+  }
+  return name;
+}
+
 std::unique_ptr<CellModel> BuildCellModel(const scenario::ScenarioConfig& config) {
   auto m = std::make_unique<CellModel>();
   m->config = config;
@@ -42,18 +54,7 @@ std::unique_ptr<CellModel> BuildCellModel(const scenario::ScenarioConfig& config
     X.linear() = Eigen::AngleAxisd(l.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     m->X_W_loads0.push_back(X);
   }
-  // The solid station under a point of the plan, or "".
-  auto support = [&](const Eigen::Vector3d& p) {
-    std::string name;
-    double best = kSupportReach;
-    for (const auto& st : config.stations) {
-      using Kind = scenario::StationConfig::Kind;
-      if (st.kind == Kind::kOperatorBase || st.kind == Kind::kWaypoint) continue;
-      const double d = (st.position.head<2>() - p.head<2>()).norm();
-      if (d <= best) best = d, name = st.name;
-    }
-    return name;
-  };
+  auto support = [&](const Eigen::Vector3d& p) { return SupportStationAt(config, p); };
   for (size_t k = 0; k < config.waypoints.size(); ++k) {
     const auto& w = config.waypoints[k];
     const double s_mid = m->path->ArrivalS(static_cast<int>(k)) + 0.5 * w.dwell;

@@ -36,6 +36,8 @@ struct LoadAction {
   std::string support;
 };
 inline constexpr double kSupportReach = 0.5;  // m: half the station's 0.7 m top, and more
+// The solid station whose centre is nearest `p` in plan, within kSupportReach, or "".
+std::string SupportStationAt(const scenario::ScenarioConfig& config, const Eigen::Vector3d& p);
 
 struct CellModel {
   scenario::ScenarioConfig config;

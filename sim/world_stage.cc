@@ -49,17 +49,7 @@ WorldStage::WorldStage(const CellModel& model) : model_(model) {
   world_ = std::make_unique<twin::CellWorld>(*model.robot, names, MakeWorldSpec(model));
   persons_.resize(static_cast<size_t>(world_->num_persons()));
   // Where each load rests at the start: the solid station under it.
-  for (const Eigen::Isometry3d& X : model.X_W_loads0) {
-    std::string on;
-    double best = kSupportReach;
-    for (const auto& st : model.config.stations) {
-      using Kind = scenario::StationConfig::Kind;
-      if (st.kind == Kind::kOperatorBase || st.kind == Kind::kWaypoint) continue;
-      const double d = (st.position.head<2>() - X.translation().head<2>()).norm();
-      if (d <= best) best = d, on = st.name;
-    }
-    resting_on_.push_back(on);
-  }
+  for (const Eigen::Isometry3d& X : model.X_W_loads0) resting_on_.push_back(SupportStationAt(model.config, X.translation()));
 }
 
 WorldStage::~WorldStage() = default;
@@ -127,8 +117,15 @@ void WorldStage::DetectContacts(double t, control::EventSink* events) {
     n.ticks += model_.world_every;
     const auto key = std::make_pair(c.body_a, c.body_b);
     auto it = episodes_.find(key);
-    const bool onset = it == episodes_.end() || t - it->second.last_t > kRearm_s + dt_world;
-    if (onset) it = episodes_.insert_or_assign(key, Episode{}).first;
+    // A new episode when apart long enough, or when the pair's meaning
+    // changed under it (the formation picks up the load she is touching:
+    // furniture becomes the carried load).
+    const bool onset =
+        it == episodes_.end() || t - it->second.last_t > kRearm_s + dt_world || it->second.kind != kind;
+    if (onset) {
+      it = episodes_.insert_or_assign(key, Episode{}).first;
+      it->second.kind = kind;
+    }
     Episode& ep = it->second;
     ep.last_t = t;
     const bool person = kind == ContactKind::kRobotHuman || kind == ContactKind::kLoadHuman;

@@ -86,6 +86,7 @@ class WorldStage {
 
  private:
   struct Episode {
+    twin::ContactKind kind = twin::ContactKind::kRobotHuman;  // as classified (a load picked up under her hand changes it)
     double last_t = 0.0;
     bool critical = false;
     bool counted_standing = false;
