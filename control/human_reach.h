@@ -7,12 +7,13 @@
 //
 // For a robot point r and a body part whose nearest point is d from r:
 //   torso parts (pelvis, abdomen, chest, head): she closes by v_body T;
-//   a limb part with root joint at distance d_root from r and reach R: its
-//   point q(T) lies within R of the root's point root(T), and the root moves
-//   with her body, so  |r - q(T)| >= d_root - v_body T - R;  it also moves
-//   at most v_limb T relative to her body, so  |r - q(T)| >= d - v_body T -
-//   v_limb T. She closes by at most
-//     v_body T + min(v_limb T, max(0, d - d_root + R)).
+//   a limb part moves toward r at most at v_limb (ISO 13855's 2.0 m/s for
+//   the upper limbs, SaRA's 2 m/s per joint; or its measured speed, or her
+//   body's, when larger), so  |r - q(T)| >= d - v_limb T;  and its point
+//   q(T) lies within its reach R of its root joint (shoulder, hip), which
+//   moves with her body, so  |r - q(T)| >= d_root - v_body T - R. She
+//   closes by at most
+//     min(v_limb T, v_body T + max(0, d - d_root + R)).
 // A foot in mid-swing (5 m/s) is held to its leg's reach from the hip,
 // while her whole body still approaches at walking speed or faster.
 // Std only.
@@ -25,7 +26,7 @@ struct HumanReachParams {
   double body_speed = 1.6;       // m/s, ISO 13855 K = 1600 mm/s: the walking approach, beyond near_distance
   double body_speed_near = 2.0;  // m/s, ISO 13855 K = 2000 mm/s, within near_distance
   double near_distance = 0.5;    // m, where ISO 13855 switches K (S <= 500 mm)
-  double limb_speed = 2.0;       // m/s, a limb relative to her body (SaRA's 2 m/s per joint)
+  double limb_speed = 2.0;       // m/s, a limb toward the robot (ISO 13855's upper limbs; SaRA's 2 m/s per joint)
 };
 
 // The approach speed of her body at separation d (m) from a robot point:
@@ -38,13 +39,15 @@ inline double BodyApproachSpeed(const HumanReachParams& p, double separation, do
 // The person's side of one robot point's separation (what S_h needs).
 struct HumanApproach {
   double v_body = 1.6;     // m/s, her body toward the point (BodyApproachSpeed)
-  double v_limb = 0.0;     // m/s, the part relative to her body toward the point (0: a torso part)
-  double limb_room = 0.0;  // m, max(0, d - d_root + R): how much closer the limb can get than her body (0: torso)
+  bool limb = false;       // the part is a limb's (else a torso part: v_limb and limb_room unused)
+  double v_limb = 0.0;     // m/s, the limb toward the point: max(limb_speed, its measured speed)
+  double limb_room = 0.0;  // m, max(0, d - d_root + R): how much closer the limb can get than her body
 };
 
 // How far she can close on the point over T seconds.
 inline double Closing(const HumanApproach& h, double T) {
-  return h.v_body * T + std::min(h.v_limb * T, h.limb_room);
+  if (!h.limb) return h.v_body * T;
+  return std::min(std::max(h.v_limb, h.v_body) * T, h.v_body * T + h.limb_room);
 }
 
 }  // namespace safecell::control

@@ -131,11 +131,12 @@ bool ValidationStage::NeedsQuery(const Clock& clock, int attached_load, double z
     if (!last.valid) return true;
     const double lower = last.distance - travel_mover - d_person;
     // Her approach bounded from above: her body at the larger of the ISO
-    // 13855 speeds and any part's speed, a limb at the larger of its own and
-    // twice that (relative to her moving body), within twice the longest reach.
+    // 13855 speeds and any part's speed, a limb at the larger of its own
+    // and that, within twice the longest reach (d - d_root <= R).
     validation::HumanApproach h;
     h.v_body = std::max({sp.human_speed, sp.human_speed_near, v_h_bound});
-    h.v_limb = std::max(sp.limb_speed, 2.0 * v_h_bound);
+    h.limb = true;
+    h.v_limb = std::max(sp.limb_speed, v_h_bound);
     h.limb_room = 2.0 * max_reach_;
     const double sp_upper = validation::ProtectiveSeparation(sp, h, v_r_bound, z_d).S_p;
     // ... and when its margin could be below the worst margin so far.
@@ -271,8 +272,9 @@ void ValidationStage::Query(const Clock& clock, int attached_load, double z_d, c
       if (root_of_[part] >= 0) {
         const Eigen::Vector3d root = world_.bodies()[static_cast<size_t>(root_of_[part])].X_WB.translation();
         const double d_root = (p.p_WA - root).norm();
-        m.v_limb_toward = (origin_velocity(p.body_b) - v_body).dot(n);
+        m.v_limb_toward = origin_velocity(p.body_b).dot(n);
         m.limb_room = std::max(0.0, p.distance - d_root + reach_of_[part]);
+        h.limb = true;
         h.v_limb = std::max(sp.limb_speed, m.v_limb_toward);
         h.limb_room = m.limb_room;
       }

@@ -51,7 +51,7 @@ struct MoverSsm {
   twin::SignedDistancePair pair;    // body_a the mover's body, body_b the body part (world body ids)
   double v_r_toward = kUnknown;     // m/s, the mover's witness point toward the person
   double v_h_toward = kUnknown;     // m/s, her body (pelvis frame) toward the mover (measured)
-  double v_limb_toward = kUnknown;  // m/s, the part's frame relative to her body, toward the mover (limbs; 0 torso)
+  double v_limb_toward = kUnknown;  // m/s, the limb part's frame toward the mover (measured; 0 torso)
   double limb_room = kUnknown;      // m, how much closer the limb can reach than her body (0 torso)
   bool moving = false;              // the witness point is faster than ssm.standstill_speed
   validation::SsmTerms terms;

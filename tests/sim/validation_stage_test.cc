@@ -220,14 +220,15 @@ TEST_F(ReachTest, AFootsSwingAloneIsHeldToTheLegsReach) {
   ASSERT_EQ(part, "foot_r") << "the foot must be the nearest part";
   EXPECT_TRUE(m.moving);
   EXPECT_NEAR(m.v_r_toward, 0.3, 0.02);
-  EXPECT_NEAR(m.v_limb_toward, 5.0, 0.05);     // measured: the foot relative to her body
+  EXPECT_NEAR(m.v_limb_toward, 5.0, 0.05);     // measured: the foot toward the base
   EXPECT_NEAR(m.v_h_toward, 0.0, 1e-9);        // her body stands
   EXPECT_DOUBLE_EQ(m.terms.v_h, 1.6);          // ISO 13855's walking speed beyond 0.5 m
   // The leg reaches at most thigh + shank + ankle + foot = 0.682 x 1.75 m from the hip.
   EXPECT_GT(m.limb_room, 0.0);
   EXPECT_LT(m.limb_room, 0.682 * 1.75);
   const double T = m.terms.T_s + model->config.validation.ssm.reaction_time;
-  EXPECT_NEAR(m.terms.S_h, 1.6 * T + std::min(5.0 * T, m.limb_room), 1e-3);
+  EXPECT_NEAR(m.terms.S_h, std::min(5.0 * T, 1.6 * T + m.limb_room), 1e-3);
+  EXPECT_LT(m.terms.S_h, 5.0 * T) << "held to the leg's reach";
   // The foot's speed held over the whole stopping time (the old model)
   // would call this a violation; her body's motion and reach cannot.
   const validation::SsmTerms old =
@@ -240,7 +241,7 @@ TEST_F(ReachTest, AFootsSwingAloneIsHeldToTheLegsReach) {
 }
 
 TEST_F(ReachTest, HerWholeBodyRunningAtAMovingRobotIsAViolation) {
-  const MoverSsm m = Approach(2.6, 0.3, 3.0, 3.0);
+  const MoverSsm m = Approach(2.0, 0.3, 3.0, 3.0);  // her foot about 1.1 m from the base
   EXPECT_NEAR(m.v_h_toward, 3.0, 0.05);
   EXPECT_NEAR(m.terms.v_h, 3.0, 0.05);  // faster than ISO 13855's figure: the measured speed counts
   EXPECT_LT(m.margin, 0.0);

@@ -63,16 +63,22 @@ TEST(Ssm, ALimbAddsItsSpeedUntilItsReachIsUsedUp) {
   p.robot_uncertainty = 0.0;
   HumanApproach h;
   h.v_body = 1.6;
+  h.limb = true;
   h.v_limb = 2.0;
   h.limb_room = 0.3;
-  EXPECT_NEAR(ProtectiveSeparation(p, h, 0.0, 0.0).S_h, 0.16 + 0.2, 1e-12);  // the limb's 2 m/s x 0.1 s
-  h.limb_room = 0.05;
-  EXPECT_NEAR(ProtectiveSeparation(p, h, 0.0, 0.0).S_h, 0.16 + 0.05, 1e-12);  // its reach is used up
-  // A robot at 1 m/s: T = 0.1 + 1 s.
+  EXPECT_NEAR(ProtectiveSeparation(p, h, 0.0, 0.0).S_h, 0.2, 1e-12);  // the hand's 2 m/s x 0.1 s
+  h.limb_room = 0.01;
+  EXPECT_NEAR(ProtectiveSeparation(p, h, 0.0, 0.0).S_h, 0.16 + 0.01, 1e-12);  // its reach is used up
+  // A foot at 5 m/s, a robot at 1 m/s: T = 0.1 + 1 s; the reach binds.
+  h.v_limb = 5.0;
   h.limb_room = 0.3;
   const SsmTerms s = ProtectiveSeparation(p, h, 1.0, 0.0);
   EXPECT_NEAR(s.S_h, 1.6 * 1.1 + 0.3, 1e-12);
   EXPECT_NEAR(s.S_p, s.S_h + 0.1 + 0.5, 1e-12);
+  // Her body running faster than the limb's figure: the limb is at least as fast.
+  h.v_body = 3.0;
+  h.v_limb = 2.0;
+  EXPECT_NEAR(ProtectiveSeparation(p, h, 0.0, 0.0).S_h, 0.3, 1e-12);
   // A torso part: no limb term, the ISO 13855 floor on v_h.
   EXPECT_NEAR(ProtectiveSeparation(p, 0.0, 0.0, 0.0).S_h, 0.16, 1e-12);
 }
