@@ -7,9 +7,9 @@
 //
 // For a robot point r and a body part whose nearest point is d from r:
 //   torso parts (pelvis, abdomen, chest, head): she closes by v_body T;
-//   a limb part moves toward r at most at v_limb (ISO 13855's 2.0 m/s for
-//   the upper limbs, SaRA's 2 m/s per joint; or its measured speed, or her
-//   body's, when larger), so  |r - q(T)| >= d - v_limb T;  and its point
+//   a limb part moves toward r at most at v_limb (limb_speed, or its
+//   measured speed, or her body's, when larger), so
+//   |r - q(T)| >= d - v_limb T;  and its point
 //   q(T) lies within its reach R of its root joint (shoulder, hip), which
 //   moves with her body, so  |r - q(T)| >= d_root - v_body T - R. She
 //   closes by at most
@@ -26,7 +26,11 @@ struct HumanReachParams {
   double body_speed = 1.6;       // m/s, ISO 13855 K = 1600 mm/s: the walking approach, beyond near_distance
   double body_speed_near = 2.0;  // m/s, ISO 13855 K = 2000 mm/s, within near_distance
   double near_distance = 0.5;    // m, where ISO 13855 switches K (S <= 500 mm)
-  double limb_speed = 2.0;       // m/s, a limb toward the robot (ISO 13855's upper limbs; SaRA's 2 m/s per joint)
+  // m/s, the least speed of a limb toward the robot (besides her body's and
+  // its measured one). ISO/TS 15066's 1.6 m/s; SaRA's model takes 2 m/s for
+  // every joint (and ISO 13855 2.0 m/s for upper limbs near a hazard, which
+  // body_speed_near gives every part within 0.5 m).
+  double limb_speed = 1.6;
 };
 
 // The approach speed of her body at separation d (m) from a robot point:

@@ -119,7 +119,7 @@ const std::vector<FieldBound> kBounds = {
     {"validation.min_human_clearance", 0, 10, "m", kReal, "a distance"},
     {"validation.ssm.human_speed", 0, 5, "m/s", kReal, "a speed (> 0)"},
     {"validation.ssm.human_speed_near", 0, 5, "m/s", kReal, "ISO 13855's K within 0.5 m (>= human_speed)"},
-    {"validation.ssm.limb_speed", 0, 10, "m/s", kReal, "a limb relative to her body (> 0; SaRA: 2 m/s)"},
+    {"validation.ssm.limb_speed", 0, 10, "m/s", kReal, "a limb's least speed (> 0; SaRA: 2 m/s)"},
     {"validation.ssm.reaction_time", 0, 5, "s", kReal, "a time"},
     {"validation.ssm.robot_deceleration", 0, 100, "m/s^2", kReal, "a deceleration (> 0)"},
     {"validation.ssm.intrusion", 0, 2, "m", kReal, "ISO 13855's C"},

@@ -26,7 +26,7 @@ struct SsmParams {
   double standstill_speed = 1e-3;   // m/s: a robot point slower than this is at standstill
   // Her reachable occupancy (docs/HUMAN_REACH.md); reach.body_speed is human_speed.
   double human_speed_near = 2.0;    // m/s, ISO 13855 within 0.5 m
-  double limb_speed = 2.0;          // m/s, a limb toward the robot (ISO 13855 upper limbs; SaRA)
+  double limb_speed = 1.6;          // m/s, a limb's least speed toward the robot (SaRA's model: 2.0)
 };
 
 using control::HumanApproach;

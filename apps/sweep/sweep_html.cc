@@ -179,7 +179,7 @@ void WriteSweepHtml(const SweepSpec& spec, const std::vector<SweepRun>& runs, co
   const std::string hist = Histograms(runs, work.path(), &notes);
   const std::string dep = spec.vary.empty() ? std::string() : Dependence(spec, runs, work.path());
 
-  int ok = 0, pass = 0, violated = 0, standing = 0, completed = 0;
+  int ok = 0, pass = 0, violated = 0, standing = 0, furniture = 0, unknown = 0, completed = 0;
   const SweepRun* worst = nullptr;
   std::vector<double> delays;
   double rmse_sum = 0.0;
@@ -190,6 +190,8 @@ void WriteSweepHtml(const SweepSpec& spec, const std::vector<SweepRun>& runs, co
     pass += r.verdict == "PASS";
     violated += r.ssm_violations > 0 || r.critical_contacts > 0;
     standing += r.standing_contacts > 0;
+    furniture += r.furniture_contacts > 0;
+    unknown += r.unknown_clearance_ticks > 0;
     completed += r.completed;
     if (std::isfinite(r.completion_delay)) delays.push_back(r.completion_delay);
     if (std::isfinite(r.perception_rmse)) rmse_sum += r.perception_rmse, ++rmse_n;
@@ -224,8 +226,12 @@ void WriteSweepHtml(const SweepSpec& spec, const std::vector<SweepRun>& runs, co
                      std::to_string(ok - pass) + "</span>");
   row("runs with an SSM violation or a critical contact (a moving robot touches her)",
       std::to_string(violated) + " of " + std::to_string(ok) + " (" + Fmt(ok ? 100.0 * violated / ok : kNaN, "%.1f") + " %)");
-  row("runs with a standing contact only counted (she walked into a robot at standstill)",
+  row("runs with a standing contact (she walked into a robot at standstill; reported, not a failure)",
       std::to_string(standing) + " of " + std::to_string(ok));
+  row("runs with a robot or the carried load against the furniture beyond the plan",
+      std::to_string(furniture) + " of " + std::to_string(ok));
+  row("runs with a tick whose clearance neither FCL nor Bullet could answer", std::to_string(unknown) + " of " +
+                                                                                 std::to_string(ok));
   if (worst) {
     row("worst minimum human clearance", Fmt(worst->min_clearance) + " m, run " + std::to_string(worst->index) +
                                              ": <code>" + Esc(worst->command) + "</code>");
