@@ -45,16 +45,7 @@ inline void ExpectThePapersResultsWithTheWatchers(const scenario::ScenarioConfig
   EXPECT_EQ(contacts, 0) << replay;
   ASSERT_TRUE(s.clearance.human.value.has_value()) << replay;
   EXPECT_GE(*s.clearance.human.value, c.validation.min_human_clearance) << replay;
-  // Under her reachable occupancy (docs/HUMAN_REACH.md) the paper's law has
-  // one SSM violation here: from 65.65 s wo3's base, avoiding her at
-  // 0.6 m/s, comes within S_p of her left foot with the leg's reach toward
-  // it, for 0.19 s and down to -0.145 m (the earlier model, her foot at the
-  // walking speed, had none). The verdict counts it; the test holds it to
-  // that one episode.
-  EXPECT_LE(s.ssm.violations, 1) << replay;
-  ASSERT_TRUE(s.ssm.worst_margin.has_value()) << replay;
-  EXPECT_GT(*s.ssm.worst_margin, -0.2) << replay;
-  EXPECT_LE(s.ssm.violation_time_s, 0.25) << replay;
+  EXPECT_EQ(s.ssm.violations, 0) << replay;
   // Whatever happens, the verdict tells it: a contact is never a pass.
   if (contacts > 0 || !s.task_completed) {
     EXPECT_FALSE(s.verdict.pass) << replay;
