@@ -89,7 +89,7 @@ nlohmann::json SummaryJson(const RunSummary& s, const scenario::ScenarioConfig& 
   nlohmann::json by_person = nlohmann::json::object();
   for (const auto& [name, pc] : s.person_contacts) by_person[name] = {{"critical", pc.critical}, {"standing", pc.standing}};
   j["contacts_by_person"] = s.world_enabled ? by_person : nlohmann::json(nullptr);
-  j["contacts"] = contacts;
+  j["contacts"] = s.world_enabled ? contacts : nlohmann::json(nullptr);  // no world: unknown, not 0
   const auto& p = s.perception;
   // No valid estimate in the whole run: the errors are unknown (null), not 0.
   auto known = [&](double v) { return p.valid_ticks > 0 ? nlohmann::json(v) : nlohmann::json(nullptr); };

@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <map>
 
+#include <nlohmann/json.hpp>
+
 #include "control/event_kind.h"
 
 #include "runner/run.h"
@@ -167,6 +169,36 @@ TEST(ContactClasses, WithTheLayerOffAPersonOnTheSecondCarrysPathIsHitToo) {
   a[1].target = Eigen::Vector2d(-1.0, -2.2);  // on the second carry's path, between PS2 and w2
   a[2].duration = 60.0;
   ExpectCriticalFail(RunIt(c, "off2"));
+}
+
+}  // namespace
+}  // namespace safecell::runner
+
+namespace safecell::runner {
+namespace {
+
+// Without the world nothing says whether she was touched: the contacts are
+// unknown (null in summary.json), never 0, and the criterion is not measured.
+TEST(ContactClasses, WithoutTheWorldTheContactsAreUnknownNotZero) {
+  scenario::ScenarioConfig c = scenario::LoadScenario(testing::SourcePath("scenarios/paper.yaml"));
+  c.world_enabled = false;
+  c.perception.mode = "ideal";
+  RunOptions opt;
+  opt.out_dir = (fs::temp_directory_path() / ("safecell_contact_classes_noworld_" + std::to_string(getpid()))).string();
+  opt.duration = 0.5;
+  const RunSummary s = RunScenario(c, opt);
+  const auto j = nlohmann::json::parse(testing::ReadFile(opt.out_dir + "/summary.json"));
+  EXPECT_TRUE(j["contacts"].is_null());
+  EXPECT_TRUE(j["contacts_by_person"].is_null());
+  EXPECT_TRUE(s.contacts.empty());
+  for (const auto& cr : s.verdict.criteria) {
+    if (cr.name.find("critical contact") != std::string::npos) {
+      EXPECT_FALSE(cr.pass.has_value());
+      EXPECT_EQ(cr.value, "not measured");
+    }
+  }
+  EXPECT_FALSE(s.verdict.pass);
+  fs::remove_all(opt.out_dir);
 }
 
 }  // namespace
