@@ -89,6 +89,24 @@ const Event* First(const std::vector<Event>& events, const std::string& kind_pre
   return nullptr;
 }
 
+// The contact a reader should see first: one with a person, else one
+// beyond the plan, else any (a carried load on its own station is planned
+// and says little; docs/CONTACTS.md).
+const Event* FirstContact(const std::vector<Event>& events) {
+  for (const char* kind : {"contact_robot-human", "contact_load-human"}) {
+    for (const auto& e : events) {
+      if (e.kind == kind) return &e;
+    }
+  }
+  for (const auto& e : events) {
+    if (e.kind.rfind("contact_", 0) == 0 && e.detail.find("planned: the carry's own support") == std::string::npos &&
+        e.kind != "contact_human-station") {
+      return &e;
+    }
+  }
+  return First(events, "contact_");
+}
+
 std::string At(const Event& e) { return e.t_known ? Fmt("t = %.2f s", e.t) : "an unrecorded time"; }
 
 // Events a safety engineer looks for (transitions are in the phases).
@@ -237,8 +255,10 @@ void Story(const RunFolder& run, const std::vector<Event>& events, Page* p) {
                                          "robot at standstill; not an SSM failure), no critical one.");
     }
   }
-  if (const Event* c = First(events, "contact_")) {
-    std::string t = "<strong>First contact</strong>: " + Esc(c->kind.substr(8)) + " at " + At(*c);
+  if (const Event* c = FirstContact(events)) {
+    const bool person = c->kind == "contact_robot-human" || c->kind == "contact_load-human";
+    std::string t = std::string("<strong>First ") + (person ? "contact with a person" : "contact") + "</strong>: " +
+                    Esc(c->kind.substr(8)) + " at " + At(*c);
     if (!c->detail.empty()) t += " (" + Esc(c->detail) + ")";
     if (s.contacts) {
       std::string counts;

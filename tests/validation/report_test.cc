@@ -73,6 +73,8 @@ std::string Timeseries() {
 constexpr const char* kEvents =
     "t,kind,detail\n"
     "0.000,operator_lost,\"no valid operator estimate: braking to a stop on the path\"\n"
+    // A carried load on its own station, before the contact that matters: not the one the account leads with.
+    "1.000,contact_load-station,\"load1 <-> ps1: depth 2.0 mm at (-3.0, 1.7, 0.8); planned: the carry's own support\"\n"
     "5.000,transition,\"nominal->scaling: nominal step gives f = 3.4 <= f_min = 3.500\"\n"
     "11.000,transition,\"scaling->impedance: scaling infeasible\"\n"
     "11.500,ssm_violation,\"wo1/forearm and chest: margin -0.21 m, S_p 0.55 m\"\n"
@@ -330,7 +332,7 @@ TEST_F(ReportTest, WritesTheVerdictEveryCriterionAndTheStatement) {
   // Provenance and the plain-language account.
   EXPECT_NE(h.find(Sha256Hex(kScenarioYaml) + "  (matches scenario.resolved.yaml"), std::string::npos);
   EXPECT_NE(h.find("safecell 0.1.0, git commit not recorded"), std::string::npos);
-  EXPECT_NE(h.find("First contact</strong>: robot-human at t = 12.00 s"), std::string::npos);
+  EXPECT_NE(h.find("First contact with a person</strong>: robot-human at t = 12.00 s"), std::string::npos);
   EXPECT_NE(h.find("0.040 m at t = 12.00 s, between wo1/forearm and chest"), std::string::npos);
   EXPECT_NE(h.find("Worst SSM margin</strong>: -0.460 m at t = 12.00 s"), std::string::npos);
   EXPECT_NE(h.find("unknown on 1000</strong> of 20001 ticks"), std::string::npos);
