@@ -54,7 +54,6 @@ ValidationStage::ValidationStage(const CellModel& model, const twin::CellWorld& 
   for (size_t b = 0; b < nb; ++b) {
     const twin::WorldBody& body = world.bodies()[b];
     if (body.kind != twin::BodyKind::kHuman) continue;
-    int pelvis = -1, root = -1;
     const auto part = static_cast<twin::HumanPart>(body.index);
     twin::HumanPart root_part = part;
     bool limb = true, arm = true;
@@ -66,15 +65,9 @@ ValidationStage::ValidationStage(const CellModel& model, const twin::CellWorld& 
       case HP::kThighR: case HP::kShankR: case HP::kFootR: root_part = HP::kThighR, arm = false; break;
       default: limb = false;
     }
-    for (size_t o = 0; o < nb; ++o) {
-      const twin::WorldBody& other = world.bodies()[o];
-      if (other.kind != twin::BodyKind::kHuman || other.robot != body.robot) continue;
-      if (other.index == static_cast<int>(HP::kPelvis)) pelvis = static_cast<int>(o);
-      if (limb && other.index == static_cast<int>(root_part)) root = static_cast<int>(o);
-    }
-    pelvis_of_[b] = pelvis;
+    pelvis_of_[b] = world.human_body(body.robot, HP::kPelvis);
     if (!limb) continue;
-    root_of_[b] = root;
+    root_of_[b] = world.human_body(body.robot, root_part);
     const double stature = model.config.persons[static_cast<size_t>(body.robot)].stature;
     const twin::HumanBodyDims d = twin::HumanBodyDims::FromStature(stature);
     // Joint to the limb's farthest surface: the segments' lengths, plus the

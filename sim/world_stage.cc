@@ -59,15 +59,14 @@ void WorldStage::Pose(const KinematicsStage& kinematics, const std::vector<Eigen
   for (int i = 0; i < model_.num_workers; ++i) world_->SetRobotLinkPoses(i, kinematics.EvalLinkPoses(i));
   for (size_t l = 0; l < X_W_loads.size(); ++l) world_->SetLoadPose(static_cast<int>(l), X_W_loads[l]);
   for (size_t p = 0; p < persons.size(); ++p) world_->SetHumanPose(static_cast<int>(p), persons[p].body);
-  if (carried_load != carried_) OnGraspChange(carried_load);
+  if (carried_load != carried_) OnGraspChange(carried_load, X_W_loads);
 }
 
-void WorldStage::OnGraspChange(int carried_load) {
-  // A load put down rests on the support of its release.
+void WorldStage::OnGraspChange(int carried_load, const std::vector<Eigen::Isometry3d>& X_W_loads) {
+  // A load put down rests on the station under it now.
   if (carried_ >= 0) {
-    for (const LoadAction& a : model_.load_actions) {
-      if (a.load == carried_ && !a.grasp && !a.support.empty()) resting_on_[static_cast<size_t>(carried_)] = a.support;
-    }
+    const auto l = static_cast<size_t>(carried_);
+    resting_on_[l] = SupportStationAt(model_.config, X_W_loads[l].translation());
   }
   carried_ = carried_load;
   world_->SetCarriedLoad(carried_load);

@@ -95,7 +95,7 @@ class WorldStage {
   double PointSpeed(int body, const Eigen::Vector3d& p_W) const;
   // Whether the carried load's contact with station (or load) body `other` is its carry's own support.
   bool Planned(int other) const;
-  void OnGraspChange(int carried_load);
+  void OnGraspChange(int carried_load, const std::vector<Eigen::Isometry3d>& X_W_loads);
 
   const CellModel& model_;
   std::unique_ptr<twin::CellWorld> world_;

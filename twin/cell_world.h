@@ -116,6 +116,10 @@ class CellWorld {
   void SetHumanPose(const HumanPose& pose) { SetHumanPose(0, pose); }
   void SetHumanPose(int person, const HumanPose& pose);
   int num_persons() const { return static_cast<int>(human_bodies_.size()); }
+  // The world body of person `person`'s part.
+  int human_body(int person, HumanPart part) const {
+    return human_bodies_[static_cast<size_t>(person)][static_cast<size_t>(part)];
+  }
   // The load the formation carries now (-1: none): its pairs with the
   // stations and the other loads are tested while it is carried.
   void SetCarriedLoad(int load);
