@@ -1,7 +1,9 @@
 // The backends' shared base: the body registry with its input checks, the
-// checks every answer passes, and the broadphase. Over 450 lines for a
-// reason: the three work on the same private state (bodies, shapes,
-// bounding volumes, counters); split, each would need all of it.
+// checks every answer passes (with the failure records and the fallback
+// backend for a pair this one fails), and the broadphase. Over 450 lines
+// for a reason: they work on the same private state (bodies, shapes,
+// bounding volumes, counters); split, each would need all of it. Issue 27
+// plans the split along shape checks / answer checks / broadphase.
 
 #include "twin/clearance_query_base.h"
 
