@@ -4,6 +4,7 @@ safecell_module(safecell_control
     cell_controller.cc
     distributed_observer.cc
     formation_envelope.cc
+    formation_motion.cc
     graph.cc
     impedance_avoidance.cc
     load_transport_path.cc
@@ -15,6 +16,7 @@ safecell_module(safecell_control
     safety_function.cc
     safety_layer.cc
     separation_rule.cc
+    shield.cc
     task_function.cc
     trajectory_scaling.cc
     worker_agent.cc

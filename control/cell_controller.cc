@@ -17,18 +17,29 @@ AgentMessage MakeInitialAgentState(const TaskFunction& task, const Vector& xh0, 
   return m;
 }
 
+namespace {
+
+// safety.enabled: false switches the layer off under every method: the
+// paper's layer, disabled, follows the nominal path (always NOMINAL) and
+// still reports the paper's f for comparison.
+std::unique_ptr<SafetyGovernor> MakeGovernor(const LoadTransportPath& path, const CellControllerConfig& config) {
+  if (config.safety.enabled && config.method == SafetyMethod::kProtective) {
+    return std::make_unique<ProtectiveLayer>(path, config.safety, config.envelope, config.obstacles);
+  }
+  if (config.safety.enabled && config.method == SafetyMethod::kShield) {
+    return std::make_unique<Shield>(path, config.safety, config.envelope);
+  }
+  return std::make_unique<SafetyLayer>(path, config.safety);
+}
+
+}  // namespace
+
 CellController::CellController(const TaskFunction& task, const CommGraph& graph, const LoadTransportPath& path,
                                const CellControllerConfig& config, const std::vector<AgentMessage>& initial,
                                const std::vector<Vector>& q_posture, const std::vector<Vector>& posture_weight)
     : graph_(graph),
       config_(config),
-      // safety.enabled: false switches the layer off under either method:
-      // the paper's layer, disabled, follows the nominal path (always
-      // NOMINAL) and still reports the paper's f for comparison.
-      safety_(config.method == SafetyMethod::kProtective && config.safety.enabled
-                  ? std::unique_ptr<SafetyGovernor>(
-                        std::make_unique<ProtectiveLayer>(path, config.safety, config.envelope, config.obstacles))
-                  : std::make_unique<SafetyLayer>(path, config.safety)),
+      safety_(MakeGovernor(path, config)),
       bus_(graph, config.bus, initial) {
   const int n = task.num_workers();
   if (graph.num_nodes() != n || static_cast<int>(initial.size()) != n || static_cast<int>(q_posture.size()) != n ||
@@ -50,6 +61,7 @@ CellController::CellController(const TaskFunction& task, const CommGraph& graph,
   }
   info_.resize(static_cast<size_t>(n));
   damping_on_.assign(static_cast<size_t>(n), false);
+  stop_ramps_.resize(static_cast<size_t>(n));
   zeta_d_.setZero(task.dim());
   zeta_dot_d_.setZero(task.dim());
 }
@@ -73,6 +85,11 @@ void CellController::Step(long tick, double t, double dt, const std::vector<Agen
     ReferenceSignal ref;
     if (ii == config_.leader) ref = ReferenceSignal{&zeta_d_, &zeta_dot_d_};
     agent.Step(sensors[i], inbox_view_, ref, dt, &(*y)[i], &info_[i]);
+    // The safety channel's stop overrides the agent's command (its own
+    // estimator and observer run on, so that it resumes from a state that
+    // followed the cell).
+    const StopCommand& stop = safety_->stop();
+    if (stop.active) stop_ramps_[i].Command(stop, t, dt, sensors[i].q_dot, &(*y)[i]);
 
     const bool damped = info_[i].local.mu > 0.0;
     if (damped != damping_on_[i] && events) {

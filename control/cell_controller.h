@@ -16,7 +16,9 @@
 #include "control/reference_path.h"
 #include "control/protective_layer.h"
 #include "control/safety_governor.h"
+#include "control/safe_stop.h"
 #include "control/safety_layer.h"
+#include "control/shield.h"
 #include "control/task_function.h"
 #include "control/worker_agent.h"
 
@@ -28,8 +30,8 @@ struct CellControllerConfig {
   int leader = 0;  // 0-based worker index
   SafetyLayerParams safety;
   SafetyMethod method = SafetyMethod::kPaper;
-  FormationEnvelope envelope;  // the protective layer's declared extent of the formation
-  CellObstacles obstacles;     // ... and the cell's static obstacles
+  FormationEnvelope envelope;  // the protective layer's and the shield's declared extent of the formation
+  CellObstacles obstacles;     // ... and the cell's static obstacles (the protective layer's barriers)
 };
 
 // An agent's state at t0 from its prior estimate xh0 of the cell (Np):
@@ -67,6 +69,7 @@ class CellController {
   MessageBus bus_;
   std::vector<AgentStepInfo> info_;
   std::vector<bool> damping_on_;
+  std::vector<SafeStopRamp> stop_ramps_;  // each worker's side of the safety channel's stop
   Vector zeta_d_, zeta_dot_d_;
   std::vector<const AgentMessage*> inbox_view_;
 };

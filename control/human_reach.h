@@ -48,6 +48,17 @@ struct HumanApproach {
   double limb_room = 0.0;  // m, max(0, d - d_root + R): how much closer the limb can get than her body
 };
 
+// How far her body can close over T seconds when the separation it starts
+// from is not known in advance (the shield's case): ISO 13855's rule for
+// the distance itself, S = 2000 mm/s T while that is at most 500 mm, else
+// 1600 mm/s T but not less than 500 mm; or her measured speed, or a limb's
+// least speed, over T when larger.
+inline double ApproachDistance(const HumanReachParams& p, double T, double measured_speed) {
+  const double near = p.body_speed_near * T;
+  const double iso = near <= p.near_distance ? near : std::max(p.near_distance, p.body_speed * T);
+  return std::max(iso, std::max(measured_speed, p.limb_speed) * T);
+}
+
 // How far she can close on the point over T seconds.
 inline double Closing(const HumanApproach& h, double T) {
   if (!h.limb) return h.v_body * T;

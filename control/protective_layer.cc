@@ -29,9 +29,8 @@ ProtectiveLayer::ProtectiveLayer(const LoadTransportPath& path, const SafetyLaye
     : path_(path),
       params_(params),
       pp_(params.protective),
-      envelope_(std::move(envelope)),
+      motion_(path, std::move(envelope)),
       obstacles_(std::move(obstacles)) {
-  if (envelope_.empty()) throw std::invalid_argument("ProtectiveLayer: the formation envelope has no parts");
   if (!(pp_.separation.brake_accel > 0.0) || pp_.separation.brake_accel > params_.max_path_accel) {
     throw std::invalid_argument("ProtectiveLayer: brake_accel must be in (0, max_path_accel]");
   }
@@ -41,23 +40,6 @@ ProtectiveLayer::ProtectiveLayer(const LoadTransportPath& path, const SafetyLaye
   sigma_r_ddot_.setZero(m);
   path_.Eval(0.0, &sample_);
   sigma_r_ = sample_.sigma;
-  // The envelope's speed bound per unit rate along the whole path, tabulated.
-  const int n = static_cast<int>(std::ceil(path.final_s() / table_step_)) + 1;
-  speed_table_.resize(static_cast<size_t>(n));
-  for (int k = 0; k < n; ++k) {
-    speed_table_[static_cast<size_t>(k)] = envelope_.SpeedPerRate(PoseAt(k * table_step_, Vector2::Zero()));
-  }
-}
-
-FormationPose ProtectiveLayer::PoseAt(double s, const Vector2& dp) const {
-  const LoadTransportPath::LoadSample L = path_.EvalLoad(s);
-  FormationPose pose;
-  pose.p_WL = L.p;
-  pose.p_WL.head<2>() += dp;
-  pose.yaw = L.yaw;
-  pose.dp_ds = L.dp.head<2>();
-  pose.dyaw_ds = L.dyaw;
-  return pose;
 }
 
 PersonDisc ProtectiveLayer::DiscOf(const OperatorEstimate& op) const {
@@ -72,22 +54,11 @@ PersonDisc ProtectiveLayer::DiscOf(const OperatorEstimate& op) const {
   return disc;
 }
 
-double ProtectiveLayer::SpeedBound(double s0, double s1) const {
-  // The table's samples bracketing [s0, s1]; the envelope's speed is smooth
-  // (quintic timing), so the samples one step beyond each end bound it.
-  const int last = static_cast<int>(speed_table_.size()) - 1;
-  const int k0 = std::clamp(static_cast<int>(std::floor(s0 / table_step_)) - 1, 0, last);
-  const int k1 = std::clamp(static_cast<int>(std::ceil(s1 / table_step_)) + 1, 0, last);
-  double lambda = 0.0;
-  for (int k = k0; k <= k1; ++k) lambda = std::max(lambda, speed_table_[static_cast<size_t>(k)]);
-  return lambda;
-}
-
 ProtectiveLayer::PersonRule ProtectiveLayer::EvalRule(const OperatorEstimate& op, double t, double s,
                                                       const Vector2& dp, double s_dot) const {
   const SeparationParams& sp = pp_.separation;
   PersonRule r;
-  r.proximity = envelope_.Proximity(PoseAt(s, dp), DiscOf(op));
+  r.proximity = motion_.envelope().Proximity(PoseAt(s, dp), DiscOf(op));
   r.distance = r.proximity.distance;
   r.t_r = sp.t_reaction + std::max(0.0, t - op.t_capture);
   r.v_h = std::max(sp.v_human, op.v_WO.head<2>().norm());
@@ -138,7 +109,7 @@ Vector2 ProtectiveLayer::ProjectOnBarriers(const Vector2& v_next, double /*dt*/)
   //   n . v >= -rate (h - c_min)  when h >= c_min, n . v >= 0 when closer,
   // h the plan distance, n from the obstacle to the part. v = 0 satisfies
   // every one, so the projection has a fallback that is always admissible.
-  envelope_.Pose(PoseAt(s_r_, dp_), &posed_);
+  motion_.envelope().Pose(PoseAt(s_r_, dp_), &posed_);
   struct HalfPlane {
     Vector2 n;
     double b;
@@ -180,26 +151,9 @@ Vector2 ProtectiveLayer::ProjectOnBarriers(const Vector2& v_next, double /*dt*/)
 
 void ProtectiveLayer::Step(double t, const std::vector<OperatorEstimate>& persons_in, double dt, EventSink* events) {
   // Persons: the last valid estimate of each lost one stands in for her.
-  if (last_valid_.size() != persons_in.size()) last_valid_.assign(persons_in.size(), OperatorEstimate{});
-  // (Members, so the tick allocates nothing once they have grown.)
-  std::vector<OperatorEstimate>& persons = known_;
-  std::vector<int>& index_of = known_index_;  // persons[k] is persons_in[index_of[k]]
-  persons.clear();
-  index_of.clear();
-  bool lost = false;
-  for (size_t k = 0; k < persons_in.size(); ++k) {
-    if (persons_in[k].valid) {
-      last_valid_[k] = persons_in[k];
-      persons.push_back(persons_in[k]);
-      index_of.push_back(static_cast<int>(k));
-    } else {
-      lost = true;
-      if (last_valid_[k].valid) {
-        persons.push_back(last_valid_[k]);
-        index_of.push_back(static_cast<int>(k));
-      }
-    }
-  }
+  const bool lost = roster_.Update(persons_in);
+  const std::vector<OperatorEstimate>& persons = roster_.known();
+  const std::vector<int>& index_of = roster_.index();  // persons[k] is persons_in[index_of[k]]
   if (lost != lost_ && events) {
     events->Emit(t, lost ? EventKind::kOperatorLost : EventKind::kOperatorFound,
                  lost ? "a person has no valid estimate: braking to a stop" : "every person's estimate valid again");
@@ -378,15 +332,7 @@ void ProtectiveLayer::Step(double t, const std::vector<OperatorEstimate>& person
     status_.release_margin = release_worst;
     status_.binding_person = index_of[static_cast<size_t>(binding)];  // the caller's index
     // The paper's f on the centroid distance to the binding person, for comparison.
-    const OperatorEstimate& op = persons[static_cast<size_t>(binding)];
-    const Vector3 r = status_.p_r - op.p_WO;
-    const double d = std::max(r.norm(), 1e-9);
-    const Vector3 n = r / d;
-    const Vector3 rd = sigma_r_dot_.head<3>() - op.v_WO;
-    status_.d = d;
-    status_.d_dot = n.dot(rd);
-    status_.d_ddot = n.dot(sigma_r_ddot_.head<3>() - op.a_WO) + (rd.squaredNorm() - status_.d_dot * status_.d_dot) / d;
-    status_.f = SafetyFunction(params_.f, d, status_.d_dot, status_.d_ddot);
+    SetComparisonF(params_.f, sigma_r_, sigma_r_dot_, sigma_r_ddot_, persons[static_cast<size_t>(binding)], &status_);
   } else {
     status_.f = status_.d = status_.d_dot = status_.d_ddot = SafetyStatus::kUnknown;
   }

@@ -35,7 +35,9 @@
 #include <vector>
 
 #include "control/formation_envelope.h"
+#include "control/formation_motion.h"
 #include "control/load_transport_path.h"
+#include "control/person_roster.h"
 #include "control/plan_geometry.h"
 #include "control/safety_governor.h"
 #include "control/safety_layer.h"
@@ -62,14 +64,14 @@ class ProtectiveLayer final : public SafetyGovernor {
   const SafetyStatus& status() const override { return status_; }
   double f_min() const override { return params_.f_min; }
 
-  const FormationEnvelope& envelope() const { return envelope_; }
+  const FormationEnvelope& envelope() const { return motion_.envelope(); }
   const Vector2& offset() const { return dp_; }
   // The formation's pose at path parameter s with plan offset dp (the leader's own model).
-  FormationPose PoseAt(double s, const Vector2& dp) const;
+  FormationPose PoseAt(double s, const Vector2& dp) const { return motion_.PoseAt(s, dp); }
   // The person's disc from her estimate (the body radius, inflated by sigma_k std and z_d_min).
   PersonDisc DiscOf(const OperatorEstimate& op) const;
   // lambda: the largest envelope speed per unit rate over path parameters [s0, s1].
-  double SpeedBound(double s0, double s1) const;
+  double SpeedBound(double s0, double s1) const { return motion_.SpeedBound(s0, s1); }
 
   // The rule for one person at the reference (s, dp) and path rate s_dot.
   struct PersonRule {
@@ -86,18 +88,14 @@ class ProtectiveLayer final : public SafetyGovernor {
   const LoadTransportPath& path_;
   SafetyLayerParams params_;
   ProtectiveParams pp_;
-  FormationEnvelope envelope_;
+  FormationMotion motion_;
   CellObstacles obstacles_;
-  std::vector<double> speed_table_;  // SpeedPerRate at s = k * table_step
-  double table_step_ = 0.02;
   double dt_ = 0.0;  // the current step (the rule's cap holds one step ahead)
 
   SafetyMode mode_ = SafetyMode::kNominal;
   bool lost_ = false, violated_ = false, released_ = false;
   double release_since_ = -1.0;
-  std::vector<OperatorEstimate> last_valid_;
-  std::vector<OperatorEstimate> known_;  // this tick's persons: valid, or the last valid estimate of a lost one
-  std::vector<int> known_index_;         // known_[k] is the caller's person known_index_[k]
+  PersonRoster roster_;  // this tick's persons: valid, or the last valid estimate of a lost one
   double s_r_ = 0.0, s_r_dot_ = 0.0;
   Vector2 dp_ = Vector2::Zero(), dp_dot_ = Vector2::Zero();
   Vector3 p_rs_ = Vector3::Zero();

@@ -1,20 +1,22 @@
 #pragma once
 // The leader's safety governor: each tick it turns the nominal path, the
 // clock and the persons' estimates into the reference sigma_r and its first
-// two time derivatives. Two methods implement it: the paper's law
-// (control/safety_layer.h, `safety.method: paper`) and the protective layer
-// (control/protective_layer.h, `safety.method: protective`).
+// two time derivatives. Three methods implement it: the paper's law
+// (control/safety_layer.h, `safety.method: paper`), the protective layer
+// (control/protective_layer.h, `safety.method: protective`) and the shield
+// (control/shield.h, `safety.method: shield`).
 
 #include <vector>
 
 #include "control/event_sink.h"
 #include "control/operator_estimate.h"
+#include "control/safe_stop.h"
 #include "control/safety_status.h"
 #include "control/types.h"
 
 namespace safecell::control {
 
-enum class SafetyMethod { kPaper, kProtective };
+enum class SafetyMethod { kPaper, kProtective, kShield };
 
 class SafetyGovernor {
  public:
@@ -25,7 +27,13 @@ class SafetyGovernor {
   virtual const Vector& sigma_r_dot() const = 0;
   virtual const Vector& sigma_r_ddot() const = 0;
   virtual const SafetyStatus& status() const = 0;
-  virtual double f_min() const = 0;  // the paper's threshold on f (logged in both methods)
+  virtual double f_min() const = 0;  // the paper's threshold on f (logged in every method)
+  // The stop every robot executes on the safety channel (the shield's
+  // failsafe); inactive for the other methods.
+  virtual const StopCommand& stop() const {
+    static const StopCommand kNone;
+    return kNone;
+  }
 };
 
 }  // namespace safecell::control

@@ -16,6 +16,18 @@ std::string Fmt(const char* fmt, double a, double b = 0.0, double c = 0.0, doubl
 
 }  // namespace
 
+void SetComparisonF(const SafetyFunctionParams& p, const Vector& sigma_r, const Vector& sigma_r_dot,
+                    const Vector& sigma_r_ddot, const OperatorEstimate& op, SafetyStatus* st) {
+  const Vector3 r = sigma_r.head<3>() - op.p_WO;
+  const double d = std::max(r.norm(), 1e-9);
+  const Vector3 n = r / d;
+  const Vector3 rd = sigma_r_dot.head<3>() - op.v_WO;
+  st->d = d;
+  st->d_dot = n.dot(rd);
+  st->d_ddot = n.dot(sigma_r_ddot.head<3>() - op.a_WO) + (rd.squaredNorm() - st->d_dot * st->d_dot) / d;
+  st->f = SafetyFunction(p, d, st->d_dot, st->d_ddot);
+}
+
 const char* ToString(SafetyMode mode) {
   switch (mode) {
     case SafetyMode::kNominal:
@@ -26,6 +38,10 @@ const char* ToString(SafetyMode mode) {
       return "impedance";
     case SafetyMode::kAvoidance:
       return "avoidance";
+    case SafetyMode::kFailsafe:
+      return "failsafe";
+    case SafetyMode::kStandstill:
+      return "standstill";
   }
   return "?";
 }

@@ -26,6 +26,7 @@
 #include "control/reference_path.h"
 #include "control/safety_governor.h"
 #include "control/protective_params.h"
+#include "control/shield_params.h"
 #include "control/trajectory_scaling.h"
 
 namespace safecell::control {
@@ -43,7 +44,14 @@ struct SafetyLayerParams {
   double f_tol = 1e-6;         // numerical slack on f >= f_min
   ImpedanceParams impedance;
   ProtectiveParams protective;  // used by the protective layer only
+  ShieldParams shield;          // used by the shield only
 };
+
+// The paper's f (17) on the centroid distance from the reference (its first
+// three entries) to the person `op`, with d and its rates, into `st`: the
+// other methods report it for comparison (they do not act on it).
+void SetComparisonF(const SafetyFunctionParams& p, const Vector& sigma_r, const Vector& sigma_r_dot,
+                    const Vector& sigma_r_ddot, const OperatorEstimate& op, SafetyStatus* st);
 
 class SafetyLayer final : public SafetyGovernor {
  public:

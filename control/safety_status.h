@@ -10,8 +10,10 @@
 namespace safecell::control {
 
 // kImpedance: the paper's impedance avoidance (30)-(32); kAvoidance: the
-// protective layer's evasion. Both leave the path.
-enum class SafetyMode { kNominal, kScaling, kImpedance, kAvoidance };
+// protective layer's evasion. Both leave the path. kFailsafe: the shield's
+// committed stop (the path rate and every robot's velocities ramp to zero);
+// kStandstill: the robots hold at rest until a step verifies again.
+enum class SafetyMode { kNominal, kScaling, kImpedance, kAvoidance, kFailsafe, kStandstill };
 const char* ToString(SafetyMode mode);
 inline bool IsOffPath(SafetyMode mode) { return mode == SafetyMode::kImpedance || mode == SafetyMode::kAvoidance; }
 

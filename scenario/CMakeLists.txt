@@ -3,6 +3,7 @@
 safecell_module(safecell_scenario
   SOURCES
     scenario_loader.cc
+    random_walk.cc
     safety_section.cc
     perception_section.cc
     yaml_document.cc

@@ -18,30 +18,68 @@ void ReadSafetySection(const YAML::Node& n, const std::string& path, ScenarioCon
   m.Bool("enabled", &s.enabled, false);
   std::string method = "protective";
   if (m.String("method", &method, false)) {
-    if (method != "paper" && method != "protective") {
-      m.Problem("method", "must be 'paper' (the paper's law, eqs. (17)-(32)) or 'protective' (the default: "
-                          "the separation rule on the formation's extent), got '" + method + "'");
+    if (method != "paper" && method != "protective" && method != "shield") {
+      m.Problem("method", "must be 'paper' (the paper's law, eqs. (17)-(32)), 'protective' (the default: "
+                          "the separation rule on the formation's extent) or 'shield' (verify, then act: "
+                          "docs/SHIELD.md), got '" + method + "'");
     }
   }
-  cfg.controller.method = method == "paper" ? control::SafetyMethod::kPaper : control::SafetyMethod::kProtective;
+  cfg.controller.method = method == "paper"    ? control::SafetyMethod::kPaper
+                          : method == "shield" ? control::SafetyMethod::kShield
+                                               : control::SafetyMethod::kProtective;
   const bool paper = cfg.controller.method == control::SafetyMethod::kPaper;
+  const bool shield = cfg.controller.method == control::SafetyMethod::kShield;
   // A method's own sections are refused under the other: nothing would read
   // them (docs/SCENARIO_FIELDS.md). Weights, scaling and f_min serve both
   // (the protective layer's path limits and its f for comparison).
   YAML::Node pr = m.Child("protective", false);
   YAML::Node im = m.Child("impedance", false);
-  if (paper && pr) {
+  YAML::Node sh = m.Child("shield", false);
+  if (pr && cfg.controller.method != control::SafetyMethod::kProtective) {
     m.Problem("protective", "is read only under method: protective (the separation rule's parameters); under "
-                            "method: paper the paper's law (17)-(32) is used: remove it, or set method: protective "
+                            "method: " + method + " nothing reads it: remove it, or set method: protective "
                             "(in a scenario with a base, `protective: ~` removes the base's)");
     pr = YAML::Node(YAML::NodeType::Undefined);
   }
   if (!paper && im) {
     m.Problem("impedance", "is read only under method: paper (the paper's impedance avoidance, (30)-(32)); the "
-                           "protective layer evades by its own rule (safety.protective.evade_speed, evade_accel, "
-                           "evade_gain): remove it, or set method: paper (in a scenario with a base, `impedance: ~` "
-                           "removes the base's)");
+                           "other methods do not leave the path by it: remove it, or set method: paper (in a "
+                           "scenario with a base, `impedance: ~` removes the base's)");
     im = YAML::Node(YAML::NodeType::Undefined);
+  }
+  if (!shield && sh) {
+    m.Problem("shield", "is read only under method: shield (the verified stop's parameters); under method: " +
+                            method + " nothing reads it: remove it, or set method: shield (in a scenario with a "
+                            "base, `shield: ~` removes the base's)");
+    sh = YAML::Node(YAML::NodeType::Undefined);
+  }
+  if (sh) {
+    MapReader r(sh, m.PathOf("shield"), problems);
+    auto& p = s.shield;
+    if (r.Number("human_speed", &p.reach.body_speed, false) && !(p.reach.body_speed >= 1.6))
+      r.Problem("human_speed", "must be >= 1.6 m/s (ISO 13855's walking speed is the least speed the shield may assume)");
+    if (r.Number("human_speed_near", &p.reach.body_speed_near, false) && !(p.reach.body_speed_near >= 2.0))
+      r.Problem("human_speed_near", "must be >= 2.0 m/s (ISO 13855's speed within 0.5 m)");
+    if (r.Number("limb_speed", &p.reach.limb_speed, false) && !(p.reach.limb_speed >= 1.6))
+      r.Problem("limb_speed", "must be >= 1.6 m/s (ISO/TS 15066's least hand speed)");
+    NonNegative(r, "reach_radius", &p.reach_radius);
+    NonNegative(r, "sigma_k", &p.sigma_k);
+    NonNegative(r, "z_d_min", &p.z_d_min);
+    NonNegative(r, "t_reaction", &p.t_reaction);
+    NonNegative(r, "intrusion", &p.intrusion);
+    Positive(r, "stop_decel", &p.stop_decel, false);
+    Positive(r, "stop_time_min", &p.stop_time_min, false);
+    Positive(r, "brake_accel", &p.brake_accel, false);
+    Positive(r, "interval", &p.interval, false);
+    NonNegative(r, "reserve_margin", &p.reserve_margin);
+    NonNegative(r, "crawl_rate", &p.crawl_rate);
+    NonNegative(r, "resume_margin", &p.resume_margin);
+    NonNegative(r, "resume_hold", &p.resume_hold);
+    NonNegative(r, "envelope_margin", &cfg.envelope_margin);
+    NonNegative(r, "base_drift_margin", &cfg.base_drift_margin);
+    if (p.brake_accel > p.stop_decel)
+      r.Problem("brake_accel", "must be <= stop_decel (the shield brakes no harder than its failsafe before it "
+                               "commits to the failsafe)");
   }
   if (pr) {
     MapReader r(pr, m.PathOf("protective"), problems);

@@ -18,6 +18,7 @@
 #include <sstream>
 
 #include "control/graph.h"
+#include "scenario/random_walk.h"
 #include "scenario/scenario.h"
 #include "scenario/yaml_reader.h"
 
@@ -391,6 +392,13 @@ struct Loader {
       person->gestures.push_back(gesture);
     });
     Positive(m, "ramp_time", &op.ramp_time, false);
+    YAML::Node walk_node = m.Child("random_walk", false);
+    if (walk_node && n["script"]) {
+      m.Problem("random_walk", "give either script: (her actions, written) or random_walk: (drawn from a seed), not both");
+    } else if (walk_node) {
+      RandomWalk(walk_node, m.PathOf("random_walk"), op.start, &op.actions);
+      return true;
+    }
     ForEach(m, "script", true, [&](const YAML::Node& a, const std::string& ap) {
       MapReader r(a, ap, &problems);
       twin::OperatorAction act;
@@ -423,6 +431,52 @@ struct Loader {
       for (long k = 1; k < repeat; ++k) op.actions.insert(op.actions.end(), once.begin(), once.end());
     }
     return true;
+  }
+
+  // operator.random_walk (scenario/random_walk.h).
+  void RandomWalk(const YAML::Node& n, const std::string& path, const Eigen::Vector2d& start,
+                  std::vector<twin::OperatorAction>* actions) {
+    MapReader r(n, path, &problems);
+    if (!r.ok()) return;
+    RandomWalkConfig w;
+    long seed = 1;
+    if (r.Integer("seed", &seed, true) && seed < 0) r.Problem("seed", "must be >= 0");
+    w.seed = static_cast<std::uint64_t>(std::max(0L, seed));
+    auto range = [&](const char* key, Eigen::Vector2d* out, double least, const char* what) {
+      Eigen::VectorXd v;
+      if (!r.Vector(key, 2, &v, false)) return;
+      if (!(v(0) >= least && v(1) >= v(0))) {
+        r.Problem(key, std::string("must be [lo, hi] with ") + what + " <= lo <= hi");
+        return;
+      }
+      *out = v;
+    };
+    range("start_pause", &w.start_pause, 0.0, "0 s");
+    range("speed", &w.speed, 0.1, "0.1 m/s");
+    range("pause", &w.pause, 0.0, "0 s");
+    if (r.Integer("legs", &w.legs, false) && (w.legs < 0 || w.legs > 1000)) r.Problem("legs", "must be in [0, 1000]");
+    Eigen::VectorXd v;
+    if (r.Vector("area_min", 2, &v, false)) w.area_lo = v;
+    if (r.Vector("area_max", 2, &v, false)) w.area_hi = v;
+    if (!(w.area_lo.array() < w.area_hi.array()).all()) {
+      r.Problem("area_max", "must be above area_min in x and y (the box the walk's points are drawn in)");
+    }
+    NonNegative(r, "clearance", &w.clearance);
+    NonNegative(r, "min_leg", &w.min_leg);
+    YAML::Node exit = r.Child("exit", false);
+    std::string label;
+    if (exit) FloorPoint(exit, r.PathOf("exit"), &w.exit, &label);
+    if (!r.ok() || !problems.empty()) return;
+    // The solids she keeps clear of: the stations' 0.7 m tops (tools/generate_meshes.cc) and the occluders.
+    std::vector<Footprint> solids;
+    for (const StationConfig& st : cfg.stations) {
+      if (st.kind == StationConfig::Kind::kPicking || st.kind == StationConfig::Kind::kDepositing) {
+        solids.push_back({st.position.head<2>(), Eigen::Vector2d(0.35, 0.35), 0.0});
+      }
+    }
+    for (const OccluderConfig& o : cfg.occluders) solids.push_back({o.position, 0.5 * o.size.head<2>(), o.yaw});
+    std::string error;
+    if (!DrawRandomWalk(w, start, solids, actions, &error)) r.Problem("", error);
   }
 
   void World(const YAML::Node& n, const std::string& path) {

@@ -11,7 +11,7 @@ ControlStage::ControlStage(const CellModel& model, const KinematicsStage& kinema
                            const std::vector<Eigen::VectorXd>& posture_weights)
     : model_(model) {
   control::CellControllerConfig cc = model.config.controller;
-  if (cc.method == control::SafetyMethod::kProtective) {
+  if (cc.method == control::SafetyMethod::kProtective || cc.method == control::SafetyMethod::kShield) {
     cc.envelope = BuildFormationEnvelope(model, kinematics);
     cc.obstacles = BuildCellObstacles(model);
   }

@@ -36,6 +36,7 @@ safecell_test(control_test
   control/impedance_avoidance_test.cc
   control/safety_layer_test.cc
   control/protective_layer_test.cc
+  control/shield_test.cc
   LIBS safecell_control)
 
 safecell_test(twin_test
@@ -64,6 +65,7 @@ safecell_test(perception_test
 safecell_test(scenario_test
   scenario/scenario_test.cc
   scenario/scenario_base_test.cc
+  scenario/random_walk_test.cc
   LIBS safecell_scenario)
 
 safecell_test(validation_test
@@ -89,6 +91,7 @@ safecell_test(runner_test
   runner/look_alike_test.cc
   runner/occluder_test.cc
   runner/contact_classes_test.cc
+  runner/shield_family_test.cc
   LIBS safecell_runner nlohmann_json::nlohmann_json opencv_imgcodecs)
 add_dependencies(runner_test safecell)
 

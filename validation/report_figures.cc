@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <sstream>
 
@@ -22,8 +23,20 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 const char* const kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf"};
-const char* const kScalingFill = "#dbe8ff";
-const char* const kImpedanceFill = "#ffdcdc";
+// Each phase of the safety layer on the timeline: its state name and fill.
+struct PhaseStyle {
+  const char* state;
+  const char* fill;
+};
+constexpr PhaseStyle kPhaseStyles[] = {
+    {"scaling", "#dbe8ff"}, {"impedance", "#ffdcdc"}, {"avoidance", "#ffdcdc"},
+    {"failsafe", "#ffd08a"}, {"standstill", "#d6d6d6"}};
+int PhaseStyleOf(const std::string& state) {
+  for (size_t k = 0; k < std::size(kPhaseStyles); ++k) {
+    if (state == kPhaseStyles[k].state) return static_cast<int>(k);
+  }
+  return 0;
+}
 
 std::string Num(double v) {
   char buf[32];
@@ -185,7 +198,7 @@ std::vector<PhaseRecord> Phases(const RunFolder& run, const std::vector<double>&
   const auto state = run.timeseries.Texts("state");
   for (size_t i = 0; i < state.size() && i < t.size(); ++i) {
     const std::string& s = state[i];
-    const bool active = s == "scaling" || s == "impedance";
+    const bool active = s != "nominal" && !s.empty();
     if (!out.empty() && out.back().t_end < 0.0) {
       if (s != out.back().state) out.back().t_end = t[i];
     }
@@ -250,13 +263,13 @@ void DrawTimeFigure(TimeFigure* f, const std::vector<double>& t, const std::vect
   s << "set key outside top center horizontal samplen 2.5 spacing 1.1 width 1\n";
   s << "set lmargin 12\nset rmargin 4\n";
   s << "set xrange [" << Num(t0) << ":" << Num(t1) << "]\n";
-  bool has_scaling = false, has_impedance = false;
+  bool has_phase[std::size(kPhaseStyles)] = {};
   int obj = 1;
   for (const auto& ph : phases) {
-    const bool imp = ph.state == "impedance";
-    (imp ? has_impedance : has_scaling) = true;
+    const int style = PhaseStyleOf(ph.state);
+    has_phase[style] = true;
     s << "set object " << obj++ << " rect from " << Num(ph.t_start) << ", graph 0 to " << Num(ph.t_end)
-      << ", graph 1 behind fc rgb '" << (imp ? kImpedanceFill : kScalingFill) << "' fs solid 1.0 noborder\n";
+      << ", graph 1 behind fc rgb '" << kPhaseStyles[style].fill << "' fs solid 1.0 noborder\n";
   }
   int marker = 1;
   for (const auto& [tm, label] : f->markers) {
@@ -284,9 +297,11 @@ void DrawTimeFigure(TimeFigure* f, const std::vector<double>& t, const std::vect
       if (!first) s << ", \\\n     ";
       first = false;
     };
-    if (i == 0 && has_scaling) sep(), s << "keyentry with boxes fc rgb '" << kScalingFill << "' fs solid 1.0 title 'scaling'";
-    if (i == 0 && has_impedance) {
-      sep(), s << "keyentry with boxes fc rgb '" << kImpedanceFill << "' fs solid 1.0 title 'impedance'";
+    for (size_t k = 0; i == 0 && k < std::size(kPhaseStyles); ++k) {
+      if (!has_phase[k]) continue;
+      sep();
+      s << "keyentry with boxes fc rgb '" << kPhaseStyles[k].fill << "' fs solid 1.0 title '" << kPhaseStyles[k].state
+        << "'";
     }
     for (const auto& l : p.lines) {
       if (l.fill_negative) {

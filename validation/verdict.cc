@@ -57,6 +57,11 @@ Verdict Judge(const VerdictInputs& in) {
   if (!in.safety_layer_on) {
     add("the safety method's own invariant (safety.enabled: false: the layer is off)", "reported", "layer off",
         std::nullopt, false);
+  } else if (in.shield) {
+    add("the shield's standstill: every robot joint at rest while it holds (measured from the plant)",
+        "0 s moving", F("%.3f s moving", in.standstill_moving_s) + F(" of %.3f s held", in.standstill_s) +
+                          F(" (fastest joint %.1e)", in.standstill_max_joint_speed),
+        std::optional<bool>(in.standstill_moving_s == 0.0));
   } else if (in.protective) {
     add("the protective rule D >= S_p held while the formation moved on its path", "0 s short",
         F("%.3f s short", in.rule_short_moving_s) + F(" (least margin %+.3f m)", in.rule_min_margin),

@@ -37,9 +37,14 @@ struct VerdictInputs {
   std::optional<long> belief_events;            // onsets
   std::optional<long> unknown_clearance_ticks;
   long checked_ticks = 0;
-  // The method's own invariant: the paper's f >= f_min on scaling ticks, or
-  // the protective layer's rule D >= S_p while the formation moves on its path.
+  // The method's own invariant: the paper's f >= f_min on scaling ticks, the
+  // protective layer's rule D >= S_p while the formation moves on its path,
+  // or the shield's standstill: every robot joint at rest while it holds.
   bool protective = false;
+  bool shield = false;
+  double standstill_s = 0.0;                    // s the shield held the robots at a standstill
+  double standstill_moving_s = 0.0;             // ... with a joint faster than kStandstillJointSpeed
+  double standstill_max_joint_speed = 0.0;      // rad/s or m/s, the fastest joint on a standstill tick
   bool safety_layer_on = true;                  // false (safety.enabled: false): the invariant is reported only
   bool had_scaling = false;                     // any scaling tick
   double worst_scaling_undershoot = 0.0;        // max(f_min - f) over scaling ticks
@@ -55,6 +60,11 @@ struct VerdictInputs {
 inline constexpr double kScalingUndershootTolerance = 1e-6;
 // 1 mm: the rule's cap is computed one tick ahead from first-order motion.
 inline constexpr double kRuleTolerance = 1e-3;
+
+// 1e-6 rad/s (or m/s): a joint this slow moves no robot point (levers under
+// 3 m, 8 joints) faster than 3e-5 m/s, well below the 1 mm/s standstill
+// speed; the stop's ramp ends at exactly zero, up to rounding.
+inline constexpr double kStandstillJointSpeed = 1e-6;
 
 Verdict Judge(const VerdictInputs& in);
 

@@ -91,9 +91,10 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
                                                  config.controller.gains.observer.k_sigma);
   s.f_min_observed = s.f_min_observed_scaling = std::numeric_limits<double>::infinity();
   s.min_operator_distance = std::numeric_limits<double>::infinity();
-  s.safety_method = !config.controller.safety.enabled                           ? "off"
-                     : config.controller.method == control::SafetyMethod::kPaper ? "paper"
-                                                                                 : "protective";
+  s.safety_method = !config.controller.safety.enabled                                ? "off"
+                     : config.controller.method == control::SafetyMethod::kPaper      ? "paper"
+                     : config.controller.method == control::SafetyMethod::kShield     ? "shield"
+                                                                                      : "protective";
 
   const long n_ticks = std::lround(config.duration / config.time_step);
   const long log_every = std::max(1L, std::lround(config.log_period / config.time_step));
@@ -109,6 +110,7 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
     const double t = sim.time();
     // Phases, extremes and completion, from every tick.
     if (st.mode != prev_mode) {
+      if (st.mode == control::SafetyMode::kFailsafe) ++s.shield.failsafes;
       if (prev_mode != control::SafetyMode::kNominal) s.phases.back().t_end = t;
       if (st.mode != control::SafetyMode::kNominal) s.phases.push_back({control::ToString(st.mode), t, t});
       prev_mode = st.mode;
@@ -126,6 +128,15 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
       s.had_scaling = true;
     }
     s.min_operator_distance = std::min(s.min_operator_distance, st.d);
+    // The shield's standstill, measured from the plant: every joint of every robot at rest.
+    if (st.mode == control::SafetyMode::kFailsafe) s.shield.failsafe_s += config.time_step;
+    if (st.mode == control::SafetyMode::kStandstill) {
+      s.shield.standstill_s += config.time_step;
+      double fastest = 0.0;
+      for (const auto& r : sim.robots()) fastest = std::max(fastest, r.q_dot.cwiseAbs().maxCoeff());
+      s.shield.standstill_max_joint_speed = std::max(s.shield.standstill_max_joint_speed, fastest);
+      if (fastest > validation::kStandstillJointSpeed) s.shield.standstill_moving_s += config.time_step;
+    }
     if (!std::isnan(st.sep_margin)) {
       s.sep_margin_min = std::isnan(s.sep_margin_min) ? st.sep_margin : std::min(s.sep_margin_min, st.sep_margin);
       // Short beyond what the estimate's own uncertainty (Z_d, which her disc
@@ -314,6 +325,10 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
   }
   vin.min_human_clearance_threshold = config.validation.min_human_clearance;
   vin.protective = s.safety_method == "protective";
+  vin.shield = s.safety_method == "shield";
+  vin.standstill_s = s.shield.standstill_s;
+  vin.standstill_moving_s = s.shield.standstill_moving_s;
+  vin.standstill_max_joint_speed = s.shield.standstill_max_joint_speed;
   vin.safety_layer_on = s.safety_method != "off";
   vin.rule_short_moving_s = s.sep_short_moving_s;
   vin.rule_min_margin = std::isnan(s.sep_margin_min) ? 0.0 : s.sep_margin_min;

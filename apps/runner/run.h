@@ -38,7 +38,7 @@ struct RunOptions {
 };
 
 struct PhaseRecord {
-  std::string state;  // "scaling" or "impedance"
+  std::string state;  // control::ToString(SafetyMode): "scaling", "impedance", "avoidance", "failsafe", "standstill"
   double t_start = 0.0, t_end = 0.0;
 };
 
@@ -61,11 +61,19 @@ struct RunSummary {
   long limit_hits = 0, damping_events = 0, messages_dropped = 0, messages_delivered = 0;
   std::map<std::string, long> event_counts;  // events.csv's rows by kind (every kind listed, 0 too)
   double min_operator_distance = 0.0;      // min ||p_r - p_o|| over the run (the paper's d, not a clearance), m
-  std::string safety_method;               // "paper", "protective", or "off" (safety.enabled: false)
+  std::string safety_method;               // "paper", "protective", "shield", or "off" (safety.enabled: false)
   // The protective layer's own rule (NaN in the paper's mode / never known).
   double sep_margin_min = std::numeric_limits<double>::quiet_NaN();  // m, min of D - S_p over the run
   double sep_short_s = 0.0;                // s with D - S_p < -1 mm (the leader knows it is short)
   double sep_short_moving_s = 0.0;         // ... while moving on its path
+  // The shield's interventions (safety.method: shield; unused otherwise).
+  struct Shield {
+    long failsafes = 0;               // failsafes committed (no step verified)
+    double failsafe_s = 0.0;          // s in FAILSAFE (the ramps)
+    double standstill_s = 0.0;        // s in STANDSTILL (held)
+    double standstill_max_joint_speed = 0.0;  // the largest |q_dot| of any robot joint on a standstill tick (rad/s, m/s)
+    double standstill_moving_s = 0.0;  // s in STANDSTILL with a joint faster than kStandstillJointSpeed
+  } shield;
   // The world's contacts by kind (twin::ToString(ContactKind): every kind
   // listed), with their classes (sim/world_stage.h, docs/CONTACTS.md).
   struct Contacts {

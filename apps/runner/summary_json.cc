@@ -69,6 +69,15 @@ nlohmann::json SummaryJson(const RunSummary& s, const scenario::ScenarioConfig& 
   j["min_centroid_chest_distance_m"] =
       std::isfinite(s.min_operator_distance) ? nlohmann::json(s.min_operator_distance) : nlohmann::json(nullptr);
   j["safety_method"] = s.safety_method;
+  if (s.safety_method == "shield") {
+    j["shield"] = {{"failsafes", s.shield.failsafes},
+                   {"failsafe_s", s.shield.failsafe_s},
+                   {"standstill_s", s.shield.standstill_s},
+                   {"standstill_max_joint_speed", s.shield.standstill_max_joint_speed},
+                   {"standstill_moving_s", s.shield.standstill_moving_s}};
+  } else {
+    j["shield"] = nullptr;
+  }
   j["separation_rule"] = {{"min_margin_m", std::isnan(s.sep_margin_min) ? nlohmann::json() : nlohmann::json(s.sep_margin_min)},
                           {"short_s", s.sep_short_s},
                           {"short_moving_s", s.sep_short_moving_s}};
