@@ -1,6 +1,8 @@
 // Benchmarks of the controller and the kinematics.
 //   BM_ControlTick/N      one control tick of the whole cell (N agents, ring
 //                         graph, leader safety layer), kinematics given
+//   BM_ShieldTick/N/P     the shield's part of a tick, averaged over an encounter
+//                         of N workers with P persons
 //   BM_Kinematics*        one robot's FK + J + J_dot q_dot (fast path, KDL)
 //   BM_SimulationTick/V   one tick of scenarios/paper.yaml (kinematics,
 //                         control, world, integration; V = 1: with the
@@ -66,18 +68,8 @@ struct RingCell {
     control::CellControllerConfig cfg;
     cfg.gains.local.null_space_gain = 1.0;
     cfg.method = method;
-    if (method == control::SafetyMethod::kProtective) {
-      // The paper cell's envelope shape: per worker a base disc 1.45 m out and
-      // an arm capsule to its grasp, plus the load; two stations and the floor.
-      std::vector<control::EnvelopePart> parts;
-      for (int i = 0; i < n; ++i) {
-        const double a = 2.0 * M_PI * i / n;
-        const Eigen::Vector2d u(std::cos(a), std::sin(a));
-        parts.push_back({"base", 1.45 * u, 1.45 * u, 0.55, 0.0, 1.2, false});
-        parts.push_back({"arm", 1.45 * u, 0.5 * u, 0.3, -0.2, 1.0, true});
-      }
-      parts.push_back({"load", Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), 0.65, -0.15, 0.1, true});
-      cfg.envelope = control::FormationEnvelope(parts);
+    if (method != control::SafetyMethod::kPaper) {
+      cfg.envelope = Envelope(n);
       for (double x : {-3.0, 3.0}) {
         cfg.obstacles.boxes.push_back({Eigen::Vector2d(x, 0.0), Eigen::Vector2d(0.35, 0.35), 0.0, 0.8});
         cfg.obstacles.names.push_back("station");
@@ -85,6 +77,19 @@ struct RingCell {
     }
     controller = std::make_unique<control::CellController>(task, graph, path, cfg, init, postures, weights);
     op[0].p_WO = Eigen::Vector3d(0.0, 4.0, 1.3);
+  }
+  // The paper cell's envelope shape: per worker a base disc 1.45 m out and
+  // an arm capsule to its grasp, plus the load.
+  static control::FormationEnvelope Envelope(int n) {
+    std::vector<control::EnvelopePart> parts;
+    for (int i = 0; i < n; ++i) {
+      const double a = 2.0 * M_PI * i / n;
+      const Eigen::Vector2d u(std::cos(a), std::sin(a));
+      parts.push_back({"base", 1.45 * u, 1.45 * u, 0.55, 0.0, 1.2, false});
+      parts.push_back({"arm", 1.45 * u, 0.5 * u, 0.3, -0.2, 1.0, true});
+    }
+    parts.push_back({"load", Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), 0.65, -0.15, 0.1, true});
+    return control::FormationEnvelope(parts);
   }
   static std::vector<std::pair<int, int>> RingEdges(int n) {
     std::vector<std::pair<int, int>> e;
@@ -146,6 +151,50 @@ void BM_ControlTickProtective(benchmark::State& state) {
   state.counters["workers"] = n;
 }
 BENCHMARK(BM_ControlTickProtective)->Arg(3)->Arg(6)->Unit(benchmark::kMicrosecond);
+
+// The shield's part of a control tick (Shield::Step alone), averaged over a
+// whole encounter: N workers carry the load 6 m along x in 10 s while P
+// persons walk at the formation and through it at 1.6 m/s (the first head-on,
+// the others from beside), so the ticks include the far ones (one bound
+// answers), the verified scaling (intervals, bisection), the failsafe, the
+// standstill and the resume. us_per_tick is the mean over the encounter's
+// 12,000 ticks.
+void BM_ShieldTick(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const int persons = static_cast<int>(state.range(1));
+  control::TaskFunction task(n);
+  control::LoadTransportPath path(task, RingCell::Waypoints(), RingCell::Grasps(n));
+  control::SafetyLayerParams params;
+  control::Shield shield(path, params, RingCell::Envelope(n));
+  control::NullEventSink events;
+  std::vector<control::OperatorEstimate> op(static_cast<size_t>(persons));
+  const long ticks = 12000;
+  const double dt = 1e-3;
+  for (auto _ : state) {
+    control::Shield s = shield;  // a fresh run each iteration
+    for (long k = 0; k < ticks; ++k) {
+      const double t = k * dt;
+      for (int p = 0; p < persons; ++p) {
+        auto& e = op[static_cast<size_t>(p)];
+        e.t_capture = t;
+        const double y0 = p == 0 ? 0.0 : 3.0 + p;
+        const Eigen::Vector2d v = p == 0 ? Eigen::Vector2d(-1.6, 0.0) : Eigen::Vector2d(0.0, -1.6);
+        const Eigen::Vector2d start = p == 0 ? Eigen::Vector2d(8.0, y0) : Eigen::Vector2d(0.5 * p, y0);
+        e.p_WO.head<2>() = start + v * t;
+        e.p_WO.z() = 1.3;
+        e.v_WO.head<2>() = v;
+      }
+      s.Step(t, op, dt, &events);
+      benchmark::DoNotOptimize(s.sigma_r().data());
+    }
+  }
+  state.counters["workers"] = n;
+  state.counters["persons"] = persons;
+  state.counters["us_per_tick"] =
+      benchmark::Counter(static_cast<double>(ticks) * 1e-6, benchmark::Counter::kIsIterationInvariantRate |
+                                                                  benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_ShieldTick)->Args({3, 1})->Args({5, 2})->Args({3, 0})->Unit(benchmark::kMillisecond);
 
 void BM_KinematicsFast(benchmark::State& state) {
   const auto model = twin::RobotModel::FromUrdfFile(Source("assets/worker/smart5six_worker.urdf"));

@@ -1,6 +1,7 @@
-// The scenario's `safety:` section: the method (paper | protective), the
-// protective layer's parameters, the paper's safety function, scaling and
-// impedance gains. Every problem named by its field path.
+// The scenario's `safety:` section: the method (shield | paper |
+// protective), the shield's and the protective layer's parameters, the
+// paper's safety function, scaling and impedance gains. Every problem named
+// by its field path.
 
 #include <sstream>
 
@@ -16,17 +17,17 @@ void ReadSafetySection(const YAML::Node& n, const std::string& path, ScenarioCon
   ScenarioConfig& cfg = *config;
   auto& s = cfg.controller.safety;
   m.Bool("enabled", &s.enabled, false);
-  std::string method = "protective";
+  std::string method = "shield";
   if (m.String("method", &method, false)) {
     if (method != "paper" && method != "protective" && method != "shield") {
-      m.Problem("method", "must be 'paper' (the paper's law, eqs. (17)-(32)), 'protective' (the default: "
-                          "the separation rule on the formation's extent) or 'shield' (verify, then act: "
-                          "docs/SHIELD.md), got '" + method + "'");
+      m.Problem("method", "must be 'shield' (the default: verify, then act, docs/SHIELD.md), 'paper' (the "
+                          "paper's law, eqs. (17)-(32)) or 'protective' (the separation rule on the formation's "
+                          "extent, kept as a comparison), got '" + method + "'");
     }
   }
-  cfg.controller.method = method == "paper"    ? control::SafetyMethod::kPaper
-                          : method == "shield" ? control::SafetyMethod::kShield
-                                               : control::SafetyMethod::kProtective;
+  cfg.controller.method = method == "paper"        ? control::SafetyMethod::kPaper
+                          : method == "protective" ? control::SafetyMethod::kProtective
+                                                   : control::SafetyMethod::kShield;
   const bool paper = cfg.controller.method == control::SafetyMethod::kPaper;
   const bool shield = cfg.controller.method == control::SafetyMethod::kShield;
   // A method's own sections are refused under the other: nothing would read

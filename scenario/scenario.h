@@ -153,7 +153,7 @@ struct ScenarioConfig {
   std::vector<std::pair<int, int>> edges;  // 0-based worker indices
   int leader = 0;
 
-  control::CellControllerConfig controller;  // incl. safety.method (default protective)
+  control::CellControllerConfig controller;  // incl. safety.method (default shield)
   double envelope_margin = 0.1;  // m: added to every part of the formation's declared envelope (tracking error)
   double base_drift_margin = 0.35;  // m: added to each base disc: a base lags its grasp by up to 0.33 m at
                                     // 1.25x nominal speed in the paper cell (tests/sim/formation_geometry_test.cc)

@@ -1,6 +1,6 @@
 # A person stands close beside the depositing station while the formation
-# works at it (the paper's cell; the protective layer,
-# safety.method's default; only the operator's script and the duration
+# works at it (the paper's cell; the shield, safety.method's default; only
+# the operator's script and the duration
 # differ from paper.yaml).
 #
 # She walks from BS1 to a spot 0.9 m north-east of DS's centre at 10 s and

@@ -1,5 +1,5 @@
 # Five workers on a ring carry one load (robots.formation generates them):
-# the paper's cell and its operator, the protective layer.
+# the paper's cell and its operator, the shield (safety.method's default).
 #
 # The formation's bases stand 1.45 m from the load at 0, 72, 144, 216 and
 # 288 degrees of the load frame (every first arm joint within 144 degrees of
@@ -25,7 +25,7 @@ robots:
 graph: ~
 
 safety:
-  method: protective
+  method: shield         # paper.yaml, the base, sets method: paper
   impedance: ~          # the paper's impedance gains, read only under method: paper
 
 task:

@@ -1,5 +1,5 @@
 # A person approaches the moving formation from behind, in its direction of
-# travel (the paper's cell; the protective layer).
+# travel (the paper's cell; the shield, safety.method's default).
 #
 # The last carry leaves w2 heading +30 degrees towards DS at 55 s. At 58 s
 # she sets off from the cell's south-west corner, behind the formation, at
@@ -7,8 +7,8 @@
 # (-2.6, -3.4), about 2 m behind where the rear robot then is, waits 3 s and
 # walks off to the south-east corner. The
 # paper's law would let the formation speed up away from her (f rewards
-# opening d); the rule counts her speed at no less than 1.6 m/s and the
-# formation's stopping time, so the leader slows and evades instead.
+# opening d); the shield counts her speed at no less than 1.6 m/s and the
+# formation's stopping time, so it slows and stops while she is close.
 scenario: from_behind
 seed: 7
 duration: 150.0        # s simulated

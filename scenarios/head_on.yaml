@@ -1,13 +1,14 @@
 # A person walks head-on towards the moving formation at 1.6 m/s (the
-# paper's cell; the protective layer, safety.method's default).
+# paper's cell; the shield, safety.method's default).
 #
 # The first carry leaves PS1 heading -30 degrees towards w1 at 4 s. She
 # starts 2 m beyond w1 on the same line, sets off at 4 s towards the oncoming
 # load at ISO 13855's walking speed, 1.6 m/s, and stops on the path at (0, 0),
 # about 3 m in front of the load's centre; she stays 4 s and walks off to
 # the cell's south-east corner (BS2 is within the rule's reach of the later
-# carries: a person working there holds them). The leader has to brake and leave the path in time, evade, return once
-# she has gone, and finish the task late.
+# carries: a person working there holds them). The shield brakes and stops
+# the formation before she is within reach of it, holds it while she stands
+# there, resumes once she has gone and finishes the task late.
 scenario: head_on
 seed: 7
 duration: 150.0        # s simulated

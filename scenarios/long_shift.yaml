@@ -5,14 +5,14 @@
 # estimators and the formation do not drift while nothing moves, the
 # validation runs the whole hour, and memory does not grow with simulated
 # time (the outputs are streamed to disk). Ideal perception (an hour of
-# camera images is a benchmark of its own), the protective layer.
+# camera images is a benchmark of its own), the shield (the default).
 base: paper.yaml
 scenario: long_shift
 duration: 3600.0
 log_period: 0.1          # one row every 100 ms: 36,000 rows
 
 safety:
-  method: protective
+  method: shield         # paper.yaml, the base, sets method: paper
   impedance: ~          # the paper's impedance gains, read only under method: paper
 
 perception:

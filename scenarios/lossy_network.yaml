@@ -1,7 +1,8 @@
 # The head-on crossing over a lossy, delayed network between the workers:
 # every message between neighbours arrives 5 ticks (5 ms) late, and one in
 # ten is lost (seeded). The distributed observer must still agree on the
-# load's state, and the protective layer keep the person clear.
+# load's state, and the shield keep the person clear (its stop goes on the
+# safety channel, not this network).
 base: head_on.yaml
 scenario: lossy_network
 network:

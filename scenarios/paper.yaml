@@ -106,7 +106,7 @@ control:                  # the paper's gains, (8), (10), (12)
   initial_estimate_error: {position: 0.05, orientation: 0.05}  # std of each agent's prior on x
 
 safety:
-  method: paper           # the paper's law, (17)-(32), as published (every other scenario: protective)
+  method: paper           # the paper's law, (17)-(32), as published (every other scenario: the shield)
   f_min: 3.5
   weights: {g1: 0.1, g2: 0.5, g3: 0.5, k_a1: 2.0, k_a2: 0.5, a0: 1.0}
   scaling:

@@ -1,5 +1,5 @@
 # A person walks up to a carry's path and stands on it (the paper's cell;
-# the protective layer, safety.method's default; only the operator's script
+# the shield, safety.method's default; only the operator's script
 # and the duration differ from paper.yaml).
 #
 # She leaves BS1 at 2 s and stands at (2.2, -0.4), on the first carry's

@@ -1,12 +1,12 @@
 # A person steps out at 2.0 m/s from behind the depositing station into the
-# formation's way as it arrives there (the paper's cell; the protective layer).
+# formation's way as it arrives there (the paper's cell; the shield).
 #
 # She waits east of DS, out of the formation's way, and at 17 s, while the
 # first carry heads for DS (w1 -> DS, 16-21 s), steps out at 2.0 m/s (faster
-# than ISO 13855's 1.6 m/s: the rule takes the larger of the two) to a spot
-# south of DS next to the formation's approach; she stays 6 s and walks back.
-# The leader sees her late and close: it brakes as hard as the path allows,
-# evades without driving a robot into DS, and resumes once she is back.
+# than ISO 13855's 1.6 m/s: the shield takes the larger of the two) to a
+# spot south of DS next to the formation's approach; she stays 6 s and walks
+# back. The leader sees her late and close: the failsafe stops every robot
+# before she can reach one, and the formation resumes once she is back.
 scenario: sudden_entry
 seed: 7
 duration: 150.0        # s simulated

@@ -1,14 +1,13 @@
-# Two operators (the paper's cell; the protective layer, safety.method's
-# default; the cell, robots, task and watchers are those of paper.yaml).
+# Two operators (the paper's cell; the shield, safety.method's default;
+# the cell, robots, task and watchers are those of paper.yaml).
 #
 # Ana (orange vest) leaves BS1 at 2 s and stands at (2.2, -0.4), on the
 # first carry's second leg (w1 -> DS), until about 36 s, then walks back to
 # BS1. Ben (yellow vest, 1.85 m) leaves BS2 at 9 s at 1.4 m/s for (0.2,
 # -1.4), beside the first leg (PS1 -> w1) where the formation is then
 # travelling, waits 8 s and walks off to the cell's south-east corner. For a
-# while the formation is held by both: the leader's rule takes the nearer
-# one's distance to the formation's envelope, evasion and release must keep
-# clear of both. With the watchers, each person is detected by her vest's
+# while the formation is held by both: the shield verifies every step
+# against each one's reachable set and resumes only when both allow it. With the watchers, each person is detected by her vest's
 # colour and tracked on her own (perception/watcher_observer.h).
 scenario: two_operators
 seed: 7

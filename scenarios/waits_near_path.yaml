@@ -1,13 +1,13 @@
-# A person crosses the last carry and waits near it, beyond the protective
-# rule's distance but inside the paper's release threshold (the paper's cell;
-# the protective layer).
+# A person crosses the last carry and waits near it, beyond the shield's
+# reach but inside the paper's release threshold (the paper's cell; the
+# shield, safety.method's default).
 #
 # paper.yaml's crossing (BS1 -> BS2 at 1.2 m/s from 53 s), but she stops at
 # (2.6, -4.9), 4.1 m off the last carry's line, and works there for the rest
 # of the run. The paper's law leaves the path at the crossing and returns only
 # beyond d(t_s) + delta_d + beta1_width (about 4.9 m from the formation's
-# centroid): she never is, so the task never completes. The protective layer
-# returns once the rule allows resuming and finishes the task.
+# centroid): she never is, so the task never completes. The shield resumes
+# once its step verifies again and finishes the task.
 scenario: waits_near_path
 seed: 7
 duration: 150.0        # s simulated

@@ -19,6 +19,7 @@
 #include "scenario/scenario.h"
 #include "tests/runner/paper_results.h"
 #include "tests/runner/protective_family.h"
+#include "tests/runner/shield_family.h"
 #include "tests/test_util.h"
 
 namespace safecell {
@@ -113,6 +114,10 @@ TEST_P(Golden, KeyFiguresMatchTheGoldenFile) {
   if (config.controller.method == control::SafetyMethod::kProtective) {
     runner::ExpectKeptSafeAndTaskDone(config, summary, replay);
   }
+  // A shield scenario shows what every shielded run must (the family test
+  // runs the same with ideal perception and asks for PASS; with the
+  // watchers the perception criterion is issue 24's).
+  if (config.controller.method == control::SafetyMethod::kShield) runner::ExpectShielded(summary, replay);
   // The shipped default also shows the paper's results with the watchers.
   if (name == "paper") runner::ExpectThePapersResultsWithTheWatchers(config, summary, replay);
   std::ifstream in(out / "summary.json");

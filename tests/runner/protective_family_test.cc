@@ -1,6 +1,6 @@
-// The protective layer on the scenario family of scenarios/ (each documented
-// in its file), with ideal perception here and with the watchers (the files'
-// mode) in the golden test: nobody is touched, avoidance never
+// The protective layer, kept as the comparison, on the scenario family of
+// scenarios/ (each documented in its file; their own method is the shield),
+// with ideal perception: nobody is touched, avoidance never
 // drives a robot or the load into a station, the validation measures a
 // clearance of at least its threshold and no ISO/TS 15066 violation, the
 // leader's rule held whenever the formation moved on its path, and the task
@@ -30,14 +30,18 @@ class ProtectiveFamily : public ::testing::TestWithParam<FamilyCase> {};
 TEST_P(ProtectiveFamily, KeepsThePersonSafeAndFinishesTheTask) {
   const auto& [name, mode] = GetParam();
   scenario::ScenarioConfig c = scenario::LoadScenario(testing::SourcePath("scenarios/" + name + ".yaml"));
-  ASSERT_EQ(c.controller.method, control::SafetyMethod::kProtective) << name << " must use the default method";
+  // The protective layer, kept as the comparison: each scenario under it
+  // (the default method is the shield).
+  ASSERT_EQ(c.controller.method, control::SafetyMethod::kShield) << name << " must use the default method";
+  c.controller.method = control::SafetyMethod::kProtective;
   c.perception.mode = mode;
   RunOptions opt;
   opt.out_dir = (fs::temp_directory_path() / ("safecell_family_" + name + "_" + mode + "_" + std::to_string(getpid())))
                     .string();
   const RunSummary s = RunScenario(c, opt);
   fs::remove_all(opt.out_dir);
-  const std::string replay = "safecell run scenarios/" + name + ".yaml --perception " + mode;
+  const std::string replay =
+      "safecell run scenarios/" + name + ".yaml --perception " + mode + " --set safety.method=protective";
   ExpectKeptSafeAndTaskDone(c, s, replay);
   std::printf("  %-16s %-8s clearance %.3f m, SSM worst %+.3f m, completed at %.1f s (nominal %.1f s)\n", name.c_str(),
               mode.c_str(), *s.clearance.human.value, s.ssm.worst_margin.value_or(NAN), s.completion_time_s,

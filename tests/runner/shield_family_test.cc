@@ -1,11 +1,12 @@
 // The shield on scenario families, with ideal perception (so this is the
-// shield, not the cameras), each run checked over its whole length: no
+// shield, not the cameras), each run checked over its whole length
+// (tests/runner/shield_family.h) and its verdict PASS: no
 // critical contact (a moving robot or the carried load touching her), no
 // ISO/TS 15066 violation by the verdict's own reach model, no robot or
 // carried-load contact with the furniture beyond the plan, every
 // standstill held by every joint (measured from the plant), and the task
-// completed once she has gone. Families: every shipped scenario of the
-// protective family under the shield; the paper cell's crossing at several
+// completed once she has gone. Families: every shipped scenario (the
+// paper's under the shield too); the paper cell's crossing at several
 // speeds and set-off times (the latest ones meet the last carry near DS,
 // where the protective layer's evasion hit her); and random walks of
 // several seeds (scenarios/random_walk.yaml), which walk into robots at
@@ -21,6 +22,7 @@
 
 #include "runner/run.h"
 #include "scenario/scenario.h"
+#include "tests/runner/shield_family.h"
 #include "tests/test_util.h"
 
 namespace safecell::runner {
@@ -29,6 +31,7 @@ namespace {
 namespace fs = std::filesystem;
 
 RunSummary RunShielded(scenario::ScenarioConfig c, const std::string& tag) {
+  // paper.yaml sets method: paper; the others use the default, the shield.
   c.controller.method = control::SafetyMethod::kShield;
   c.perception.mode = "ideal";
   RunOptions opt;
@@ -38,18 +41,8 @@ RunSummary RunShielded(scenario::ScenarioConfig c, const std::string& tag) {
   return s;
 }
 
-void ExpectShielded(const RunSummary& s, const std::string& replay) {
-  ASSERT_FALSE(s.contacts.empty()) << replay << ": the world ran";
-  EXPECT_EQ(s.contacts.at("robot-human").critical, 0) << replay;
-  EXPECT_EQ(s.contacts.at("load-human").critical, 0) << replay;
-  EXPECT_EQ(s.contacts_of("robot-station"), 0) << replay;
-  EXPECT_EQ(s.contacts.at("load-station").unplanned, 0) << replay;
-  EXPECT_EQ(s.contacts.at("load-load").unplanned, 0) << replay;
-  EXPECT_EQ(s.ssm.violations, 0) << replay;
-  EXPECT_EQ(s.clearance.unknown_ticks, 0) << replay;
-  EXPECT_EQ(s.shield.standstill_moving_s, 0.0) << replay << ": a joint moved while the shield held";
-  EXPECT_LE(s.shield.standstill_max_joint_speed, 1e-9) << replay;
-  EXPECT_TRUE(s.task_completed) << replay << ": completion " << s.completion_time_s;
+void ExpectShieldedAndPassed(const RunSummary& s, const std::string& replay) {
+  ExpectShielded(s, replay);
   ASSERT_TRUE(s.verdict.pass) << replay;
   const double eff = s.completion_time_s > 0.0 ? s.nominal_completion_time_s / s.completion_time_s : 0.0;
   std::printf("  %-60s efficiency %.3f, %ld failsafes, held %.1f s, standing contacts %ld + %ld\n", replay.c_str(), eff,
@@ -62,7 +55,7 @@ class ShieldOnShippedScenarios : public ::testing::TestWithParam<std::string> {}
 TEST_P(ShieldOnShippedScenarios, KeepsEveryMovingRobotOutOfHerReachAndFinishesTheTask) {
   const std::string name = GetParam();
   const RunSummary s = RunShielded(scenario::LoadScenario(testing::SourcePath("scenarios/" + name + ".yaml")), name);
-  ExpectShielded(s, "safecell run scenarios/" + name + ".yaml --perception ideal --set safety.method=shield");
+  ExpectShieldedAndPassed(s, "safecell run scenarios/" + name + ".yaml --perception ideal --set safety.method=shield");
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenarios, ShieldOnShippedScenarios,
@@ -82,7 +75,7 @@ TEST_P(ShieldOnCrossings, KeepsEveryMovingRobotOutOfHerReach) {
       testing::SourcePath("scenarios/paper.yaml"),
       {{"operator.script[5].speed", v}, {"operator.script[4].pause", p}});
   const RunSummary s = RunShielded(c, std::string("crossing_") + v + "_" + p);
-  ExpectShielded(s, std::string("paper.yaml speed ") + v + " pause " + p);
+  ExpectShieldedAndPassed(s, std::string("paper.yaml speed ") + v + " pause " + p);
 }
 
 INSTANTIATE_TEST_SUITE_P(PaperCell, ShieldOnCrossings,
@@ -96,7 +89,7 @@ TEST_P(ShieldOnRandomWalks, KeepsEveryMovingRobotOutOfHerReachAndFinishesTheTask
   const scenario::ScenarioConfig c = scenario::LoadScenario(testing::SourcePath("scenarios/random_walk.yaml"),
                                                             {{"operator.random_walk.seed", seed}});
   const RunSummary s = RunShielded(c, "walk_" + seed);
-  ExpectShielded(s, "random_walk.yaml seed " + seed);
+  ExpectShieldedAndPassed(s, "random_walk.yaml seed " + seed);
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, ShieldOnRandomWalks, ::testing::Values(3, 101, 2024, 77777));

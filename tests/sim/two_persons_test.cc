@@ -1,12 +1,12 @@
 // Two persons in one cell (scenarios/two_operators.yaml, ideal perception):
 // each is a body of her own in the world, each has her own estimate, and
-// the leader's protective rule answers to both: each person is, for a
-// while, the one that binds it (the smallest margin of the rule).
+// the leader's shield answers to both: each person is, for a while, the one
+// that binds it (the smallest slack of its verification).
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "control/protective_layer.h"
+#include "control/shield.h"
 #include "sim/cell_simulation.h"
 #include "tests/test_util.h"
 
@@ -24,7 +24,7 @@ TEST(TwoPersons, EachBindsTheLeaderInTurn) {
   EXPECT_EQ(sim.world()->num_persons(), 2);
   long bound_by[2] = {0, 0};
   long checked = 0;
-  ASSERT_NE(dynamic_cast<const control::ProtectiveLayer*>(&sim.controller().safety()), nullptr);
+  ASSERT_NE(dynamic_cast<const control::Shield*>(&sim.controller().safety()), nullptr);  // the default method
   const long ticks = std::lround(c.duration / c.time_step);
   for (long k = 0; k <= ticks; ++k) {
     sim.Evaluate();
