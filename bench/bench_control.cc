@@ -157,7 +157,7 @@ BENCHMARK(BM_ControlTickProtective)->Arg(3)->Arg(6)->Unit(benchmark::kMicrosecon
 // persons walk at the formation and through it at 1.6 m/s (the first head-on,
 // the others from beside), so the ticks include the far ones (one bound
 // answers), the verified scaling (intervals, bisection), the failsafe, the
-// standstill and the resume. us_per_tick is the mean over the encounter's
+// standstill and the resume. s_per_tick is the mean over the encounter's
 // 12,000 ticks.
 void BM_ShieldTick(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
@@ -190,8 +190,8 @@ void BM_ShieldTick(benchmark::State& state) {
   }
   state.counters["workers"] = n;
   state.counters["persons"] = persons;
-  state.counters["us_per_tick"] =
-      benchmark::Counter(static_cast<double>(ticks) * 1e-6, benchmark::Counter::kIsIterationInvariantRate |
+  state.counters["s_per_tick"] =
+      benchmark::Counter(static_cast<double>(ticks), benchmark::Counter::kIsIterationInvariantRate |
                                                                   benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_ShieldTick)->Args({3, 1})->Args({5, 2})->Args({3, 0})->Unit(benchmark::kMillisecond);

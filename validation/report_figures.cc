@@ -324,7 +324,8 @@ void DrawTimeFigure(TimeFigure* f, const std::vector<double>& t, const std::vect
 // ---- the figures ----
 
 std::string PhaseNote(bool from_summary) {
-  return std::string(" Shaded: scaling (blue) and impedance (red) phases") +
+  return std::string(" Shaded: the safety layer's phases, scaling (blue), impedance or avoidance (red), the "
+                     "shield's failsafe (orange) and standstill (grey)") +
          (from_summary ? " from summary.json." : " from the state column (summary.json has no phases).");
 }
 

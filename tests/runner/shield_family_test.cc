@@ -8,7 +8,8 @@
 // completed once she has gone. Families: every shipped scenario (the
 // paper's under the shield too); the paper cell's crossing at several
 // speeds and set-off times (the latest ones meet the last carry near DS,
-// where the protective layer's evasion hit her); and random walks of
+// where the protective layer's evasion hit her); a person working beside
+// the depositing station at three spots; and random walks of
 // several seeds (scenarios/random_walk.yaml), which walk into robots at
 // standstill (standing contacts, reported, not judged).
 #include <gtest/gtest.h>
@@ -81,6 +82,30 @@ TEST_P(ShieldOnCrossings, KeepsEveryMovingRobotOutOfHerReach) {
 INSTANTIATE_TEST_SUITE_P(PaperCell, ShieldOnCrossings,
                          ::testing::Values(Crossing{0.9, 30.0}, Crossing{1.6, 40.0}, Crossing{2.0, 44.0},
                                            Crossing{1.3, 45.5}, Crossing{1.9, 45.4}));
+
+// A person working close beside the depositing station while the formation
+// deposits there (the arms and bases pass within her reach): the formation
+// holds still while she is within reach, not creeping at mm/s beside her;
+// her spot around DS and how long she stays vary.
+using NearTheArm = std::tuple<double, double, double>;  // her spot (x, y), how long she stays (s)
+class ShieldNearTheArm : public ::testing::TestWithParam<NearTheArm> {};
+
+TEST_P(ShieldNearTheArm, HoldsStillWhileSheIsWithinReachAndFinishesWhenSheLeaves) {
+  const auto& [x, y, stay] = GetParam();
+  char spot[64], pause[32];
+  std::snprintf(spot, sizeof(spot), "[%g, %g]", x, y);
+  std::snprintf(pause, sizeof(pause), "%g", stay);
+  const scenario::ScenarioConfig c = scenario::LoadScenario(
+      testing::SourcePath("scenarios/beside_station.yaml"),
+      {{"operator.script[1].walk_to", spot}, {"operator.script[2].pause", pause}});
+  const RunSummary s = RunShielded(c, std::string("near_arm_") + spot);
+  ExpectShieldedAndPassed(s, std::string("beside_station.yaml at ") + spot + " for " + pause + " s");
+  EXPECT_GT(s.shield.standstill_s, 1.0) << "she was within reach of the deposit: the formation held";
+}
+
+INSTANTIATE_TEST_SUITE_P(BesideDs, ShieldNearTheArm,
+                         ::testing::Values(NearTheArm{3.65, 0.65, 60.0}, NearTheArm{3.0, 1.0, 30.0},
+                                           NearTheArm{4.0, -0.2, 45.0}));
 
 class ShieldOnRandomWalks : public ::testing::TestWithParam<int> {};
 
