@@ -99,6 +99,49 @@ double Shield::Verify(const std::vector<Reach>& reach, double s, double s_dot, d
   return slack;
 }
 
+Shield::Choice Shield::ChooseStep(double wanted, double lo, double dt) const {
+  // A step is taken when it verifies with the failsafe; preferred when its
+  // gentle braking verifies too (slack: the failsafe's).
+  auto verifies = [&](double acc, bool gentle, double* out_slack, int* out_binding) {
+    *out_slack = Verify(reach_, s_r_, s_r_dot_, acc, dt, out_binding);
+    if (*out_slack < 0.0 || !gentle) return *out_slack >= 0.0;
+    int b = -1;
+    return Verify(reach_, s_r_, s_r_dot_, acc, dt, sp_.brake_accel, &b) >= sp_.reserve_margin;
+  };
+  // The largest acceleration in [lo, hi] that verifies (lo does), by bisection.
+  auto largest = [&](double lo_a, double hi_a, bool gentle, Choice* out) {
+    for (int it = 0; it < 8; ++it) {
+      const double mid = 0.5 * (lo_a + hi_a);
+      double sm = 0.0;
+      int b = -1;
+      if (verifies(mid, gentle, &sm, &b)) {
+        lo_a = mid;
+        out->slack = sm;
+        out->binding = b;
+      } else {
+        hi_a = mid;
+      }
+    }
+    out->a = lo_a;
+  };
+  Choice c;
+  if (verifies(wanted, true, &c.slack, &c.binding)) {
+    c.a = wanted;
+  } else if (lo < wanted && verifies(lo, true, &c.slack_lo, &c.binding)) {
+    c.slack = c.slack_lo;
+    largest(lo, wanted, true, &c);
+  } else if (lo < wanted && verifies(lo, false, &c.slack_lo, &c.binding)) {
+    // The reserve is spent: brake as hard as scaling may, while that verifies.
+    c.slack = c.slack_lo;
+    c.a = lo;
+  } else if (lo >= wanted && verifies(wanted, false, &c.slack, &c.binding)) {
+    c.a = wanted;
+  } else {
+    c.a = kInf;  // nothing verifies
+  }
+  return c;
+}
+
 void Shield::Transition(SafetyMode to, double t, const std::string& cause, EventSink* events) {
   if (events) events->Emit(t, EventKind::kTransition, std::string(ToString(mode_)) + "->" + ToString(to) + ": " + cause);
   mode_ = to;
@@ -146,48 +189,12 @@ void Shield::Step(double t, const std::vector<OperatorEstimate>& persons_in, dou
   double slack = kInf;
   int binding = -1;
   if (mode_ == SafetyMode::kNominal || mode_ == SafetyMode::kScaling) {
-    // A step is taken when it verifies with the failsafe; preferred when its
-    // gentle braking verifies too (slack: the failsafe's).
-    auto verifies = [&](double acc, bool gentle, double* out_slack, int* out_binding) {
-      *out_slack = Verify(reach_, s_r_, s_r_dot_, acc, dt, out_binding);
-      if (*out_slack < 0.0 || !gentle) return *out_slack >= 0.0;
-      int b = -1;
-      return Verify(reach_, s_r_, s_r_dot_, acc, dt, sp_.brake_accel, &b) >= sp_.reserve_margin;
-    };
-    auto largest = [&](double lo, double hi, bool gentle, double* out_slack, int* out_binding) {
-      for (int it = 0; it < 8; ++it) {
-        const double mid = 0.5 * (lo + hi);
-        double sm = 0.0;
-        int b = -1;
-        if (verifies(mid, gentle, &sm, &b)) {
-          lo = mid;
-          *out_slack = sm;
-          *out_binding = b;
-        } else {
-          hi = mid;
-        }
-      }
-      return lo;
-    };
     const double lo = std::max(hard.lo, -sp_.brake_accel);
-    double slack_lo = -kInf;
-    int b_lo = -1;
-    if (verifies(wanted, true, &slack, &binding)) {
-      a = wanted;
-    } else if (lo < wanted && verifies(lo, true, &slack_lo, &b_lo)) {
-      slack = slack_lo;
-      binding = b_lo;
-      a = largest(lo, wanted, true, &slack, &binding);
-    } else if (lo < wanted && verifies(lo, false, &slack_lo, &b_lo)) {
-      // The reserve is spent: brake as hard as scaling may, while that verifies.
-      slack = slack_lo;
-      binding = b_lo;
-      a = lo;
-    } else if (lo >= wanted && verifies(wanted, false, &slack, &binding)) {
-      a = wanted;
-    } else {
-      a = kInf;  // nothing verifies
-    }
+    const Choice choice = ChooseStep(wanted, lo, dt);
+    a = choice.a;
+    slack = choice.slack;
+    binding = choice.binding;
+    const double slack_lo = choice.slack_lo;
     // Nothing verifies, or the shield brakes to a crawl: the failsafe
     // verified on the previous tick, to a standstill the robots hold (no
     // creeping up on her at a vanishing rate).

@@ -30,6 +30,7 @@
 // so her disc grows until no step verifies. Guarantee and assumptions:
 // docs/SHIELD.md.
 
+#include <limits>
 #include <vector>
 
 #include "control/formation_motion.h"
@@ -87,6 +88,17 @@ class Shield final : public SafetyGovernor {
 
  private:
   double SlackAt(const std::vector<Reach>& reach, double sa, double sb, double tau_end, int* binding) const;
+  // The path acceleration the shield takes on the path this tick: the one
+  // it wants (towards the nominal timing) when it verifies with its gentle
+  // braking in reserve; else the largest down to `lo` that does; else `lo`
+  // while it verifies at all; a = +inf when nothing verifies.
+  struct Choice {
+    double a = 0.0;
+    double slack = std::numeric_limits<double>::infinity();  // m, the taken step's (its failsafe's)
+    int binding = -1;
+    double slack_lo = -std::numeric_limits<double>::infinity();  // m, braking at lo (for the event)
+  };
+  Choice ChooseStep(double wanted, double lo, double dt) const;
   void Transition(SafetyMode to, double t, const std::string& cause, EventSink* events);
 
   SafetyLayerParams params_;
