@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <random>
 
 #include "control/load_transport_path.h"
@@ -105,7 +106,7 @@ struct LineCell {
   double Distance(double s, const Vector2& p) const {
     std::vector<PlanCapsule> posed;
     env.Pose(shield->motion().PoseAt(s, Vector2::Zero()), &posed);
-    double d = INFINITY;
+    double d = std::numeric_limits<double>::infinity();
     for (const auto& c : posed) d = std::min(d, CapsuleToDisc(c, p, 0.0).distance);
     return d;
   }
