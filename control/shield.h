@@ -17,18 +17,18 @@
 //                 estimate refers to, plus t_reaction, to the interval's end.
 // A step verifies when every interval keeps the envelope outside every
 // person's disc. The shield takes the path acceleration it wants (the
-// recovery towards the nominal timing) when that verifies, else the
-// largest one down to -brake_accel that does; when none does, it executes
-// the failsafe verified on the previous tick (FAILSAFE), which ends at a
-// standstill the robots hold (STANDSTILL) until the step from rest
-// verifies with resume_margin for resume_hold seconds; then it resumes
-// (SCALING, catching up the delay). Among the steps that verify, it takes
-// the largest whose gentle braking (at brake_accel, over the same kind of
-// ramp) would verify too, so that it slows down along the path before it
-// needs the failsafe: no stop-and-go as it creeps up on a person who stays. Once committed, a failsafe runs to its
-// standstill. A lost person: her last estimate stands in, its age growing,
-// so her disc grows until no step verifies. Guarantee and assumptions:
-// docs/SHIELD.md.
+// recovery towards the nominal timing) when that verifies with its gentle
+// braking (the same ramp at brake_accel) verifying too, by reserve_margin;
+// else the largest such one down to -brake_accel; once that reserve is
+// spent, -brake_accel while the step still verifies: it slows along the
+// path before it needs the failsafe (no stop-and-go as it creeps up on a
+// person who stays). When no step verifies, or it has braked below
+// crawl_rate, it executes the failsafe verified on the previous tick
+// (FAILSAFE), which runs to a standstill the robots hold (STANDSTILL) until
+// the step from rest verifies with resume_margin for resume_hold seconds;
+// then it resumes (SCALING, catching up the delay). A lost person: her last
+// estimate stands in, its age growing, so her disc grows until no step
+// verifies. Guarantee and assumptions: docs/SHIELD.md.
 
 #include <limits>
 #include <vector>
