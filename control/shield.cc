@@ -18,6 +18,13 @@ std::string Fmt(const char* fmt, double a, double b = 0.0, double c = 0.0, doubl
   return buf;
 }
 
+// The plan distance from the posed envelope's surface to the point p.
+double DistanceTo(const std::vector<PlanCapsule>& posed, const Vector2& p) {
+  double d = kInf;
+  for (const PlanCapsule& c : posed) d = std::min(d, CapsuleToDisc(c, p, 0.0).distance);
+  return d;
+}
+
 }  // namespace
 
 Shield::Shield(const LoadTransportPath& path, const SafetyLayerParams& params, FormationEnvelope envelope)
@@ -58,9 +65,7 @@ double Shield::SlackAt(const std::vector<Reach>& reach, double sa, double sb, do
   double slack = kInf;
   for (size_t k = 0; k < reach.size(); ++k) {
     const Reach& h = reach[k];
-    double d = kInf;
-    for (const PlanCapsule& c : posed_) d = std::min(d, CapsuleToDisc(c, h.p, 0.0).distance);
-    const double s_k = d - grow - h.radius - Closing(h, h.age + tau_end);
+    const double s_k = DistanceTo(posed_, h.p) - grow - h.radius - Closing(h, h.age + tau_end);
     if (s_k < slack) {
       slack = s_k;
       *binding = static_cast<int>(k);
@@ -259,9 +264,7 @@ void Shield::Step(double t, const std::vector<OperatorEstimate>& persons_in, dou
   if (binding >= 0) {
     const Reach& h = reach_[static_cast<size_t>(binding)];
     motion_.envelope().Pose(motion_.PoseAt(s_r_, Vector2::Zero()), &posed_);
-    double d = kInf;
-    for (const PlanCapsule& c : posed_) d = std::min(d, CapsuleToDisc(c, h.p, 0.0).distance);
-    status_.sep_distance = d - (h.radius - sp_.intrusion);  // envelope to her inflated disc
+    status_.sep_distance = DistanceTo(posed_, h.p) - (h.radius - sp_.intrusion);  // envelope to her inflated disc
     status_.sep_margin = slack;
     status_.sep_required = status_.sep_distance - slack;
     status_.sep_uncertainty = h.radius - sp_.intrusion - sp_.reach_radius;

@@ -3,9 +3,11 @@
 // One Loader reads every section, one method a section, because later
 // sections resolve names the earlier ones defined (stations, workers,
 // loads); the safety and perception sections, which name nothing, are
-// files of their own (safety_section.cc, perception_section.cc). Over 450
-// lines for that reason: the sections that resolve each other's names stay
-// in one Loader.
+// files of their own (safety_section.cc, perception_section.cc), and so is
+// the drawing of a random walk (random_walk.cc); its reading stays here,
+// since it keeps clear of the stations and may name its exit by one. Over
+// 450 lines for that reason: the sections that resolve each other's names
+// stay in one Loader.
 
 #include <yaml-cpp/yaml.h>
 
