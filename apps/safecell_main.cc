@@ -167,7 +167,8 @@ int Run(const std::vector<std::string>& args) {
   std::printf("  f_min %.3f, min f %.4f (scaling: %.6f), task %s", s.f_min, s.f_min_observed,
               s.f_min_observed_scaling, s.task_completed ? "completed" : "NOT completed");
   if (s.completion_time_s >= 0.0) {
-    std::printf(" at %.2f s (nominal %.2f s)", s.completion_time_s, s.nominal_completion_time_s);
+    std::printf(" at %.2f s (nominal %.2f s, started at %.2f s)", s.completion_time_s, s.nominal_completion_time_s,
+                s.task_start_s);
   }
   std::printf("\n  task error final %.2e, observer error %.2e -> %.2e\n", s.task_error_final,
               s.observer_error_initial, s.observer_error_final);

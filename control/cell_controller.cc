@@ -40,7 +40,8 @@ CellController::CellController(const TaskFunction& task, const CommGraph& graph,
     : graph_(graph),
       config_(config),
       safety_(MakeGovernor(path, config)),
-      bus_(graph, config.bus, initial) {
+      bus_(graph, config.bus, initial),
+      gate_(config.start) {
   const int n = task.num_workers();
   if (graph.num_nodes() != n || static_cast<int>(initial.size()) != n || static_cast<int>(q_posture.size()) != n ||
       static_cast<int>(posture_weight.size()) != n) {
@@ -64,6 +65,8 @@ CellController::CellController(const TaskFunction& task, const CommGraph& graph,
   stop_ramps_.resize(static_cast<size_t>(n));
   zeta_d_.setZero(task.dim());
   zeta_dot_d_.setZero(task.dim());
+  residuals_.assign(static_cast<size_t>(n), 0.0);
+  if (!gate_.open()) safety_->HoldTask();
 }
 
 void CellController::Step(long tick, double t, double dt, const std::vector<AgentSensors>& sensors,
@@ -90,6 +93,9 @@ void CellController::Step(long tick, double t, double dt, const std::vector<Agen
     // followed the cell).
     const StopCommand& stop = safety_->stop();
     if (stop.active) stop_ramps_[i].Command(stop, t, dt, sensors[i].q_dot, &(*y)[i]);
+    // Until the gate opens the robots hold still (they start at rest).
+    if (!gate_.open()) (*y)[i] = -sensors[i].q_dot / dt;
+    residuals_[i] = info_[i].residual;
 
     const bool damped = info_[i].local.mu > 0.0;
     if (damped != damping_on_[i] && events) {
@@ -101,6 +107,22 @@ void CellController::Step(long tick, double t, double dt, const std::vector<Agen
     damping_on_[i] = damped;
   }
   bus_.Deliver(tick, t, events);
+
+  const bool timed_out = gate_.timed_out();
+  if (gate_.Update(t, dt, residuals_)) {
+    safety_->StartTask(gate_.opened_at());
+    if (events) {
+      char buf[160];
+      std::snprintf(buf, sizeof(buf), "the agents agree (every residual <= %.1e m): the robots move, the task's clock starts",
+                    config_.start.tolerance);
+      events->Emit(gate_.opened_at(), EventKind::kTaskStart, buf);
+    }
+  } else if (gate_.timed_out() && !timed_out && events) {
+    char buf[200];
+    std::snprintf(buf, sizeof(buf), "the agents still disagree after %.1f s (worst residual %.3e m > %.1e m): the robots stay held",
+                  config_.start.timeout, gate_.worst_residual(), config_.start.tolerance);
+    events->Emit(t, EventKind::kStartHeld, buf);
+  }
 }
 
 double CellController::ObserverError(const Vector& x) const {

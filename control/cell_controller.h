@@ -19,6 +19,7 @@
 #include "control/safe_stop.h"
 #include "control/safety_layer.h"
 #include "control/shield.h"
+#include "control/start_gate.h"
 #include "control/task_function.h"
 #include "control/worker_agent.h"
 
@@ -32,6 +33,7 @@ struct CellControllerConfig {
   SafetyMethod method = SafetyMethod::kPaper;
   FormationEnvelope envelope;  // the protective layer's and the shield's declared extent of the formation
   CellObstacles obstacles;     // ... and the cell's static obstacles (the protective layer's barriers)
+  StartHoldParams start;       // the robots hold until the agents agree (control/start_gate.h)
 };
 
 // An agent's state at t0 from its prior estimate xh0 of the cell (Np):
@@ -52,6 +54,7 @@ class CellController {
 
   int num_workers() const { return static_cast<int>(agents_.size()); }
   const SafetyGovernor& safety() const { return *safety_; }
+  const StartGate& start_gate() const { return gate_; }
   const WorkerAgent& agent(int i) const { return agents_[static_cast<size_t>(i)]; }
   const AgentStepInfo& step_info(int i) const { return info_[static_cast<size_t>(i)]; }
   const MessageBus& bus() const { return bus_; }
@@ -70,6 +73,8 @@ class CellController {
   std::vector<AgentStepInfo> info_;
   std::vector<bool> damping_on_;
   std::vector<SafeStopRamp> stop_ramps_;  // each worker's side of the safety channel's stop
+  StartGate gate_;
+  std::vector<double> residuals_;
   Vector zeta_d_, zeta_dot_d_;
   std::vector<const AgentMessage*> inbox_view_;
 };

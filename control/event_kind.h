@@ -20,6 +20,8 @@ enum class EventKind {
   kDampingOn,            // the damped pseudo-inverse of a worker
   kDampingOff,
   kMessageDropped,       // the bus lost a message
+  kTaskStart,            // the start gate opens: the agents agree (control/start_gate.h)
+  kStartHeld,            // ... still closed at its timeout
   // sim/
   kGainCondition,        // (15) at the start
   kGrasp,                // a load picked up
@@ -60,6 +62,7 @@ inline constexpr int kNumEventKinds = static_cast<int>(EventKind::kBeliefVsTruth
 inline constexpr std::array<const char*, kNumEventKinds> kEventKindNames = {
     "transition",      "operator_lost",     "operator_found",      "separation_violated", "separation_restored",
     "path_release",    "path_release_withdrawn", "damping_on",     "damping_off",         "message_dropped",
+    "task_start",      "start_held",
     "gain_condition",  "grasp",             "release",             "orientation_chart",   "velocity_limit",
     "position_limit",  "view_blocked",      "view_clear",          "track_swap",          "track_born",
     "track_confirmed", "track_deleted",     "estimate_dropped",    "watcher_fault",       "watcher_fault_end",

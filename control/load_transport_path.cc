@@ -72,6 +72,14 @@ LoadTransportPath::LoadSample LoadTransportPath::EvalLoad(double s) const {
   return out;
 }
 
+double LoadTransportPath::DwellEnd(double s) const {
+  for (size_t k = 0; k < waypoints_.size(); ++k) {
+    const double end = arrival_s_[k] + waypoints_[k].dwell;
+    if (s >= arrival_s_[k] && s < end) return end;
+  }
+  return s;
+}
+
 void LoadTransportPath::EvalPoses(double s, Vector* x, Vector* dx, Vector* ddx) const {
   const LoadSample L = EvalLoad(s);
   const int n = task_.num_workers();

@@ -48,6 +48,10 @@ class LoadTransportPath final : public ReferencePath {
   const std::vector<LoadWaypoint>& waypoints() const { return waypoints_; }
   // Path parameter at which the load arrives at waypoint k.
   double ArrivalS(int k) const { return arrival_s_[static_cast<size_t>(k)]; }
+  // The end of the dwell that s lies in (the load at rest at a waypoint,
+  // [arrival, arrival + dwell)), or s itself between dwells: over [s,
+  // DwellEnd(s)] the reference, and so every robot, does not move.
+  double DwellEnd(double s) const;
 
  private:
   const TaskFunction& task_;

@@ -162,8 +162,9 @@ void ProtectiveLayer::Step(double t, const std::vector<OperatorEstimate>& person
 
   dt_ = dt;
   const double s_f = path_.final_s();
-  const double s_n = std::min(t, s_f);
-  const double s_n_dot = t < s_f ? 1.0 : 0.0;
+  const NominalTiming nominal = Nominal(t, s_f);
+  const double s_n = nominal.s;
+  const double s_n_dot = nominal.s_dot;
   const SeparationParams& sp = pp_.separation;
   status_ = SafetyStatus{};
   status_.s_n = s_n;

@@ -6,6 +6,7 @@
 // (control/protective_layer.h, `safety.method: protective`) and the shield
 // (control/shield.h, `safety.method: shield`).
 
+#include <algorithm>
 #include <vector>
 
 #include "control/event_sink.h"
@@ -17,6 +18,13 @@
 namespace safecell::control {
 
 enum class SafetyMethod { kPaper, kProtective, kShield };
+
+// The nominal timing at time t: s_n = t - t0 on [0, s_f], and its rate.
+// Before the task's clock starts (the cell's start hold) s_n = 0, rate 0.
+struct NominalTiming {
+  double s = 0.0;
+  double s_dot = 0.0;
+};
 
 class SafetyGovernor {
  public:
@@ -34,6 +42,27 @@ class SafetyGovernor {
     static const StopCommand kNone;
     return kNone;
   }
+
+  // The task's clock: it runs from t = 0 unless held, and a held clock
+  // starts at StartTask's t0 (control/start_gate.h: the agents agree).
+  void HoldTask() { started_ = false; }
+  void StartTask(double t0) {
+    started_ = true;
+    t0_ = t0;
+  }
+  bool task_started() const { return started_; }
+  double task_start() const { return t0_; }
+
+ protected:
+  NominalTiming Nominal(double t, double s_f) const {
+    if (!started_) return NominalTiming{};
+    const double tau = t - t0_;
+    return NominalTiming{std::clamp(tau, 0.0, s_f), tau < s_f ? 1.0 : 0.0};
+  }
+
+ private:
+  bool started_ = true;
+  double t0_ = 0.0;
 };
 
 }  // namespace safecell::control

@@ -146,8 +146,9 @@ void SafetyLayer::Step(double t, const OperatorEstimate& op_in, double dt, Event
   OperatorEstimate op = lost ? last_valid_ : op_in;
   if (lost) op.v_WO = op.a_WO = Eigen::Vector3d::Zero();
   const double s_f = path_.final_s();
-  const double s_n = std::min(t, s_f);
-  const double s_n_dot = t < s_f ? 1.0 : 0.0;
+  const NominalTiming nominal = Nominal(t, s_f);
+  const double s_n = nominal.s;
+  const double s_n_dot = nominal.s_dot;
   const double s_n_ddot = 0.0;
   const SafetyFunctionParams& fp = params_.f;
 

@@ -165,8 +165,9 @@ void Shield::Step(double t, const std::vector<OperatorEstimate>& persons_in, dou
 
   const LoadTransportPath& path = motion_.path();
   const double s_f = path.final_s();
-  const double s_n = std::min(t, s_f);
-  const double s_n_dot = t < s_f ? 1.0 : 0.0;
+  const NominalTiming nominal = Nominal(t, s_f);
+  const double s_n = nominal.s;
+  const double s_n_dot = nominal.s_dot;
   status_ = SafetyStatus{};
   status_.s_n = s_n;
   path.Eval(s_n, &sample_);
@@ -236,6 +237,10 @@ void Shield::Step(double t, const std::vector<OperatorEstimate>& persons_in, dou
   } else if (mode_ == SafetyMode::kStandstill) {
     a = 0.0;
     s_r_dot_ = 0.0;
+    // Held in a dwell, the path's timing runs on through it (at the nominal
+    // rate, to the dwell's end): the reference does not move there, so no
+    // robot does, and she finds the task that much further on when she goes.
+    s_r_ = std::min(path.DwellEnd(s_r_), s_r_ + dt);
     // Resume once the step from rest verifies with resume_margin for resume_hold.
     const double resume = std::clamp(-params_.k_p * ds, 0.0, std::min(hard.hi, std::max(catch_up, 0.0)));
     slack = Verify(reach_, s_r_, 0.0, resume, dt, &binding);

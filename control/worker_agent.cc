@@ -1,5 +1,6 @@
 #include "control/worker_agent.h"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -40,10 +41,13 @@ void WorkerAgent::Step(const AgentSensors& sensors, const std::vector<const Agen
 
   // Layer 1: distributed observer (10)-(11).
   CalcObserverRate(task_, gains_.observer, index_, state_.xh, sensors.x, state_.z, xhn_, &scratch_, &xh_dot_);
+  // scratch_ holds J_sigma^-1 z: what is left of xh' is k_o times the innovation.
+  const double k_sigma = gains_.observer.k_sigma;
+  const double innovation = (xh_dot_ - (scratch_ - k_sigma * state_.xh)).lpNorm<Eigen::Infinity>() / gains_.observer.k_o;
+  info->residual = std::max(innovation, alpha_.lpNorm<Eigen::Infinity>() / k_sigma);
 
   // Layer 2: local control (12)-(14). v_i = Gamma_i J^-1 z_i - k_sigma xh_{i,i}
   // and its derivative with w_i and xh_i'.
-  const double k_sigma = gains_.observer.k_sigma;
   Vector6 jinv_z, jinv_w;
   task_.ApplyInverseBlock(state_.z, index_, &jinv_z);
   task_.ApplyInverseBlock(state_.w, index_, &jinv_w);

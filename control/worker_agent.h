@@ -32,6 +32,11 @@ struct AgentSensors {
 struct AgentStepInfo {
   LocalControlInfo local;
   Vector6 v = Vector6::Zero();  // task velocity command of this worker
+  // How far the agent is from agreeing with its neighbours and its own
+  // sensors (m): the larger of its observer's innovation (the consensus and
+  // measurement terms of (10), inf-norm) and its reference estimator's
+  // alpha (7) over k_sigma. Zero when every estimate agrees.
+  double residual = 0.0;
 };
 
 class WorkerAgent {

@@ -47,6 +47,8 @@ const std::vector<FieldBound> kBounds = {
     {"control.null_space_gain", 0, 1e3, "", kReal, "a gain (0 = off)"},
     {"control.initial_estimate_error.position", 0, 1, "m", kReal, "a prior's std"},
     {"control.initial_estimate_error.orientation", 0, 3.2, "rad", kReal, "a prior's std, at most pi"},
+    {"control.start_hold.tolerance", 0, 0.1, "m", kReal, "each agent's residual that opens the start gate"},
+    {"control.start_hold.timeout", 0, 3600, "s", kReal, "when a still-closed start gate is reported"},
     // The safety layer.
     {"safety.f_min", 0, 1e3, "", kReal, "the paper requires f_min >= 0"},
     {"safety.weights.g1", 0, 1e3, "", kReal, "a weight (> 0)"},

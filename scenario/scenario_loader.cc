@@ -265,6 +265,14 @@ struct Loader {
       if (r.Number("orientation", &cfg.initial_error_orientation, true) && cfg.initial_error_orientation < 0.0)
         r.Problem("orientation", "must be >= 0 (rad)");
     }
+    YAML::Node h = m.Child("start_hold", false);
+    if (h) {
+      MapReader r(h, m.PathOf("start_hold"), &problems);
+      control::StartHoldParams& sh = cfg.controller.start;
+      r.Bool("enabled", &sh.enabled, false);
+      Positive(r, "tolerance", &sh.tolerance, false);
+      Positive(r, "timeout", &sh.timeout, false);
+    }
   }
 
   // A point on the floor: a station name or [x, y].

@@ -104,6 +104,10 @@ control:                  # the paper's gains, (8), (10), (12)
   damping_max: 0.05
   null_space_gain: 1.0    # arm posture task in the null space (not in the paper; 0 = off)
   initial_estimate_error: {position: 0.05, orientation: 0.05}  # std of each agent's prior on x
+  # The robots hold still until every agent's residual is below `tolerance`,
+  # then the task's clock starts (control/start_gate.h; not in the paper,
+  # whose start lets the priors' disagreement move the formation by cm).
+  start_hold: {enabled: true, tolerance: 0.001, timeout: 10.0}
 
 safety:
   method: paper           # the paper's law, (17)-(32), as published (every other scenario: the shield)

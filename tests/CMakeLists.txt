@@ -77,6 +77,7 @@ safecell_test(sim_test
   sim/formation_geometry_test.cc
   sim/validation_stage_test.cc
   sim/two_persons_test.cc
+  sim/start_hold_test.cc
   sim/divergence_check_test.cc
   sim/motion_blur_frames_test.cc
   LIBS safecell_sim)

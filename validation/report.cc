@@ -339,6 +339,8 @@ void Story(const RunFolder& run, const std::vector<Event>& events, Page* p) {
     std::string t = *s.task_completed ? "Task completed" : "<strong>Task NOT completed</strong>";
     if (s.completion_time_s && *s.completion_time_s >= 0.0) t += Fmt(" at %.2f s", *s.completion_time_s);
     if (s.nominal_completion_time_s) t += Fmt(" (nominal %.2f s)", *s.nominal_completion_time_s);
+    if (s.task_start_s && *s.task_start_s > 0.0)
+      t += "; the robots held still for the first " + Seconds(s.task_start_s) + ", until the agents' estimates agreed";
     items.push_back(t + ".");
   }
 
@@ -393,7 +395,8 @@ void FiguresTable(const RunFolder& run, Page* p) {
                                                (s.completion_time_s && *s.completion_time_s >= 0
                                                     ? ", at " + Seconds(s.completion_time_s)
                                                     : "") +
-                                               " (nominal " + Seconds(s.nominal_completion_time_s) + ")"
+                                               " (nominal " + Seconds(s.nominal_completion_time_s) +
+                                               "; started at " + Seconds(s.task_start_s) + ")"
                                          : std::string(kNotRecorded));
   row("Task error final; observer error final", General(s.task_error_final) + "; " + General(s.observer_error_final));
   row("Operator position error (RMSE; max)", Meters(s.perception.position_rmse_m) + "; " +

@@ -320,6 +320,7 @@ SummaryRecord ParseSummary(const std::string& json_text, const std::string& sour
   s.task_completed = f.Bool("task_completed");
   s.completion_time_s = f.Number("completion_time_s");
   s.nominal_completion_time_s = f.Number("nominal_completion_time_s");
+  s.task_start_s = f.Number("task_start_s");
   s.task_error_final = f.Number("task_error_final");
   s.observer_error_final = f.Number("observer_error_final");
 

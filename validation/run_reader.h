@@ -104,6 +104,7 @@ struct SummaryRecord {
   std::optional<double> f_min, f_min_observed_scaling, worst_scaling_undershoot;
   std::optional<bool> task_completed;
   std::optional<double> completion_time_s, nominal_completion_time_s;   // completion -1: never
+  std::optional<double> task_start_s;  // the start gate's opening; null: never opened (or an older run)
   std::optional<double> task_error_final, observer_error_final;
 
   // The Bullet world: contact onsets and ticks in contact, by kind.

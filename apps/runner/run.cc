@@ -195,6 +195,10 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
   // The task is done when the reference reached the end of the path and the
   // cell tracks it (task error under 1 cm / 0.01 rad, as a norm).
   s.task_completed = s.completion_time_s >= 0.0 && s.task_error_final < 1e-2;
+  {
+    const control::StartGate& gate = sim.controller().start_gate();
+    s.task_start_s = gate.open() ? gate.opened_at() : -1.0;
+  }
   s.limit_hits = sim.limit_hits();
   s.world_enabled = sim.world() != nullptr;
   if (const sim::WorldStage* ws = sim.world_stage()) {

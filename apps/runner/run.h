@@ -55,6 +55,7 @@ struct RunSummary {
   bool task_completed = false;
   double completion_time_s = -1.0;         // first t with s_r at the path's end; -1 if never
   double nominal_completion_time_s = 0.0;
+  double task_start_s = 0.0;               // the start gate's opening (control/start_gate.h); -1 if it never opened
   double task_error_final = 0.0, task_error_max = 0.0;
   double observer_error_initial = 0.0, observer_error_final = 0.0;
   control::GainCondition gain_condition;

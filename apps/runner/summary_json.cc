@@ -51,6 +51,7 @@ nlohmann::json SummaryJson(const RunSummary& s, const scenario::ScenarioConfig& 
   j["task_completed"] = s.task_completed;
   j["completion_time_s"] = s.completion_time_s;
   j["nominal_completion_time_s"] = s.nominal_completion_time_s;
+  j["task_start_s"] = s.task_start_s >= 0.0 ? nlohmann::json(s.task_start_s) : nlohmann::json(nullptr);
   j["task_error_final"] = s.task_error_final;
   j["task_error_max"] = s.task_error_max;
   j["observer_error_initial"] = s.observer_error_initial;

@@ -25,6 +25,22 @@ TEST_F(PathFixture, TimelineFromMovesAndDwells) {
   EXPECT_DOUBLE_EQ(path.ArrivalS(2), 20.0);
 }
 
+// DwellEnd: the end of the rest that s lies in, s itself on a move; and over
+// [s, DwellEnd(s)] the poses do not change.
+TEST_F(PathFixture, DwellEndIsWhereTheRestEnds) {
+  EXPECT_DOUBLE_EQ(path.DwellEnd(0.0), 2.0);
+  EXPECT_DOUBLE_EQ(path.DwellEnd(1.3), 2.0);
+  EXPECT_DOUBLE_EQ(path.DwellEnd(2.0), 2.0);   // the lift starts here
+  EXPECT_DOUBLE_EQ(path.DwellEnd(3.0), 3.0);   // on the lift
+  EXPECT_DOUBLE_EQ(path.DwellEnd(4.0), 4.0);   // waypoint 1 has no dwell
+  EXPECT_DOUBLE_EQ(path.DwellEnd(20.5), 21.0);
+  EXPECT_DOUBLE_EQ(path.DwellEnd(21.0), 21.0);  // the path's end
+  Vector x0, x1, dx, ddx;
+  path.EvalPoses(0.0, &x0, &dx, &ddx);
+  path.EvalPoses(path.DwellEnd(0.0) - 1e-12, &x1, &dx, &ddx);
+  EXPECT_EQ((x1 - x0).norm(), 0.0);
+}
+
 // Analytic d/ds and d2/ds2 against central differences. With |sigma| < 10 and
 // quintic moves of >= 2 s: h = 1e-5 for the first derivative (truncation
 // ~1e-9, rounding 1e-15/h ~ 1e-10), h = 1e-4 for the second (truncation

@@ -259,6 +259,38 @@ TEST(Shield, ALostPersonStopsTheFormationBeforeHerLastEstimateCouldReachIt) {
   EXPECT_EQ(ticks.back().st.mode, SafetyMode::kStandstill);
 }
 
+// A person beside the formation while it rests at its first waypoint (the
+// path's first second is a dwell): the shield stops, and while it stands the
+// path's timing runs on to the dwell's end, never beyond, with the reference
+// unmoved on every tick; when she has gone it resumes from there and
+// finishes.
+TEST(Shield, HeldInADwellThePathTimingRunsToTheDwellsEndAndNoFurther) {
+  LineCell cell;
+  Sink sink;
+  const auto ticks = cell.Run(
+      [](double t) {
+        return std::vector<OperatorEstimate>{Person(t, t < 4.0 ? Vector2(-5.0, 1.6) : Vector2(20.0, 20.0))};
+      },
+      30.0, &sink);
+  const Vector3 p_start = ticks.front().st.p_r;
+  double s_held_max = 0.0;
+  int standstill_ticks = 0;
+  for (const Tick& k : ticks) {
+    if (k.t >= 4.0) break;
+    ASSERT_NE(k.st.mode, SafetyMode::kNominal) << "t = " << k.t;
+    ASSERT_LE(k.st.s_r, 1.0 + 1e-12) << "t = " << k.t;
+    ASSERT_EQ((k.st.p_r - p_start).norm(), 0.0) << "t = " << k.t;
+    if (k.st.mode == SafetyMode::kStandstill) {
+      ++standstill_ticks;
+      s_held_max = std::max(s_held_max, k.st.s_r);
+    }
+  }
+  EXPECT_GT(standstill_ticks, 2000);
+  EXPECT_DOUBLE_EQ(s_held_max, 1.0);
+  EXPECT_DOUBLE_EQ(ticks.back().st.s_r, cell.path.final_s());
+  ExpectEveryStepVerified(ticks);
+}
+
 TEST(Shield, TwoPersonsAreEachHerOwn) {
   LineCell cell;
   Sink sink;

@@ -12,10 +12,18 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// This process's scratch folder, removed when the process exits.
 fs::path TempDir() {
-  const fs::path d = fs::temp_directory_path() / ("safecell_mesh_test_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
+  struct RemovedAtExit {
+    fs::path path;
+    ~RemovedAtExit() {
+      std::error_code ec;
+      fs::remove_all(path, ec);
+    }
+  };
+  static const RemovedAtExit dir{fs::temp_directory_path() / ("safecell_mesh_test_" + std::to_string(::getpid()))};
+  fs::create_directories(dir.path);
+  return dir.path;
 }
 
 // Closed, outward, and close to the analytic volume (a 24-gon cylinder has

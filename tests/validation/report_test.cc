@@ -150,8 +150,18 @@ std::string WorstClearancePng() {
   return std::string(png.begin(), png.end());
 }
 
+// A fresh folder under this process's scratch folder, which is removed when
+// the process exits.
 fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("safecell_report_test_" + std::to_string(getpid())) / name;
+  struct RemovedAtExit {
+    fs::path path;
+    ~RemovedAtExit() {
+      std::error_code ec;
+      fs::remove_all(path, ec);
+    }
+  };
+  static const RemovedAtExit root{fs::temp_directory_path() / ("safecell_report_test_" + std::to_string(getpid()))};
+  const fs::path dir = root.path / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
