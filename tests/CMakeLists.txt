@@ -71,6 +71,7 @@ safecell_test(scenario_test
 safecell_test(validation_test
   validation/ssm_test.cc
   validation/verdict_test.cc
+  validation/estimate_consistency_test.cc
   LIBS safecell_validation)
 
 safecell_test(sim_test

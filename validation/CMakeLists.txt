@@ -19,6 +19,7 @@ safecell_module(safecell_validation_report
 # the scenario's content hash (sha256, OpenSSL's libcrypto).
 safecell_module(safecell_validation
   SOURCES
+    estimate_consistency.cc
     sha256.cc
     ssm.cc
     verdict.cc

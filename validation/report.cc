@@ -401,6 +401,17 @@ void FiguresTable(const RunFolder& run, Page* p) {
   row("Task error final; observer error final", General(s.task_error_final) + "; " + General(s.observer_error_final));
   row("Operator position error (RMSE; max)", Meters(s.perception.position_rmse_m) + "; " +
                                                  Meters(s.perception.max_position_error_m));
+  if (const auto& c = s.perception.consistency) {
+    auto pct = [](const std::optional<double>& v) { return v ? Fmt("%.1f", 100.0 * *v) : std::string("?"); };
+    std::string text = "NEES " + General(c->nees_mean);
+    if (c->band)
+      text += Fmt(" (95 %% band %.2f", (*c->band)[0]) + Fmt("-%.2f", (*c->band)[1]) + Fmt(" at %.0f effective samples", c->n_eff.value_or(0.0)) +
+              (c->inside_band.value_or(false) ? ": inside)" : ": <strong>outside</strong>)");
+    text += "; error beyond 1 / 2 / 3 sigma on " + pct(c->exceed[0]) + " / " + pct(c->exceed[1]) + " / " +
+            pct(c->exceed[2]) + " % of the ticks (a consistent estimate: " + pct(c->gaussian[0]) + " / " +
+            pct(c->gaussian[1]) + " / " + pct(c->gaussian[2]) + " %)";
+    row("Estimate consistency (plan error in its own covariance, 2 dof)", text);
+  }
   if (!s.perception.watchers.empty()) {
     std::string faults;
     for (const auto& [name, w] : s.perception.watchers) {

@@ -339,6 +339,19 @@ SummaryRecord ParseSummary(const std::string& json_text, const std::string& sour
   s.perception.position_rmse_m = per.Number("position_rmse_m");
   s.perception.max_position_error_m = per.Number("max_position_error_m");
   s.perception.id_swaps = per.Integer("id_swaps");
+  if (const Fields c = per.Object("consistency"); c.present()) {
+    SummaryRecord::Perception::Consistency rec;
+    rec.nees_mean = c.Number("nees_mean");
+    rec.n_eff = c.Number("n_eff");
+    rec.band = c.Vec2("nees_band_95");
+    rec.inside_band = c.Bool("inside_band");
+    const Fields ex = c.Object("exceed_k_sigma"), ga = c.Object("exceed_gaussian");
+    for (int k = 0; k < 3; ++k) {
+      rec.exceed[static_cast<size_t>(k)] = ex.Number(std::to_string(k + 1));
+      rec.gaussian[static_cast<size_t>(k)] = ga.Number(std::to_string(k + 1));
+    }
+    s.perception.consistency = rec;
+  }
   const Fields link = per.Object("link");
   s.perception.link_sent = link.Integer("sent");
   s.perception.link_dropped = link.Integer("dropped");

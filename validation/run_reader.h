@@ -130,6 +130,14 @@ struct SummaryRecord {
     };
     std::map<std::string, Watcher> watchers;
     std::optional<long> link_sent, link_dropped, id_swaps;
+    // The estimate's consistency (summary.json's perception.consistency; null in ideal mode).
+    struct Consistency {
+      std::optional<double> nees_mean, n_eff;
+      std::optional<std::array<double, 2>> band;
+      std::optional<bool> inside_band;
+      std::array<std::optional<double>, 3> exceed, gaussian;  // k = 1, 2, 3
+    };
+    std::optional<Consistency> consistency;
   } perception;
 
   struct Cell {

@@ -104,6 +104,7 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
   ts.out() << TimeseriesHeader(sim) << '\n';
 
   control::SafetyMode prev_mode = control::SafetyMode::kNominal;
+  validation::EstimateConsistency consistency;
   for (long k = 0; k <= n_ticks; ++k) {
     sim.Evaluate();
     const auto& st = sim.controller().safety().status();
@@ -159,6 +160,7 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
         s.perception.age_sum += t - est.t_capture;
         ++s.perception.valid_ticks;
         if (sim.validation() && std::sqrt(ep) > sim.validation()->output().z_d) ++s.perception_over_z_d;
+        consistency.Add((est.p_WO - tru.p_WC).head<2>(), est.position_cov.topLeftCorner<2, 2>());
       } else {
         s.perception.lost_s += config.time_step;
       }
@@ -195,6 +197,7 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
   // The task is done when the reference reached the end of the path and the
   // cell tracks it (task error under 1 cm / 0.01 rad, as a norm).
   s.task_completed = s.completion_time_s >= 0.0 && s.task_error_final < 1e-2;
+  s.perception.consistency = consistency.Figures();
   {
     const control::StartGate& gate = sim.controller().start_gate();
     s.task_start_s = gate.open() ? gate.opened_at() : -1.0;

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "control/graph.h"
+#include "validation/estimate_consistency.h"
 #include "validation/ssm.h"
 #include "validation/verdict.h"
 #include "scenario/scenario.h"
@@ -111,6 +112,8 @@ struct RunSummary {
     std::map<std::string, Camera> cameras;
     long link_sent = 0, link_dropped = 0;  // estimates to the leader, and those the link lost
     long track_births = 0, id_swaps = 0;   // persons in look-alike vests: tracks born, identity swaps
+    // The estimate's plan error in its own covariance (validation/estimate_consistency.h).
+    validation::ConsistencyFigures consistency;
     // Over the ticks with a valid estimate.
     double Mean(double sum) const { return sum / static_cast<double>(std::max<long>(valid_ticks, 1)); }
     double position_rmse() const { return std::sqrt(Mean(position_sq)); }

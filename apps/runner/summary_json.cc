@@ -137,6 +137,23 @@ nlohmann::json SummaryJson(const RunSummary& s, const scenario::ScenarioConfig& 
     per["track_births"] = p.track_births;  // persons in look-alike vests (0 when every vest is distinct)
     per["id_swaps"] = p.id_swaps;
   }
+  // Null when no tick had a usable covariance (ideal perception: none).
+  const validation::ConsistencyFigures& cf = p.consistency;
+  if (cf.samples > 0) {
+    auto by_k = [](const std::array<double, 3>& v) { return nlohmann::json{{"1", v[0]}, {"2", v[1]}, {"3", v[2]}}; };
+    per["consistency"] = {{"samples", cf.samples},
+                          {"singular", cf.singular},
+                          {"nees_mean", cf.nees_mean},
+                          {"nees_dof", 2},
+                          {"n_eff", cf.n_eff},
+                          {"nees_band_95", {cf.band_lo, cf.band_hi}},
+                          {"inside_band", cf.inside_band()},
+                          {"exceed_k_sigma", by_k(cf.exceed)},
+                          {"exceed_k_sigma_radius", by_k(cf.exceed_radius)},
+                          {"exceed_gaussian", by_k(validation::ConsistencyFigures::kGaussian)}};
+  } else {
+    per["consistency"] = nullptr;
+  }
   per["fused_two_views"] = p.fused_two;
   per["fused_one_view"] = p.fused_one;
   j["perception"] = per;

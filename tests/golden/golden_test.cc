@@ -118,6 +118,20 @@ TEST_P(Golden, KeyFiguresMatchTheGoldenFile) {
   // runs the same with ideal perception and asks for PASS; with the
   // watchers the perception criterion is issue 24's).
   if (config.controller.method == control::SafetyMethod::kShield) runner::ExpectShielded(summary, replay);
+  // The estimate's consistency is measured wherever it has a covariance
+  // (the watchers), over every tick it was valid, and is unknown otherwise.
+  const validation::ConsistencyFigures& cf = summary.perception.consistency;
+  if (config.perception.mode == "watchers") {
+    EXPECT_EQ(cf.samples + cf.singular, summary.perception.valid_ticks) << replay;
+    EXPECT_GT(cf.samples, 0) << replay;
+    EXPECT_LT(cf.band_lo, 2.0) << replay;
+    EXPECT_GT(cf.band_hi, 2.0) << replay;
+    for (size_t k = 0; k < 3; ++k) EXPECT_LE(cf.exceed_radius[k], cf.exceed[k]) << replay;
+    EXPECT_GE(cf.exceed[0], cf.exceed[1]);
+    EXPECT_GE(cf.exceed[1], cf.exceed[2]);
+  } else {
+    EXPECT_EQ(cf.samples, 0) << replay;
+  }
   // The shipped default also shows the paper's results with the watchers.
   if (name == "paper") runner::ExpectThePapersResultsWithTheWatchers(config, summary, replay);
   std::ifstream in(out / "summary.json");

@@ -1,0 +1,127 @@
+#include "validation/estimate_consistency.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+namespace safecell::validation {
+namespace {
+
+// The standard normal's q-quantile (Acklam's rational approximation, relative
+// error below 1.2e-9).
+double NormalQuantile(double q) {
+  static const double a[] = {-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02,
+                             1.383577518672690e+02, -3.066479806614716e+01, 2.506628277459239e+00};
+  static const double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
+                             6.680131188771972e+01, -1.328068155288572e+01};
+  static const double c[] = {-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
+                             -2.549732539343734e+00, 4.374664141464968e+00, 2.938163982698783e+00};
+  static const double d[] = {7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00,
+                             3.754408661907416e+00};
+  const double lo = 0.02425;
+  if (q < lo) {
+    const double r = std::sqrt(-2.0 * std::log(q));
+    return (((((c[0] * r + c[1]) * r + c[2]) * r + c[3]) * r + c[4]) * r + c[5]) /
+           ((((d[0] * r + d[1]) * r + d[2]) * r + d[3]) * r + 1.0);
+  }
+  if (q > 1.0 - lo) return -NormalQuantile(1.0 - q);
+  const double u = q - 0.5, r = u * u;
+  return (((((a[0] * r + a[1]) * r + a[2]) * r + a[3]) * r + a[4]) * r + a[5]) * u /
+         (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1.0);
+}
+
+}  // namespace
+
+double ChiSquareQuantile(double q, double dof) {
+  if (dof > 50.0) {  // Wilson-Hilferty: within 0.1 % here
+    const double z = NormalQuantile(q);
+    const double h = 2.0 / (9.0 * dof);
+    const double w = 1.0 - h + z * std::sqrt(h);
+    return dof * w * w * w;
+  }
+  // Even dof 2m (rounded down: a wider band): P(X > x) = e^(-x/2) sum_{j<m}
+  // (x/2)^j / j!, inverted by bisection.
+  const int m = std::max(1, static_cast<int>(std::floor(dof / 2.0)));
+  auto upper = [m](double x) {
+    double term = std::exp(-0.5 * x), sum = 0.0;
+    for (int j = 0; j < m; ++j) {
+      sum += term;
+      term *= 0.5 * x / (j + 1);
+    }
+    return sum;
+  };
+  double lo = 0.0, hi = 2.0 * m + 40.0 * std::sqrt(2.0 * m) + 40.0;
+  for (int it = 0; it < 200; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    if (1.0 - upper(mid) < q) lo = mid; else hi = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+void EstimateConsistency::Add(const Eigen::Vector2d& e, const Eigen::Matrix2d& cov) {
+  const Eigen::Matrix2d P = 0.5 * (cov + cov.transpose());
+  if (!e.allFinite() || !P.allFinite()) {
+    ++singular_;
+    return;
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(P);
+  const Eigen::Vector2d lambda = eig.eigenvalues();
+  if (!(lambda(0) > 0.0)) {
+    ++singular_;
+    return;
+  }
+  const Eigen::Vector2d f = eig.eigenvectors().transpose() * e;
+  const double eps = f(0) * f(0) / lambda(0) + f(1) * f(1) / lambda(1);
+  const double r2 = e.squaredNorm() / lambda(1);
+  for (int k = 1; k <= 3; ++k) {
+    over_[static_cast<size_t>(k - 1)] += eps > k * k;
+    over_radius_[static_cast<size_t>(k - 1)] += r2 > k * k;
+  }
+  sum_ += eps;
+  if (count_ % decimation_ == 0) series_.push_back(eps);
+  ++count_;
+}
+
+ConsistencyFigures EstimateConsistency::Figures() const {
+  ConsistencyFigures out;
+  out.samples = count_;
+  out.singular = singular_;
+  if (count_ == 0) return out;
+  const double n = static_cast<double>(count_);
+  out.nees_mean = sum_ / n;
+  for (size_t k = 0; k < 3; ++k) {
+    out.exceed[k] = static_cast<double>(over_[k]) / n;
+    out.exceed_radius[k] = static_cast<double>(over_radius_[k]) / n;
+  }
+  // The integrated autocorrelation time of the decimated series.
+  const size_t m = series_.size();
+  double tau = 0.5;  // in decimated samples: 1/2 + sum of the autocorrelations
+  if (m >= 4) {
+    double mean = 0.0;
+    for (double v : series_) mean += v;
+    mean /= static_cast<double>(m);
+    double c0 = 0.0;
+    for (double v : series_) c0 += (v - mean) * (v - mean);
+    if (c0 > 0.0) {
+      // At most kMaxLag lags (20 s of 1 kHz ticks at decimation 10): a run of
+      // an hour stays linear in its length.
+      constexpr size_t kMaxLag = 2000;
+      for (size_t lag = 1; lag < std::min(m / 2, kMaxLag); ++lag) {
+        double c = 0.0;
+        for (size_t i = 0; i + lag < m; ++i) c += (series_[i] - mean) * (series_[i + lag] - mean);
+        const double rho = c / c0;
+        if (rho < 0.05) break;
+        tau += rho;
+      }
+    }
+  }
+  // Back in ticks (the sum over lags of d ticks, times d, is the sum over
+  // every lag to within the Riemann sum's error); white noise keeps 1/2.
+  const double tau_ticks = 0.5 + (tau - 0.5) * static_cast<double>(decimation_);
+  out.n_eff = std::max(1.0, n / (2.0 * tau_ticks));
+  out.band_lo = ChiSquareQuantile(0.025, 2.0 * out.n_eff) / out.n_eff;
+  out.band_hi = ChiSquareQuantile(0.975, 2.0 * out.n_eff) / out.n_eff;
+  return out;
+}
+
+}  // namespace safecell::validation
