@@ -336,7 +336,7 @@ void BM_DetectAndFuse(benchmark::State& state) {
   for (auto _ : state) {
     std::vector<perception::VestDetection> det = {detector.Detect(a.bgr, windowed ? &wa : nullptr),
                                                   detector.Detect(b.bgr, windowed ? &wb : nullptr)};
-    benchmark::DoNotOptimize(sim->watchers()->Fuse(det, &p, &R));
+    benchmark::DoNotOptimize(sim->watchers()->Fuse(sim->time(), det, &p, &R));
   }
 }
 BENCHMARK(BM_DetectAndFuse)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);

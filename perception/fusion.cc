@@ -37,6 +37,13 @@ Eigen::Matrix3d ViewInformation(const CameraModel& c, const Eigen::Vector3d& p_W
   return (Eigen::Matrix3d::Identity() - r * r.transpose()) / (s * s);
 }
 
+Eigen::Matrix3d RayInformation(const CameraModel& c, const Eigen::Vector2d& uv, const Eigen::Vector3d& p_W,
+                               double sigma_px) {
+  const Eigen::Vector3d r = c.PixelRay_W(uv);
+  const double s = (p_W - c.X_WC().translation()).norm() * sigma_px / std::sqrt(c.fx() * c.fy());
+  return (Eigen::Matrix3d::Identity() - r * r.transpose()) / (s * s);
+}
+
 Eigen::Matrix3d FusedCovariance(const Eigen::Matrix3d& information, int views, double height_std) {
   Eigen::Matrix3d J = information;
   if (views == 1) J(2, 2) += 1.0 / (height_std * height_std);

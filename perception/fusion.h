@@ -20,6 +20,11 @@ bool IntersectHeight(const CameraModel& c, const Eigen::Vector2d& uv, double hei
 // of a covariance, 1/m^2): a detection noise of sigma_px constrains the two
 // directions across the ray by distance x sigma_px / f each, nothing along it.
 Eigen::Matrix3d ViewInformation(const CameraModel& c, const Eigen::Vector3d& p_W, double sigma_px);
+// The same for the ray through pixel uv (its direction, not p_W's): the
+// information of "p lies on this ray" at p_W's range; J (p - o) = 0 on the
+// ray, so sum_i J_i p = sum_i J_i o_i gives the point closest to all rays.
+Eigen::Matrix3d RayInformation(const CameraModel& c, const Eigen::Vector2d& uv, const Eigen::Vector3d& p_W,
+                               double sigma_px);
 // The covariance of the fused point from its views' summed information;
 // one view adds the chest-height prior's 1 / height_std^2 along z (the ray
 // meets that plane), so a shallow ray's error stretches along the floor.

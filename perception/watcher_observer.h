@@ -39,6 +39,7 @@ namespace safecell::perception {
 struct WatchedPerson {
   twin::Vest vest = twin::Vest::kOrange;
   double chest_height = 1.31;  // m
+  Eigen::Vector3d vest_semi_axes{0.115, 0.145, 0.12};  // m: the vest's ellipsoid (twin::ChestSemiAxes)
 };
 
 // A camera's declared faults: dark (black frames) or freeze (the last
@@ -69,8 +70,27 @@ struct WatcherParams {
   double association_sigma_px = 2.0;
   double birth_gap_m = 0.3;
   int confirm_hits = 3;
-  double two_view_std = 0.02;       // m, measurement std with two views
-  double one_view_std = 0.08;       // m, with one view (the height prior)
+  // The measurement's covariance. kGeometric (the default): from the rays'
+  // geometry (perception/fusion.h: each view's pixel noise across its ray,
+  // the chest-height prior along z for one view), each view's pixel noise
+  // being detection_sigma_px widened by its blob's centroid bias bound
+  // (perception/view_footprint.h); a view with less than min_fill of the
+  // vest's predicted footprint is not used. kConstant: two_view_std or
+  // one_view_std in every direction, every blob used as it is.
+  enum class Covariance { kGeometric, kConstant };
+  Covariance covariance = Covariance::kGeometric;
+  double detection_sigma_px = 0.25;  // px: a whole vest's centroid noise
+  double height_std = 0.02;         // m: the chest-height prior's (her walk's bob, her stance)
+  double min_fill = 0.2;            // a blob with less of the predicted footprint is not used
+  // The visible vest's centroid lies within bias_fraction of the
+  // footprint's radius of the chest's image (shading, an arm in front, her
+  // posture): a bias that stays while she does, which the tracker cannot
+  // average out; the fused measurement's bias covariance is added to the
+  // estimate's (kGeometric).
+  double bias_fraction = 0.045;
+  double bias_floor_px = 0.0;  // ... and at least this many pixels (the blob's edge: shading, the lens's blur)
+  double two_view_std = 0.02;       // m, measurement std with two views (kConstant)
+  double one_view_std = 0.08;       // m, with one view (the height prior; kConstant)
   double link_jitter = 0.0;            // s: each estimate is late by latency + U[0, link_jitter] ...
   double link_drop_probability = 0.0;  // ... or lost with this probability (seeded)
   std::uint64_t seed = 1;
@@ -102,6 +122,8 @@ struct CameraStats {
 struct WatcherStats {
   std::vector<long> frames, detections;  // per camera; detections of one person's vest
   long fused_two = 0, fused_one = 0;
+  long partial_views = 0;  // views whose blob had less than the whole predicted footprint (widened)
+  long dropped_views = 0;  // views with less than min_fill of it (not used)
 };
 
 class WatcherObserver final : public OperatorObserver {
@@ -176,8 +198,13 @@ class WatcherObserver final : public OperatorObserver {
   // Fuses one set of detections of one vest (one per camera, same capture
   // time): returns false when no camera saw it.
   // `person` gives the one-view height prior.
-  bool Fuse(const std::vector<VestDetection>& detections, Eigen::Vector3d* p_W, Eigen::Matrix3d* R,
-            int person = 0) const;
+  // `t`: the detections' capture time (the track's prediction there gives
+  // each view's footprint; a track not yet born skips the footprints).
+  // Counts the partial and dropped views in the track's stats.
+  // *R: the measurement's whole covariance (noise and bias); *B, when
+  // given: its bias part alone.
+  bool Fuse(double t, const std::vector<VestDetection>& detections, Eigen::Vector3d* p_W, Eigen::Matrix3d* R,
+            int person = 0, Eigen::Matrix3d* B = nullptr);
 
  private:
   struct Pending {
@@ -228,6 +255,7 @@ class WatcherObserver final : public OperatorObserver {
     WatcherStats stats;
     int group = -1;  // its look-alike group (several persons in one vest colour), -1 when its vest is its own
     int hits = 0;    // fused frames since the track was born (a look-alike group's)
+    Eigen::Matrix3d bias = Eigen::Matrix3d::Zero();  // the last fused measurement's bias covariance
   };
   std::unique_ptr<WorkerPool> pool_;  // the cameras' threads beyond the caller's (parallel_cameras), made at the first shared tick
   std::vector<Track> tracks_;

@@ -158,6 +158,11 @@ const std::vector<FieldBound> kBounds = {
     {"validation.ssm.robot_uncertainty", 0, 1, "m", kReal, "a distance"},
     // Perception and the watchers.
     {"perception.latency", 0, 10, "s", kReal, "a delay"},
+    {"perception.measurement.detection_sigma_px", 0, 100, "px", kReal, "a whole vest's centroid noise"},
+    {"perception.measurement.height_std", 0, 1, "m", kReal, "the chest-height prior's std"},
+    {"perception.measurement.min_fill", 0, 1, "", kReal, "a share of the predicted footprint"},
+    {"perception.measurement.bias_fraction", 0, 1, "", kReal, "a share of the vest's image radius"},
+    {"perception.measurement.bias_floor_px", 0, 100, "px", kReal, "the vest centroid's least bias"},
     {"perception.lost_after", 0, 60, "s", kReal, "a time (> 0)"},
     {"perception.sensor.quantum_efficiency", 0, 1, "e-/photon", kReal, "EMVA 1288's eta"},
     {"perception.sensor.dark_noise_e", 0, 1000, "e-", kReal, "EMVA 1288's sigma_d"},

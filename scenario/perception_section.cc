@@ -33,6 +33,22 @@ void ReadPerceptionSection(const YAML::Node &n, const std::string &path,
               "saturation_e, bit_depth, gain_db, ...; "
               "docs/SCENARIO_FIELDS.md); delete it to use the defaults");
   }
+  YAML::Node mn = m.Child("measurement", false);
+  if (mn) {
+    MapReader r(mn, m.PathOf("measurement"), problems);
+    if (r.String("covariance", &p.covariance, false) && p.covariance != "geometric" && p.covariance != "constant") {
+      r.Problem("covariance", "must be 'geometric' (from the rays and each blob's completeness) or 'constant' "
+                              "(2 cm with two views, 8 cm with one), got '" + p.covariance + "'");
+    }
+    Positive(r, "detection_sigma_px", &p.detection_sigma_px, false);
+    Positive(r, "height_std", &p.height_std, false);
+    if (r.Number("min_fill", &p.min_fill, false) && !(p.min_fill >= 0.0 && p.min_fill < 1.0))
+      r.Problem("min_fill", "must be in [0, 1) (the share of the vest's predicted footprint a blob needs)");
+    if (r.Number("bias_fraction", &p.bias_fraction, false) && !(p.bias_fraction >= 0.0 && p.bias_fraction <= 1.0))
+      r.Problem("bias_fraction", "must be in [0, 1] (the vest centroid's bias, a share of its image radius)");
+    if (r.Number("bias_floor_px", &p.bias_floor_px, false) && p.bias_floor_px < 0.0)
+      r.Problem("bias_floor_px", "must be >= 0 (px)");
+  }
   YAML::Node sn = m.Child("sensor", false);
   if (sn) {
     MapReader r(sn, m.PathOf("sensor"), problems);

@@ -114,6 +114,15 @@ struct PerceptionConfig {
   // link_drop_probability (seeded); the leader keeps the newest it has.
   double link_jitter = 0.0;
   double link_drop_probability = 0.0;
+  // The measurement model (perception/watcher_observer.h's WatcherParams):
+  // `perception.measurement: {covariance: geometric | constant,
+  // detection_sigma_px, height_std, min_fill, bias_fraction, bias_floor_px}`.
+  std::string covariance = "geometric";
+  double detection_sigma_px = 0.25;
+  double height_std = 0.02;
+  double min_fill = 0.2;
+  double bias_fraction = 0.045;
+  double bias_floor_px = 0.0;
   // How a run computes, not what: the cameras due at one tick render on
   // threads of their own (false: one after another, as a sweep runs them, its
   // parallelism being the runs). Not a scenario field; the numbers are the same.

@@ -56,10 +56,17 @@ PerceptionStage::PerceptionStage(const CellModel& model, const twin::CellWorld* 
   wp.parallel_cameras = config.perception.parallel_cameras;
   wp.render_windows = config.perception.render_windows;
   wp.full_search_every = config.perception.full_search_every;
+  wp.covariance = config.perception.covariance == "constant" ? perception::WatcherParams::Covariance::kConstant
+                                                             : perception::WatcherParams::Covariance::kGeometric;
+  wp.detection_sigma_px = config.perception.detection_sigma_px;
+  wp.height_std = config.perception.height_std;
+  wp.min_fill = config.perception.min_fill;
+  wp.bias_fraction = config.perception.bias_fraction;
+  wp.bias_floor_px = config.perception.bias_floor_px;
   wp.persons.clear();
   for (const auto& p : config.persons) {
     const auto dims = twin::HumanBodyDims::FromStature(p.stature);
-    wp.persons.push_back({p.vest, dims.hip_height + dims.chest_z});
+    wp.persons.push_back({p.vest, dims.hip_height + dims.chest_z, twin::ChestSemiAxes(dims)});
   }
   auto w = std::make_unique<perception::WatcherObserver>(*world, wp);
   watchers_ = w.get();

@@ -60,6 +60,7 @@ safecell_test(perception_test
   perception/association_test.cc
   perception/worker_pool_test.cc
   perception/motion_blur_test.cc
+  perception/view_footprint_test.cc
   LIBS safecell_perception safecell_scenario opencv_imgproc opencv_calib3d)
 
 safecell_test(scenario_test

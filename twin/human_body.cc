@@ -31,6 +31,8 @@ HumanBodyDims HumanBodyDims::FromStature(double H) {
   return d;
 }
 
+Eigen::Vector3d ChestSemiAxes(const HumanBodyDims& d) { return Eigen::Vector3d(0.115, 0.145, 0.12) * (d.stature / 1.75); }
+
 MeshSet MakeHumanPartMesh(HumanPart part, const HumanBodyDims& d) {
   MeshSet m;
   const double s = d.stature / 1.75;  // girths scale with stature
@@ -45,7 +47,7 @@ MeshSet MakeHumanPartMesh(HumanPart part, const HumanBodyDims& d) {
       break;
     case HumanPart::kChest:
       // Centred on the chest point: the vest's image centroid is what the watchers measure.
-      add(MakeEllipsoid("chest", Eigen::Vector3d(0.115, 0.145, 0.12) * s, Translation(0, 0, d.chest_z)));
+      add(MakeEllipsoid("chest", ChestSemiAxes(d), Translation(0, 0, d.chest_z)));
       break;
     case HumanPart::kHead:
       add(MakeCylinder("neck", Eigen::Vector3d(0, 0, d.shoulder_z + 0.01 * s),

@@ -53,6 +53,10 @@ struct HumanBodyDims {
   static HumanBodyDims FromStature(double stature);
 };
 
+// The chest part's ellipsoid semi-axes (x forward, y left, z up), m: the
+// high-visibility vest the watchers see, centred on the chest point.
+Eigen::Vector3d ChestSemiAxes(const HumanBodyDims& dims);
+
 // The part's surface in its own frame (closed convex pieces).
 MeshSet MakeHumanPartMesh(HumanPart part, const HumanBodyDims& dims);
 // The high-visibility vest a person wears (EN ISO 20471's two fluorescent

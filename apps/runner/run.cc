@@ -245,6 +245,8 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
     for (int person = 0; person < w.num_persons(); ++person) {
       s.perception.fused_two += w.stats(person).fused_two;
       s.perception.fused_one += w.stats(person).fused_one;
+      s.perception.partial_views += w.stats(person).partial_views;
+      s.perception.dropped_views += w.stats(person).dropped_views;
     }
   }
   s.damping_events = events.count(control::EventKind::kDampingOn);

@@ -97,6 +97,7 @@ struct RunSummary {
     std::string mode;
     double position_sq = 0, velocity_sq = 0, acceleration_sq = 0, max_position_error = 0, age_sum = 0, lost_s = 0;
     long valid_ticks = 0, fused_two = 0, fused_one = 0;
+    long partial_views = 0, dropped_views = 0;  // blobs smaller than the vest's predicted footprint: widened, or not used
     std::map<std::string, double> detection_rate;  // per watcher: frames with a detection / frames (over every person's vest)
     std::map<std::string, long> frames;            // per watcher: frames taken
     // Per watcher: what it failed to deliver (perception/watcher_observer.h's

@@ -156,6 +156,10 @@ nlohmann::json SummaryJson(const RunSummary& s, const scenario::ScenarioConfig& 
   }
   per["fused_two_views"] = p.fused_two;
   per["fused_one_view"] = p.fused_one;
+  if (p.mode == "watchers") {
+    per["partial_views"] = p.partial_views;
+    per["dropped_views"] = p.dropped_views;
+  }
   j["perception"] = per;
   auto opt = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
   auto extreme = [&](const RunSummary::Extreme& e) -> nlohmann::json {

@@ -1,0 +1,134 @@
+// The vest's predicted footprint against drawn views (noise-free renders of
+// the avatar, the true chest point as the prediction): a whole vest fills
+// at least kWholeFill of it; a vest cut by the image's edge or hidden in
+// part behind a station's corner is flagged, and on every such view the
+// blob's centroid lies within three of the widened sigmas the fusion then
+// uses (perception/watcher_observer.h's defaults) of the chest's true
+// pixel, where the unwidened sigma would not cover it.
+#include "perception/view_footprint.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "perception/renderer.h"
+#include "perception/vest_detector.h"
+#include "perception/watcher_observer.h"
+#include "twin/human_avatar.h"
+#include "twin/human_body.h"
+#include "twin/mesh_io.h"
+#include "twin/shape_builder.h"
+#include "tests/perception/operator_scene.h"
+
+namespace safecell::perception {
+namespace {
+
+using testing::OperatorScene;
+
+CameraModel Camera() {
+  CameraConfig c = testing::PaperCamera(Eigen::Vector3d(-7.5, 5.5, 3.5), Eigen::Vector3d(0, 0, 0.8));
+  c.distortion << -0.08, 0.02, 0.0, 0.0, 0.0;
+  return CameraModel(c);
+}
+
+struct Case {
+  VestDetection blob;
+  ViewFootprint fp;
+  double error_px = 0.0;  // blob centroid to the chest's true pixel
+};
+
+Case Look(const CameraModel& cam, const OperatorScene& scene, const twin::MeshSet* occluder = nullptr) {
+  Renderer r;
+  RenderedImage img;
+  std::vector<RenderItem> items = scene.Items();
+  items.erase(items.begin());  // no floor: the vest against black
+  if (occluder) items.push_back({occluder, Eigen::Isometry3d::Identity(), Eigen::Vector3d(0.5, 0.5, 0.55), 1});
+  r.Render(cam, items, &img);
+  Case c;
+  c.blob = VestDetector().Detect(img.bgr);
+  if (!c.blob.found) return c;
+  c.fp = PredictFootprint(cam, scene.chest(), twin::ChestSemiAxes(twin::HumanBodyDims::FromStature(1.75)), c.blob);
+  c.error_px = (c.blob.uv - cam.ProjectWorld(scene.chest())).norm();
+  return c;
+}
+
+// The pixel sigma the fusion gives the view, as WatcherObserver::Fuse does.
+double WidenedSigma(const ViewFootprint& fp) {
+  const WatcherParams p;
+  return std::hypot(p.detection_sigma_px, p.bias_fraction * fp.radius_px + fp.bias_px);
+}
+
+TEST(ViewFootprint, AWholeVestFillsItsFootprintAndIsNotWidened) {
+  const CameraModel cam = Camera();
+  int n = 0;
+  for (double x : {-3.0, 0.0, 3.0}) {
+    for (double y : {-2.0, 1.0}) {
+      const OperatorScene scene(Eigen::Vector2d(x, y));
+      const Case c = Look(cam, scene);
+      ASSERT_TRUE(c.blob.found) << x << ", " << y;
+      std::printf("  whole at (%.1f, %.1f): area %d of %.0f px^2 (fill %.2f), error %.2f px, 3 sigma %.2f px\n", x, y,
+                  c.blob.area_px, c.fp.expected_area_px, c.fp.fill, c.error_px, 3 * WidenedSigma(c.fp));
+      EXPECT_FALSE(c.fp.cut_by_border);
+      EXPECT_GE(c.fp.fill, kWholeFill) << x << ", " << y;
+      EXPECT_EQ(c.fp.bias_px, 0.0);
+      EXPECT_LE(c.error_px, 3 * WidenedSigma(c.fp)) << x << ", " << y;
+      ++n;
+    }
+  }
+  EXPECT_EQ(n, 6);
+}
+
+// She walks out of the image across its left edge: every view the
+// detector still finds whose footprint the edge cuts is flagged, and its
+// centroid is within the widened 3 sigma.
+TEST(ViewFootprint, AVestAtTheImagesEdgeIsFlaggedAndItsBiasCovered) {
+  const CameraModel cam = Camera();
+  // The image's left edge on the floor, 9 m out along the optical axis.
+  const Eigen::Vector3d axis = (cam.config().look_at - cam.config().position).normalized();
+  const Eigen::Vector3d left = Eigen::Vector3d(-axis.y(), axis.x(), 0).normalized();  // to the image's left
+  int cut = 0, uncovered_without_widening = 0;
+  for (double s = 2.0; s <= 9.0; s += 0.02) {
+    const Eigen::Vector3d p = cam.config().position + 9.0 * Eigen::Vector3d(axis.x(), axis.y(), 0).normalized() + s * left;
+    const OperatorScene scene(p.head<2>());
+    const Case c = Look(cam, scene);
+    if (!c.blob.found || !c.fp.cut_by_border) continue;
+    ++cut;
+    const WatcherParams wp;
+    const double plain = std::hypot(wp.detection_sigma_px, wp.bias_fraction * c.fp.radius_px);
+    uncovered_without_widening += c.error_px > 3 * plain;
+    EXPECT_GT(c.fp.bias_px, 0.0);
+    EXPECT_LE(c.error_px, 3 * WidenedSigma(c.fp)) << "s = " << s << ": fill " << c.fp.fill;
+  }
+  std::printf("  %d views cut by the edge; %d of them beyond 3 sigma without the widening\n", cut, uncovered_without_widening);
+  EXPECT_GE(cut, 3);
+  EXPECT_GE(uncovered_without_widening, 1);
+}
+
+// A column between the camera and her: as she steps past it, every partial
+// view is flagged and covered.
+TEST(ViewFootprint, AVestBehindAStationsCornerIsFlaggedAndItsBiasCovered) {
+  const CameraModel cam = Camera();
+  twin::MeshSet box;
+  int partial = 0;
+  // A column 2.2 m high (it hides the vest, not only the legs), 2 m in
+  // front of (2, 0) on the camera's line; she steps sideways past it.
+  const Eigen::Vector3d target(2.0, 0.0, 1.31);
+  const Eigen::Vector3d column = target - 2.0 * (target - cam.config().position).normalized();
+  box.parts = {twin::MakeBox("column", Eigen::Vector3d(0.2, 0.2, 1.1),
+                             Eigen::Isometry3d(Eigen::Translation3d(column.x(), column.y(), 1.1)))};
+  for (double y = -1.2; y <= 1.2; y += 0.02) {
+    const OperatorScene scene(Eigen::Vector2d(2.0, y));
+    const Case c = Look(cam, scene, &box);
+    if (!c.blob.found || c.fp.fill >= kWholeFill) continue;
+    ++partial;
+    EXPECT_GT(c.fp.bias_px, 0.0);
+    EXPECT_LE(c.error_px, 3 * WidenedSigma(c.fp)) << "y = " << y << ": fill " << c.fp.fill;
+  }
+  std::printf("  %d partial views behind the column\n", partial);
+  EXPECT_GE(partial, 3);
+}
+
+}  // namespace
+}  // namespace safecell::perception
