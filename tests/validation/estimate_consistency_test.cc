@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 namespace safecell::validation {
@@ -89,7 +90,7 @@ TEST(EstimateConsistency, CorrelatedErrorsHaveFewerEffectiveSamples) {
 TEST(EstimateConsistency, ASingularCovarianceIsCountedNotUsed) {
   EstimateConsistency c;
   c.Add(Eigen::Vector2d(0.1, 0), Eigen::Matrix2d::Zero());
-  c.Add(Eigen::Vector2d(0.1, 0), Eigen::Matrix2d::Constant(NAN));
+  c.Add(Eigen::Vector2d(0.1, 0), Eigen::Matrix2d::Constant(std::numeric_limits<double>::quiet_NaN()));
   const ConsistencyFigures f = c.Figures();
   EXPECT_EQ(f.samples, 0);
   EXPECT_EQ(f.singular, 2);
