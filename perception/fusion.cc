@@ -29,19 +29,26 @@ bool IntersectHeight(const CameraModel& c, const Eigen::Vector2d& uv, double hei
   return true;
 }
 
+namespace {
+
+// Information across the unit direction r at `range` (m) for a pixel noise
+// sigma_px: distance x sigma_px / f in each of the two directions across it.
+Eigen::Matrix3d AcrossRay(const CameraModel& c, const Eigen::Vector3d& r, double range, double sigma_px) {
+  const double s = range * sigma_px / std::sqrt(c.fx() * c.fy());  // m across the ray
+  return (Eigen::Matrix3d::Identity() - r * r.transpose()) / (s * s);
+}
+
+}  // namespace
+
 Eigen::Matrix3d ViewInformation(const CameraModel& c, const Eigen::Vector3d& p_W, double sigma_px) {
   const Eigen::Vector3d ray = p_W - c.X_WC().translation();
   const double d = ray.norm();
-  const Eigen::Vector3d r = ray / d;
-  const double s = d * sigma_px / std::sqrt(c.fx() * c.fy());  // m across the ray
-  return (Eigen::Matrix3d::Identity() - r * r.transpose()) / (s * s);
+  return AcrossRay(c, ray / d, d, sigma_px);
 }
 
 Eigen::Matrix3d RayInformation(const CameraModel& c, const Eigen::Vector2d& uv, const Eigen::Vector3d& p_W,
                                double sigma_px) {
-  const Eigen::Vector3d r = c.PixelRay_W(uv);
-  const double s = (p_W - c.X_WC().translation()).norm() * sigma_px / std::sqrt(c.fx() * c.fy());
-  return (Eigen::Matrix3d::Identity() - r * r.transpose()) / (s * s);
+  return AcrossRay(c, c.PixelRay_W(uv), (p_W - c.X_WC().translation()).norm(), sigma_px);
 }
 
 Eigen::Matrix3d FusedCovariance(const Eigen::Matrix3d& information, int views, double height_std) {

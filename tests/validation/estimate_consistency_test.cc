@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <random>
 
@@ -31,15 +32,20 @@ Eigen::Matrix2d Cov() {
   return P;
 }
 
-TEST(EstimateConsistency, AGaussianErrorWithItsOwnCovarianceIsConsistent) {
-  std::mt19937_64 rng(3);
+// n independent errors drawn from `scale`^2 Cov(), each claiming Cov().
+ConsistencyFigures DrawnGaussian(std::uint64_t seed, double scale, long n) {
+  std::mt19937_64 rng(seed);
   std::normal_distribution<double> n01;
   const Eigen::Matrix2d P = Cov();
   const Eigen::Matrix2d L = P.llt().matrixL();
   EstimateConsistency c;
+  for (long i = 0; i < n; ++i) c.Add(scale * L * Eigen::Vector2d(n01(rng), n01(rng)), P);
+  return c.Figures();
+}
+
+TEST(EstimateConsistency, AGaussianErrorWithItsOwnCovarianceIsConsistent) {
   const long n = 200000;
-  for (long i = 0; i < n; ++i) c.Add(L * Eigen::Vector2d(n01(rng), n01(rng)), P);
-  const ConsistencyFigures f = c.Figures();
+  const ConsistencyFigures f = DrawnGaussian(3, 1.0, n);
   EXPECT_EQ(f.samples, n);
   // Independent samples: n_eff within a few % of n (the estimator's noise).
   EXPECT_GT(f.n_eff, 0.8 * n);
@@ -54,13 +60,7 @@ TEST(EstimateConsistency, AGaussianErrorWithItsOwnCovarianceIsConsistent) {
 }
 
 TEST(EstimateConsistency, ACovarianceTooSmallIsOutsideTheBand) {
-  std::mt19937_64 rng(4);
-  std::normal_distribution<double> n01;
-  const Eigen::Matrix2d P = Cov();
-  const Eigen::Matrix2d L = P.llt().matrixL();
-  EstimateConsistency c;
-  for (long i = 0; i < 20000; ++i) c.Add(2.0 * L * Eigen::Vector2d(n01(rng), n01(rng)), P);
-  const ConsistencyFigures f = c.Figures();
+  const ConsistencyFigures f = DrawnGaussian(4, 2.0, 20000);
   EXPECT_NEAR(f.nees_mean, 8.0, 0.3);
   EXPECT_FALSE(f.inside_band());
   EXPECT_GT(f.exceed[2], 0.3);  // exp(-9/8) = 0.32 of the ticks beyond 3 sigma
