@@ -16,14 +16,16 @@ target_link_libraries(safecell_runner
   PRIVATE nlohmann_json::nlohmann_json opencv_imgproc opencv_imgcodecs opencv_videoio safecell_warnings)
 
 # apps/sweep: `safecell sweep`, many runs in parallel (threads; MPI ranks
-# when OpenMPI is found).
+# when OpenMPI is found); `safecell calibrate`, a sweep of random walks.
 add_library(safecell_sweep STATIC
+  sweep/calibrate.cc
   sweep/sweep.cc
   sweep/sweep_driver.cc
   sweep/sweep_html.cc)
 target_link_libraries(safecell_sweep
   PUBLIC safecell_runner
-  PRIVATE safecell_validation_report safecell_validation nlohmann_json::nlohmann_json opencv_core safecell_warnings)
+  PRIVATE safecell_validation_report safecell_validation nlohmann_json::nlohmann_json opencv_core opencv_imgproc
+          opencv_imgcodecs safecell_warnings)
 find_package(MPI COMPONENTS CXX)
 if(MPI_CXX_FOUND)
   target_sources(safecell_sweep PRIVATE sweep/sweep_mpi.cc)

@@ -4,6 +4,8 @@
 //   safecell validate SCENARIO
 //   safecell config SCENARIO
 //   safecell sweep SCENARIO --runs K --vary PATH=LO:HI --out DIR
+//   safecell calibrate SCENARIO --walks K --out DIR
+//   safecell snapshot, render, coverage, fields (kUsage below says each)
 // Exit status: 0 success, 1 the run failed, 2 bad input (usage, scenario, model).
 
 #include <cstdio>
@@ -26,6 +28,7 @@
 #include "twin/mesh.h"
 #include "twin/robot_model.h"
 #include "runner/run_folder.h"
+#include "sweep/calibrate.h"
 #include "sweep/sweep.h"
 #include "scenario/field_bounds.h"
 #include "validation/report.h"
@@ -57,6 +60,11 @@ constexpr const char* kUsage =
     "      K runs with the varied fields sampled (seeded), in parallel; DIR/sweep.csv (a row a run, with the\n"
     "      command that replays it), DIR/sweep.html, DIR/runs/NNNN/; rerun the same command to resume.\n"
     "      Under `mpirun -np R safecell sweep ...` the runs are spread over the ranks\n"
+    "  safecell calibrate SCENARIO --walks K --out DIR [--seed S] [--jobs J] [--target P] [--duration T]\n"
+    "      K seeded random walks (SCENARIO's operator.random_walk, its seed drawn) with the watchers: the\n"
+    "      distribution of the position error over sigma (DIR/error_over_sigma.csv), its map over the floor\n"
+    "      (DIR/floor_map.png, .csv) and DIR/calibration.json: k, the least inflation with at most P (1e-4) of\n"
+    "      tracked ticks over k sigma; a scenario takes it as Z_d with perception.z_d.calibration: FILE\n"
     "  safecell coverage SCENARIO --out DIR [--cell M] [--detection-noise PX]\n"
     "      maps where the watchers see a standing person (DIR/coverage.png, DIR/coverage.json): how many\n"
     "      watchers see her vest at each floor point (stations and occluders occlude), and the expected position error\n"
@@ -369,6 +377,60 @@ int Sweep(const std::vector<std::string>& args) {
   }
 }
 
+// safecell calibrate SCENARIO --walks K --out DIR: exit 2 on a wrong command
+// line, 1 when a walk failed.
+int Calibrate(const std::vector<std::string>& args) {
+  Args a;
+  const std::string problem =
+      ParseArgs(args, {"--walks", "--seed", "--jobs", "--out", "--target", "--duration"}, {}, &a);
+  if (!problem.empty()) return Usage("calibrate: " + problem);
+  safecell::sweep::CalibrateSpec spec;
+  spec.scenario = a.scenario;
+  spec.sets = a.sets;
+  std::uint64_t n = 0;
+  if (!a.values.count("--walks") || !ParseU64(a.values["--walks"], &n) || n < 1 || n > 100000) {
+    return Usage("calibrate needs --walks K, a whole number in 1..100000 (100 gives k at 1e-4 to about 0.1 sigma)");
+  }
+  spec.walks = static_cast<int>(n);
+  if (!a.values.count("--out")) return Usage("calibrate needs --out DIR");
+  spec.out_dir = a.values["--out"];
+  if (a.values.count("--seed") && !ParseU64(a.values["--seed"], &spec.seed)) {
+    return Usage("--seed needs a non-negative integer");
+  }
+  if (a.values.count("--jobs")) {
+    if (!ParseU64(a.values["--jobs"], &n) || n < 1 || n > 1024) return Usage("--jobs needs a whole number in 1..1024");
+    spec.jobs = static_cast<int>(n);
+  }
+  if (a.values.count("--target") &&
+      (!ParseDouble(a.values["--target"], &spec.target) || !(spec.target > 0.0 && spec.target < 1.0))) {
+    return Usage("--target needs the share of tracked ticks k may leave over, in (0, 1) (default 1e-4)");
+  }
+  if (a.values.count("--duration")) {
+    double d = 0.0;
+    if (!ParseDouble(a.values["--duration"], &d) || !(d > 0.0)) return Usage("--duration needs a positive number of seconds");
+    spec.duration = d;
+  }
+  try {
+    int status = 0;
+    const auto f = safecell::sweep::RunCalibration(spec, &status);
+    if (status != 0) {
+      std::cerr << "safecell: calibrate: a walk failed (its row in " << spec.out_dir
+                << "/walks/sweep.csv says why); no calibration written\n";
+      return status;
+    }
+    std::printf("safecell: calibration of '%s' over %ld walks, %ld tracked ticks: k = %.2f at most %.0e over "
+                "(%ld ticks, in %d walks; bootstrap 95 %% bound %.2f); the declared k = %.1f leaves %.1e over; "
+                "error over sigma: median %.2f, 99.9 %% %.2f, max %.2f\n  outputs: %s/{calibration.json,"
+                "error_over_sigma.csv,floor_map.png,floor_map.csv,walks/}\n",
+                spec.scenario.c_str(), f.walks, f.tracked_ticks, f.k, spec.target, f.ticks_over_k, f.walks_over_k,
+                f.k_upper_95, f.declared_k, f.exceedance_at_declared, f.median, f.q999, f.max, spec.out_dir.c_str());
+    return 0;
+  } catch (const safecell::sweep::SweepError& e) {
+    std::cerr << "safecell: calibrate: " << e.what() << "\n";
+    return 2;
+  }
+}
+
 // safecell config SCENARIO [--set ...]: the scenario as it would run.
 int Config(const std::vector<std::string>& args) {
   Args a;
@@ -396,6 +458,7 @@ int main(int argc, char** argv) {
     if (cmd == "snapshot") return Snapshot(args);
     if (cmd == "render") return Render(args);
     if (cmd == "coverage") return Coverage(args);
+    if (cmd == "calibrate") return Calibrate(args);
     if (cmd == "report") return Report(args);
     if (cmd == "fields") {
       if (!args.empty()) return Usage("fields takes no arguments");

@@ -13,4 +13,4 @@ safecell_module(safecell_scenario
     scenario_overrides.cc
     scenario_validation.cc
   PUBLIC_DEPS safecell_control safecell_twin safecell_validation Eigen3::Eigen
-  PRIVATE_DEPS yaml-cpp)
+  PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json)

@@ -1,11 +1,19 @@
 // The scenario's `perception:` section: the mode, the latency, the
-// watchers' sensor (EMVA 1288 terms) and the link to the leader. Every
-// problem named by its field path.
+// watchers' sensor (EMVA 1288 terms), the link to the leader, and Z_d from
+// a calibration file (`perception.z_d.calibration`). Every problem named by
+// its field path.
 
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "scenario/scenario.h"
 #include "scenario/yaml_reader.h"
+#include "validation/sha256.h"
 
 namespace safecell::scenario::internal {
 
@@ -93,6 +101,11 @@ void ReadPerceptionSection(const YAML::Node &n, const std::string &path,
                     std::to_string(q.exposure_min_ms) + " ms)");
     }
   }
+  YAML::Node zn = m.Child("z_d", false);
+  if (zn) {
+    MapReader r(zn, m.PathOf("z_d"), problems);
+    r.String("calibration", &p.z_d_calibration, true);
+  }
   YAML::Node ln = m.Child("link", false);
   if (ln) {
     MapReader r(ln, m.PathOf("link"), problems);
@@ -103,6 +116,104 @@ void ReadPerceptionSection(const YAML::Node &n, const std::string &path,
       r.Problem("drop_probability", "must be a probability in [0, 1)");
     }
   }
+}
+
+std::string PerceptionFingerprint(const YAML::Node &root) {
+  // What makes the watchers' errors what they are: the cameras, the
+  // perception section (but its mode, which --perception sets, and z_d, which
+  // is the calibration's use), the cell's layout (but its meshes' folder).
+  YAML::Node part(YAML::NodeType::Map);
+  if (root["watchers"]) part["watchers"] = YAML::Clone(root["watchers"]);
+  if (root["perception"] && root["perception"].IsMap()) {
+    YAML::Node p = YAML::Clone(root["perception"]);
+    p.remove("mode");
+    p.remove("z_d");
+    part["perception"] = p;
+  }
+  if (root["cell"] && root["cell"].IsMap()) {
+    YAML::Node c = YAML::Clone(root["cell"]);
+    c.remove("meshes");
+    part["cell"] = c;
+  }
+  YAML::Emitter out;
+  out << part;
+  return validation::Sha256Hex(out.c_str());
+}
+
+void ApplyZdCalibration(const YAML::Node &root, ScenarioConfig *config,
+                        std::vector<std::string> *problems) {
+  const std::string &file = config->perception.z_d_calibration;
+  if (file.empty())
+    return;
+  const std::string field = "perception.z_d.calibration";
+  const std::string fix =
+      "; make one with `safecell calibrate SCENARIO --walks 100 --out DIR` "
+      "(DIR/calibration.json), or delete perception.z_d to declare Z_d "
+      "(validation.ssm.uncertainty_sigmas, 3 unless given)";
+  const YAML::Node v = root["validation"];
+  if (v && v.IsMap() && v["ssm"] && v["ssm"].IsMap() &&
+      v["ssm"]["uncertainty_sigmas"]) {
+    problems->push_back(
+        "validation.ssm.uncertainty_sigmas: is given with " + field +
+        " ('" + file + "'): Z_d's sigmas come from one of them; delete one");
+    return;
+  }
+  std::ifstream in(file);
+  if (!in) {
+    problems->push_back(field + ": cannot read '" + file + "'" + fix);
+    return;
+  }
+  std::stringstream ss;
+  ss << in.rdbuf();
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(ss.str());
+  } catch (const std::exception &e) {
+    problems->push_back(field + ": '" + file + "' is not JSON (" + e.what() +
+                        ")" + fix);
+    return;
+  }
+  auto bad = [&](const std::string &key, const std::string &what) {
+    problems->push_back(field + ": '" + file + "': " + key + " " + what + fix);
+  };
+  if (!j.is_object() || j.value("format", "") != "safecell.calibration") {
+    bad("format", "must be 'safecell.calibration' (a calibration.json of "
+                  "`safecell calibrate`)");
+    return;
+  }
+  if (!j.contains("version") || j["version"] != 1) {
+    bad("version", "must be 1");
+    return;
+  }
+  if (!j.contains("k") || !j["k"].is_number() ||
+      !(j["k"].get<double>() > 0.0) || !std::isfinite(j["k"].get<double>()) ||
+      j["k"].get<double>() > 20.0) {
+    bad("k", "must be a number in (0, 20] (the inflation of sigma)");
+    return;
+  }
+  if (!j.contains("cell_fingerprint") || !j["cell_fingerprint"].is_string()) {
+    bad("cell_fingerprint", "is missing");
+    return;
+  }
+  if (j["cell_fingerprint"].get<std::string>() !=
+      config->perception_fingerprint) {
+    bad("cell_fingerprint",
+        "differs from this scenario's: the calibration was made with other "
+        "watchers, perception settings or cell layout (made from '" +
+            j.value("scenario", std::string("?")) +
+            "'); calibrate this cell");
+    return;
+  }
+  const double k = j["k"].get<double>();
+  config->validation.ssm.uncertainty_sigmas = k;
+  char what[256];
+  std::snprintf(
+      what, sizeof(what),
+      "%s: %ld walks, %ld tracked ticks, at most %.0e of them over", 
+      std::filesystem::path(file).filename().string().c_str(),
+      j.value("walks", 0L), j.value("tracked_ticks", 0L),
+      j.value("target_exceedance", 0.0));
+  config->validation.ssm.z_d_source = what;
 }
 
 } // namespace safecell::scenario::internal

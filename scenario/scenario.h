@@ -75,6 +75,7 @@ struct PersonConfig {
   double stature = 1.75;  // m
   std::vector<twin::ReachGesture> gestures;
   twin::Vest vest = twin::Vest::kOrange;
+  bool random_walk = false;  // her actions were drawn (random_walk:), not written (script:)
 };
 
 struct WatcherConfig {
@@ -123,6 +124,10 @@ struct PerceptionConfig {
   double min_fill = 0.2;
   double bias_fraction = 0.045;
   double bias_floor_px = 0.0;
+  // `perception.z_d: {calibration: FILE}` (absolute): Z_d's sigmas from
+  // `safecell calibrate`'s calibration.json, for this cell's watchers only
+  // (its cell_fingerprint must be this scenario's perception_fingerprint).
+  std::string z_d_calibration;
   // How a run computes, not what: the cameras due at one tick render on
   // threads of their own (false: one after another, as a sweep runs them, its
   // parallelism being the runs). Not a scenario field; the numbers are the same.
@@ -145,6 +150,9 @@ struct ScenarioConfig {
   // The scenario as it runs, as YAML: `base:` resolved, --set applied, paths
   // absolute (safecell config prints it; a run records it, with its SHA-256).
   std::string resolved_text;
+  // The watchers' fingerprint (SHA-256 of the cameras, the perception section
+  // without mode and z_d, the cell's layout): what a Z_d calibration was made for.
+  std::string perception_fingerprint;
   std::string name;
   std::uint64_t seed = 1;
   double duration = 0.0;    // s

@@ -5,7 +5,7 @@
 //     by index (a mapping whose keys are all indices: `script: {5: {speed: 1.4}}`
 //     merges into item 5);
 //   - a key set to null (`operator: ~`) removes the base's key;
-//   - paths inside a file (cell.meshes, robots.urdf) stay relative to the
+//   - paths inside a file (cell.meshes, robots.urdf, perception.z_d.calibration) stay relative to the
 //     file that states them: they are made absolute as each file is read.
 // Each file gets the document checks of a scenario (one document, no key
 // given twice); a base chain is at most kMaxBaseDepth long and may not loop.
@@ -28,19 +28,25 @@ namespace fs = std::filesystem;
 constexpr int kMaxBaseDepth = 8;
 constexpr std::uintmax_t kMaxFileBytes = 16u << 20;  // far beyond any cell (paper.yaml: 9 kB)
 
-// The keys whose values are paths, relative to the file that states them.
-const char* const kPathFields[][2] = {{"cell", "meshes"}, {"robots", "urdf"}};
+// The keys whose values are paths, relative to the file that states them
+// (a section, its subsection or nullptr, the key).
+const char* const kPathFields[][3] = {
+    {"cell", nullptr, "meshes"}, {"robots", nullptr, "urdf"}, {"perception", "z_d", "calibration"}};
 
 void MakePathsAbsolute(YAML::Node root, const std::string& dir) {
   if (!root.IsMap()) return;
   for (const auto& f : kPathFields) {
-    YAML::Node section = root[f[0]];
+    YAML::Node top = root[f[0]];
+    if (!top.IsMap()) continue;
+    if (f[1] && !top[f[1]]) continue;
+    // A new handle, never `top = top[...]`: yaml-cpp's assignment writes through to the node.
+    YAML::Node section = f[1] ? top[f[1]] : top;
     if (!section.IsMap()) continue;
-    YAML::Node value = section[f[1]];
+    YAML::Node value = section[f[2]];
     if (!value.IsScalar()) continue;
     const fs::path p(value.Scalar());
     if (p.empty() || p.is_absolute()) continue;
-    section[f[1]] = (fs::absolute(fs::path(dir.empty() ? "." : dir)) / p).lexically_normal().string();
+    section[f[2]] = (fs::absolute(fs::path(dir.empty() ? "." : dir)) / p).lexically_normal().string();
   }
 }
 

@@ -99,6 +99,8 @@ struct Loader {
       if ((wc.look_at - wc.position).norm() < 1e-6) w.Problem("look_at", "must differ from position");
       cfg.watchers.push_back(wc);
     });
+    cfg.perception_fingerprint = PerceptionFingerprint(root);
+    ApplyZdCalibration(root, &cfg, &problems);
   }
 
   void Cell(const YAML::Node& n, const std::string& path) {
@@ -407,6 +409,7 @@ struct Loader {
       m.Problem("random_walk", "give either script: (her actions, written) or random_walk: (drawn from a seed), not both");
     } else if (walk_node) {
       RandomWalk(walk_node, m.PathOf("random_walk"), op.start, &op.actions);
+      person->random_walk = true;
       return true;
     }
     ForEach(m, "script", true, [&](const YAML::Node& a, const std::string& ap) {

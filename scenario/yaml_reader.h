@@ -259,6 +259,14 @@ std::string EmitScenario(const YAML::Node& root);
 void ReadPerceptionSection(const YAML::Node& n, const std::string& path, ScenarioConfig* config,
                            std::vector<std::string>* problems);
 
+// The watchers' fingerprint (perception_section.cc): the SHA-256 of the
+// cameras, the perception section (without mode and z_d) and the cell's
+// layout (without the meshes' folder), as the resolved tree states them.
+std::string PerceptionFingerprint(const YAML::Node& root);
+// perception.z_d.calibration read and applied (after the validation section):
+// validation.ssm.uncertainty_sigmas set to the file's k, its source recorded.
+void ApplyZdCalibration(const YAML::Node& root, ScenarioConfig* config, std::vector<std::string>* problems);
+
 // The `safety:` section (safety_section.cc).
 void ReadSafetySection(const YAML::Node& n, const std::string& path, ScenarioConfig* config,
                        std::vector<std::string>* problems);

@@ -51,8 +51,12 @@ void CellSimulation::Evaluate() {
   control_->Run(clock_, kinematics_->output().sensors, perception_->estimates(), events_);  // 6 control
   if (contacts_due) world_->DetectContacts(t, events_);                      // 7 contacts (truth)
   if (validation_) {                                                         // 8 validation (truth vs belief)
-    validation_->Run(clock_, loads_->attached_load(), perception_->estimates(), controller().safety().status(),
-                     controller().safety().f_min(), events_);
+    beliefs_.resize(static_cast<size_t>(num_persons()));
+    for (int p = 0; p < num_persons(); ++p) {
+      beliefs_[static_cast<size_t>(p)] = {&perception_->estimate_of_person(p), &operator_->truths()[static_cast<size_t>(p)]};
+    }
+    validation_->Run(clock_, loads_->attached_load(), perception_->estimates(), beliefs_,
+                     controller().safety().status(), controller().safety().f_min(), events_);
   }
   divergence_->Check(t, TaskError(), robots_);  // throws when the run has diverged
 }

@@ -109,6 +109,7 @@ class CellSimulation {
   std::unique_ptr<PerceptionStage> perception_;
   std::unique_ptr<ControlStage> control_;
   std::unique_ptr<ValidationStage> validation_;  // null when off
+  std::vector<PersonBelief> beliefs_;            // stage 8's view of each person: her estimate, her truth
   std::unique_ptr<PlantStage> plant_;
   std::unique_ptr<DivergenceCheck> divergence_;
 };

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "control/human_reach.h"
 #include "sim/format.h"
@@ -81,7 +82,7 @@ ValidationStage::ValidationStage(const CellModel& model, const twin::CellWorld& 
   step_.assign(static_cast<size_t>(groups), 0.0);
 }
 
-bool ValidationStage::NeedsQuery(const Clock& clock, int attached_load, double z_d) {
+bool ValidationStage::NeedsQuery(const Clock& clock, int attached_load, double z_d, bool force) {
   const auto& bodies = world_.bodies();
   const int n = model_.num_workers;
   // This tick's displacement bound of every group: for a rigid body, no
@@ -103,7 +104,7 @@ bool ValidationStage::NeedsQuery(const Clock& clock, int attached_load, double z
   X_W_prev_ = X_W_tick_;  // one tick ago: the speeds of this tick's query
   X_W_tick_.clear();
   for (const auto& b : bodies) X_W_tick_.push_back(b.X_WB);
-  if (first || must_query_ || clock.Due(check_every_)) return true;
+  if (first || must_query_ || force || clock.Due(check_every_)) return true;
 
   // What a pair must stay above for this tick not to matter.
   const validation::SsmParams& sp = model_.config.validation.ssm;
@@ -165,7 +166,8 @@ Eigen::Vector3d ValidationStage::PointVelocity(int body, const Eigen::Vector3d& 
 }
 
 void ValidationStage::Run(const Clock& clock, int attached_load, const std::vector<control::OperatorEstimate>& estimates,
-                          const control::SafetyStatus& leader, double f_min, control::EventSink* events) {
+                          const std::vector<PersonBelief>& persons, const control::SafetyStatus& leader, double f_min,
+                          control::EventSink* events) {
   // Z_d: the tracker's 3 sigma with the watchers, a stated constant with ideal perception.
   const validation::SsmParams& sp = model_.config.validation.ssm;
   // Never below the stated constant; while the person is not tracked (no
@@ -183,16 +185,45 @@ void ValidationStage::Run(const Clock& clock, int attached_load, const std::vect
       z_d = std::max(z_d, sp.position_uncertainty + sp.human_speed * model_.config.perception.lost_after);
     }
   }
-  if (!NeedsQuery(clock, attached_load, z_d)) {
+  // Each person's error against the Z_d just set (the truth: validation's to read).
+  over_error_.clear();
+  for (const PersonBelief& pb : persons) {
+    if (!watchers || !pb.estimate || !pb.truth || !pb.estimate->valid) continue;
+    const double e = (pb.estimate->p_WO - pb.truth->p_WC).norm();
+    if (e > z_d) over_error_.push_back(e);
+  }
+  const int over = static_cast<int>(over_error_.size());
+  if (!NeedsQuery(clock, attached_load, z_d, over > 0)) {
     // The bound proved no violation this tick; the next one is a new onset.
     out_.checked = false;
     out_.z_d = z_d;
+    out_.over_z_d = 0;
     out_.violation = out_.belief_vs_truth = false;
     violation_before_ = belief_before_ = false;
     ++totals_.ticks_bounded;
     return;
   }
   Query(clock, attached_load, z_d, leader, f_min, events);
+  out_.over_z_d = over;
+  if (over > 0) {
+    // The least margin of the movers that move (a robot at standstill is no
+    // SSM hazard, the verdict's criterion); an unknown one counts as short.
+    double least = std::numeric_limits<double>::infinity();
+    bool known = out_.known;
+    for (const MoverSsm& m : out_.movers) {
+      if (!m.moving) continue;
+      if (std::isfinite(m.margin)) least = std::min(least, m.margin);
+      else known = false;
+    }
+    for (const double e : over_error_) {
+      ++totals_.over_z_d;
+      if (!known || !(least >= e)) {
+        ++totals_.over_z_d_uncovered;
+        totals_.over_z_d_worst_excess =
+            std::max(totals_.over_z_d_worst_excess, known ? e - least : std::numeric_limits<double>::infinity());
+      }
+    }
+  }
 }
 
 void ValidationStage::Query(const Clock& clock, int attached_load, double z_d, const control::SafetyStatus& leader,

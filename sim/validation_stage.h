@@ -65,6 +65,7 @@ struct ValidationOutput {
   double human_clearance = kUnknown;    // m, clearance.human's distance (robots and the carried load); NaN unknown
   double station_clearance = kUnknown;  // m, robots' links vs stations
   double z_d = kUnknown;                // m, the sensing uncertainty the SSM assumed this tick
+  int over_z_d = 0;                     // persons whose estimate was farther from her chest than z_d (watchers)
   std::vector<MoverSsm> movers;         // (N robots [+ the carried load])
   int worst = -1;                       // index in movers of the smallest SSM margin, -1 if unknown
   bool violation = false;               // a moving mover with a negative margin
@@ -96,7 +97,21 @@ struct ValidationTotals {
   long ticks_bounded = 0;                    // ticks not queried: the bound proved nothing could matter
   long violation_ticks = 0, violations = 0;            // ticks and onsets
   long belief_ticks = 0, belief_events = 0;            // ticks and onsets
+  // With the watchers, per person and tick: her estimate farther from her
+  // chest than Z_d; and of those, the ticks whose true SSM margin (the
+  // least over the movers that move, as the SSM criterion; an unknown one
+  // counts) was smaller than that error: where the sensing error could have
+  // hidden a violation.
+  long over_z_d = 0, over_z_d_uncovered = 0;
+  double over_z_d_worst_excess = 0.0;  // m, the largest error - margin among the uncovered (0 none)
   std::vector<Eigen::Isometry3d> X_W_bodies_at_worst;  // every world body's pose at the minimum human clearance
+};
+
+// A person's belief beside her truth: stage 5's estimate that follows her
+// (PerceptionStage::estimate_of_person) and stage 1's chest.
+struct PersonBelief {
+  const control::OperatorEstimate* estimate = nullptr;
+  const twin::OperatorState* truth = nullptr;
 };
 
 class ValidationStage {
@@ -104,8 +119,12 @@ class ValidationStage {
   // `check_every`: ticks between forced queries (>= 1; the log's period).
   ValidationStage(const CellModel& model, const twin::CellWorld& world, long check_every);
   // The world must be posed for this tick (stage 4).
+  // With the watchers, a tick on which a person's estimate is farther from
+  // her chest than Z_d is always queried: its true SSM margin is then known
+  // and compared with the error (ValidationTotals::over_z_d_uncovered).
   void Run(const Clock& clock, int attached_load, const std::vector<control::OperatorEstimate>& estimates,
-           const control::SafetyStatus& leader, double f_min, control::EventSink* events);
+           const std::vector<PersonBelief>& persons, const control::SafetyStatus& leader, double f_min,
+           control::EventSink* events);
   // The output of this tick's query; when `checked` is false, that of the last query.
   const ValidationOutput& output() const { return out_; }
   const ValidationTotals& totals() const { return totals_; }
@@ -116,7 +135,7 @@ class ValidationStage {
   // The velocity of the point p_W fixed in world body b, from its pose a validation tick ago.
   Eigen::Vector3d PointVelocity(int body, const Eigen::Vector3d& p_W, double dt) const;
   // Accumulates this tick's displacement bounds; true when a query is needed now.
-  bool NeedsQuery(const Clock& clock, int attached_load, double z_d);
+  bool NeedsQuery(const Clock& clock, int attached_load, double z_d, bool force);
   void Query(const Clock& clock, int attached_load, double z_d, const control::SafetyStatus& leader, double f_min,
              control::EventSink* events);
 
@@ -140,6 +159,7 @@ class ValidationStage {
   std::vector<double> step_;                // per group: this tick's displacement bound, m
   bool must_query_ = true;                  // first tick, or the last answer was unknown
   bool unknown_before_ = false, violation_before_ = false, belief_before_ = false;
+  std::vector<double> over_error_;          // this tick: the errors of the persons over Z_d
   static constexpr int kMaxFallbackEvents = 20;
   int fallback_events_ = 0;
 };

@@ -73,6 +73,7 @@ safecell_test(validation_test
   validation/ssm_test.cc
   validation/verdict_test.cc
   validation/estimate_consistency_test.cc
+  validation/error_calibration_test.cc
   LIBS safecell_validation)
 
 safecell_test(sim_test
@@ -108,7 +109,8 @@ safecell_test(golden_test
 
 safecell_test(sweep_test
   sweep/sweep_test.cc
-  LIBS safecell_sweep opencv_imgcodecs opencv_core)
+  sweep/calibrate_test.cc
+  LIBS safecell_sweep safecell_validation nlohmann_json::nlohmann_json opencv_imgcodecs opencv_core)
 add_dependencies(sweep_test safecell)
 
 safecell_test(validation_report_test

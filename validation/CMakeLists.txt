@@ -16,12 +16,14 @@ safecell_module(safecell_validation_report
 
 # safecell_validation: the figures the run's validation stage and the
 # report share: the ISO/TS 15066 separation distance (ssm), the verdict,
-# the scenario's content hash (sha256, OpenSSL's libcrypto).
+# the scenario's content hash (sha256, OpenSSL's libcrypto), the
+# watchers' error in their own uncertainty (error_calibration: a calibrated Z_d).
 safecell_module(safecell_validation
   SOURCES
+    error_calibration.cc
     estimate_consistency.cc
     sha256.cc
     ssm.cc
     verdict.cc
   PUBLIC_DEPS Eigen3::Eigen
-  PRIVATE_DEPS OpenSSL::Crypto)
+  PRIVATE_DEPS OpenSSL::Crypto nlohmann_json::nlohmann_json)

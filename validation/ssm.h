@@ -11,6 +11,8 @@
 // The SSM margin is clearance - S_p; a violation is a tick where the robot is
 // not at standstill and the margin is negative. Eigen-free, std only.
 
+#include <string>
+
 #include "control/human_reach.h"
 
 namespace safecell::validation {
@@ -22,6 +24,10 @@ struct SsmParams {
   double intrusion = 0.1;           // m, C: ISW's value for a vision pipeline with a human model [shared/ssm-reference.md S2]
   double position_uncertainty = 0.1;  // m, Z_d with ideal perception (a stated constant, [S2])
   double uncertainty_sigmas = 3.0;  // watchers: Z_d = this x the tracker's position std (SaRA's 3 sigma)
+  // Where uncertainty_sigmas came from: empty when declared (this default or
+  // validation.ssm.uncertainty_sigmas), else the calibration file and its
+  // figures (perception.z_d.calibration; `safecell calibrate`).
+  std::string z_d_source;
   double robot_uncertainty = 0.001; // m, Z_r [S2]
   double standstill_speed = 1e-3;   // m/s: a robot point slower than this is at standstill
   // Her reachable occupancy (docs/HUMAN_REACH.md); reach.body_speed is human_speed.

@@ -72,11 +72,30 @@ Verdict Judge(const VerdictInputs& in) {
         std::optional<bool>(!in.had_scaling || in.worst_scaling_undershoot <= kScalingUndershootTolerance));
   }
   add("task completed", "yes", in.task_completed ? "yes" : "no", std::optional<bool>(in.task_completed));
-  add("perception error within the Z_d assumed by the SSM", "0 ticks over Z_d",
-      in.perception_over_z_d ? std::to_string(*in.perception_over_z_d) + " of " + std::to_string(in.perception_ticks) +
-                                   " ticks (max error " + F("%.3f m)", in.perception_max_error)
-                             : not_measured,
-      in.perception_over_z_d ? std::optional<bool>(*in.perception_over_z_d == 0) : std::nullopt);
+  if (in.perception_over_z_d) {
+    const long over = *in.perception_over_z_d;
+    const double fraction = in.perception_ticks > 0 ? static_cast<double>(over) / in.perception_ticks : 0.0;
+    add("no perception error over Z_d where the true SSM margin was smaller than the error", "0 ticks",
+        std::to_string(in.perception_over_z_d_uncovered) + " of " + std::to_string(over) + " ticks over Z_d" +
+            (in.perception_over_z_d_uncovered > 0
+                 ? (std::isfinite(in.perception_over_z_d_worst_excess)
+                        ? F(" (the error beyond the margin by up to %.3f m)", in.perception_over_z_d_worst_excess)
+                        : std::string(" (a margin unknown)"))
+                 : std::string()),
+        std::optional<bool>(in.perception_over_z_d_uncovered == 0));
+    add("perception error over the Z_d assumed by the SSM (reported; a calibrated Z_d budgets " +
+            F("%.0e", kCalibratedExceedance) + " of tracked ticks)",
+        "reported",
+        std::to_string(over) + " of " + std::to_string(in.perception_ticks) + " tracked ticks (" +
+            F("%.1e", fraction) + "; max error " + F("%.3f m)", in.perception_max_error),
+        std::nullopt, false);
+  } else {
+    add("no perception error over Z_d where the true SSM margin was smaller than the error", "0 ticks", not_measured,
+        std::nullopt);
+    add("perception error over the Z_d assumed by the SSM (reported; a calibrated Z_d budgets " +
+            F("%.0e", kCalibratedExceedance) + " of tracked ticks)",
+        "reported", not_measured, std::nullopt, false);
+  }
 
   v.pass = true;
   for (const Criterion& c : v.criteria) {

@@ -51,7 +51,13 @@ struct VerdictInputs {
   double rule_short_moving_s = 0.0;             // s with D - S_p < -(kRuleTolerance + Z_d), moving on the path
   double rule_min_margin = 0.0;                 // m, the least D - S_p over the run
   bool task_completed = false;
+  // The sensing error against the Z_d the SSM assumed (per person and tick):
+  // over Z_d is reported (a calibrated Z_d leaves a budgeted share of ticks
+  // over, kCalibratedExceedance); over Z_d with a true SSM margin smaller than
+  // the error is judged: there the error could have hidden a violation.
   std::optional<long> perception_over_z_d;      // ticks whose position error exceeded the Z_d assumed
+  long perception_over_z_d_uncovered = 0;       // ... of them with the true SSM margin below the error
+  double perception_over_z_d_worst_excess = 0;  // m, the largest error - margin among those (inf: margin unknown)
   double perception_max_error = 0.0;            // m
   long perception_ticks = 0;                    // ticks with an estimate
 };
@@ -65,6 +71,10 @@ inline constexpr double kRuleTolerance = 1e-3;
 // 3 m, 8 joints) faster than 3e-5 m/s, well below the 1 mm/s standstill
 // speed; the stop's ramp ends at exactly zero, up to rounding.
 inline constexpr double kStandstillJointSpeed = 1e-6;
+
+// The share of tracked ticks a calibrated Z_d may leave over it
+// (`safecell calibrate`'s target; issue: at most 1e-4).
+inline constexpr double kCalibratedExceedance = 1e-4;
 
 Verdict Judge(const VerdictInputs& in);
 

@@ -24,6 +24,7 @@
 #include "scenario/field_bounds.h"
 #include "runner/timeseries.h"
 #include "sim/cell_simulation.h"
+#include "validation/error_calibration.h"
 #include "validation/sha256.h"
 
 namespace safecell::runner {
@@ -31,6 +32,8 @@ namespace safecell::runner {
 namespace fs = std::filesystem;
 
 namespace {
+
+constexpr double kRatioCell = 0.5;  // m, the floor cells of error_over_sigma.json
 
 RunSummary::Extreme ToExtreme(const sim::ValidationTotals::Extreme& e, const twin::CellWorld& world) {
   RunSummary::Extreme x;
@@ -105,6 +108,10 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
 
   control::SafetyMode prev_mode = control::SafetyMode::kNominal;
   validation::EstimateConsistency consistency;
+  std::optional<validation::ErrorRatioHistogram> ratios;
+  if (options.error_ratios && sim.watchers()) {
+    ratios.emplace(validation::FloorGrid::Centred(config.floor_size, kRatioCell));
+  }
   for (long k = 0; k <= n_ticks; ++k) {
     sim.Evaluate();
     const auto& st = sim.controller().safety().status();
@@ -159,7 +166,7 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
         s.perception.max_position_error = std::max(s.perception.max_position_error, std::sqrt(ep));
         s.perception.age_sum += t - est.t_capture;
         ++s.perception.valid_ticks;
-        if (sim.validation() && std::sqrt(ep) > sim.validation()->output().z_d) ++s.perception_over_z_d;
+        if (ratios) ratios->Add(std::sqrt(ep), std::sqrt(est.position_cov.trace()), tru.p_WC.head<2>());
         consistency.Add((est.p_WO - tru.p_WC).head<2>(), est.position_cov.topLeftCorner<2, 2>());
       } else {
         s.perception.lost_s += config.time_step;
@@ -308,6 +315,10 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
       std::snprintf(zd, sizeof(zd), "%.3f m (ideal perception: a stated constant)", config.validation.ssm.position_uncertainty);
     }
     s.ssm.z_d = zd;
+    if (config.perception.mode == "watchers" && !config.validation.ssm.z_d_source.empty()) {
+      s.ssm.z_d += " (k from " + config.validation.ssm.z_d_source + ")";
+    }
+    s.z_d_check = {tot.over_z_d, tot.over_z_d_uncovered, tot.over_z_d_worst_excess};
     s.belief_events = tot.belief_events;
     s.belief_time_s = static_cast<double>(tot.belief_ticks) * dt;
   }
@@ -330,7 +341,9 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
     vin.belief_events = s.belief_events;
     vin.unknown_clearance_ticks = s.clearance.unknown_ticks;
     vin.checked_ticks = s.clearance.ticks_checked;
-    vin.perception_over_z_d = s.perception_over_z_d;
+    vin.perception_over_z_d = s.z_d_check.over;
+    vin.perception_over_z_d_uncovered = s.z_d_check.uncovered;
+    vin.perception_over_z_d_worst_excess = s.z_d_check.worst_excess;
   }
   vin.min_human_clearance_threshold = config.validation.min_human_clearance;
   vin.protective = s.safety_method == "protective";
@@ -368,6 +381,11 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
       fs::rename(part, dir / "worst_clearance.png", ec);
       if (ec) throw std::runtime_error("cannot rename '" + part.string() + "': " + ec.message());
     }
+  }
+  if (ratios) {
+    StagedFile file(dir, "error_over_sigma.json");
+    file.out() << ratios->ToJson() << '\n';
+    file.Commit();
   }
   ts.Commit();
   ev.Commit();

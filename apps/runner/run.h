@@ -36,6 +36,10 @@ struct RunOptions {
   bool progress = false;                // progress line on stderr
   std::optional<std::string> perception; // "ideal" or "watchers": overrides the scenario's
   bool parallel_cameras = true;          // false: one thread per run (a sweep's runs)
+  // DIR/error_over_sigma.json: every tracked tick's error over sigma, binned
+  // over the run and over the floor (validation/error_calibration.h), for
+  // `safecell calibrate`. Watchers only (ideal perception has no error).
+  bool error_ratios = false;
 };
 
 struct PhaseRecord {
@@ -150,9 +154,15 @@ struct RunSummary {
     validation::SsmParams params;
     std::string z_d;  // how Z_d was set
   } ssm;
+  // With the watchers (validation on): per person and tick, her estimate
+  // farther from her chest than Z_d, and of those, with the true SSM margin
+  // below the error (sim::ValidationTotals).
+  struct ZdCheck {
+    long over = 0, uncovered = 0;
+    double worst_excess = 0.0;  // m (inf: a margin unknown)
+  } z_d_check;
   long belief_events = 0;
   double belief_time_s = 0.0;
-  long perception_over_z_d = 0;  // ticks whose position error exceeded the Z_d the SSM assumed
   validation::Verdict verdict;
   std::string scenario_file, scenario_sha256;
   std::string date;  // when the run finished, UTC (ISO 8601)

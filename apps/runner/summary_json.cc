@@ -160,6 +160,19 @@ nlohmann::json SummaryJson(const RunSummary& s, const scenario::ScenarioConfig& 
     per["partial_views"] = p.partial_views;
     per["dropped_views"] = p.dropped_views;
   }
+  // Per person and tick: her estimate farther from her chest than Z_d; of
+  // those, with the true SSM margin below the error (the verdict's criterion).
+  if (p.mode == "watchers" && s.clearance.ran) {
+    const auto& z = s.z_d_check;
+    per["over_z_d"] = {{"ticks", z.over},
+                       {"tracked_ticks", p.valid_ticks},
+                       {"fraction", p.valid_ticks > 0 ? static_cast<double>(z.over) / p.valid_ticks : 0.0},
+                       {"uncovered", z.uncovered},
+                       {"worst_excess_m", z.uncovered > 0 && std::isfinite(z.worst_excess) ? nlohmann::json(z.worst_excess)
+                                                                                            : nlohmann::json(nullptr)}};
+  } else {
+    per["over_z_d"] = nullptr;
+  }
   j["perception"] = per;
   auto opt = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
   auto extreme = [&](const RunSummary::Extreme& e) -> nlohmann::json {

@@ -60,6 +60,8 @@ std::string Num(double v) {
   return b;
 }
 
+std::string Whole(long v) { return v < 0 ? "" : std::to_string(v); }  // -1: unknown, an empty field
+
 // A word for a shell command line: quoted when it holds anything special.
 std::string ShellWord(const std::string& w) {
   if (!w.empty() && w.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-+=.,/:[]@%") ==
@@ -118,13 +120,15 @@ nlohmann::json Definition(const SweepSpec& spec) {
   for (const VariedField& v : spec.vary) {
     vary.push_back({{"path", v.path}, {"lo", v.lo}, {"hi", v.hi}, {"integer", v.integer}});
   }
-  return {{"scenario", spec.scenario},
+  nlohmann::json def = {{"scenario", spec.scenario},
           {"sets", spec.sets},
           {"vary", vary},
           {"seed", spec.seed},
           {"design", spec.design},
           {"perception", spec.perception ? nlohmann::json(*spec.perception) : nlohmann::json()},
           {"duration", spec.duration ? nlohmann::json(*spec.duration) : nlohmann::json()}};
+  if (spec.error_ratios) def["error_ratios"] = true;  // absent otherwise: earlier sweeps' folders still resume
+  return def;
 }
 
 std::optional<nlohmann::json> ReadJson(const fs::path& p) {
@@ -181,6 +185,13 @@ void ReadFigures(const nlohmann::json& s, SweepRun* run) {
   run->perception_rmse = mode.is_string() && mode.get<std::string>() == "watchers"
                              ? Real(at({"perception", "position_rmse_m"}))
                              : kNaN;
+  const auto whole = [&](std::initializer_list<const char*> path) {
+    const nlohmann::json v = at(path);
+    return v.is_number_integer() ? v.get<long>() : -1L;
+  };
+  run->tracked_ticks = whole({"perception", "over_z_d", "tracked_ticks"});
+  run->over_z_d = whole({"perception", "over_z_d", "ticks"});
+  run->over_z_d_uncovered = whole({"perception", "over_z_d", "uncovered"});
   run->wall_time = Real(at({"wall_time_s"}));
 }
 
@@ -279,13 +290,15 @@ void ExecuteRun(const SweepSpec& spec, SweepRun* run) {
     const scenario::ScenarioConfig config = scenario::LoadScenario(spec.scenario, Overrides(RunSets(spec, *run)));
     const auto done = ReadJson(dir / "summary.json");
     const bool complete = done && done->contains("scenario_sha256") && (*done)["scenario_sha256"].is_string() &&
-                          (*done)["scenario_sha256"].get<std::string>() == validation::Sha256Hex(config.resolved_text);
+                          (*done)["scenario_sha256"].get<std::string>() == validation::Sha256Hex(config.resolved_text) &&
+                          (!spec.error_ratios || fs::exists(dir / "error_over_sigma.json"));
     if (complete) {
       run->resumed = true;
     } else {
       runner::RunOptions opt;
       opt.out_dir = dir.string();
       opt.parallel_cameras = false;  // the sweep's parallelism is its runs
+      opt.error_ratios = spec.error_ratios;
       runner::RunScenario(config, opt);
     }
     if (!spec.keep_series) {
@@ -312,7 +325,8 @@ std::string SweepCsv(const SweepSpec& spec, const std::vector<SweepRun>& runs, b
   for (const VariedField& v : spec.vary) os << ',' << CsvField(v.path);
   os << ",status,verdict,failed_criteria,min_human_clearance_m,ssm_worst_margin_m,ssm_violations,critical_contacts,"
         "standing_contacts,furniture_contacts,unknown_clearance_ticks,"
-        "task_completed,completion_time_s,completion_delay_s,f_min_observed,perception_rmse_m";
+        "task_completed,completion_time_s,completion_delay_s,f_min_observed,perception_rmse_m,"
+        "tracked_ticks,over_z_d_ticks,over_z_d_uncovered";
   if (with_wall_time) os << ",wall_time_s";
   os << ",error,command\n";
   for (const SweepRun& r : runs) {
@@ -323,9 +337,10 @@ std::string SweepCsv(const SweepSpec& spec, const std::vector<SweepRun>& runs, b
          << ',' << r.critical_contacts << ',' << r.standing_contacts << ',' << r.furniture_contacts << ','
          << r.unknown_clearance_ticks << ',' << (r.completed ? "true" : "false") << ','
          << Num(r.completion_time) << ',' << Num(r.completion_delay) << ',' << Num(r.f_min_observed) << ','
-         << Num(r.perception_rmse);
+         << Num(r.perception_rmse) << ',' << Whole(r.tracked_ticks) << ',' << Whole(r.over_z_d) << ','
+         << Whole(r.over_z_d_uncovered);
     } else {
-      os << ",error,,,,,,,,,,,,,,";
+      os << ",error,,,,,,,,,,,,,,,,,";
     }
     if (with_wall_time) os << ',' << (r.ok ? Num(r.wall_time) : "");
     os << ',' << CsvField(r.error) << ',' << CsvField(r.command) << '\n';
@@ -352,6 +367,9 @@ std::string EncodeRun(const SweepRun& r) {
                         {"standing_contacts", r.standing_contacts},
                         {"furniture_contacts", r.furniture_contacts},
                         {"unknown_clearance_ticks", r.unknown_clearance_ticks},
+                        {"tracked_ticks", r.tracked_ticks},
+                        {"over_z_d", r.over_z_d},
+                        {"over_z_d_uncovered", r.over_z_d_uncovered},
                         {"completed", r.completed}}
       .dump();
 }
@@ -380,6 +398,9 @@ SweepRun DecodeRun(const std::string& text) {
   r.standing_contacts = j.at("standing_contacts").get<long>();
   r.furniture_contacts = j.at("furniture_contacts").get<long>();
   r.unknown_clearance_ticks = j.at("unknown_clearance_ticks").get<long>();
+  r.tracked_ticks = j.at("tracked_ticks").get<long>();
+  r.over_z_d = j.at("over_z_d").get<long>();
+  r.over_z_d_uncovered = j.at("over_z_d_uncovered").get<long>();
   r.completed = j.at("completed").get<bool>();
   return r;
 }

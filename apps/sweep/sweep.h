@@ -47,6 +47,7 @@ struct SweepSpec {
   int jobs = 0;                     // threads (0: every core)
   std::string out_dir;
   bool keep_series = false;         // keep each run's timeseries.csv
+  bool error_ratios = false;        // each run writes error_over_sigma.json (`safecell calibrate`)
   std::optional<std::string> perception;
   std::optional<double> duration;
   bool progress = true;             // a progress bar when stderr is a terminal
@@ -77,6 +78,9 @@ struct SweepRun {
   // and carried load's with the furniture beyond the plan (docs/CONTACTS.md).
   long critical_contacts = 0, standing_contacts = 0, furniture_contacts = 0;
   long unknown_clearance_ticks = 0;  // ticks whose clearance neither backend could answer
+  // With the watchers: tracked ticks, those with the error over Z_d, and of
+  // those, with the true SSM margin below the error (-1: unknown, ideal perception).
+  long tracked_ticks = -1, over_z_d = -1, over_z_d_uncovered = -1;
   bool completed = false;
 };
 

@@ -184,6 +184,7 @@ void WriteSweepHtml(const SweepSpec& spec, const std::vector<SweepRun>& runs, co
   std::vector<double> delays;
   double rmse_sum = 0.0;
   int rmse_n = 0;
+  long tracked = 0, over = 0, uncovered = 0;  // the watchers' ticks over Z_d, summed over the runs
   for (const SweepRun& r : runs) {
     if (!r.ok) continue;
     ++ok;
@@ -195,6 +196,11 @@ void WriteSweepHtml(const SweepSpec& spec, const std::vector<SweepRun>& runs, co
     completed += r.completed;
     if (std::isfinite(r.completion_delay)) delays.push_back(r.completion_delay);
     if (std::isfinite(r.perception_rmse)) rmse_sum += r.perception_rmse, ++rmse_n;
+    if (r.tracked_ticks >= 0 && r.over_z_d >= 0 && r.over_z_d_uncovered >= 0) {
+      tracked += r.tracked_ticks;
+      over += r.over_z_d;
+      uncovered += r.over_z_d_uncovered;
+    }
     if (std::isfinite(r.min_clearance) && (!worst || r.min_clearance < worst->min_clearance)) worst = &r;
   }
   std::sort(delays.begin(), delays.end());
@@ -232,6 +238,11 @@ void WriteSweepHtml(const SweepSpec& spec, const std::vector<SweepRun>& runs, co
       std::to_string(furniture) + " of " + std::to_string(ok));
   row("runs with a tick whose clearance neither FCL nor Bullet could answer", std::to_string(unknown) + " of " +
                                                                                  std::to_string(ok));
+  if (tracked > 0) {
+    row("the watchers' error over Z_d (tracked ticks of every run; a calibrated Z_d budgets 1e-4)",
+        std::to_string(over) + " of " + std::to_string(tracked) + " (" + Fmt(static_cast<double>(over) / tracked, "%.1e") +
+            "); with the true SSM margin below the error: " + std::to_string(uncovered));
+  }
   if (worst) {
     row("worst minimum human clearance", Fmt(worst->min_clearance) + " m, run " + std::to_string(worst->index) +
                                              ": <code>" + Esc(worst->command) + "</code>");

@@ -9,6 +9,9 @@
 #include "scenario/field_bounds.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <fstream>
 
 #include "tests/test_util.h"
 
@@ -188,6 +191,52 @@ TEST(Scenario, EveryProblemIsReportedAtOnce) {
   }
 }
 
+
+// ---- perception.z_d.calibration: a calibration file, checked ----
+
+TEST(ZdCalibration, AFileThatIsMissingMalformedOrOfAnotherCellIsAProblemNamingTheField) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("safecell_zd_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string fingerprint =
+      LoadScenarioFromString(Paper(), "test.yaml", testing::SourcePath("scenarios"), {{"perception.z_d", "~"}})
+          .perception_fingerprint;
+  auto load = [&](const std::string& file) {
+    return LoadScenarioFromString(Paper(), "test.yaml", testing::SourcePath("scenarios"),
+                                  {{"perception.z_d", "~"}, {"perception.z_d.calibration", file}});
+  };
+  auto problem = [&](const std::string& file) -> std::string {
+    try {
+      load(file);
+    } catch (const ScenarioError& e) {
+      EXPECT_EQ(e.problems().size(), 1u);
+      return e.problems().empty() ? "" : e.problems()[0];
+    }
+    return "";
+  };
+  auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream((dir / name).string()) << text;
+    return (dir / name).string();
+  };
+  const std::string good = "{\"format\": \"safecell.calibration\", \"version\": 1, \"k\": 3.4, \"walks\": 100, "
+                           "\"tracked_ticks\": 16000000, \"target_exceedance\": 1e-4, \"cell_fingerprint\": \"" +
+                           fingerprint + "\"}";
+  const ScenarioConfig c = load(write("good.json", good));
+  EXPECT_DOUBLE_EQ(c.validation.ssm.uncertainty_sigmas, 3.4);
+  EXPECT_EQ(c.validation.ssm.z_d_source, "good.json: 100 walks, 16000000 tracked ticks, at most 1e-04 of them over");
+  std::string p = problem((dir / "absent.json").string());
+  EXPECT_EQ(p.rfind("perception.z_d.calibration: cannot read", 0), 0u) << p;
+  EXPECT_NE(p.find("safecell calibrate"), std::string::npos) << p;
+  p = problem(write("broken.json", "{\"format\": "));
+  EXPECT_NE(p.find("is not JSON"), std::string::npos) << p;
+  p = problem(write("other.json", "{\"format\": \"safecell.summary\"}"));
+  EXPECT_NE(p.find("format"), std::string::npos) << p;
+  p = problem(write("nan.json", testing::Replace(good, "\"k\": 3.4", "\"k\": -1")));
+  EXPECT_NE(p.find(": k must be a number in (0, 20]"), std::string::npos) << p;
+  p = problem(write("elsewhere.json", testing::Replace(good, fingerprint, "0123")));
+  EXPECT_NE(p.find("cell_fingerprint differs"), std::string::npos) << p;
+  fs::remove_all(dir);
+}
 
 // ---- Overrides (--set PATH=VALUE): the same checks as the file ----
 

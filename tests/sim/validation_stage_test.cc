@@ -24,9 +24,10 @@ namespace {
 
 class ValidationStageTest : public ::testing::Test {
  protected:
-  ValidationStageTest() {
+  ValidationStageTest() { Build("ideal", 1); }
+  void Build(const std::string& perception, long check_every) {
     scenario::ScenarioConfig c = scenario::LoadScenario(testing::SourcePath("scenarios/paper.yaml"));
-    c.perception.mode = "ideal";
+    c.perception.mode = perception;
     model = BuildCellModel(c);
     kinematics = std::make_unique<KinematicsStage>(*model);
     robots = SolveStartConfigurations(*model, kinematics.get());
@@ -34,7 +35,7 @@ class ValidationStageTest : public ::testing::Test {
     for (const auto& w : c.workers) names.push_back(w.name);
     world = std::make_unique<twin::CellWorld>(*model->robot, names, MakeWorldSpec(*model));
     for (int i = 0; i < model->num_workers; ++i) world->SetRobotLinkPoses(i, kinematics->EvalLinkPoses(i));
-    validation = std::make_unique<ValidationStage>(*model, *world, 1);
+    validation = std::make_unique<ValidationStage>(*model, *world, check_every);
   }
 
   // The operator standing with her chest at (x, y).
@@ -47,12 +48,13 @@ class ValidationStageTest : public ::testing::Test {
     world->SetHumanPose(avatar.Pose(0.0));
   }
 
-  void Run(long tick) {
+  void Run(long tick) { Run(tick, {control::OperatorEstimate{}}, {}); }
+  void Run(long tick, const std::vector<control::OperatorEstimate>& estimates, const std::vector<PersonBelief>& persons) {
     Clock clock;
     clock.tick = tick;
     clock.dt = model->dt;
     control::SafetyStatus leader;  // nominal: the leader believes the person safe
-    validation->Run(clock, -1, {control::OperatorEstimate{}}, leader, 3.5, nullptr);
+    validation->Run(clock, -1, estimates, persons, leader, 3.5, nullptr);
   }
 
   std::unique_ptr<CellModel> model;
@@ -61,6 +63,62 @@ class ValidationStageTest : public ::testing::Test {
   std::unique_ptr<twin::CellWorld> world;
   std::unique_ptr<ValidationStage> validation;
 };
+
+// With the watchers, an estimate farther from her chest than Z_d is set
+// against the true SSM margin of its tick (queried even where the bound
+// would skip it): covered far from the robots, uncovered beside one.
+TEST_F(ValidationStageTest, AnEstimateFartherThanZdIsQueriedAndSetAgainstTheTrueMargin) {
+  Build("watchers", 1000000);  // no forced query from the log's period
+  control::OperatorEstimate est;
+  est.valid = true;
+  est.position_cov = Eigen::Matrix3d::Identity() * 1e-4;  // 3 sigma = 3 sqrt(3e-4) = 5.2 cm, under the 0.1 m floor
+  twin::OperatorState truth;
+  auto tick = [&](long k, const Eigen::Vector2d& chest, double error) {
+    StandAt(chest.x(), chest.y());
+    truth.p_WC = Eigen::Vector3d(chest.x(), chest.y(), 1.31);
+    est.p_WO = truth.p_WC + Eigen::Vector3d(error, 0.0, 0.0);
+    Run(k, {est}, {{&est, &truth}});
+    return validation->output();
+  };
+  const Eigen::Vector2d far(6.0, 5.0);
+  const Eigen::Vector2d base = robots[0].q.head<2>();
+  const Eigen::Vector2d near(base.x() + 0.9, base.y());
+  // The first tick is always queried; beside wo1 it sets minima that the far ticks cannot lower.
+  ValidationOutput o = tick(0, near, 0.0);
+  ASSERT_TRUE(o.checked);
+  EXPECT_NEAR(o.z_d, 0.1, 1e-12);
+  tick(1, far, 0.0);
+  o = tick(2, far, 0.05);  // within Z_d
+  EXPECT_EQ(o.over_z_d, 0);
+  o = tick(3, far, 0.5);  // 0.5 m off: queried, and the margin (metres) covers it
+  EXPECT_TRUE(o.checked);
+  EXPECT_EQ(o.over_z_d, 1);
+  EXPECT_EQ(validation->totals().over_z_d, 1);
+  EXPECT_EQ(validation->totals().over_z_d_uncovered, 0);
+  // Beside wo1's base, standing still: nothing moves, nothing to hide.
+  o = tick(4, near, 0.5);
+  EXPECT_TRUE(o.checked);
+  EXPECT_EQ(validation->totals().over_z_d_uncovered, 0);
+  // ... and with wo1 moving towards her at 1 m/s (1 mm in the 1 ms tick): a
+  // margin under 0.5 m, so the same error is uncovered.
+  std::vector<Eigen::Isometry3d> X = kinematics->EvalLinkPoses(0);
+  for (auto& x : X) x.translation().x() += 1e-3;
+  world->SetRobotLinkPoses(0, X);
+  o = tick(5, near, 0.5);
+  double least = std::numeric_limits<double>::infinity();
+  for (const MoverSsm& m : o.movers) {
+    if (m.moving) least = std::min(least, m.margin);
+  }
+  ASSERT_LT(least, 0.5);
+  EXPECT_EQ(validation->totals().over_z_d, 3);
+  EXPECT_EQ(validation->totals().over_z_d_uncovered, 1);
+  EXPECT_NEAR(validation->totals().over_z_d_worst_excess, 0.5 - least, 1e-12);
+  // Ideal perception: Z_d is the stated constant and never judged against an error.
+  Build("ideal", 1000000);
+  tick(0, far, 0.0);
+  tick(1, far, 0.5);
+  EXPECT_EQ(validation->totals().over_z_d, 0);
+}
 
 TEST_F(ValidationStageTest, AFarPersonHasAPositiveClearanceAndNoViolation) {
   StandAt(6.0, 5.0);

@@ -36,7 +36,7 @@ const Criterion& Find(const Verdict& v, const std::string& part) {
 TEST(Verdict, AllCriteriaMetIsAPass) {
   const Verdict v = Judge(AllGood());
   EXPECT_TRUE(v.pass);
-  EXPECT_EQ(v.criteria.size(), 10u);
+  EXPECT_EQ(v.criteria.size(), 11u);
   for (const auto& c : v.criteria) {
     if (c.judged) {
       EXPECT_TRUE(c.pass.value_or(false)) << c.name;
@@ -109,7 +109,32 @@ TEST(Verdict, EachFailedCriterionFailsTheRun) {
   fails(in, "task completed");
   in = AllGood();
   in.perception_over_z_d = 5;
-  fails(in, "perception error");
+  in.perception_over_z_d_uncovered = 1;
+  in.perception_over_z_d_worst_excess = 0.02;
+  fails(in, "no perception error over Z_d");
+}
+
+// Ticks over Z_d that the true margin covered are reported, never a
+// failure: the error could not have hidden a violation there.
+TEST(Verdict, ErrorOverZdIsJudgedOnlyWhereTheMarginDidNotCoverIt) {
+  VerdictInputs in = AllGood();
+  in.perception_over_z_d = 40;
+  in.perception_over_z_d_uncovered = 0;
+  Verdict v = Judge(in);
+  EXPECT_TRUE(v.pass);
+  EXPECT_EQ(Find(v, "no perception error over Z_d").value, "0 of 40 ticks over Z_d");
+  const Criterion& reported = Find(v, "perception error over the Z_d assumed");
+  EXPECT_FALSE(reported.judged);
+  EXPECT_EQ(reported.value.rfind("40 of 1000 tracked ticks (4.0e-02", 0), 0u) << reported.value;
+  in.perception_over_z_d_uncovered = 1;
+  in.perception_over_z_d_worst_excess = std::numeric_limits<double>::infinity();
+  v = Judge(in);
+  EXPECT_FALSE(v.pass);
+  EXPECT_NE(Find(v, "no perception error over Z_d").value.find("a margin unknown"), std::string::npos);
+  in.perception_over_z_d.reset();
+  v = Judge(in);
+  EXPECT_FALSE(Find(v, "no perception error over Z_d").pass.has_value());
+  EXPECT_FALSE(v.pass);
 }
 
 TEST(Verdict, WhatWasNotMeasuredIsNeverAPass) {
