@@ -204,6 +204,21 @@ void ApplyZdCalibration(const YAML::Node &root, ScenarioConfig *config,
             "'); calibrate this cell");
     return;
   }
+  if (!j.contains("z_d_floor_m") || !j["z_d_floor_m"].is_number()) {
+    bad("z_d_floor_m", "is missing (Z_d's floor the calibration assumed, m)");
+    return;
+  }
+  const double floor = j["z_d_floor_m"].get<double>();
+  if (config->validation.ssm.position_uncertainty < floor - 1e-12) {
+    problems->push_back(
+        field + ": '" + file + "' was made with Z_d's floor at " +
+        std::to_string(floor) +
+        " m; this scenario's validation.ssm.position_uncertainty (" +
+        std::to_string(config->validation.ssm.position_uncertainty) +
+        " m) is lower, so its k does not cover it: calibrate with this "
+        "floor, or raise it");
+    return;
+  }
   const double k = j["k"].get<double>();
   config->validation.ssm.uncertainty_sigmas = k;
   char what[256];

@@ -60,8 +60,8 @@ Eigen::Vector2d FloorGrid::Centre(int c) const {
   return min + cell * Eigen::Vector2d((c % nx) + 0.5, (c / nx) + 0.5);
 }
 
-ErrorRatioHistogram::ErrorRatioHistogram(FloorGrid grid)
-    : grid_(grid), cells_(static_cast<size_t>(std::max(0, grid.nx * grid.ny)) * kCellBins, 0) {}
+ErrorRatioHistogram::ErrorRatioHistogram(FloorGrid grid, double floor)
+    : grid_(grid), floor_(floor), cells_(static_cast<size_t>(std::max(0, grid.nx * grid.ny)) * kCellBins, 0) {}
 
 void ErrorRatioHistogram::Add(double error, double sigma, const Eigen::Vector2d& p_W) {
   if (!(sigma > 0.0) || !std::isfinite(sigma) || !std::isfinite(error)) {
@@ -71,10 +71,14 @@ void ErrorRatioHistogram::Add(double error, double sigma, const Eigen::Vector2d&
   const double r = std::abs(error) / sigma;
   ++ticks_;
   max_ = std::max(max_, r);
+  const bool over_floor = std::abs(error) > floor_;
   if (r >= kMaxRatio) {
     beyond_.push_back(r);
+    if (over_floor) floor_beyond_.push_back(r);
   } else {
-    ++bins_[static_cast<size_t>(std::min(kBins - 1, static_cast<int>(r / kBin)))];
+    const size_t b = static_cast<size_t>(std::min(kBins - 1, static_cast<int>(r / kBin)));
+    ++bins_[b];
+    if (over_floor) ++floor_bins_[b];
   }
   const int c = grid_.CellOf(p_W);
   if (c >= 0) {
@@ -85,6 +89,9 @@ void ErrorRatioHistogram::Add(double error, double sigma, const Eigen::Vector2d&
 
 void ErrorRatioHistogram::Merge(const ErrorRatioHistogram& o) {
   if (!(o.grid_ == grid_)) throw std::invalid_argument("ErrorRatioHistogram::Merge: the floor grids differ");
+  if (o.floor_ != floor_) throw std::invalid_argument("ErrorRatioHistogram::Merge: the Z_d floors differ");
+  for (size_t i = 0; i < floor_bins_.size(); ++i) floor_bins_[i] += o.floor_bins_[i];
+  floor_beyond_.insert(floor_beyond_.end(), o.floor_beyond_.begin(), o.floor_beyond_.end());
   ticks_ += o.ticks_;
   untracked_ += o.untracked_;
   max_ = std::max(max_, o.max_);
@@ -93,18 +100,32 @@ void ErrorRatioHistogram::Merge(const ErrorRatioHistogram& o) {
   for (size_t i = 0; i < cells_.size(); ++i) cells_[i] += o.cells_[i];
 }
 
-long ErrorRatioHistogram::Above(double k) const {
-  if (k >= kMaxRatio) {
-    return static_cast<long>(std::count_if(beyond_.begin(), beyond_.end(), [k](double r) { return r > k; }));
+namespace {
+
+long AboveOf(const std::vector<long>& bins, const std::vector<double>& beyond, double k) {
+  if (k >= ErrorRatioHistogram::kMaxRatio) {
+    return static_cast<long>(std::count_if(beyond.begin(), beyond.end(), [k](double r) { return r > k; }));
   }
-  long n = static_cast<long>(beyond_.size());
-  for (int i = std::max(0, BinOf(k, kBin)); i < kBins; ++i) n += bins_[static_cast<size_t>(i)];
+  long n = static_cast<long>(beyond.size());
+  for (int i = std::max(0, BinOf(k, ErrorRatioHistogram::kBin)); i < ErrorRatioHistogram::kBins; ++i) {
+    n += bins[static_cast<size_t>(i)];
+  }
   return n;
 }
+
+}  // namespace
+
+long ErrorRatioHistogram::Above(double k) const { return AboveOf(bins_, beyond_, k); }
+long ErrorRatioHistogram::AboveFloor(double k) const { return AboveOf(floor_bins_, floor_beyond_, k); }
 
 double ErrorRatioHistogram::Inflation(double fraction) const {
   if (ticks_ == 0) return 0.0;
   return InflationOf(bins_, beyond_, Allowed(fraction, ticks_));
+}
+
+double ErrorRatioHistogram::InflationOverFloor(double fraction) const {
+  if (ticks_ == 0) return 0.0;
+  return InflationOf(floor_bins_, floor_beyond_, Allowed(fraction, ticks_));
 }
 
 double ErrorRatioHistogram::Quantile(double q) const {
@@ -163,6 +184,13 @@ std::string ErrorRatioHistogram::ToJson() const {
   }
   j["bins"] = bins;
   j["beyond"] = beyond_;
+  j["floor_m"] = floor_;
+  nlohmann::json fbins = nlohmann::json::array();
+  for (int i = 0; i < kBins; ++i) {
+    if (floor_bins_[static_cast<size_t>(i)] > 0) fbins.push_back({i, floor_bins_[static_cast<size_t>(i)]});
+  }
+  j["over_floor_bins"] = fbins;
+  j["over_floor_beyond"] = floor_beyond_;
   j["grid"] = {{"min", {grid_.min.x(), grid_.min.y()}}, {"cell", grid_.cell}, {"nx", grid_.nx}, {"ny", grid_.ny}};
   j["cell_bin"] = kCellBin;
   nlohmann::json cells = nlohmann::json::array();
@@ -205,7 +233,11 @@ ErrorRatioHistogram ErrorRatioHistogram::FromJson(const std::string& text, const
   if (!(g.cell > 0.0) || g.nx < 1 || g.ny < 1 || g.nx * static_cast<long>(g.ny) > 1000000) {
     fail("grid", "needs cell > 0 and 1 <= nx, ny (at most 1e6 cells)");
   }
-  ErrorRatioHistogram h(g);
+  double floor = 0.0;
+  if (!j.contains("floor_m") || !j["floor_m"].is_number() || !((floor = j["floor_m"].get<double>()) >= 0.0)) {
+    fail("floor_m", "must be a distance >= 0 (Z_d's floor, m)");
+  }
+  ErrorRatioHistogram h(g, floor);
   try {
     h.ticks_ = j.at("ticks").get<long>();
     h.untracked_ = j.at("untracked").get<long>();
@@ -225,6 +257,20 @@ ErrorRatioHistogram ErrorRatioHistogram::FromJson(const std::string& text, const
     }
     sum += static_cast<long>(h.beyond_.size());
     if (sum != h.ticks_) fail("ticks", "differs from the bins' total");
+    for (const auto& b : j.at("over_floor_bins")) {
+      const int i = b.at(0).get<int>();
+      const long n = b.at(1).get<long>();
+      if (i < 0 || i >= kBins || n < 0 || n > h.bins_[static_cast<size_t>(i)]) {
+        fail("over_floor_bins", "an entry [bin, count] is out of range (or above its bin's count)");
+      }
+      h.floor_bins_[static_cast<size_t>(i)] += n;
+    }
+    for (const auto& v : j.at("over_floor_beyond")) {
+      const double r = v.get<double>();
+      if (!(r >= kMaxRatio)) fail("over_floor_beyond", "holds a ratio under 20");
+      h.floor_beyond_.push_back(r);
+    }
+    if (h.floor_beyond_.size() > h.beyond_.size()) fail("over_floor_beyond", "holds more values than beyond");
     for (const auto& c : j.at("cells")) {
       const long cell = c.at(0).get<long>(), bin = c.at(1).get<long>(), n = c.at(2).get<long>();
       if (cell < 0 || cell >= g.nx * static_cast<long>(g.ny) || bin < 0 || bin >= kCellBins || n < 0) {
@@ -235,13 +281,14 @@ ErrorRatioHistogram ErrorRatioHistogram::FromJson(const std::string& text, const
   } catch (const CalibrationInputError&) {
     throw;
   } catch (const std::exception& e) {
-    fail("ticks/untracked/max/bins/beyond/cells", std::string("missing or of the wrong type (") + e.what() + ")");
+    fail("ticks/untracked/max/bins/beyond/over_floor_bins/over_floor_beyond/cells",
+         std::string("missing or of the wrong type (") + e.what() + ")");
   }
   return h;
 }
 
 double BootstrapInflation(const std::vector<ErrorRatioHistogram>& walks, double fraction, double q, int resamples,
-                          std::uint64_t seed) {
+                          std::uint64_t seed, bool over_floor) {
   if (walks.empty() || resamples < 1) return std::numeric_limits<double>::quiet_NaN();
   std::mt19937_64 rng(seed);
   std::uniform_int_distribution<size_t> pick(0, walks.size() - 1);
@@ -254,8 +301,10 @@ double BootstrapInflation(const std::vector<ErrorRatioHistogram>& walks, double 
     long ticks = 0;
     for (size_t w = 0; w < walks.size(); ++w) {
       const ErrorRatioHistogram& h = walks[pick(rng)];
-      for (size_t i = 0; i < bins.size(); ++i) bins[i] += h.bins()[i];
-      beyond.insert(beyond.end(), h.beyond().begin(), h.beyond().end());
+      const std::vector<long>& hb = over_floor ? h.floor_bins() : h.bins();
+      const std::vector<double>& ht = over_floor ? h.floor_beyond() : h.beyond();
+      for (size_t i = 0; i < bins.size(); ++i) bins[i] += hb[i];
+      beyond.insert(beyond.end(), ht.begin(), ht.end());
       ticks += h.ticks();
     }
     ki = ticks > 0 ? InflationOf(bins, beyond, Allowed(fraction, ticks)) : 0.0;

@@ -6,9 +6,11 @@
 // Per tracked tick and person, the ratio
 //   r = |p_est - p_true| / sqrt(trace P)
 // (the 3-D error over the 3-D RMS its covariance P claims): exactly what the
-// SSM's Z_d = k sqrt(trace P) is compared with, so the fraction of ticks with
-// r > k is the fraction a Z_d of k sigma leaves uncovered (before its floor,
-// validation.ssm.position_uncertainty, which only lowers it).
+// SSM's Z_d = max(floor, k sqrt(trace P)) is compared with: the fraction of
+// ticks with r > k is the fraction a Z_d of k sigma leaves uncovered, and
+// that of ticks with r > k and |error| > floor (validation.ssm.
+// position_uncertainty) the fraction the Z_d as the SSM computes it does;
+// both are kept.
 //
 // Kept as a histogram: over the whole run in bins of kBin up to kMaxRatio
 // (each value beyond kept exactly), and per cell of a floor grid (where she
@@ -54,13 +56,14 @@ class ErrorRatioHistogram {
   static constexpr int kCellBins = 100;  // [0, 10) and the last bin open above 9.9
 
   ErrorRatioHistogram() = default;
-  explicit ErrorRatioHistogram(FloorGrid grid);
+  // `floor`: Z_d's floor, m (the ticks whose error exceeds it are binned again).
+  explicit ErrorRatioHistogram(FloorGrid grid, double floor = 0.0);
 
   // One tracked tick of one person: her estimate's error (m), its
   // covariance's sqrt(trace) (m) and her true plan position. A sigma that is
   // not finite and positive is not a tracked tick (counted in untracked()).
   void Add(double error, double sigma, const Eigen::Vector2d& p_W);
-  void Merge(const ErrorRatioHistogram& other);  // throws std::invalid_argument on another grid
+  void Merge(const ErrorRatioHistogram& other);  // throws std::invalid_argument on another grid or floor
 
   long ticks() const { return ticks_; }
   long untracked() const { return untracked_; }
@@ -71,6 +74,11 @@ class ErrorRatioHistogram {
   // The smallest k at which at most `fraction` of the ticks have r > k: a
   // bin's upper edge, or a value kept beyond kMaxRatio. 0 without ticks.
   double Inflation(double fraction) const;
+  // The same with Z_d's floor: at most `fraction` of all ticks with
+  // |error| > max(floor, k sigma); AboveFloor(k) counts those.
+  double InflationOverFloor(double fraction) const;
+  long AboveFloor(double k) const;
+  double floor() const { return floor_; }
   // The q-quantile of r (a bin's upper edge: the smallest edge with at least q of the ticks at or below it).
   double Quantile(double q) const;
 
@@ -87,6 +95,8 @@ class ErrorRatioHistogram {
   // The bin counts of the whole (for the calibration's distribution table).
   const std::vector<long>& bins() const { return bins_; }
   const std::vector<double>& beyond() const { return beyond_; }
+  const std::vector<long>& floor_bins() const { return floor_bins_; }
+  const std::vector<double>& floor_beyond() const { return floor_beyond_; }
 
  private:
   FloorGrid grid_;
@@ -94,15 +104,19 @@ class ErrorRatioHistogram {
   double max_ = 0.0;
   std::vector<long> bins_ = std::vector<long>(kBins, 0);
   std::vector<double> beyond_;  // r >= kMaxRatio, unsorted
+  double floor_ = 0.0;
+  std::vector<long> floor_bins_ = std::vector<long>(kBins, 0);  // the ticks with |error| > floor_
+  std::vector<double> floor_beyond_;
   std::vector<long> cells_;     // (nx ny kCellBins)
 };
 
 // The inflation's spread over walks: `resamples` bootstrap draws of the
 // histograms (walks drawn with replacement, seeded), the inflation at
-// `fraction` of each; returns the q-quantile of those (e.g. 0.95: an upper
-// 95 % bound). Walks are independent; their ticks are not, which is why the
-// walk, not the tick, is the unit drawn.
+// `fraction` of each (over the floor: InflationOverFloor); returns the
+// q-quantile of those (e.g. 0.95: an upper 95 % bound). Walks are
+// independent; their ticks are not, which is why the walk, not the tick, is
+// the unit drawn.
 double BootstrapInflation(const std::vector<ErrorRatioHistogram>& walks, double fraction, double q,
-                          int resamples, std::uint64_t seed);
+                          int resamples, std::uint64_t seed, bool over_floor = false);
 
 }  // namespace safecell::validation

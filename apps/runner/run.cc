@@ -110,7 +110,8 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
   validation::EstimateConsistency consistency;
   std::optional<validation::ErrorRatioHistogram> ratios;
   if (options.error_ratios && sim.watchers()) {
-    ratios.emplace(validation::FloorGrid::Centred(config.floor_size, kRatioCell));
+    ratios.emplace(validation::FloorGrid::Centred(config.floor_size, kRatioCell),
+                   config.validation.ssm.position_uncertainty);
   }
   for (long k = 0; k <= n_ticks; ++k) {
     sim.Evaluate();

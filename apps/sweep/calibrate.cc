@@ -167,7 +167,8 @@ CalibrationFigures RunCalibration(const CalibrateSpec& spec, int* status) {
 
   // The walks' histograms, and their sum.
   const validation::FloorGrid grid = validation::FloorGrid::Centred(config.floor_size, 0.5);
-  ErrorRatioHistogram all(grid);
+  const double floor = config.validation.ssm.position_uncertainty;
+  ErrorRatioHistogram all(grid, floor);
   std::vector<ErrorRatioHistogram> walks;
   for (int i = 0; i < spec.walks; ++i) {
     char name[16];
@@ -182,12 +183,16 @@ CalibrationFigures RunCalibration(const CalibrateSpec& spec, int* status) {
   f.walks = spec.walks;
   f.tracked_ticks = all.ticks();
   if (f.tracked_ticks == 0) throw std::runtime_error("the walks tracked her on no tick: nothing to calibrate");
-  f.k = all.Inflation(spec.target);
-  f.k_upper_95 = BootstrapInflation(walks, spec.target, 0.95, kBootstrapResamples, spec.seed);
-  f.ticks_over_k = all.Above(f.k);
-  for (const auto& w : walks) f.walks_over_k += w.Above(f.k) > 0 ? 1 : 0;
+  // k for Z_d as the SSM computes it, max(floor, k sigma); and for k sigma alone.
+  f.z_d_floor = floor;
+  f.k = all.InflationOverFloor(spec.target);
+  f.k_upper_95 = BootstrapInflation(walks, spec.target, 0.95, kBootstrapResamples, spec.seed, /*over_floor=*/true);
+  f.ticks_over_k = all.AboveFloor(f.k);
+  for (const auto& w : walks) f.walks_over_k += w.AboveFloor(f.k) > 0 ? 1 : 0;
+  f.k_sigma_only = all.Inflation(spec.target);
   f.declared_k = config.validation.ssm.uncertainty_sigmas;
-  f.exceedance_at_declared = static_cast<double>(all.Above(f.declared_k)) / f.tracked_ticks;
+  f.exceedance_at_declared = static_cast<double>(all.AboveFloor(f.declared_k)) / f.tracked_ticks;
+  f.exceedance_at_declared_sigma_only = static_cast<double>(all.Above(f.declared_k)) / f.tracked_ticks;
   f.gaussian_exceedance_at_k = ChiSquare3Survival(3.0 * f.k * f.k);
   f.median = all.Quantile(0.5);
   f.q99 = all.Quantile(0.99);
@@ -263,7 +268,10 @@ CalibrationFigures RunCalibration(const CalibrateSpec& spec, int* status) {
   j["tracked_ticks"] = f.tracked_ticks;
   j["untracked_ticks"] = all.untracked();
   j["target_exceedance"] = spec.target;
+  j["z_d"] = "max(z_d_floor_m, k sqrt(trace P))";
+  j["z_d_floor_m"] = f.z_d_floor;
   j["k"] = f.k;
+  j["k_sigma_only"] = f.k_sigma_only;
   j["k_upper_95"] = f.k_upper_95;
   j["k_upper_95_method"] = "bootstrap over walks (" + std::to_string(kBootstrapResamples) + " resamples)";
   j["ticks_over_k"] = f.ticks_over_k;
@@ -271,10 +279,13 @@ CalibrationFigures RunCalibration(const CalibrateSpec& spec, int* status) {
   j["gaussian_exceedance_at_k"] = f.gaussian_exceedance_at_k;
   j["declared_k"] = f.declared_k;
   j["exceedance_at_declared_k"] = f.exceedance_at_declared;
+  j["exceedance_at_declared_k_sigma_only"] = f.exceedance_at_declared_sigma_only;
   j["quantiles"] = {{"0.5", f.median}, {"0.99", f.q99}, {"0.999", f.q999}, {"0.9999", f.q9999}, {"max", f.max}};
-  j["exceedance"] = nlohmann::json::object();
+  j["exceedance"] = nlohmann::json::object();             // the share with |e| > max(floor, k sigma)
+  j["exceedance_sigma_only"] = nlohmann::json::object();  // the share with |e| > k sigma
   for (double kk : {1.0, 2.0, 3.0, 4.0, 5.0}) {
-    j["exceedance"][Num(kk, "%.0f")] = static_cast<double>(all.Above(kk)) / f.tracked_ticks;
+    j["exceedance"][Num(kk, "%.0f")] = static_cast<double>(all.AboveFloor(kk)) / f.tracked_ticks;
+    j["exceedance_sigma_only"][Num(kk, "%.0f")] = static_cast<double>(all.Above(kk)) / f.tracked_ticks;
   }
   j["floor"] = {{"cell_m", grid.cell}, {"k_map", k_map}, {"worst_cell", worst_cell}};
   {

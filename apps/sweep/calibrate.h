@@ -12,7 +12,10 @@
 //                             the 99th percentile of r
 //   DIR/floor_map.png         the same, drawn (ticks; the share over k_map)
 //   DIR/calibration.json      k: the least inflation with at most
-//                             --target (1e-4) of tracked ticks over k sigma;
+//                             --target (1e-4) of tracked ticks over Z_d =
+//                             max(floor, k sigma), the floor the scenario's
+//                             validation.ssm.position_uncertainty (and
+//                             k_sigma_only, for k sigma without it);
 //                             its bootstrap 95 % bound over walks, the
 //                             quantiles, the declared k's exceedance, the
 //                             cell's fingerprint (written last: the
@@ -43,11 +46,14 @@ struct CalibrateSpec {
 
 struct CalibrationFigures {
   long walks = 0, tracked_ticks = 0;
-  double k = 0.0, k_upper_95 = 0.0;    // the inflation at the target; its bootstrap bound over walks
+  double k = 0.0, k_upper_95 = 0.0;    // the inflation at the target (with the floor); its bootstrap bound over walks
+  double k_sigma_only = 0.0;           // ... for k sigma without the floor
+  double z_d_floor = 0.0;              // m, Z_d's floor (validation.ssm.position_uncertainty)
   long ticks_over_k = 0;
   int walks_over_k = 0;                // walks with a tick over k
   double declared_k = 3.0;             // the scenario's validation.ssm.uncertainty_sigmas
-  double exceedance_at_declared = 0.0; // share of ticks over the declared k
+  double exceedance_at_declared = 0.0; // share of ticks over Z_d with the declared k
+  double exceedance_at_declared_sigma_only = 0.0;  // ... over the declared k sigma alone
   double gaussian_exceedance_at_k = 0.0;  // P(chi2_3 > 3 k^2): a consistent 3-D estimate's
   double median = 0.0, q99 = 0.0, q999 = 0.0, q9999 = 0.0, max = 0.0;
   std::vector<std::string> written;

@@ -219,7 +219,7 @@ TEST(ZdCalibration, AFileThatIsMissingMalformedOrOfAnotherCellIsAProblemNamingTh
     return (dir / name).string();
   };
   const std::string good = "{\"format\": \"safecell.calibration\", \"version\": 1, \"k\": 3.4, \"walks\": 100, "
-                           "\"tracked_ticks\": 16000000, \"target_exceedance\": 1e-4, \"cell_fingerprint\": \"" +
+                           "\"tracked_ticks\": 16000000, \"target_exceedance\": 1e-4, \"z_d_floor_m\": 0.1, \"cell_fingerprint\": \"" +
                            fingerprint + "\"}";
   const ScenarioConfig c = load(write("good.json", good));
   EXPECT_DOUBLE_EQ(c.validation.ssm.uncertainty_sigmas, 3.4);
@@ -235,6 +235,8 @@ TEST(ZdCalibration, AFileThatIsMissingMalformedOrOfAnotherCellIsAProblemNamingTh
   EXPECT_NE(p.find(": k must be a number in (0, 20]"), std::string::npos) << p;
   p = problem(write("elsewhere.json", testing::Replace(good, fingerprint, "0123")));
   EXPECT_NE(p.find("cell_fingerprint differs"), std::string::npos) << p;
+  p = problem(write("floor.json", testing::Replace(good, "\"z_d_floor_m\": 0.1", "\"z_d_floor_m\": 0.2")));
+  EXPECT_NE(p.find("floor at 0.2"), std::string::npos) << p;
   fs::remove_all(dir);
 }
 

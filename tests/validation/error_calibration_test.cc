@@ -61,6 +61,29 @@ TEST(ErrorRatioHistogram, CountsAboveABinEdgeExactlyAndKeepsTheTailBeyondTwenty)
   EXPECT_EQ(h.CellAbove(h.grid().CellOf(p), 3.0), 4);
 }
 
+// Z_d = max(floor, k sigma): a large ratio of a small error is inside the floor.
+TEST(ErrorRatioHistogram, WithTheFloorOnlyErrorsBeyondItCount) {
+  ErrorRatioHistogram h(Grid(), 0.1);
+  const Eigen::Vector2d p = Eigen::Vector2d::Zero();
+  h.Add(0.08, 0.01, p);   // r = 8, but 8 cm < 10 cm: covered by the floor
+  h.Add(0.375, 0.0625, p);  // r = 6 (exact in binary), beyond the floor
+  h.Add(0.50, 0.02, p);   // r = 25, beyond both
+  for (int i = 0; i < 7; ++i) h.Add(0.01, 0.02, p);  // r = 0.5
+  EXPECT_EQ(h.Above(5.0), 3);
+  EXPECT_EQ(h.AboveFloor(5.0), 2);
+  EXPECT_EQ(h.AboveFloor(7.0), 1);
+  // At most 1 in 10 over: the ratio alone needs k just over 8, with the floor just over 6.
+  EXPECT_NEAR(h.Inflation(0.1), 8.01, 1e-12);
+  EXPECT_NEAR(h.InflationOverFloor(0.1), 6.01, 1e-12);
+  EXPECT_DOUBLE_EQ(h.InflationOverFloor(0.0), 25.0) << "the largest, kept exactly: nothing above it";
+  const ErrorRatioHistogram back = ErrorRatioHistogram::FromJson(h.ToJson(), "f.json");
+  EXPECT_DOUBLE_EQ(back.floor(), 0.1);
+  EXPECT_EQ(back.floor_bins(), h.floor_bins());
+  EXPECT_EQ(back.floor_beyond(), h.floor_beyond());
+  ErrorRatioHistogram other(Grid(), 0.2);
+  EXPECT_THROW(h.Merge(other), std::invalid_argument);
+}
+
 TEST(ErrorRatioHistogram, TheInflationMatchesTheSortedSampleToOneBin) {
   const std::vector<double> r = ConsistentRatios(200000, 7);
   ErrorRatioHistogram h(Grid());
