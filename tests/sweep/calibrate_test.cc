@@ -84,17 +84,23 @@ TEST_F(Calibrate, ItsFiguresAreThoseOfTheWalksHistograms) {
   EXPECT_EQ(j["format"], "safecell.calibration");
   EXPECT_EQ(j["walks"], 3);
   EXPECT_EQ(j["tracked_ticks"].get<long>(), all.ticks());
-  EXPECT_DOUBLE_EQ(j["k"].get<double>(), all.Inflation(1e-4));
-  EXPECT_EQ(j["ticks_over_k"].get<long>(), all.Above(all.Inflation(1e-4)));
+  // k for Z_d = max(floor, k sigma), the floor the scenario's 0.1 m; and for k sigma alone.
+  EXPECT_DOUBLE_EQ(j["z_d_floor_m"].get<double>(), 0.1);
+  EXPECT_DOUBLE_EQ(all.floor(), 0.1);
+  EXPECT_DOUBLE_EQ(j["k"].get<double>(), all.InflationOverFloor(1e-4));
+  EXPECT_DOUBLE_EQ(j["k_sigma_only"].get<double>(), all.Inflation(1e-4));
+  EXPECT_LE(j["k"].get<double>(), j["k_sigma_only"].get<double>()) << "the floor only covers more";
+  EXPECT_EQ(j["ticks_over_k"].get<long>(), all.AboveFloor(j["k"].get<double>()));
   EXPECT_LE(j["ticks_over_k"].get<long>(), static_cast<long>(1e-4 * all.ticks()));
   EXPECT_GE(j["k_upper_95"].get<double>(), j["k"].get<double>() - 1e-12);
-  EXPECT_GT(j["k"].get<double>(), 0.5);
-  EXPECT_LT(j["k"].get<double>(), 20.0);
+  EXPECT_GT(j["k"].get<double>(), 0.0);
+  EXPECT_LT(j["k_sigma_only"].get<double>(), 20.0);
   // The quantiles rise; a consistent estimate's share over k is far below the target.
   EXPECT_LE(j["quantiles"]["0.5"].get<double>(), j["quantiles"]["0.99"].get<double>());
   EXPECT_LE(j["quantiles"]["0.99"].get<double>(), j["quantiles"]["0.9999"].get<double>());
   EXPECT_NEAR(j["gaussian_exceedance_at_k"].get<double>(), ChiSquare3Survival(3.0 * std::pow(j["k"].get<double>(), 2)),
               1e-15);
+  EXPECT_LE(j["exceedance"]["3"].get<double>(), j["exceedance_sigma_only"]["3"].get<double>());
   // The cell's fingerprint is that of the scenario it calibrated.
   EXPECT_EQ(j["cell_fingerprint"], scenario::LoadScenario(testing::SourcePath("scenarios/random_walk.yaml"),
                                                           {{"perception.z_d", "~"}})
