@@ -316,6 +316,11 @@ int Validate(const std::vector<std::string>& args) {
   safecell::sim::CellSimulation sim(config, config.seed, &events);
   std::printf("safecell: '%s' is valid (%zu workers, %zu waypoints, nominal task %.2f s)\n", a.scenario.c_str(),
               config.workers.size(), config.waypoints.size(), sim.path().final_s());
+  // What a Z_d calibration of this cell records (perception.z_d.calibration).
+  std::printf("  watchers' fingerprint %s; Z_d = max(%.3f m, %.2f sigma)%s\n", config.perception_fingerprint.c_str(),
+              config.validation.ssm.position_uncertainty, config.validation.ssm.uncertainty_sigmas,
+              config.validation.ssm.z_d_source.empty() ? " (declared)"
+                                                       : (" (k from " + config.validation.ssm.z_d_source + ")").c_str());
   return 0;
 }
 

@@ -118,26 +118,55 @@ void ReadPerceptionSection(const YAML::Node &n, const std::string &path,
   }
 }
 
-std::string PerceptionFingerprint(const YAML::Node &root) {
-  // What makes the watchers' errors what they are: the cameras, the
-  // perception section (but its mode, which --perception sets, and z_d, which
-  // is the calibration's use), the cell's layout (but its meshes' folder).
-  YAML::Node part(YAML::NodeType::Map);
-  if (root["watchers"]) part["watchers"] = YAML::Clone(root["watchers"]);
-  if (root["perception"] && root["perception"].IsMap()) {
-    YAML::Node p = YAML::Clone(root["perception"]);
-    p.remove("mode");
-    p.remove("z_d");
-    part["perception"] = p;
+std::string PerceptionFingerprint(const ScenarioConfig &c) {
+  // What makes the watchers' errors what they are, as read (defaults filled
+  // in, so a file that states a default and one that leaves it out agree):
+  // the cameras, the perception settings (but its mode, which --perception
+  // sets, and z_d, which is the calibration's use), the cell's layout. Not
+  // the persons (their vests and statures) nor the robots. A test sets every
+  // bounded field of these sections and checks the fingerprint moves.
+  std::ostringstream o;
+  o.precision(17);
+  auto vec = [&](const auto &m) {
+    for (int i = 0; i < m.size(); ++i)
+      o << m(i) << ' ';
+  };
+  o << "floor ";
+  vec(c.floor_size);
+  o << '\n';
+  for (const StationConfig &st : c.stations) {
+    o << "station " << st.name << ' ' << static_cast<int>(st.kind) << ' ';
+    vec(st.position);
+    o << '\n';
   }
-  if (root["cell"] && root["cell"].IsMap()) {
-    YAML::Node c = YAML::Clone(root["cell"]);
-    c.remove("meshes");
-    part["cell"] = c;
+  for (const OccluderConfig &oc : c.occluders) {
+    o << "occluder " << oc.name << ' ';
+    vec(oc.position);
+    vec(oc.size);
+    o << oc.yaw << '\n';
   }
-  YAML::Emitter out;
-  out << part;
-  return validation::Sha256Hex(out.c_str());
+  for (const WatcherConfig &w : c.watchers) {
+    o << "watcher " << w.name << ' ';
+    vec(w.position);
+    vec(w.look_at);
+    o << w.width << ' ' << w.height << ' ' << w.fov_y_deg << ' ' << w.fps << ' ';
+    vec(w.distortion);
+    o << w.psf_sigma_px << ' ' << w.pixel_samples << ' ' << w.drop_probability;
+    for (const auto &f : w.faults)
+      o << " fault " << f.kind << ' ' << f.from << ' ' << f.to;
+    o << '\n';
+  }
+  const PerceptionConfig &p = c.perception;
+  o << "perception " << p.latency << ' ' << p.lost_after << ' ' << p.link_jitter << ' '
+    << p.link_drop_probability << ' ' << p.covariance << ' ' << p.detection_sigma_px << ' '
+    << p.height_std << ' ' << p.min_fill << ' ' << p.bias_fraction << ' ' << p.bias_floor_px << '\n';
+  const auto &q = p.sensor;
+  o << "sensor " << q.quantum_efficiency << ' ' << q.dark_noise_e << ' ' << q.saturation_e << ' '
+    << q.bit_depth << ' ' << q.gain_db << ' ' << q.black_level_dn << ' ' << q.photons_white_per_ms
+    << ' ' << q.exposure_ms << ' ' << q.auto_exposure << ' ' << q.ae_target << ' '
+    << q.ae_time_constant_s << ' ' << q.exposure_min_ms << ' ' << q.exposure_max_ms << ' '
+    << q.motion_blur << ' ' << q.motion_blur_step_px << '\n';
+  return validation::Sha256Hex(o.str());
 }
 
 void ApplyZdCalibration(const YAML::Node &root, ScenarioConfig *config,

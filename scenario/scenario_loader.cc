@@ -99,7 +99,7 @@ struct Loader {
       if ((wc.look_at - wc.position).norm() < 1e-6) w.Problem("look_at", "must differ from position");
       cfg.watchers.push_back(wc);
     });
-    cfg.perception_fingerprint = PerceptionFingerprint(root);
+    cfg.perception_fingerprint = PerceptionFingerprint(cfg);
     ApplyZdCalibration(root, &cfg, &problems);
   }
 

@@ -260,9 +260,9 @@ void ReadPerceptionSection(const YAML::Node& n, const std::string& path, Scenari
                            std::vector<std::string>* problems);
 
 // The watchers' fingerprint (perception_section.cc): the SHA-256 of the
-// cameras, the perception section (without mode and z_d) and the cell's
-// layout (without the meshes' folder), as the resolved tree states them.
-std::string PerceptionFingerprint(const YAML::Node& root);
+// cameras, the perception settings (without mode and z_d) and the cell's
+// layout, as read (defaults filled in).
+std::string PerceptionFingerprint(const ScenarioConfig& config);
 // perception.z_d.calibration read and applied (after the validation section):
 // validation.ssm.uncertainty_sigmas set to the file's k, its source recorded.
 void ApplyZdCalibration(const YAML::Node& root, ScenarioConfig* config, std::vector<std::string>* problems);

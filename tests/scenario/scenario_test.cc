@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <fstream>
+#include <sstream>
 
 #include "tests/test_util.h"
 
@@ -238,6 +239,48 @@ TEST(ZdCalibration, AFileThatIsMissingMalformedOrOfAnotherCellIsAProblemNamingTh
   p = problem(write("floor.json", testing::Replace(good, "\"z_d_floor_m\": 0.1", "\"z_d_floor_m\": 0.2")));
   EXPECT_NE(p.find("floor at 0.2"), std::string::npos) << p;
   fs::remove_all(dir);
+}
+
+// The fingerprint a Z_d calibration is checked against moves with every
+// bounded field of the cameras, the perception settings and the cell's
+// layout (a field left out of it would let a calibration of other cameras
+// pass), and not with a written-out default, the mode or z_d.
+TEST(ZdCalibration, TheFingerprintMovesWithEveryFieldOfTheWatchersThePerceptionAndTheCell) {
+  // The paper cell with an occluder and a camera fault, so that every list has an item.
+  std::string text = Replace(Paper(), "  stations:\n",
+                             "  occluders:\n    - {name: pillar, position: [5.0, 4.0], size: [0.4, 0.4, 3.0]}\n"
+                             "  stations:\n");
+  text = Replace(text, "psf_sigma_px: 0.6}", "psf_sigma_px: 0.6, faults: [{kind: dark, from: 50, to: 51}]}");
+  auto fingerprint = [&](const std::vector<FieldOverride>& o) {
+    return LoadScenarioFromString(text, "test.yaml", testing::SourcePath("scenarios"), o).perception_fingerprint;
+  };
+  const std::string base = fingerprint({{"perception.z_d", "~"}});
+  EXPECT_EQ(fingerprint({{"perception.z_d", "~"}, {"perception.mode", "ideal"}}), base);
+  EXPECT_EQ(fingerprint({{"perception.z_d", "~"}, {"watchers[0].pixel_samples", "1"}}), base) << "a default, written";
+  int moved = 0;
+  for (const FieldBound& b : FieldBounds()) {
+    std::string path = b.path;
+    if (path.rfind("watchers[].", 0) != 0 && path.rfind("perception.", 0) != 0 && path.rfind("cell.", 0) != 0) continue;
+    for (size_t at; (at = path.find("[]")) != std::string::npos;) path.replace(at, 2, "[0]");
+    // A value inside the bounds that no default or shipped value takes.
+    double v = b.lo + 0.37 * (std::min(b.hi, b.lo + 10.0) - b.lo);
+    if (b.integer) v = std::ceil(v);
+    if (path == "perception.sensor.exposure_max_ms") v = 40.0;  // above exposure_min_ms
+    if (path == "watchers[0].faults[0].to") v = 52.0;           // after its from
+    std::ostringstream value;
+    value.precision(17);
+    value << v;
+    std::string moved_to;
+    try {
+      moved_to = fingerprint({{"perception.z_d", "~"}, {path, value.str()}});
+    } catch (const ScenarioError& e) {
+      ADD_FAILURE() << path << " = " << value.str() << " does not load: " << e.what();
+      continue;
+    }
+    EXPECT_NE(moved_to, base) << path << " = " << value.str() << " leaves the fingerprint as it was";
+    ++moved;
+  }
+  EXPECT_GE(moved, 30);
 }
 
 // ---- Overrides (--set PATH=VALUE): the same checks as the file ----
