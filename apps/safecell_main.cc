@@ -424,12 +424,12 @@ int Calibrate(const std::vector<std::string>& args) {
       return status;
     }
     std::printf("safecell: calibration of '%s' over %ld walks, %ld tracked ticks: Z_d = max(%.2f m, k sigma) with "
-                "k = %.2f leaves at most %.0e over (%ld ticks, in %d walks; bootstrap 95 %% bound %.2f; k sigma "
-                "alone needs %.2f); the declared k = %.1f leaves %.1e over; error over sigma: median %.2f, 99.9 %% "
-                "%.2f, max %.2f\n  outputs: %s/{calibration.json,error_over_sigma.csv,floor_map.png,floor_map.csv,"
-                "walks/}\n",
-                spec.scenario.c_str(), f.walks, f.tracked_ticks, f.z_d_floor, f.k, spec.target, f.ticks_over_k,
-                f.walks_over_k, f.k_upper_95, f.k_sigma_only, f.declared_k, f.exceedance_at_declared, f.median, f.q999,
+                "k = %.2f (the 95 %% bound over walks; %ld ticks over it, in %d walks); the pooled ticks alone give "
+                "k = %.2f at %.0e (k sigma without the floor: %.2f); the declared k = %.1f leaves %.1e over; error "
+                "over sigma: median %.2f, 99.9 %% %.2f, max %.2f\n  outputs: %s/{calibration.json,"
+                "error_over_sigma.csv,floor_map.png,floor_map.csv,walks/}\n",
+                spec.scenario.c_str(), f.walks, f.tracked_ticks, f.z_d_floor, f.k, f.ticks_over_k, f.walks_over_k,
+                f.k_point, spec.target, f.k_sigma_only, f.declared_k, f.exceedance_at_declared, f.median, f.q999,
                 f.max, spec.out_dir.c_str());
     return 0;
   } catch (const safecell::sweep::SweepError& e) {

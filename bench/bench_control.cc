@@ -291,7 +291,8 @@ BENCHMARK(BM_RenderFrame)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 // exposures), 1: a dim cell (500 photons/ms from white, 30 ms exposures).
 void BM_RenderFrameBlurred(benchmark::State& state) {
   const bool dim = state.range(0) != 0;
-  auto sim = WatcherCell(8.0, dim ? std::vector<scenario::FieldOverride>{{"perception.sensor.photons_white_per_ms", "500"}}
+  auto sim = WatcherCell(8.0, dim ? std::vector<scenario::FieldOverride>{{"perception.z_d", "~"},
+                                                                          {"perception.sensor.photons_white_per_ms", "500"}}
                                   : std::vector<scenario::FieldOverride>{});
   perception::WatcherObserver& w = *sim->watchers();
   perception::RenderedImage img;

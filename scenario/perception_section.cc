@@ -122,8 +122,9 @@ std::string PerceptionFingerprint(const ScenarioConfig &c) {
   // What makes the watchers' errors what they are, as read (defaults filled
   // in, so a file that states a default and one that leaves it out agree):
   // the cameras, the perception settings (but its mode, which --perception
-  // sets, and z_d, which is the calibration's use), the cell's layout. Not
-  // the persons (their vests and statures) nor the robots. A test sets every
+  // sets, and z_d, which is the calibration's use), the cell's solids (its
+  // floor, stations, occluders). Not the persons (their vests and statures),
+  // the robots, nor the floor marks (operator bases, waypoints). A test sets every
   // bounded field of these sections and checks the fingerprint moves.
   std::ostringstream o;
   o.precision(17);
@@ -135,6 +136,9 @@ std::string PerceptionFingerprint(const ScenarioConfig &c) {
   vec(c.floor_size);
   o << '\n';
   for (const StationConfig &st : c.stations) {
+    // Operator bases and waypoints are floor marks, no solid: no camera sees them.
+    if (st.kind == StationConfig::Kind::kOperatorBase || st.kind == StationConfig::Kind::kWaypoint)
+      continue;
     o << "station " << st.name << ' ' << static_cast<int>(st.kind) << ' ';
     vec(st.position);
     o << '\n';

@@ -100,7 +100,6 @@ struct Loader {
       cfg.watchers.push_back(wc);
     });
     cfg.perception_fingerprint = PerceptionFingerprint(cfg);
-    ApplyZdCalibration(root, &cfg, &problems);
   }
 
   void Cell(const YAML::Node& n, const std::string& path) {
@@ -554,6 +553,9 @@ ScenarioConfig LoadScenarioFromString(const std::string& yaml, const std::string
   // Semantic checks only make sense on a structurally sound file; they still
   // run when the problems so far are elsewhere.
   ValidateScenario(loader.cfg, &loader.problems);
+  // A Z_d calibration's fit is judged on a sound scenario only (a wrong value
+  // elsewhere would also move the fingerprint: one problem, not two).
+  if (loader.problems.empty()) ApplyZdCalibration(root, &loader.cfg, &loader.problems);
   if (!loader.problems.empty()) throw ScenarioError(source, loader.problems);
   return loader.cfg;
 }

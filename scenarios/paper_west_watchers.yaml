@@ -7,3 +7,7 @@ base: paper.yaml
 scenario: paper_west_watchers
 watchers:
   1: {position: [-7.5, -5.5, 3.5]}
+perception:
+  # paper.yaml's Z_d calibration is of the watchers where they were; here
+  # Z_d's k is declared (validation.ssm.uncertainty_sigmas, 3).
+  z_d: ~

@@ -107,7 +107,7 @@ void DrawFloorMap(const ErrorRatioHistogram& h, double k, const std::vector<std:
   const int y_text = ph + 2 * margin + 15;
   cv::putText(img, "tracked ticks per 0.5 m cell (log scale; grey: never tracked)", cv::Point(margin, y_text),
               cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  cv::putText(img, "share of the cell's ticks over " + Num(k, "%.1f") + " sigma (k rounded up; log 1e-5 .. 1e-2; black: none)",
+  cv::putText(img, "share of the cell's ticks over " + Num(k, "%.1f") + " sigma (k rounded up, sigma alone: no floor; log 1e-5 .. 1e-2; black: none)",
               cv::Point(2 * margin + pw, y_text), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   if (!cv::imwrite(file.string(), img)) throw std::runtime_error("cannot write '" + file.string() + "'");
 }
@@ -185,9 +185,14 @@ CalibrationFigures RunCalibration(const CalibrateSpec& spec, int* status) {
   if (f.tracked_ticks == 0) throw std::runtime_error("the walks tracked her on no tick: nothing to calibrate");
   // k for Z_d as the SSM computes it, max(floor, k sigma); and for k sigma alone.
   f.z_d_floor = floor;
-  f.k = all.InflationOverFloor(spec.target);
-  f.k_upper_95 = BootstrapInflation(walks, spec.target, 0.95, kBootstrapResamples, spec.seed, /*over_floor=*/true);
+  // The adopted k is the 95 % upper bound over walks (the walk is the
+  // independent unit): a hundred walks put the pooled estimate's tail on a
+  // few dozen of them, so the point estimate alone would be a coin's toss.
+  f.k_point = all.InflationOverFloor(spec.target);
+  f.k = std::max(f.k_point,
+                 BootstrapInflation(walks, spec.target, 0.95, kBootstrapResamples, spec.seed, /*over_floor=*/true));
   f.ticks_over_k = all.AboveFloor(f.k);
+  f.ticks_over_k_point = all.AboveFloor(f.k_point);
   for (const auto& w : walks) f.walks_over_k += w.AboveFloor(f.k) > 0 ? 1 : 0;
   f.k_sigma_only = all.Inflation(spec.target);
   f.declared_k = config.validation.ssm.uncertainty_sigmas;
@@ -271,9 +276,12 @@ CalibrationFigures RunCalibration(const CalibrateSpec& spec, int* status) {
   j["z_d"] = "max(z_d_floor_m, k sqrt(trace P))";
   j["z_d_floor_m"] = f.z_d_floor;
   j["k"] = f.k;
+  j["k_method"] = "the 95 % upper bound over walks (bootstrap, " + std::to_string(kBootstrapResamples) +
+                  " resamples of the walks) of the least k with at most target_exceedance of tracked ticks over "
+                  "Z_d; never under k_point";
+  j["k_point"] = f.k_point;
+  j["ticks_over_k_point"] = f.ticks_over_k_point;
   j["k_sigma_only"] = f.k_sigma_only;
-  j["k_upper_95"] = f.k_upper_95;
-  j["k_upper_95_method"] = "bootstrap over walks (" + std::to_string(kBootstrapResamples) + " resamples)";
   j["ticks_over_k"] = f.ticks_over_k;
   j["walks_over_k"] = f.walks_over_k;
   j["gaussian_exceedance_at_k"] = f.gaussian_exceedance_at_k;

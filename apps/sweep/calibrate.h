@@ -8,15 +8,17 @@
 //   DIR/error_over_sigma.csv  the distribution of r = |error| / sqrt(trace P):
 //                             per 0.01 bin, its ticks and the share above it
 //   DIR/floor_map.csv         per 0.5 m floor cell: tracked ticks, ticks over
-//                             k_map (k rounded up to the cells' 0.1 bins),
+//                             k_map sigma (k rounded up to the cells' 0.1
+//                             bins; sigma alone, without Z_d's floor),
 //                             the 99th percentile of r
 //   DIR/floor_map.png         the same, drawn (ticks; the share over k_map)
-//   DIR/calibration.json      k: the least inflation with at most
+//   DIR/calibration.json      k_point: the least inflation with at most
 //                             --target (1e-4) of tracked ticks over Z_d =
 //                             max(floor, k sigma), the floor the scenario's
 //                             validation.ssm.position_uncertainty (and
-//                             k_sigma_only, for k sigma without it);
-//                             its bootstrap 95 % bound over walks, the
+//                             k_sigma_only, for k sigma without it); k, the
+//                             one a scenario takes: k_point's 95 % upper
+//                             bound over walks (bootstrap); the
 //                             quantiles, the declared k's exceedance, the
 //                             cell's fingerprint (written last: the
 //                             calibration is complete when it exists)
@@ -46,7 +48,9 @@ struct CalibrateSpec {
 
 struct CalibrationFigures {
   long walks = 0, tracked_ticks = 0;
-  double k = 0.0, k_upper_95 = 0.0;    // the inflation at the target (with the floor); its bootstrap bound over walks
+  double k = 0.0;                      // adopted: the 95 % bound over walks (bootstrap) of the inflation at the target
+  double k_point = 0.0;                // the inflation at the target over the pooled ticks (with the floor)
+  long ticks_over_k_point = 0;
   double k_sigma_only = 0.0;           // ... for k sigma without the floor
   double z_d_floor = 0.0;              // m, Z_d's floor (validation.ssm.position_uncertainty)
   long ticks_over_k = 0;

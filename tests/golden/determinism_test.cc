@@ -90,10 +90,14 @@ TEST(Determinism, DrawingOnlyTheSearchWindowsChangesNoNumber) {
   };
   for (const Case& run : {Case{"scenarios/paper.yaml", {{"duration", "12.0"}}},
                           Case{"tests/scenarios/pillar_at_bs1.yaml", {{"duration", "15.0"}}},
+                          // (Other cameras or lighting than paper.yaml's Z_d calibration's: Z_d declared.)
                           Case{"scenarios/paper.yaml",
-                               {{"duration", "8.0"}, {"watchers[0].pixel_samples", "2"}, {"watchers[1].pixel_samples", "2"}}},
+                               {{"perception.z_d", "~"}, {"duration", "8.0"}, {"watchers[0].pixel_samples", "2"},
+                                {"watchers[1].pixel_samples", "2"}}},
                           // A dim cell: exposures of 30 ms, every step she takes blurred over many sub-frames.
-                          Case{"scenarios/paper.yaml", {{"duration", "10.0"}, {"perception.sensor.photons_white_per_ms", "500"}}}}) {
+                          Case{"scenarios/paper.yaml",
+                               {{"perception.z_d", "~"}, {"duration", "10.0"},
+                                {"perception.sensor.photons_white_per_ms", "500"}}}}) {
     SCOPED_TRACE(run.file + std::string(" ") + run.set.back().path);
     scenario::ScenarioConfig c = scenario::LoadScenario(testing::SourcePath(run.file), run.set);
     ASSERT_EQ(c.perception.mode, "watchers");

@@ -43,6 +43,8 @@ std::string PaperWithAbsoluteUrdf() {
   std::string y = testing::Replace(testing::ReadFile(testing::SourcePath("scenarios/paper.yaml")),
                                    "../assets/worker/smart5six_worker.urdf",
                                    testing::SourcePath("assets/worker/smart5six_worker.urdf"));
+  y = testing::Replace(y, "calibration: calibration/paper_cell.json",
+                       "calibration: " + testing::SourcePath("scenarios/calibration/paper_cell.json"));
   return testing::Replace(y, "meshes: ../assets/meshes", "meshes: " + testing::SourcePath("assets/meshes"));
 }
 

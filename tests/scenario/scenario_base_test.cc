@@ -100,6 +100,9 @@ TEST_F(ScenarioBase, BasesChainAndPathsStayRelativeToTheFileThatStatesThem) {
   fs::create_directories(dir_ / "base/urdf");
   fs::copy(testing::SourcePath("assets/worker"), dir_ / "base/urdf", fs::copy_options::recursive);
   fs::rename(dir_ / "base/urdf/smart5six_worker.urdf", dir_ / "base/urdf/worker.urdf");
+  // perception.z_d.calibration too: relative to the base's own folder.
+  fs::create_directories(dir_ / "base/calibration");
+  fs::copy(testing::SourcePath("scenarios/calibration/paper_cell.json"), dir_ / "base/calibration/paper_cell.json");
   Write("base/a.yaml", text);
   Write("sub/b.yaml", "base: ../base/a.yaml\nseed: 4\n");
   const std::string c = Write("sub/deeper/c.yaml", "base: ../b.yaml\nduration: 50.0\n");
@@ -109,6 +112,9 @@ TEST_F(ScenarioBase, BasesChainAndPathsStayRelativeToTheFileThatStatesThem) {
   EXPECT_EQ(fs::path(cfg.urdf_path), (dir_ / "base/urdf/worker.urdf").lexically_normal());
   // The resolved text runs from anywhere: its paths are absolute.
   EXPECT_NE(cfg.resolved_text.find((dir_ / "base/urdf/worker.urdf").lexically_normal().string()), std::string::npos);
+  EXPECT_NE(cfg.resolved_text.find((dir_ / "base/calibration/paper_cell.json").lexically_normal().string()),
+            std::string::npos);
+  EXPECT_NE(cfg.validation.ssm.z_d_source.find("paper_cell.json"), std::string::npos);
 }
 
 TEST_F(ScenarioBase, ALoopOfBasesOrAMissingBaseIsAnErrorNamingTheFiles) {

@@ -22,6 +22,11 @@ namespace {
 using testing::Replace;
 
 std::string Paper() { return testing::ReadFile(testing::SourcePath("scenarios/paper.yaml")); }
+// paper.yaml with Z_d declared: its calibration (of these very watchers and
+// this cell) would not fit a test's other cell or sensor.
+std::string PaperDeclaredZd() {
+  return Replace(Paper(), "  z_d: {calibration: calibration/paper_cell.json}\n", "");
+}
 
 // The problems reported for `yaml`, or none.
 std::vector<std::string> Problems(const std::string& yaml) {
@@ -158,7 +163,7 @@ TEST(Scenario, TheCellsSections) {
 TEST(Scenario, Occluders) {
   const std::string stations = "    - {name: w2, kind: waypoint, position: [-1.559, -2.630]}\n";
   auto with = [&](const std::string& occluders) {
-    return Replace(Paper(), stations, stations + "  occluders:\n" + occluders);
+    return Replace(PaperDeclaredZd(), stations, stations + "  occluders:\n" + occluders);
   };
   const ScenarioConfig c = LoadScenarioFromString(
       with("    - {name: pillar, position: [1.0, 2.0], size: [0.4, 0.5, 3.0], yaw_deg: 90}\n"), "occluders.yaml",
@@ -308,7 +313,7 @@ TEST(ScenarioOverride, SetsAFieldInAListAndInAMapping) {
 }
 
 TEST(ScenarioOverride, TheValueIsYaml) {
-  const ScenarioConfig c = WithSet({"cell.floor_size=[15, 11]"});
+  const ScenarioConfig c = WithSet({"cell.floor_size=[15, 11]", "perception.z_d=~"});
   EXPECT_DOUBLE_EQ(c.floor_size.x(), 15.0);
   EXPECT_DOUBLE_EQ(c.floor_size.y(), 11.0);
 }
@@ -455,7 +460,7 @@ TEST(HostileInput, EveryNumericFieldHasABoundAndEveryBoundIsUsed) {
     if (e.path().extension() == ".yaml") LoadScenario(e.path().string());
   }
   // The optional fields no shipped scenario sets.
-  std::string all = testing::Replace(Paper(), "  lost_after: 0.5 ", "  link: {jitter: 0.02, drop_probability: 0.05}\n  lost_after: 0.5 ");
+  std::string all = testing::Replace(PaperDeclaredZd(), "  lost_after: 0.5 ", "  link: {jitter: 0.02, drop_probability: 0.05}\n  lost_after: 0.5 ");
   all = testing::Replace(all, "psf_sigma_px: 0.6}", "psf_sigma_px: 0.6, pixel_samples: 2, drop_probability: 0.01,\n     faults: [{kind: dark, from: 10, to: 12}]}");
   all += "\nvalidation:\n  min_human_clearance: 0.1\n  ssm: {human_speed: 1.6, human_speed_near: 2.0, limb_speed: 2.0, "
          "reaction_time: 0.1, robot_deceleration: 1.0,"
@@ -556,7 +561,7 @@ namespace {
 // The watchers' faults and sensor: bad values named by their path, and the
 // replaced `noise:` section says what replaced it.
 TEST(HostileInput, CameraFaultsAndTheSensorAreChecked) {
-  const std::string paper = testing::ReadFile(testing::SourcePath("scenarios/paper.yaml"));
+  const std::string paper = PaperDeclaredZd();
   auto with_fault = [&](const std::string& fault) {
     return testing::Replace(paper, "psf_sigma_px: 0.6}", "psf_sigma_px: 0.6, faults: [" + fault + "]}");
   };

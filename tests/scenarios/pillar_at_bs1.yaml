@@ -11,3 +11,5 @@ scenario: pillar_at_bs1
 cell:
   occluders:
     - {name: pillar, position: [1.75, 3.0], size: [0.4, 0.4, 3.0]}
+perception:
+  z_d: ~   # paper.yaml's Z_d calibration is of the cell without the pillar: Z_d's k declared (3)

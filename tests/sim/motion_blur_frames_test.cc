@@ -19,7 +19,8 @@ TEST(MotionBlurFrames, AWindowHoldsTheWholeFramesBlurredPixels) {
     // A dim cell: 30 ms exposures, so she and the robots all smear; she walks from 6 s on.
     scenario::ScenarioConfig c = scenario::LoadScenario(
         testing::SourcePath("scenarios/paper.yaml"),
-        {{"duration", "9.0"}, {"perception.sensor.photons_white_per_ms", "500"},
+        // (a dimmer cell than the one paper.yaml's Z_d was calibrated in: Z_d declared)
+        {{"duration", "9.0"}, {"perception.z_d", "~"}, {"perception.sensor.photons_white_per_ms", "500"},
          {"watchers[0].pixel_samples", samples}, {"watchers[1].pixel_samples", samples}});
     c.validation.enabled = false;
     control::NullEventSink events;

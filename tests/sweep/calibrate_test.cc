@@ -87,12 +87,20 @@ TEST_F(Calibrate, ItsFiguresAreThoseOfTheWalksHistograms) {
   // k for Z_d = max(floor, k sigma), the floor the scenario's 0.1 m; and for k sigma alone.
   EXPECT_DOUBLE_EQ(j["z_d_floor_m"].get<double>(), 0.1);
   EXPECT_DOUBLE_EQ(all.floor(), 0.1);
-  EXPECT_DOUBLE_EQ(j["k"].get<double>(), all.InflationOverFloor(1e-4));
+  EXPECT_DOUBLE_EQ(j["k_point"].get<double>(), all.InflationOverFloor(1e-4));
   EXPECT_DOUBLE_EQ(j["k_sigma_only"].get<double>(), all.Inflation(1e-4));
-  EXPECT_LE(j["k"].get<double>(), j["k_sigma_only"].get<double>()) << "the floor only covers more";
+  EXPECT_LE(j["k_point"].get<double>(), j["k_sigma_only"].get<double>()) << "the floor only covers more";
+  EXPECT_EQ(j["ticks_over_k_point"].get<long>(), all.AboveFloor(j["k_point"].get<double>()));
+  EXPECT_LE(j["ticks_over_k_point"].get<long>(), static_cast<long>(1e-4 * all.ticks()));
+  // The adopted k: the bootstrap's bound over the walks, never under the point estimate.
+  std::vector<validation::ErrorRatioHistogram> walks;
+  for (const char* run : {"0000", "0001", "0002"}) {
+    const fs::path file = cal / "walks" / "runs" / run / "error_over_sigma.json";
+    walks.push_back(validation::ErrorRatioHistogram::FromJson(testing::ReadFile(file.string()), file.string()));
+  }
+  EXPECT_DOUBLE_EQ(j["k"].get<double>(), std::max(j["k_point"].get<double>(),
+                                                  validation::BootstrapInflation(walks, 1e-4, 0.95, 1000, 4, true)));
   EXPECT_EQ(j["ticks_over_k"].get<long>(), all.AboveFloor(j["k"].get<double>()));
-  EXPECT_LE(j["ticks_over_k"].get<long>(), static_cast<long>(1e-4 * all.ticks()));
-  EXPECT_GE(j["k_upper_95"].get<double>(), j["k"].get<double>() - 1e-12);
   EXPECT_GT(j["k"].get<double>(), 0.0);
   EXPECT_LT(j["k_sigma_only"].get<double>(), 20.0);
   // The quantiles rise; a consistent estimate's share over k is far below the target.

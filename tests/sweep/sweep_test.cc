@@ -200,6 +200,7 @@ class SweepCli : public ::testing::Test {
     dir_ = new fs::path(Fresh("cli"));
     fs::create_directories(*dir_ / "scenarios");
     fs::copy_file(testing::SourcePath("scenarios/paper.yaml"), *dir_ / "scenarios/paper.yaml");
+    fs::copy(testing::SourcePath("scenarios/calibration"), *dir_ / "scenarios/calibration");
     fs::create_directories(*dir_ / "assets");
     fs::create_directory_symlink(testing::SourcePath("assets/meshes"), *dir_ / "assets/meshes");
     fs::create_directory_symlink(testing::SourcePath("assets/worker"), *dir_ / "assets/worker");
