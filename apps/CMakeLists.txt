@@ -9,8 +9,18 @@ add_library(safecell_runner STATIC
   runner/summary_json.cc
   runner/timeseries.cc)
 add_library(safecell::safecell_runner ALIAS safecell_runner)
-target_compile_definitions(safecell_runner PRIVATE SAFECELL_VERSION="${PROJECT_VERSION}")
-target_include_directories(safecell_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The version, build type and git commit, written at every build
+# (cmake/BuildInfo.cmake; the commit is "" without git): summary.json's
+# program, the report, `safecell --version`.
+find_package(Git QUIET)
+set(SAFECELL_BUILD_INFO ${CMAKE_CURRENT_BINARY_DIR}/generated/safecell_build_info.h)
+add_custom_target(safecell_build_info
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${SAFECELL_BUILD_INFO} -DGIT=${GIT_EXECUTABLE}
+          -DVERSION=${PROJECT_VERSION} -DBUILD_TYPE=${CMAKE_BUILD_TYPE} -P ${PROJECT_SOURCE_DIR}/cmake/BuildInfo.cmake
+  BYPRODUCTS ${SAFECELL_BUILD_INFO}
+  COMMENT "" VERBATIM)
+add_dependencies(safecell_runner safecell_build_info)
+target_include_directories(safecell_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(safecell_runner
   PUBLIC safecell_sim safecell_scenario safecell_control safecell_twin safecell_perception
   PRIVATE nlohmann_json::nlohmann_json opencv_imgproc opencv_imgcodecs opencv_videoio safecell_warnings)

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "runner/coverage.h"
+#include "safecell_build_info.h"
 #include "runner/render.h"
 #include "runner/run.h"
 #include "scenario/scenario.h"
@@ -36,7 +37,7 @@
 namespace {
 
 constexpr const char* kUsage =
-    "usage:\n"
+    "usage: (safecell --version: the version, the git commit and the build type)\n"
     "  (run, validate, config, snapshot and render take --set PATH=VALUE, any number of times:\n"
     "   a field in the scenario's own key path, e.g. --set operator.script[5].speed=1.4)\n"
     "  safecell run SCENARIO --out DIR [--seed N] [--duration T] [--perception ideal|watchers] [--report]\n"
@@ -454,6 +455,12 @@ int main(int argc, char** argv) {
   if (args.empty() || args[0] == "-h" || args[0] == "--help") {
     std::cout << kUsage;
     return args.empty() ? 2 : 0;
+  }
+  if (args[0] == "--version") {
+    const std::string commit = SAFECELL_BUILD_COMMIT;
+    std::printf("safecell %s (commit %s, %s build)\n", SAFECELL_BUILD_VERSION,
+                commit.empty() ? "unknown: built without git" : commit.c_str(), SAFECELL_BUILD_TYPE);
+    return 0;
   }
   const std::string cmd = args[0];
   args.erase(args.begin());

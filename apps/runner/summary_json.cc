@@ -1,6 +1,8 @@
 // summary.json from a run's RunSummary (docs: README, "What a run writes").
 #include "runner/summary_json.h"
 
+#include "safecell_build_info.h"
+
 #include <cmath>
 
 #include "twin/cell_world.h"
@@ -238,7 +240,11 @@ nlohmann::json SummaryJson(const RunSummary& s, const scenario::ScenarioConfig& 
                         {"judged", cr.judged}});
   }
   j["verdict"] = {{"result", s.verdict.pass ? "PASS" : "FAIL"}, {"criteria", criteria}};
-  j["program"] = {{"name", "safecell"}, {"version", SAFECELL_VERSION}};
+  const std::string commit = SAFECELL_BUILD_COMMIT;
+  j["program"] = {{"name", "safecell"},
+                  {"version", SAFECELL_BUILD_VERSION},
+                  {"git", commit.empty() ? nlohmann::json(nullptr) : nlohmann::json(commit)},
+                  {"build_type", SAFECELL_BUILD_TYPE}};
   j["date"] = s.date;
   j["scenario_file"] = s.scenario_file;
   j["cell"] = CellJson(config);

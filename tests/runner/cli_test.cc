@@ -1,5 +1,6 @@
 // The command-line program: exit status and outputs as a user sees them.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -79,6 +80,18 @@ TEST(Cli, RunWritesOutputsAndValidatePasses) {
   EXPECT_NE(r.output.find("outputs: " + out.string()), std::string::npos) << r.output;
   EXPECT_TRUE(fs::exists(out / "summary.json"));
   EXPECT_NE(testing::ReadFile((out / "summary.json").string()).find("\"seed\": 3"), std::string::npos);
+  // The program that made it, with the commit it was built from (this tree is a git work tree).
+  const nlohmann::json summary = nlohmann::json::parse(testing::ReadFile((out / "summary.json").string()));
+  const Result version = RunCli("--version");
+  ASSERT_EQ(version.status, 0);
+  ASSERT_TRUE(summary["program"]["git"].is_string()) << summary["program"].dump();
+  const std::string commit = summary["program"]["git"].get<std::string>();
+  EXPECT_GE(commit.size(), 12u);
+  EXPECT_EQ(commit.substr(0, 12).find_first_not_of("0123456789abcdef"), std::string::npos) << commit;
+  EXPECT_NE(version.output.find("safecell " + summary["program"]["version"].get<std::string>() + " (commit " + commit),
+            std::string::npos)
+      << version.output;
+  EXPECT_EQ(summary["program"]["build_type"], "Release");
 }
 
 TEST(Cli, SnapshotExportsThePosedCell) {
