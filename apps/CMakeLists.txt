@@ -45,7 +45,9 @@ else()
   message(STATUS "safecell: OpenMPI not found (apt-get install libopenmpi-dev openmpi-bin): sweeps use threads only")
 endif()
 
+find_package(CLI11 CONFIG REQUIRED)  # the command line (Debian libcli11-dev)
 add_executable(safecell safecell_main.cc)
-target_link_libraries(safecell PRIVATE safecell_runner safecell_sweep safecell_validation_report safecell_warnings)
+target_link_libraries(safecell PRIVATE safecell_runner safecell_sweep safecell_validation_report CLI11::CLI11
+                      safecell_warnings)
 # The program sits at the top of the build tree: build/safecell.
 set_target_properties(safecell PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,174 +1,127 @@
-// safecell: the command-line program.
-//   safecell run SCENARIO --out DIR [--seed N] [--duration T] [--report]
-//   safecell report RUN_DIR
-//   safecell validate SCENARIO
-//   safecell config SCENARIO
-//   safecell sweep SCENARIO --runs K --vary PATH=LO:HI --out DIR
-//   safecell calibrate SCENARIO --walks K --out DIR
-//   safecell snapshot, render, coverage, fields (kUsage below says each)
+// safecell: the command-line program (CLI11). Each verb is a subcommand with
+// its own options, types and defaults; `safecell VERB --help` prints them,
+// `safecell --version` the version, the commit and the build type, and a
+// wrong command line names the option and shows that verb's usage only.
+//   run, report, validate, config, sweep, calibrate, snapshot, render,
+//   coverage, fields, completion (a bash completion script)
 // Exit status: 0 success, 1 the run failed, 2 bad input (usage, scenario, model).
 
-#include <cstdio>
+#include <CLI/CLI.hpp>
+
 #include <cmath>
 #include <cstdlib>
+#include <cstdio>
 #include <iostream>
-#include <map>
-#include <set>
-#include <sstream>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "runner/coverage.h"
-#include "safecell_build_info.h"
 #include "runner/render.h"
 #include "runner/run.h"
+#include "runner/run_folder.h"
+#include "runner/snapshot.h"
+#include "safecell_build_info.h"
+#include "scenario/field_bounds.h"
 #include "scenario/scenario.h"
 #include "sim/cell_simulation.h"
-#include "runner/snapshot.h"
+#include "sweep/calibrate.h"
+#include "sweep/sweep.h"
 #include "twin/cell_world.h"
 #include "twin/mesh.h"
 #include "twin/robot_model.h"
-#include "runner/run_folder.h"
-#include "sweep/calibrate.h"
-#include "sweep/sweep.h"
-#include "scenario/field_bounds.h"
 #include "validation/report.h"
 
 namespace {
 
-constexpr const char* kUsage =
-    "usage: (safecell --version: the version, the git commit and the build type)\n"
-    "  (run, validate, config, snapshot and render take --set PATH=VALUE, any number of times:\n"
-    "   a field in the scenario's own key path, e.g. --set operator.script[5].speed=1.4)\n"
-    "  safecell run SCENARIO --out DIR [--seed N] [--duration T] [--perception ideal|watchers] [--report]\n"
-    "      runs SCENARIO (YAML) headless and writes DIR/timeseries.csv, DIR/events.csv,\n"
-    "      DIR/summary.json (summary.json last: a run is complete when it exists);\n"
-    "      --report then writes the safety report DIR/report.html (as `safecell report DIR`)\n"
-    "  safecell report RUN_DIR\n"
-    "      writes RUN_DIR/report.html from a finished run: verdict, criteria, figures (gnuplot-nox),\n"
-    "      one self-contained file to read and forward\n"
-    "  safecell snapshot SCENARIO --time T --out FILE\n"
-    "      exports the posed cell at time T (s) as FILE: .glb (glTF 2.0), .gltf, .obj or .dae\n"
-    "  safecell render SCENARIO --out DIR --times T1,T2,... [--video [--duration T]]\n"
-    "      writes each watcher's image at those times (and mask, depth, detection overlay);\n"
-    "      --video also writes each watcher's run (or its first T s) as DIR/NAME.avi\n"
-    "  safecell validate SCENARIO\n"
-    "      checks SCENARIO and lists every problem with its field path\n"
-    "  safecell config SCENARIO\n"
-    "      prints SCENARIO as it would run (its `base:` resolved, every --set applied)\n"
-    "  safecell sweep SCENARIO --runs K --vary PATH=LO:HI [--vary ...] --out DIR [--seed S] [--jobs J]\n"
-    "                 [--design uniform|lhs] [--perception ideal|watchers] [--duration T] [--keep-series]\n"
-    "      K runs with the varied fields sampled (seeded), in parallel; DIR/sweep.csv (a row a run, with the\n"
-    "      command that replays it), DIR/sweep.html, DIR/runs/NNNN/; rerun the same command to resume.\n"
-    "      Under `mpirun -np R safecell sweep ...` the runs are spread over the ranks\n"
-    "  safecell calibrate SCENARIO --walks K --out DIR [--seed S] [--jobs J] [--target P] [--duration T]\n"
-    "      K seeded random walks (SCENARIO's operator.random_walk, its seed drawn) with the watchers: the\n"
-    "      distribution of the position error over sigma (DIR/error_over_sigma.csv), its map over the floor\n"
-    "      (DIR/floor_map.png, .csv) and DIR/calibration.json: k, the least inflation with at most P (1e-4) of\n"
-    "      tracked ticks over k sigma; a scenario takes it as Z_d with perception.z_d.calibration: FILE\n"
-    "  safecell coverage SCENARIO --out DIR [--cell M] [--detection-noise PX]\n"
-    "      maps where the watchers see a standing person (DIR/coverage.png, DIR/coverage.json): how many\n"
-    "      watchers see her vest at each floor point (stations and occluders occlude), and the expected position error\n"
-    "      there from the rays' geometry and the detection noise (default 0.5 px; grid 0.1 m)\n"
-    "  safecell fields\n"
-    "      prints the bounds of every numeric scenario field (docs/SCENARIO_FIELDS.md)\n";
+namespace sc = safecell;
 
-int Usage(const std::string& problem) {
-  std::cerr << "safecell: " << problem << "\n" << kUsage;
+std::string VersionText() {
+  const std::string commit = SAFECELL_BUILD_COMMIT;
+  return std::string("safecell ") + SAFECELL_BUILD_VERSION + " (commit " +
+         (commit.empty() ? std::string("unknown: built without git") : commit) + ", " + SAFECELL_BUILD_TYPE +
+         " build)";
+}
+
+// A usage error found after parsing: the verb's message and its usage only.
+int Usage(const CLI::App& verb, const std::string& problem) {
+  std::cerr << "safecell " << verb.get_name() << ": " << problem << "\n\n" << verb.help("safecell");
   return 2;
 }
 
-bool ParseU64(const std::string& s, std::uint64_t* out) {
-  if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos) return false;
-  try {
-    *out = std::stoull(s);
-  } catch (...) {
-    return false;
-  }
-  return true;
-}
-
-bool ParseDouble(const std::string& s, double* out) {
-  char* end = nullptr;
-  *out = std::strtod(s.c_str(), &end);
-  return !s.empty() && end && *end == '\0' && std::isfinite(*out);  // inf and nan are no number of seconds
-}
-
-// A command line: one SCENARIO and options, `valued` ones taking a value;
-// `--set PATH=VALUE` may be given any number of times.
-struct Args {
+// The options every scenario verb takes.
+struct ScenarioArgs {
   std::string scenario;
-  std::map<std::string, std::string> values;
-  std::set<std::string> switches;
-  std::vector<std::string> sets, varies;
-
-  std::vector<safecell::scenario::FieldOverride> Overrides() const {
-    std::vector<safecell::scenario::FieldOverride> out;
-    for (const std::string& s : sets) out.push_back(safecell::scenario::ParseOverride(s));
+  std::vector<std::string> sets;
+  void Add(CLI::App* verb) {
+    verb->add_option("SCENARIO", scenario, "the scenario file (YAML), e.g. scenarios/paper.yaml")->required();
+    verb->add_option("--set", sets,
+                     "PATH=VALUE: a field in the scenario's own key path, any number of times "
+                     "(e.g. --set operator.script[5].speed=1.4)")
+        ->type_name("PATH=VALUE");
+  }
+  std::vector<sc::scenario::FieldOverride> Overrides() const {
+    std::vector<sc::scenario::FieldOverride> out;
+    for (const std::string& s : sets) out.push_back(sc::scenario::ParseOverride(s));
     return out;
   }
+  sc::scenario::ScenarioConfig Load() const { return sc::scenario::LoadScenario(scenario, Overrides()); }
 };
 
-// Returns "" or what is wrong with the command line.
-std::string ParseArgs(const std::vector<std::string>& args, const std::set<std::string>& valued,
-                      const std::set<std::string>& switches, Args* out, bool vary = false) {
-  for (size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (a == "--set") {
-      if (i + 1 >= args.size()) return "--set needs PATH=VALUE (e.g. --set network.drop_probability=0.1)";
-      out->sets.push_back(args[++i]);
-    } else if (vary && a == "--vary") {
-      if (i + 1 >= args.size()) return "--vary needs PATH=LO:HI (e.g. --vary operator.script[5].speed=0.8:2.0)";
-      out->varies.push_back(args[++i]);
-    } else if (valued.count(a)) {
-      if (i + 1 >= args.size()) return a + " needs a value";
-      if (out->values.count(a)) return a + " given twice";
-      out->values[a] = args[++i];
-    } else if (switches.count(a)) {
-      out->switches.insert(a);
-    } else if (!a.empty() && a[0] == '-') {
-      return "unknown option '" + a + "'";
-    } else if (out->scenario.empty()) {
-      out->scenario = a;
-    } else {
-      return "more than one scenario given ('" + out->scenario + "', '" + a + "')";
-    }
-  }
-  return out->scenario.empty() ? "a SCENARIO file is needed" : "";
+const CLI::Validator kPerception = CLI::IsMember({"ideal", "watchers"});
+// A finite number above (or from) zero, said in a sentence (CLI11's own
+// range check prints the largest double).
+CLI::Validator FiniteFrom(bool strict) {
+  return CLI::Validator(
+      [strict](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        const bool ok = !text.empty() && end && *end == '\0' && std::isfinite(v) && (strict ? v > 0.0 : v >= 0.0);
+        return ok ? std::string() : "'" + text + "' is not a finite number " + (strict ? "> 0" : ">= 0");
+      },
+      strict ? "POSITIVE" : "NON-NEGATIVE");
 }
+const CLI::Validator kPositive = FiniteFrom(true);
+const CLI::Validator kNonNegative = FiniteFrom(false);
 
-void PrintReport(const safecell::validation::ReportInfo& info) {
+void PrintReport(const sc::validation::ReportInfo& info) {
   std::printf("safecell: wrote %s: verdict %s, %d images", info.html.c_str(), info.verdict.c_str(), info.images);
   if (!info.not_recorded.empty()) std::printf(", %zu items not recorded (listed in the page)", info.not_recorded.size());
   std::printf("\n");
 }
 
-int Run(const std::vector<std::string>& args) {
-  Args a;
-  const std::string problem = ParseArgs(args, {"--out", "--seed", "--duration", "--perception"}, {"--report"}, &a);
-  if (!problem.empty()) return Usage("run: " + problem);
-  safecell::runner::RunOptions opt;
-  if (!a.values.count("--out")) return Usage("run needs --out DIR");
-  opt.out_dir = a.values["--out"];
-  if (a.values.count("--seed")) {
-    std::uint64_t seed = 0;
-    if (!ParseU64(a.values["--seed"], &seed)) return Usage("--seed needs a non-negative integer");
-    opt.seed = seed;
-  }
-  if (a.values.count("--duration")) {
-    double d = 0.0;
-    if (!ParseDouble(a.values["--duration"], &d) || !(d > 0.0)) return Usage("--duration needs a positive number of seconds");
-    opt.duration = d;
-  }
-  if (a.values.count("--perception")) {
-    const std::string& p = a.values["--perception"];
-    if (p != "ideal" && p != "watchers") return Usage("--perception needs 'ideal' or 'watchers'");
-    opt.perception = p;
-  }
-  opt.progress = true;
+// ---- run ----
+struct RunArgs : ScenarioArgs {
+  std::string out;
+  std::optional<std::uint64_t> seed;
+  std::optional<double> duration;
+  std::optional<std::string> perception;
+  bool report = false;
+};
 
-  const auto config = safecell::scenario::LoadScenario(a.scenario, a.Overrides());
-  const auto s = safecell::runner::RunScenario(config, opt);
+CLI::App* AddRun(CLI::App& app, RunArgs* a) {
+  CLI::App* v = app.add_subcommand("run", "runs SCENARIO headless to its end and writes DIR/timeseries.csv, "
+                                          "DIR/events.csv, DIR/summary.json (last: a run is complete when it exists)");
+  a->Add(v);
+  v->add_option("--out", a->out, "the run's folder (replaced whole when the run completes)")->required();
+  v->add_option("--seed", a->seed, "the seed of every noise (default: the scenario's)");
+  v->add_option("--duration", a->duration, "seconds to simulate (default: the scenario's)")->check(kPositive);
+  v->add_option("--perception", a->perception, "the leader's estimate: the watchers' or the truth (default: the "
+                                               "scenario's perception.mode)")
+      ->check(kPerception);
+  v->add_flag("--report", a->report, "then write the safety report DIR/report.html (as `safecell report DIR`)");
+  return v;
+}
+
+int Run(const RunArgs& a) {
+  sc::runner::RunOptions opt;
+  opt.out_dir = a.out;
+  opt.seed = a.seed;
+  opt.duration = a.duration;
+  opt.perception = a.perception;
+  opt.progress = true;
+  const auto config = a.Load();
+  const auto s = sc::runner::RunScenario(config, opt);
   std::printf("safecell: ran '%s' (seed %llu) for %.2f s simulated in %.2f s wall (%.0fx real time)\n",
               s.scenario.c_str(), static_cast<unsigned long long>(s.seed), s.duration_s, s.wall_time_s,
               s.real_time_factor);
@@ -210,9 +163,9 @@ int Run(const std::vector<std::string>& args) {
     }
   }
   std::printf("  outputs: %s/{timeseries.csv,events.csv,summary.json}\n", opt.out_dir.c_str());
-  if (a.switches.count("--report")) {
+  if (a.report) {
     try {
-      PrintReport(safecell::validation::WriteReport(opt.out_dir));
+      PrintReport(sc::validation::WriteReport(opt.out_dir));
     } catch (const std::exception& e) {
       std::cerr << "safecell: the run finished and its outputs are complete in " << opt.out_dir
                 << ", but the report failed: " << e.what() << "\n";
@@ -222,13 +175,12 @@ int Run(const std::vector<std::string>& args) {
   return 0;
 }
 
-// safecell report RUN_DIR: exit 2 when RUN_DIR holds no finished run, 1 when
-// the report cannot be drawn (gnuplot missing) or written.
-int Report(const std::vector<std::string>& args) {
-  if (args.size() != 1 || (!args[0].empty() && args[0][0] == '-')) return Usage("report needs exactly one RUN_DIR");
+// ---- report: exit 2 when RUN_DIR holds no finished run, 1 when the report
+// cannot be drawn (gnuplot missing) or written ----
+int Report(const std::string& dir) {
   try {
-    PrintReport(safecell::validation::WriteReport(args[0]));
-  } catch (const safecell::validation::ReportInputError& e) {
+    PrintReport(sc::validation::WriteReport(dir));
+  } catch (const sc::validation::ReportInputError& e) {
     std::cerr << "safecell: report: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {
@@ -238,187 +190,116 @@ int Report(const std::vector<std::string>& args) {
   return 0;
 }
 
-int Snapshot(const std::vector<std::string>& args) {
-  Args a;
-  const std::string problem = ParseArgs(args, {"--time", "--out"}, {}, &a);
-  if (!problem.empty()) return Usage("snapshot: " + problem);
-  double time = -1.0;
-  if (!a.values.count("--time") || !ParseDouble(a.values["--time"], &time) || time < 0.0) {
-    return Usage("snapshot needs --time T, a non-negative number of seconds");
-  }
-  if (!a.values.count("--out")) return Usage("snapshot needs --out FILE");
-  const std::string out = a.values["--out"];
-  const auto config = safecell::scenario::LoadScenario(a.scenario, a.Overrides());
-  const auto info = safecell::runner::WriteSnapshot(config, time, out);
-  std::printf("safecell: wrote %s: the cell at t = %.3f s, %d bodies, %ld triangles\n", out.c_str(), info.time,
+// ---- snapshot ----
+struct SnapshotArgs : ScenarioArgs {
+  double time = 0.0;
+  std::string out;
+};
+
+int Snapshot(const SnapshotArgs& a) {
+  const auto config = a.Load();
+  const auto info = sc::runner::WriteSnapshot(config, a.time, a.out);
+  std::printf("safecell: wrote %s: the cell at t = %.3f s, %d bodies, %ld triangles\n", a.out.c_str(), info.time,
               info.bodies, info.triangles);
   return 0;
 }
 
-int Render(const std::vector<std::string>& args) {
-  Args a;
-  const std::string problem = ParseArgs(args, {"--out", "--times", "--duration"}, {"--video"}, &a);
-  if (!problem.empty()) return Usage("render: " + problem);
-  safecell::runner::RenderRequest req;
-  req.video = a.switches.count("--video") > 0;
-  if (!a.values.count("--out")) return Usage("render needs --out DIR");
-  req.out_dir = a.values["--out"];
-  if (a.values.count("--times")) {
-    std::stringstream list(a.values["--times"]);
-    for (std::string item; std::getline(list, item, ',');) {
-      double t = 0.0;
-      if (!ParseDouble(item, &t)) return Usage("--times needs numbers separated by commas");
-      req.times.push_back(t);
-    }
-  }
-  if (a.values.count("--duration") &&
-      (!ParseDouble(a.values["--duration"], &req.video_duration) || !(req.video_duration > 0.0))) {
-    return Usage("--duration needs a positive number of seconds (how much of the run --video records)");
-  }
-  if (req.times.empty() && !req.video) return Usage("render needs --times T1,T2,... or --video");
-  const auto config = safecell::scenario::LoadScenario(a.scenario, a.Overrides());
-  const auto files = safecell::runner::RenderWatchers(config, req);
+// ---- render ----
+struct RenderArgs : ScenarioArgs {
+  std::string out;
+  std::vector<double> times;
+  bool video = false;
+  std::optional<double> duration;
+};
+
+int Render(const CLI::App& verb, const RenderArgs& a) {
+  if (a.times.empty() && !a.video) return Usage(verb, "give --times T1,T2,... or --video");
+  sc::runner::RenderRequest req;
+  req.out_dir = a.out;
+  req.times = a.times;
+  req.video = a.video;
+  if (a.duration) req.video_duration = *a.duration;
+  const auto config = a.Load();
+  const auto files = sc::runner::RenderWatchers(config, req);
   std::printf("safecell: wrote %zu files to %s\n", files.size(), req.out_dir.c_str());
   return 0;
 }
 
-// safecell coverage SCENARIO --out DIR [--cell M] [--detection-noise PX]
-int Coverage(const std::vector<std::string>& args) {
-  Args a;
-  const std::string problem = ParseArgs(args, {"--out", "--cell", "--detection-noise"}, {}, &a);
-  if (!problem.empty()) return Usage("coverage: " + problem);
-  safecell::runner::CoverageRequest req;
-  if (!a.values.count("--out")) return Usage("coverage needs --out DIR");
-  req.out_dir = a.values["--out"];
-  if (a.values.count("--cell") && (!ParseDouble(a.values["--cell"], &req.cell_m) || !(req.cell_m >= 0.01 && req.cell_m <= 1.0))) {
-    return Usage("--cell needs the grid spacing in metres, in [0.01, 1]");
-  }
-  if (a.values.count("--detection-noise") &&
-      (!ParseDouble(a.values["--detection-noise"], &req.detection_std_px) || !(req.detection_std_px > 0.0))) {
-    return Usage("--detection-noise needs the vest centroid's noise in pixels (> 0)");
-  }
-  const auto config = safecell::scenario::LoadScenario(a.scenario, a.Overrides());
-  const auto s = safecell::runner::WriteCoverage(config, req);
+// ---- coverage ----
+struct CoverageArgs : ScenarioArgs {
+  sc::runner::CoverageRequest req;
+};
+
+int Coverage(const CoverageArgs& a) {
+  const auto config = a.Load();
+  const auto s = sc::runner::WriteCoverage(config, a.req);
   std::printf("safecell: coverage of '%s' on a %d x %d grid: %.1f %% of the floor seen by two or more watchers, "
               "%.1f %% by one, %.1f %% by none; expected error median %.3f m, 95 %% %.3f m; along her walks %.1f %% "
               "two views, mean error %.3f m\n  outputs: %s/{coverage.png,coverage.json}\n",
               a.scenario.c_str(), s.nx, s.ny, 100 * s.fraction_two_plus, 100 * s.fraction_one, 100 * s.fraction_none,
-              s.error_p50, s.error_p95, 100 * s.path_fraction_two_plus, s.path_error_mean, req.out_dir.c_str());
+              s.error_p50, s.error_p95, 100 * s.path_fraction_two_plus, s.path_error_mean, a.req.out_dir.c_str());
   return 0;
 }
 
-int Validate(const std::vector<std::string>& args) {
-  Args a;
-  const std::string problem = ParseArgs(args, {}, {}, &a);
-  if (!problem.empty()) return Usage("validate: " + problem);
-  const auto config = safecell::scenario::LoadScenario(a.scenario, a.Overrides());
-  // Building the cell checks what the YAML alone cannot (URDF, reachability).
-  safecell::control::NullEventSink events;
-  safecell::sim::CellSimulation sim(config, config.seed, &events);
+// ---- validate: building the cell checks what the YAML alone cannot (URDF, reachability) ----
+int Validate(const ScenarioArgs& a) {
+  const auto config = a.Load();
+  sc::control::NullEventSink events;
+  sc::sim::CellSimulation sim(config, config.seed, &events);
   std::printf("safecell: '%s' is valid (%zu workers, %zu waypoints, nominal task %.2f s)\n", a.scenario.c_str(),
               config.workers.size(), config.waypoints.size(), sim.path().final_s());
   // What a Z_d calibration of this cell records (perception.z_d.calibration).
-  std::printf("  watchers' fingerprint %s; Z_d = max(%.3f m, %.2f sigma)%s\n", config.perception_fingerprint.c_str(),
-              config.validation.ssm.position_uncertainty, config.validation.ssm.uncertainty_sigmas,
-              config.validation.ssm.z_d_source.empty() ? " (declared)"
-                                                       : (" (k from " + config.validation.ssm.z_d_source + ")").c_str());
+  const auto& ssm = config.validation.ssm;
+  std::printf("  watchers' fingerprint %s; Z_d = max(%.3f m, %.2f sigma) %s\n", config.perception_fingerprint.c_str(),
+              ssm.position_uncertainty, ssm.uncertainty_sigmas,
+              ssm.z_d_source.empty() ? "(declared)" : ("(k from " + ssm.z_d_source + ")").c_str());
   return 0;
 }
 
-// safecell sweep SCENARIO --runs K --vary PATH=LO:HI ... --out DIR: exit 2
-// on a wrong command line, 1 when a run failed (a row with its error).
-int Sweep(const std::vector<std::string>& args) {
-  Args a;
-  const std::string problem =
-      ParseArgs(args, {"--runs", "--seed", "--jobs", "--design", "--out", "--perception", "--duration"},
-                {"--keep-series"}, &a, /*vary=*/true);
-  if (!problem.empty()) return Usage("sweep: " + problem);
-  safecell::sweep::SweepSpec spec;
+// ---- sweep: exit 2 on a wrong command line, 1 when a run failed (a row with its error) ----
+struct SweepArgs : ScenarioArgs {
+  sc::sweep::SweepSpec spec;
+  std::vector<std::string> varies;
+  std::optional<std::string> perception;
+  std::optional<double> duration;
+};
+
+int Sweep(SweepArgs& a) {
+  sc::sweep::SweepSpec& spec = a.spec;
   spec.scenario = a.scenario;
   spec.sets = a.sets;
-  for (const std::string& s : a.sets) safecell::scenario::ParseOverride(s);  // PATH=VALUE, else exit 2
-  std::uint64_t n = 0;
-  if (!a.values.count("--runs") || !ParseU64(a.values["--runs"], &n) || n < 1 || n > 1000000) {
-    return Usage("sweep needs --runs K, a whole number in 1..1000000");
-  }
-  spec.runs = static_cast<int>(n);
-  if (!a.values.count("--out")) return Usage("sweep needs --out DIR");
-  spec.out_dir = a.values["--out"];
-  if (a.values.count("--seed") && !ParseU64(a.values["--seed"], &spec.seed)) {
-    return Usage("--seed needs a non-negative integer");
-  }
-  if (a.values.count("--jobs")) {
-    if (!ParseU64(a.values["--jobs"], &n) || n < 1 || n > 1024) return Usage("--jobs needs a whole number in 1..1024");
-    spec.jobs = static_cast<int>(n);
-  }
-  if (a.values.count("--design")) {
-    spec.design = a.values["--design"];
-    if (spec.design != "uniform" && spec.design != "lhs") return Usage("--design needs 'uniform' or 'lhs'");
-  }
-  if (a.values.count("--perception")) {
-    const std::string& p = a.values["--perception"];
-    if (p != "ideal" && p != "watchers") return Usage("--perception needs 'ideal' or 'watchers'");
-    spec.perception = p;
-  }
-  if (a.values.count("--duration")) {
-    double d = 0.0;
-    if (!ParseDouble(a.values["--duration"], &d) || !(d > 0.0)) return Usage("--duration needs a positive number of seconds");
-    spec.duration = d;
-  }
-  spec.keep_series = a.switches.count("--keep-series") > 0;
+  spec.perception = a.perception;
+  spec.duration = a.duration;
+  a.Overrides();  // each PATH=VALUE, else exit 2
   try {
-    for (const std::string& v : a.varies) spec.vary.push_back(safecell::sweep::ParseVary(v));
+    for (const std::string& v : a.varies) spec.vary.push_back(sc::sweep::ParseVary(v));
     // The scenario with every field set and each varied field at its low end
     // must load: a wrong path or type is found before any run starts.
-    std::vector<safecell::scenario::FieldOverride> probe = a.Overrides();
-    for (const auto& v : spec.vary) probe.push_back({v.path, safecell::sweep::FormatValue(v, v.lo)});
-    safecell::scenario::LoadScenario(spec.scenario, probe);
+    std::vector<sc::scenario::FieldOverride> probe = a.Overrides();
+    for (const auto& v : spec.vary) probe.push_back({v.path, sc::sweep::FormatValue(v, v.lo)});
+    sc::scenario::LoadScenario(spec.scenario, probe);
 #ifdef SAFECELL_HAVE_MPI
-    if (safecell::sweep::LaunchedByMpi()) return safecell::sweep::RunSweepMpi(spec);
+    if (sc::sweep::LaunchedByMpi()) return sc::sweep::RunSweepMpi(spec);
 #endif
-    return safecell::sweep::RunSweep(spec);
-  } catch (const safecell::sweep::SweepError& e) {
+    return sc::sweep::RunSweep(spec);
+  } catch (const sc::sweep::SweepError& e) {
     std::cerr << "safecell: sweep: " << e.what() << "\n";
     return 2;
   }
 }
 
-// safecell calibrate SCENARIO --walks K --out DIR: exit 2 on a wrong command
-// line, 1 when a walk failed.
-int Calibrate(const std::vector<std::string>& args) {
-  Args a;
-  const std::string problem =
-      ParseArgs(args, {"--walks", "--seed", "--jobs", "--out", "--target", "--duration"}, {}, &a);
-  if (!problem.empty()) return Usage("calibrate: " + problem);
-  safecell::sweep::CalibrateSpec spec;
+// ---- calibrate: exit 2 on a wrong command line, 1 when a walk failed ----
+struct CalibrateArgs : ScenarioArgs {
+  sc::sweep::CalibrateSpec spec;
+};
+
+int Calibrate(CalibrateArgs& a) {
+  sc::sweep::CalibrateSpec& spec = a.spec;
   spec.scenario = a.scenario;
   spec.sets = a.sets;
-  std::uint64_t n = 0;
-  if (!a.values.count("--walks") || !ParseU64(a.values["--walks"], &n) || n < 1 || n > 100000) {
-    return Usage("calibrate needs --walks K, a whole number in 1..100000 (100 gives k at 1e-4 to about 0.1 sigma)");
-  }
-  spec.walks = static_cast<int>(n);
-  if (!a.values.count("--out")) return Usage("calibrate needs --out DIR");
-  spec.out_dir = a.values["--out"];
-  if (a.values.count("--seed") && !ParseU64(a.values["--seed"], &spec.seed)) {
-    return Usage("--seed needs a non-negative integer");
-  }
-  if (a.values.count("--jobs")) {
-    if (!ParseU64(a.values["--jobs"], &n) || n < 1 || n > 1024) return Usage("--jobs needs a whole number in 1..1024");
-    spec.jobs = static_cast<int>(n);
-  }
-  if (a.values.count("--target") &&
-      (!ParseDouble(a.values["--target"], &spec.target) || !(spec.target > 0.0 && spec.target < 1.0))) {
-    return Usage("--target needs the share of tracked ticks k may leave over, in (0, 1) (default 1e-4)");
-  }
-  if (a.values.count("--duration")) {
-    double d = 0.0;
-    if (!ParseDouble(a.values["--duration"], &d) || !(d > 0.0)) return Usage("--duration needs a positive number of seconds");
-    spec.duration = d;
-  }
   try {
     int status = 0;
-    const auto f = safecell::sweep::RunCalibration(spec, &status);
+    const auto f = sc::sweep::RunCalibration(spec, &status);
     if (status != 0) {
       std::cerr << "safecell: calibrate: a walk failed (its row in " << spec.out_dir
                 << "/walks/sweep.csv says why); no calibration written\n";
@@ -433,63 +314,184 @@ int Calibrate(const std::vector<std::string>& args) {
                 f.k_point, spec.target, f.k_sigma_only, f.declared_k, f.exceedance_at_declared, f.median, f.q999,
                 f.max, spec.out_dir.c_str());
     return 0;
-  } catch (const safecell::sweep::SweepError& e) {
+  } catch (const sc::sweep::SweepError& e) {
     std::cerr << "safecell: calibrate: " << e.what() << "\n";
     return 2;
   }
 }
 
-// safecell config SCENARIO [--set ...]: the scenario as it would run.
-int Config(const std::vector<std::string>& args) {
-  Args a;
-  const std::string problem = ParseArgs(args, {}, {}, &a);
-  if (!problem.empty()) return Usage("config: " + problem);
-  std::cout << safecell::scenario::LoadScenario(a.scenario, a.Overrides()).resolved_text;
-  return 0;
+// ---- completion: a bash completion script of the verbs and their options ----
+std::string BashCompletion(const CLI::App& app) {
+  std::string verbs, cases;
+  for (const CLI::App* v : app.get_subcommands([](const CLI::App*) { return true; })) {
+    verbs += (verbs.empty() ? "" : " ") + v->get_name();
+    std::string opts = "--help";
+    for (const CLI::Option* o : v->get_options()) {
+      for (const std::string& n : o->get_lnames()) {
+        if (n != "help") opts += " --" + n;
+      }
+    }
+    cases += "    " + v->get_name() + ") opts=\"" + opts + "\" ;;\n";
+  }
+  return "# bash completion for safecell: source it, or install it as\n"
+         "# /usr/share/bash-completion/completions/safecell (safecell completion > that file)\n"
+         "_safecell() {\n"
+         "  local cur=${COMP_WORDS[COMP_CWORD]} verb=${COMP_WORDS[1]} opts\n"
+         "  if [[ $COMP_CWORD -eq 1 ]]; then\n"
+         "    COMPREPLY=($(compgen -W \"" + verbs + " --help --version\" -- \"$cur\")); return\n"
+         "  fi\n"
+         "  case $verb in\n" + cases +
+         "    *) opts=\"\" ;;\n"
+         "  esac\n"
+         "  if [[ $cur == -* ]]; then COMPREPLY=($(compgen -W \"$opts\" -- \"$cur\"));\n"
+         "  else COMPREPLY=($(compgen -f -- \"$cur\")); fi\n"
+         "}\n"
+         "complete -o filenames -F _safecell safecell\n";
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<std::string> args(argv + 1, argv + argc);
-  if (args.empty() || args[0] == "-h" || args[0] == "--help") {
-    std::cout << kUsage;
-    return args.empty() ? 2 : 0;
-  }
-  if (args[0] == "--version") {
-    const std::string commit = SAFECELL_BUILD_COMMIT;
-    std::printf("safecell %s (commit %s, %s build)\n", SAFECELL_BUILD_VERSION,
-                commit.empty() ? "unknown: built without git" : commit.c_str(), SAFECELL_BUILD_TYPE);
-    return 0;
-  }
-  const std::string cmd = args[0];
-  args.erase(args.begin());
+  CLI::App app{"safecell: a digital twin of a multi-robot work cell shared with people (headless runs, the "
+               "watchers' images, safety reports, sweeps, calibrations)",
+               "safecell"};
+  app.set_version_flag("--version", VersionText(), "the version, the git commit and the build type");
+  app.require_subcommand(1);
+  app.fallthrough(false);
+  app.footer("safecell VERB --help: the verb's options. Exit status: 0 done, 1 the run failed, 2 bad input.");
+
+  RunArgs run;
+  CLI::App* run_verb = AddRun(app, &run);
+
+  std::string report_dir;
+  CLI::App* report = app.add_subcommand("report", "writes RUN_DIR/report.html from a finished run: the verdict, its "
+                                                  "criteria, the figures (gnuplot-nox); one self-contained file");
+  report->add_option("RUN_DIR", report_dir, "a finished run's folder (it has summary.json)")->required();
+
+  ScenarioArgs validate_args;
+  CLI::App* validate = app.add_subcommand("validate", "checks SCENARIO and lists every problem with its field path");
+  validate_args.Add(validate);
+
+  ScenarioArgs config_args;
+  CLI::App* config = app.add_subcommand("config", "prints SCENARIO as it would run (its base: resolved, every --set "
+                                                  "applied, paths absolute)");
+  config_args.Add(config);
+
+  SnapshotArgs snap;
+  CLI::App* snapshot = app.add_subcommand("snapshot", "exports the posed cell at time T as FILE (.glb, .gltf, .obj "
+                                                      "or .dae)");
+  snap.Add(snapshot);
+  snapshot->add_option("--time", snap.time, "the time of the pose, s")->required()->check(kNonNegative);
+  snapshot->add_option("--out", snap.out, "the file to write")->required();
+
+  RenderArgs rend;
+  CLI::App* render = app.add_subcommand("render", "writes each watcher's image at the given times (and mask, depth, "
+                                                  "the detection drawn); --video each watcher's run as DIR/NAME.avi");
+  rend.Add(render);
+  render->add_option("--out", rend.out, "the folder to write")->required();
+  render->add_option("--times", rend.times, "times, s, separated by commas")->delimiter(',')->check(kNonNegative);
+  render->add_flag("--video", rend.video, "each watcher's run (or its first --duration s) as MJPG");
+  render->add_option("--duration", rend.duration, "how much of the run --video records, s")->check(kPositive);
+
+  SweepArgs sw;
+  CLI::App* sweep = app.add_subcommand("sweep", "K runs with the varied fields sampled (seeded), in parallel: "
+                                                "DIR/sweep.csv (a row a run, with the command that replays it), "
+                                                "DIR/sweep.html, DIR/runs/NNNN/; the same command resumes. Under "
+                                                "`mpirun -np R` the runs are spread over the ranks");
+  sw.Add(sweep);
+  sweep->add_option("--runs", sw.spec.runs, "how many runs")->required()->check(CLI::Range(1, 1000000));
+  sweep->add_option("--vary", sw.varies, "PATH=LO:HI: a field drawn uniformly in [LO, HI] (whole numbers when both "
+                                         "ends are), any number of times")
+      ->type_name("PATH=LO:HI");
+  sweep->add_option("--out", sw.spec.out_dir, "the sweep's folder")->required();
+  sweep->add_option("--seed", sw.spec.seed, "the sampling's seed (each run's seed derives from it)")->capture_default_str();
+  sweep->add_option("--jobs", sw.spec.jobs, "threads (0: every core)")->capture_default_str()->check(CLI::Range(0, 1024));
+  sweep->add_option("--design", sw.spec.design, "uniform, or lhs (a Latin hypercube)")->capture_default_str()
+      ->check(CLI::IsMember({"uniform", "lhs"}));
+  sweep->add_option("--perception", sw.perception, "every run's perception.mode")->check(kPerception);
+  sweep->add_option("--duration", sw.duration, "every run's duration, s")->check(kPositive);
+  sweep->add_flag("--keep-series", sw.spec.keep_series, "keep each run's timeseries.csv");
+
+  CalibrateArgs cal;
+  CLI::App* calibrate = app.add_subcommand(
+      "calibrate", "K seeded random walks (SCENARIO's operator.random_walk) with the watchers: the error over sigma "
+                   "(DIR/error_over_sigma.csv), its map over the floor (DIR/floor_map.png, .csv) and "
+                   "DIR/calibration.json (k: at most --target of tracked ticks over Z_d = max(floor, k sigma), its "
+                   "95 % bound over walks); a scenario takes it with perception.z_d.calibration: FILE");
+  cal.Add(calibrate);
+  calibrate->add_option("--walks", cal.spec.walks, "how many walks (100 pins k at 1e-4 to about 0.4 sigma)")
+      ->required()
+      ->check(CLI::Range(1, 100000));
+  calibrate->add_option("--out", cal.spec.out_dir, "the calibration's folder")->required();
+  calibrate->add_option("--seed", cal.spec.seed, "the walks' draw and the bootstrap's seed")->capture_default_str();
+  calibrate->add_option("--jobs", cal.spec.jobs, "threads (0: every core)")->capture_default_str()->check(CLI::Range(0, 1024));
+  calibrate->add_option("--target", cal.spec.target, "the share of tracked ticks k may leave over Z_d")->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+  calibrate->add_option("--duration", cal.spec.duration, "each walk's duration, s (default: the scenario's)")
+      ->check(kPositive);
+
+  CoverageArgs cov;
+  CLI::App* coverage = app.add_subcommand("coverage", "maps where the watchers see a standing person "
+                                                      "(DIR/coverage.png, DIR/coverage.json): how many watchers see "
+                                                      "her vest at each floor point, the expected position error there");
+  cov.Add(coverage);
+  coverage->add_option("--out", cov.req.out_dir, "the folder to write")->required();
+  coverage->add_option("--cell", cov.req.cell_m, "the grid spacing, m")->capture_default_str()->check(CLI::Range(0.01, 1.0));
+  coverage->add_option("--detection-noise", cov.req.detection_std_px, "the vest centroid's noise, px")->capture_default_str()
+      ->check(kPositive);
+
+  CLI::App* fields = app.add_subcommand("fields", "prints the bounds of every numeric scenario field "
+                                                  "(docs/SCENARIO_FIELDS.md)");
+  CLI::App* completion = app.add_subcommand("completion", "prints a bash completion script for safecell");
+
   try {
-    if (cmd == "run") return Run(args);
-    if (cmd == "validate") return Validate(args);
-    if (cmd == "config") return Config(args);
-    if (cmd == "sweep") return Sweep(args);
-    if (cmd == "snapshot") return Snapshot(args);
-    if (cmd == "render") return Render(args);
-    if (cmd == "coverage") return Coverage(args);
-    if (cmd == "calibrate") return Calibrate(args);
-    if (cmd == "report") return Report(args);
-    if (cmd == "fields") {
-      if (!args.empty()) return Usage("fields takes no arguments");
-      std::cout << safecell::scenario::FieldBoundsMarkdown();
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::Success& e) {  // --version
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    // The verb being parsed, if any: its usage only.
+    const CLI::App* verb = &app;
+    for (const CLI::App* v : app.get_subcommands()) verb = v;
+    std::cerr << "safecell" << (verb == &app ? "" : " " + verb->get_name()) << ": " << e.what() << "\n\n"
+              << (verb == &app ? app.help() : verb->help("safecell"));
+    return 2;
+  }
+  try {
+    if (*run_verb) return Run(run);
+    if (*report) return Report(report_dir);
+    if (*validate) return Validate(validate_args);
+    if (*config) {
+      std::cout << config_args.Load().resolved_text;
       return 0;
     }
-    return Usage("unknown command '" + cmd + "'");
-  } catch (const safecell::scenario::ScenarioError& e) {
+    if (*snapshot) return Snapshot(snap);
+    if (*render) return Render(*render, rend);
+    if (*sweep) return Sweep(sw);
+    if (*calibrate) return Calibrate(cal);
+    if (*coverage) return Coverage(cov);
+    if (*fields) {
+      std::cout << sc::scenario::FieldBoundsMarkdown();
+      return 0;
+    }
+    if (*completion) {
+      std::cout << BashCompletion(app);
+      return 0;
+    }
+    return 2;
+  } catch (const sc::scenario::ScenarioError& e) {
     std::cerr << "safecell: " << e.what() << "\n";
     return 2;
-  } catch (const safecell::twin::MeshError& e) {
+  } catch (const sc::twin::MeshError& e) {
     std::cerr << "safecell: " << e.what() << "\n";
     return 2;
-  } catch (const safecell::twin::ModelError& e) {
+  } catch (const sc::twin::ModelError& e) {
     std::cerr << "safecell: " << e.what() << "\n";
     return 2;
-  } catch (const safecell::runner::OutputFolderError& e) {
+  } catch (const sc::runner::OutputFolderError& e) {
     std::cerr << "safecell: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {

@@ -14,6 +14,7 @@ packages=(
   libopencv-dev          # perception/: camera model, detection, video
   libyaml-cpp-dev        # apps/runner: scenario files
   nlohmann-json3-dev     # apps/runner: summary.json
+  libcli11-dev           # apps/: the command line (CLI11)
   libssl-dev             # apps/runner: the scenario's SHA-256 (OpenSSL libcrypto)
   libgtest-dev           # tests/
   libbenchmark-dev       # bench/

@@ -57,6 +57,54 @@ TEST(Cli, UsageErrorsExitWithStatus2) {
   EXPECT_EQ(RunCli("--help").status, 0);
 }
 
+// Each verb's --help lists its own options with their types and defaults;
+// a wrong option is named, with that verb's usage only.
+TEST(Cli, EachVerbHasItsHelpAndAWrongOptionShowsThatVerbsUsageOnly) {
+  const Result help = RunCli("run --help");
+  EXPECT_EQ(help.status, 0);
+  EXPECT_NE(help.output.find("Usage: safecell run [OPTIONS] SCENARIO"), std::string::npos) << help.output;
+  EXPECT_NE(help.output.find("--perception TEXT:{ideal,watchers}"), std::string::npos) << help.output;
+  EXPECT_EQ(help.output.find("--runs"), std::string::npos) << "another verb's option: " << help.output;
+  const Result sweep = RunCli("sweep --help");
+  EXPECT_NE(sweep.output.find("--design TEXT:{uniform,lhs}=uniform"), std::string::npos) << sweep.output;
+  const std::string paper = testing::SourcePath("scenarios/paper.yaml");
+  const Result bad = RunCli("run " + paper + " --out /tmp/safecell_cli_never --speed 3");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.output.find("--speed"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("Usage: safecell run"), std::string::npos) << bad.output;
+  EXPECT_EQ(bad.output.find("calibrate"), std::string::npos) << "the other verbs' usage: " << bad.output;
+  EXPECT_FALSE(fs::exists("/tmp/safecell_cli_never"));
+  const Result range = RunCli("run " + paper + " --out /tmp/safecell_cli_never --duration -2");
+  EXPECT_EQ(range.status, 2);
+  EXPECT_NE(range.output.find("--duration: '-2' is not a finite number > 0"), std::string::npos) << range.output;
+  const Result design = RunCli("sweep " + paper + " --runs 2 --out /tmp/safecell_cli_never --design diagonal");
+  EXPECT_EQ(design.status, 2);
+  EXPECT_NE(design.output.find("--design"), std::string::npos) << design.output;
+  EXPECT_EQ(RunCli("--version").status, 0);
+  EXPECT_EQ(RunCli("run --version").status, 2) << "--version belongs to the program, not a verb";
+}
+
+// `safecell completion` prints a bash script that completes the verbs and each verb's options.
+TEST(Cli, TheBashCompletionCompletesVerbsAndTheirOptions) {
+  const Result script = RunCli("completion");
+  ASSERT_EQ(script.status, 0);
+  const fs::path file = fs::temp_directory_path() / ("safecell_completion_" + std::to_string(getpid()) + ".bash");
+  std::ofstream(file) << script.output;
+  auto complete = [&](const std::string& words, int cword) {
+    const fs::path out = file.string() + ".out";
+    const std::string cmd = "bash -c 'source " + file.string() + " && COMP_WORDS=(" + words + ") && COMP_CWORD=" +
+                            std::to_string(cword) + " && _safecell && echo ${COMPREPLY[@]}' > " + out.string();
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    std::string text = testing::ReadFile(out.string());
+    fs::remove(out);
+    return text;
+  };
+  EXPECT_EQ(complete("safecell cal", 1), "calibrate\n");
+  EXPECT_EQ(complete("safecell calibrate x --wa", 3), "--walks\n");
+  EXPECT_EQ(complete("safecell run x --per", 3), "--perception\n");
+  fs::remove(file);
+}
+
 TEST(Cli, ABadScenarioListsItsProblemsAndExitsWith2) {
   const auto path = WriteScenario("bad.yaml", testing::Replace(PaperWithAbsoluteUrdf(), "f_min: 3.5", "f_min: -1"));
   const fs::path out = fs::temp_directory_path() / "safecell_cli_bad";
