@@ -46,7 +46,7 @@ else()
 endif()
 
 find_package(CLI11 CONFIG REQUIRED)  # the command line (Debian libcli11-dev)
-add_executable(safecell safecell_main.cc)
+add_executable(safecell safecell_main.cc cli_verbs.cc)
 target_link_libraries(safecell PRIVATE safecell_runner safecell_sweep safecell_validation_report CLI11::CLI11
                       safecell_warnings)
 # The program sits at the top of the build tree: build/safecell.
