@@ -83,7 +83,7 @@ target_compile_options(safecell_warnings INTERFACE
   $<$<BOOL:${SAFECELL_WERROR}>:-Werror>)
 
 # Precompiled headers: the standard library and Eigen, parsed once per target
-# instead of once per file (a clean build on 2 cores: see README, "Building").
+# instead of once per file (a clean build on 2 cores: docs/TESTING.md).
 option(SAFECELL_PCH "Precompile the common standard and Eigen headers" ON)
 function(safecell_pch target)
   if(SAFECELL_PCH)

@@ -2,7 +2,7 @@
 # the side away from the depositing station), as `safecell coverage`
 # proposes: every point of her walks is seen by both, the rays meet at
 # 50-110 degrees instead of the 30-35 degrees of two cameras facing each
-# other across the cell. README: "Where to put the watchers".
+# other across the cell. docs/PERCEPTION.md: "Where to put the watchers".
 base: paper.yaml
 scenario: paper_west_watchers
 watchers:

@@ -119,7 +119,7 @@ perception:
   latency: 0.05           # s, processing + network, from capture to the leader
   lost_after: 0.5         # s without a detection: the operator is lost, the leader stops the task
   # Z_d's k (validation.ssm) from `safecell calibrate scenarios/random_walk.yaml --walks 100`: this
-  # cell's watchers over 100 random walks (README: the watchers' Z_d, calibrated).
+  # cell's watchers over 100 random walks (docs/PERCEPTION.md: the watchers' Z_d, calibrated).
   z_d: {calibration: calibration/paper_cell.json}
 
 world:                    # the Bullet collision world

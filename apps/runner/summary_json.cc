@@ -1,4 +1,4 @@
-// summary.json from a run's RunSummary (docs: README, "What a run writes").
+// summary.json from a run's RunSummary (docs/OUTPUTS.md).
 #include "runner/summary_json.h"
 
 #include "safecell_build_info.h"
