@@ -8,6 +8,7 @@ scenario: paper_west_watchers
 watchers:
   1: {position: [-7.5, -5.5, 3.5]}
 perception:
-  # paper.yaml's Z_d calibration is of the watchers where they were; here
-  # Z_d's k is declared (validation.ssm.uncertainty_sigmas, 3).
-  z_d: ~
+  # Z_d's k for these watchers (paper.yaml's calibration is of wa2 where it
+  # was): `safecell calibrate scenarios/random_walk.yaml --set
+  # 'watchers[1].position=[-7.5, -5.5, 3.5]' --walks 100` (docs/PERCEPTION.md).
+  z_d: {calibration: calibration/paper_west_cell.json}

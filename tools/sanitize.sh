@@ -57,10 +57,13 @@ echo "== unit tests under ASan + UBSan"
 # The whole-run tests of sim_test (a 150 s scenario each, minutes under
 # ASan) run in the Release suite; the sanitizers see the stages' own tests.
 # Likewise perception_test's two-vest sweep over the cell (24 layouts,
-# several renders and detections each: 55 s under ASan): the other Watchers tests run
-# the same renderer, detector and fusion under the sanitizers.
+# several renders and detections each: 55 s under ASan) and the walk out of
+# an image across its edge (a render a step: 8 s in Release; alone under
+# ASan 317 s of CPU, most of the suite's 476 s in a clean clone's full
+# tier): the other Watchers and ViewFootprint tests run
+# the same renderer, detector, footprint and fusion under the sanitizers.
 declare -A filter=([sim_test]="-FormationGeometry.TheEnvelopePosedFromTheReferenceHoldsTheRobotsOverAWholeRun:TwoPersons.*"
-                   [perception_test]="-Watchers.EachVestColourFindsItsOwnPersonAndNeverTheOther")
+                   [perception_test]="-Watchers.EachVestColourFindsItsOwnPersonAndNeverTheOther:ViewFootprint.AVestAtTheImagesEdgeIsFlaggedAndItsBiasCovered")
 for t in "${suites[@]}"; do
   start=$(date +%s)
   if ! build-san/tests/"$t" --gtest_brief=1 --gtest_filter="${filter[$t]:-*}" > build-san/"$t".log 2>&1; then
