@@ -310,7 +310,7 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
     s.ssm.params = config.validation.ssm;
     char zd[160];
     if (config.perception.mode == "watchers") {
-      std::snprintf(zd, sizeof(zd), "%.1f x the tracker's position std (sqrt of the covariance's trace), each tick",
+      std::snprintf(zd, sizeof(zd), "%.2f x the tracker's position std (sqrt of the covariance's trace), each tick",
                     config.validation.ssm.uncertainty_sigmas);
     } else {
       std::snprintf(zd, sizeof(zd), "%.3f m (ideal perception: a stated constant)", config.validation.ssm.position_uncertainty);
