@@ -178,18 +178,18 @@ std::string ErrorRatioHistogram::ToJson() const {
   j["ticks"] = ticks_;
   j["untracked"] = untracked_;
   j["max"] = max_;
-  nlohmann::json bins = nlohmann::json::array();
-  for (int i = 0; i < kBins; ++i) {
-    if (bins_[static_cast<size_t>(i)] > 0) bins.push_back({i, bins_[static_cast<size_t>(i)]});
-  }
-  j["bins"] = bins;
+  // The bins that hold ticks, as [bin, count] pairs.
+  auto sparse = [](const std::vector<long>& counts) {
+    nlohmann::json out = nlohmann::json::array();
+    for (size_t i = 0; i < counts.size(); ++i) {
+      if (counts[i] > 0) out.push_back({i, counts[i]});
+    }
+    return out;
+  };
+  j["bins"] = sparse(bins_);
   j["beyond"] = beyond_;
   j["floor_m"] = floor_;
-  nlohmann::json fbins = nlohmann::json::array();
-  for (int i = 0; i < kBins; ++i) {
-    if (floor_bins_[static_cast<size_t>(i)] > 0) fbins.push_back({i, floor_bins_[static_cast<size_t>(i)]});
-  }
-  j["over_floor_bins"] = fbins;
+  j["over_floor_bins"] = sparse(floor_bins_);
   j["over_floor_beyond"] = floor_beyond_;
   j["grid"] = {{"min", {grid_.min.x(), grid_.min.y()}}, {"cell", grid_.cell}, {"nx", grid_.nx}, {"ny", grid_.ny}};
   j["cell_bin"] = kCellBin;

@@ -14,6 +14,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "runner/coverage.h"
+#include "runner/run_folder.h"
 #include "scenario/scenario.h"
 #include "sweep/sweep.h"
 #include "validation/error_calibration.h"
@@ -28,17 +29,11 @@ namespace {
 constexpr const char* kSeedField = "operator.random_walk.seed";
 constexpr int kBootstrapResamples = 1000;
 
-// Writes `text` to DIR/NAME through NAME.part (never a half-written file under the name).
+// Writes `text` to DIR/NAME through NAME.part (runner/run_folder.h's StagedFile).
 void WriteFile(const fs::path& dir, const std::string& name, const std::string& text) {
-  const fs::path part = dir / (name + ".part");
-  {
-    std::ofstream out(part, std::ios::binary);
-    out << text;
-    if (!out.flush()) throw std::runtime_error("cannot write '" + part.string() + "'");
-  }
-  std::error_code ec;
-  fs::rename(part, dir / name, ec);
-  if (ec) throw std::runtime_error("cannot rename '" + part.string() + "': " + ec.message());
+  runner::StagedFile file(dir, name);
+  file.out() << text;
+  file.Commit();
 }
 
 std::string Num(double v, const char* fmt = "%.6g") {
