@@ -10,6 +10,10 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# The static libraries go into the Python module too (apps/python): code
+# that a shared object can hold.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+include(GNUInstallDirs)
 
 option(SAFECELL_WERROR "Treat warnings in safecell's own code as errors" ON)
 option(SAFECELL_BUILD_TESTS "Build the test suite" ON)
@@ -34,46 +38,7 @@ if(SAFECELL_SANITIZE)
 endif()
 
 # ---- Dependencies: Debian packages, found by name, linked as targets ----
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(urdfdom REQUIRED)
-find_package(orocos_kdl REQUIRED)
-find_package(yaml-cpp REQUIRED)
-find_package(nlohmann_json 3 REQUIRED)
-find_package(assimp REQUIRED)
-find_package(Threads REQUIRED)
-find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # the scenario's content hash (SHA-256) in summary.json
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d imgcodecs videoio)
-# Bullet in double precision (Debian ships both builds; the float64 config
-# names the -float64 libraries and BT_USE_DOUBLE_PRECISION).
-find_package(Bullet REQUIRED CONFIG CONFIGS BulletConfig-float64.cmake)
-if(NOT TARGET Bullet::Collision)
-  foreach(lib BulletCollision LinearMath)
-    find_library(SAFECELL_${lib}_LIBRARY NAMES ${lib}-float64 REQUIRED
-                 HINTS ${BULLET_ROOT_DIR}/${BULLET_LIBRARY_DIRS})
-  endforeach()
-  add_library(Bullet::Collision INTERFACE IMPORTED)
-  target_include_directories(Bullet::Collision SYSTEM INTERFACE ${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR})
-  target_compile_definitions(Bullet::Collision INTERFACE BT_USE_DOUBLE_PRECISION)
-  target_link_libraries(Bullet::Collision INTERFACE ${SAFECELL_BulletCollision_LIBRARY} ${SAFECELL_LinearMath_LIBRARY})
-endif()
-
-# FCL 0.7 (clearances): Debian's config exports the target `fcl`, which
-# links libccd (target `ccd`, double precision) and octomap, found by it.
-find_package(fcl 0.7 REQUIRED)
-find_package(ccd REQUIRED)
-if(NOT TARGET fcl OR NOT TARGET ccd)
-  message(FATAL_ERROR "FCL's or libccd's CMake config did not define the targets fcl and ccd (install libfcl-dev libccd-dev)")
-endif()
-
-# orocos_kdl's Debian config exports variables only; wrap them in a target.
-if(NOT TARGET orocos_kdl::orocos_kdl)
-  find_library(SAFECELL_KDL_LIBRARY NAMES ${orocos_kdl_LIBRARIES} REQUIRED)
-  add_library(orocos_kdl::orocos_kdl UNKNOWN IMPORTED)
-  set_target_properties(orocos_kdl::orocos_kdl PROPERTIES
-    IMPORTED_LOCATION "${SAFECELL_KDL_LIBRARY}"
-    INTERFACE_INCLUDE_DIRECTORIES "${orocos_kdl_INCLUDE_DIRS}")
-  target_link_libraries(orocos_kdl::orocos_kdl INTERFACE Eigen3::Eigen)
-endif()
+include(cmake/safecellDependencies.cmake)
 
 # ---- Warnings for our own code only (third-party headers are SYSTEM) ----
 add_library(safecell_warnings INTERFACE)
@@ -98,8 +63,11 @@ function(safecell_module name)
   cmake_parse_arguments(M "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(${name} STATIC ${M_SOURCES})
   add_library(safecell::${name} ALIAS ${name})
-  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
-  target_link_libraries(${name} PUBLIC ${M_PUBLIC_DEPS} PRIVATE ${M_PRIVATE_DEPS} safecell_warnings)
+  # Headers as "dir/file.h": from the source root here, from include/safecell
+  # once installed (cmake/safecellInstall.cmake).
+  target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/safecell>)
+  target_link_libraries(${name} PUBLIC ${M_PUBLIC_DEPS} PRIVATE ${M_PRIVATE_DEPS} $<BUILD_INTERFACE:safecell_warnings>)
   safecell_pch(${name})
 endfunction()
 
@@ -111,6 +79,8 @@ add_subdirectory(validation)
 add_subdirectory(sim)
 add_subdirectory(apps)
 add_subdirectory(tools)
+
+include(cmake/safecellInstall.cmake)
 
 if(SAFECELL_BUILD_TESTS)
   enable_testing()

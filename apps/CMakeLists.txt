@@ -20,10 +20,12 @@ add_custom_target(safecell_build_info
   BYPRODUCTS ${SAFECELL_BUILD_INFO}
   COMMENT "" VERBATIM)
 add_dependencies(safecell_runner safecell_build_info)
-target_include_directories(safecell_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_include_directories(safecell_runner PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/safecell>)
 target_link_libraries(safecell_runner
   PUBLIC safecell_sim safecell_scenario safecell_control safecell_twin safecell_perception
-  PRIVATE nlohmann_json::nlohmann_json opencv_imgproc opencv_imgcodecs opencv_videoio safecell_warnings)
+  PRIVATE nlohmann_json::nlohmann_json opencv_imgproc opencv_imgcodecs opencv_videoio $<BUILD_INTERFACE:safecell_warnings>)
 
 # apps/sweep: `safecell sweep`, many runs in parallel (threads; MPI ranks
 # when OpenMPI is found); `safecell calibrate`, a sweep of random walks.
@@ -35,12 +37,13 @@ add_library(safecell_sweep STATIC
 target_link_libraries(safecell_sweep
   PUBLIC safecell_runner
   PRIVATE safecell_validation_report safecell_validation nlohmann_json::nlohmann_json opencv_core opencv_imgproc
-          opencv_imgcodecs safecell_warnings)
+          opencv_imgcodecs $<BUILD_INTERFACE:safecell_warnings>)
 find_package(MPI COMPONENTS CXX)
 if(MPI_CXX_FOUND)
   target_sources(safecell_sweep PRIVATE sweep/sweep_mpi.cc)
   target_link_libraries(safecell_sweep PUBLIC MPI::MPI_CXX)
   target_compile_definitions(safecell_sweep PUBLIC SAFECELL_HAVE_MPI=1)
+  set(SAFECELL_WITH_MPI ON PARENT_SCOPE)  # the package config finds MPI too
 else()
   message(STATUS "safecell: OpenMPI not found (apt-get install libopenmpi-dev openmpi-bin): sweeps use threads only")
 endif()
@@ -51,3 +54,4 @@ target_link_libraries(safecell PRIVATE safecell_runner safecell_sweep safecell_v
                       safecell_warnings)
 # The program sits at the top of the build tree: build/safecell.
 set_target_properties(safecell PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+add_subdirectory(python)

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <sstream>
 
 #include "runner/render.h"
 #include "runner/run.h"
@@ -295,6 +296,81 @@ std::string BashCompletion(const CLI::App& app) {
          "  else COMPREPLY=($(compgen -f -- \"$cur\")); fi\n"
          "}\n"
          "complete -o filenames -F _safecell safecell\n";
+}
+
+namespace {
+// A line of --help as roff text: backslashes and hyphens escaped, a leading
+// dot or quote kept from being read as a request.
+std::string RoffLine(const std::string& line) {
+  std::string out;
+  if (!line.empty() && (line[0] == '.' || line[0] == '\'')) out = "\\&";
+  for (const char c : line) {
+    if (c == '\\') out += "\\e";
+    else if (c == '-') out += "\\-";
+    else out += c;
+  }
+  return out;
+}
+// A line of --help longer than a terminal, wrapped at spaces, each further
+// line indented to where the line's description starts (after the option
+// column's run of spaces, else its own indent).
+std::vector<std::string> WrapHelpLine(const std::string& line, size_t width = 92) {
+  if (line.size() <= width) return {line};
+  size_t indent = line.find_first_not_of(' ');
+  const size_t gap = line.find("  ", indent);
+  if (gap != std::string::npos) {
+    const size_t desc = line.find_first_not_of(' ', gap);
+    if (desc != std::string::npos && desc < width / 2) indent = desc;
+  }
+  std::vector<std::string> out;
+  std::string rest = line;
+  while (rest.size() > width) {
+    size_t cut = rest.rfind(' ', width);
+    if (cut == std::string::npos || cut <= indent) cut = rest.find(' ', width);
+    if (cut == std::string::npos) break;
+    out.push_back(rest.substr(0, cut));
+    rest = std::string(indent, ' ') + rest.substr(rest.find_first_not_of(' ', cut));
+  }
+  out.push_back(rest);
+  return out;
+}
+
+std::string RoffBlock(const std::string& text) {
+  std::string out = ".nf\n";
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    for (const std::string& part : WrapHelpLine(line)) out += RoffLine(part) + "\n";
+  }
+  return out + ".fi\n";
+}
+}  // namespace
+
+// The program's description without its leading "safecell: ".
+std::string Tagline(const CLI::App& app) {
+  const std::string d = app.get_description(), prefix = app.get_name() + ": ";
+  return d.rfind(prefix, 0) == 0 ? d.substr(prefix.size()) : d;
+}
+
+std::string ManPage(const CLI::App& app, const std::string& version) {
+  std::string page = ".TH SAFECELL 1 \"\" \"" + RoffLine(version) + "\" \"User Commands\"\n"
+                     ".SH NAME\nsafecell \\- " + RoffLine(Tagline(app)) + "\n"
+                     ".SH SYNOPSIS\n.B safecell\n.I VERB\n[\\fIOPTIONS\\fR]\n"
+                     ".br\n.B safecell \\-\\-version\n"
+                     ".SH DESCRIPTION\n" +
+                     // The formatter, not app.help(): that delegates to the selected verb (this one).
+                     RoffBlock(app.get_formatter()->make_help(&app, app.get_name(), CLI::AppFormatMode::Normal)) +
+                     ".SH VERBS\n";
+  for (const CLI::App* v : app.get_subcommands([](const CLI::App*) { return true; })) {
+    page += ".SS " + RoffLine(v->get_name()) + "\n" + RoffBlock(v->help("safecell"));
+  }
+  page += ".SH FILES\n"
+          "The installed package keeps the example scenarios and their assets in\n"
+          ".IR PREFIX /share/safecell/scenarios\n"
+          "and\n"
+          ".IR PREFIX /share/safecell/assets .\n"
+          ".SH SEE ALSO\n"
+          "The project's README.md and docs/ (outputs, scenarios, validation, the shield, perception, testing).\n";
+  return page;
 }
 
 }  // namespace safecell::cli

@@ -77,5 +77,8 @@ int Sweep(SweepArgs& a);
 int Calibrate(CalibrateArgs& a);
 // A bash completion script of the program's verbs and their options.
 std::string BashCompletion(const CLI::App& app);
+// The manual page safecell(1) in roff, made from the same text as --help:
+// the program's, then each verb's, verbatim (installed as man1/safecell.1).
+std::string ManPage(const CLI::App& app, const std::string& version);
 
 }  // namespace safecell::cli

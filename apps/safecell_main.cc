@@ -3,7 +3,7 @@
 // `safecell --version` the version, the commit and the build type, and a
 // wrong command line names the option and shows that verb's usage only.
 //   run, report, validate, config, sweep, calibrate, snapshot, render,
-//   coverage, fields, completion (a bash completion script)
+//   coverage, fields, completion (a bash completion script), manpage (safecell(1))
 // The verbs' work is in cli_verbs.cc.
 // Exit status: 0 success, 1 the run failed, 2 bad input (usage, scenario, model).
 
@@ -138,6 +138,8 @@ int main(int argc, char** argv) {
   CLI::App* fields = app.add_subcommand("fields", "prints the bounds of every numeric scenario field "
                                                   "(docs/SCENARIO_FIELDS.md)");
   CLI::App* completion = app.add_subcommand("completion", "prints a bash completion script for safecell");
+  CLI::App* manpage = app.add_subcommand("manpage", "prints the manual page safecell(1) (roff), made from every "
+                                                    "verb's --help");
 
   try {
     app.parse(argc, argv);
@@ -171,6 +173,10 @@ int main(int argc, char** argv) {
     }
     if (*completion) {
       std::cout << BashCompletion(app);
+      return 0;
+    }
+    if (*manpage) {
+      std::cout << ManPage(app, VersionText());
       return 0;
     }
     return 2;

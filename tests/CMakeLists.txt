@@ -117,3 +117,16 @@ safecell_test(validation_report_test
   validation/report_test.cc
   LIBS safecell_validation_report opencv_imgcodecs opencv_core)
 add_dependencies(validation_report_test safecell)
+
+# `import safecell` (apps/python) under pytest, with Debian's interpreter.
+if(TARGET _safecell)
+  add_test(NAME python.bindings
+           COMMAND ${SAFECELL_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.bindings PROPERTIES TIMEOUT 600 ENVIRONMENT
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SAFECELL_SOURCE_DIR=${PROJECT_SOURCE_DIR};SAFECELL_BINARY=$<TARGET_FILE:safecell>")
+endif()
+
+# The installed package: `cmake --install`, the installed program, and a
+# consumer built with find_package(safecell) against it (tests/package).
+add_test(NAME package.install_consume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/install_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(package.install_consume PROPERTIES TIMEOUT 900)

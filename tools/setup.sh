@@ -21,6 +21,9 @@ packages=(
   gnuplot-nox            # validation/: the report's plots
   chromium               # tests/: the report looked at as a person sees it (headless screenshot)
   openmpi-bin libopenmpi-dev  # apps/: `mpirun -np R safecell sweep` (OpenMPI)
+  pybind11-dev python3-dev python3-numpy python3-pytest  # apps/python: `import safecell` (tests: pytest)
+  python3-matplotlib     # examples/: the paper's Fig. 6 from Python
+  dpkg-dev fakeroot      # cpack -G DEB: the .deb package (dpkg-shlibdeps names its dependencies)
   clang libclang-rt-14-dev  # tools/sanitize.sh: ASan + UBSan build, libFuzzer harnesses (tests/fuzz)
 )
 

@@ -1,6 +1,7 @@
 // The run folder's CSV tables (timeseries.csv, events.csv) as run_reader.h
 // declares them: quoted fields, columns by name, numbers with unknown as NaN.
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <string>
 #include <vector>
@@ -68,6 +69,21 @@ std::vector<std::string> CsvTable::Texts(const std::string& column) const {
   std::vector<std::string> out(rows.size());
   for (size_t i = 0; i < rows.size(); ++i) out[i] = Field(i, c);
   return out;
+}
+
+CsvTable ReadCsv(const std::filesystem::path& path) {
+  CsvTable t;
+  std::ifstream in(path);
+  if (!in) return t;
+  t.present = true;
+  std::string line;
+  if (!std::getline(in, line)) return t;
+  t.header = SplitCsvLine(line);
+  while (std::getline(in, line)) {
+    if (line.empty() || line == "\r") continue;
+    t.rows.push_back(SplitCsvLine(line));
+  }
+  return t;
 }
 
 }  // namespace safecell::validation

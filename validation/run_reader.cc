@@ -19,21 +19,6 @@ using nlohmann::json;
 
 namespace {
 
-CsvTable ReadCsv(const fs::path& path) {
-  CsvTable t;
-  std::ifstream in(path);
-  if (!in) return t;
-  t.present = true;
-  std::string line;
-  if (!std::getline(in, line)) return t;
-  t.header = SplitCsvLine(line);
-  while (std::getline(in, line)) {
-    if (line.empty() || line == "\r") continue;
-    t.rows.push_back(SplitCsvLine(line));
-  }
-  return t;
-}
-
 std::optional<std::string> ReadBytes(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return std::nullopt;

@@ -52,6 +52,8 @@ struct CsvTable {
 
 // Splits one CSV line into fields (RFC 4180 quoting: "a,b" and "" for ").
 std::vector<std::string> SplitCsvLine(const std::string& line);
+// The file at `path` as a table; `present` false when it cannot be opened.
+CsvTable ReadCsv(const std::filesystem::path& path);
 
 struct PhaseRecord {
   std::string state;       // "scaling" or "impedance"

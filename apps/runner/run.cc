@@ -417,6 +417,10 @@ RunSummary RunScenario(const scenario::ScenarioConfig& config_in, const RunOptio
     if (!problems.empty()) throw scenario::ScenarioError(config.source, problems);
   }
   if (!(config.duration > 0.0)) throw scenario::ScenarioError(config.source, {"--duration: must be > 0 s"});
+  if (options.perception && *options.perception != "ideal" && *options.perception != "watchers") {
+    throw scenario::ScenarioError(config.source, {"--perception: \"" + *options.perception +
+                                                  "\" is not a perception mode; use ideal or watchers"});
+  }
 
   // The outputs go to a partial folder beside --out, swapped in whole at
   // the end (run_folder.h): earlier results survive a failing run.
