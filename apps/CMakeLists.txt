@@ -3,6 +3,8 @@
 add_library(safecell_runner STATIC
   runner/coverage.cc
   runner/render.cc
+  runner/replay.cc
+  runner/replay_html.cc
   runner/run.cc
   runner/run_folder.cc
   runner/snapshot.cc
@@ -25,7 +27,11 @@ target_include_directories(safecell_runner PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/safecell>)
 target_link_libraries(safecell_runner
   PUBLIC safecell_sim safecell_scenario safecell_control safecell_twin safecell_perception
-  PRIVATE nlohmann_json::nlohmann_json opencv_imgproc opencv_imgcodecs opencv_videoio $<BUILD_INTERFACE:safecell_warnings>)
+  PRIVATE safecell_validation_report nlohmann_json::nlohmann_json OpenSSL::Crypto opencv_imgproc opencv_imgcodecs
+          opencv_videoio $<BUILD_INTERFACE:safecell_warnings>)
+# replay.html inlines three.js from Debian's libjs-three.
+set(SAFECELL_THREE_JS_DIR /usr/share/javascript/three CACHE PATH "three.js (libjs-three) for replay.html")
+target_compile_definitions(safecell_runner PRIVATE SAFECELL_THREE_JS_DIR="${SAFECELL_THREE_JS_DIR}")
 
 # apps/sweep: `safecell sweep`, many runs in parallel (threads; MPI ranks
 # when OpenMPI is found); `safecell calibrate`, a sweep of random walks.

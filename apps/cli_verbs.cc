@@ -185,6 +185,31 @@ int Render(const CLI::App& verb, const RenderArgs& a) {
   return 0;
 }
 
+// ---- replay ----
+
+int Replay(const runner::ReplayRequest& req) {
+  try {
+    const runner::ReplayInfo r = runner::WriteReplay(req);
+    std::printf("safecell: replayed %s: %.2f s at %.1f frames/s (%ld frames), %d bodies (%d animated), %ld triangles, "
+                "%zu markers; %ld timeseries rows equal to the recorded run's\n  wrote %s (%.1f MB)",
+                req.run_dir.c_str(), r.duration, r.rate, r.frames, r.bodies, r.animated, r.triangles,
+                r.markers.size(), r.rows_checked, r.glb_path.c_str(), 1e-6 * static_cast<double>(r.glb_bytes));
+    if (!r.html_path.empty()) {
+      std::printf(" and %s (%.1f MB)", r.html_path.c_str(), 1e-6 * static_cast<double>(r.html_bytes));
+    }
+    std::printf("\n");
+    if (r.rows_checked == 0) {
+      std::printf("  note: the folder has no timeseries.csv, so the replay could not be checked against the run\n");
+    }
+    for (size_t i = 0; i < r.markers.size() && i < 8; ++i) std::printf("  %s\n", r.markers[i].name.c_str());
+    if (r.markers.size() > 8) std::printf("  ... and %zu more markers\n", r.markers.size() - 8);
+  } catch (const runner::ReplayError& e) {
+    std::cerr << "safecell: " << e.what() << "\n";
+    return 2;
+  }
+  return 0;
+}
+
 // ---- coverage ----
 
 int Coverage(const CoverageArgs& a) {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "runner/coverage.h"
+#include "runner/replay.h"
 #include "scenario/scenario.h"
 #include "sweep/calibrate.h"
 #include "sweep/sweep.h"
@@ -68,6 +69,7 @@ struct CalibrateArgs : ScenarioArgs {
 
 int Run(const RunArgs& a);
 int Report(const std::string& run_dir);
+int Replay(const runner::ReplayRequest& req);
 int Validate(const ScenarioArgs& a);
 int Config(const ScenarioArgs& a);
 int Snapshot(const SnapshotArgs& a);

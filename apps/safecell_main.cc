@@ -2,7 +2,7 @@
 // its own options, types and defaults; `safecell VERB --help` prints them,
 // `safecell --version` the version, the commit and the build type, and a
 // wrong command line names the option and shows that verb's usage only.
-//   run, report, validate, config, sweep, calibrate, snapshot, render,
+//   run, report, replay, validate, config, sweep, calibrate, snapshot, render,
 //   coverage, fields, completion (a bash completion script), manpage (safecell(1))
 // The verbs' work is in cli_verbs.cc.
 // Exit status: 0 success, 1 the run failed, 2 bad input (usage, scenario, model).
@@ -62,6 +62,20 @@ int main(int argc, char** argv) {
   CLI::App* report = app.add_subcommand("report", "writes RUN_DIR/report.html from a finished run: the verdict, its "
                                                   "criteria, the figures (gnuplot-nox); one self-contained file");
   report->add_option("RUN_DIR", report_dir, "a finished run's folder (it has summary.json)")->required();
+
+  safecell::runner::ReplayRequest replay_req;
+  bool no_html = false;
+  CLI::App* replay = app.add_subcommand("replay", "writes a finished run as one animated glTF 2.0 file (every body, "
+                                                  "the markers of its worst clearance and critical contacts) and "
+                                                  "replay.html beside it, a page that plays it offline");
+  replay->add_option("RUN_DIR", replay_req.run_dir, "a finished run's folder (summary.json, scenario.resolved.yaml; "
+                                                    "its timeseries.csv is checked against the replay)")
+      ->required();
+  replay->add_option("--out", replay_req.out, "the .glb file to write (replay.html goes beside it)")->required();
+  replay->add_option("--rate", replay_req.rate, "keyframes per second (a whole number of ticks apart)")
+      ->capture_default_str()
+      ->check(Positive());
+  replay->add_flag("--no-html", no_html, "write the .glb only");
 
   ScenarioArgs validate_args;
   CLI::App* validate = app.add_subcommand("validate", "checks SCENARIO and lists every problem with its field path");
@@ -160,6 +174,10 @@ int main(int argc, char** argv) {
   try {
     if (*run_verb) return Run(run);
     if (*report) return Report(report_dir);
+    if (*replay) {
+      replay_req.html = !no_html;
+      return Replay(replay_req);
+    }
     if (*validate) return Validate(validate_args);
     if (*config) return Config(config_args);
     if (*snapshot) return Snapshot(snap);

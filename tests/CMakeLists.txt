@@ -96,7 +96,8 @@ safecell_test(runner_test
   runner/occluder_test.cc
   runner/contact_classes_test.cc
   runner/shield_family_test.cc
-  LIBS safecell_runner nlohmann_json::nlohmann_json opencv_imgcodecs)
+  runner/replay_test.cc
+  LIBS safecell_runner nlohmann_json::nlohmann_json opencv_imgcodecs assimp::assimp)
 add_dependencies(runner_test safecell)
 
 # One test per scenario of scenarios/ against tests/golden/NAME.json
@@ -130,3 +131,15 @@ endif()
 # consumer built with find_package(safecell) against it (tests/package).
 add_test(NAME package.install_consume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/install_test.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(package.install_consume PROPERTIES TIMEOUT 900)
+
+# The .deb (CPack) installed with apt on a clean Debian 12 root made by
+# debootstrap, where it runs and reports the paper scenario (root and
+# Debian's archive needed, else skipped saying why; full tier).
+add_test(NAME package.deb_clean_root COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/deb_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(package.deb_clean_root PROPERTIES TIMEOUT 1200 SKIP_RETURN_CODE 77)
+
+# The replay of a 100 s run: the Khronos glTF validator on the .glb, and
+# replay.html in headless Chromium at three moments (tests/replay; full tier).
+add_test(NAME replay.validator_and_page
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/replay/replay_page_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(replay.validator_and_page PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)

@@ -23,9 +23,24 @@ packages=(
   openmpi-bin libopenmpi-dev  # apps/: `mpirun -np R safecell sweep` (OpenMPI)
   pybind11-dev python3-dev python3-numpy python3-pytest  # apps/python: `import safecell` (tests: pytest)
   python3-matplotlib     # examples/: the paper's Fig. 6 from Python
+  libjs-three            # apps/runner: replay.html plays the replay with three.js (inlined)
   dpkg-dev fakeroot      # cpack -G DEB: the .deb package (dpkg-shlibdeps names its dependencies)
+  debootstrap            # tests/package: the .deb installed on a clean Debian 12 root
   clang libclang-rt-14-dev  # tools/sanitize.sh: ASan + UBSan build, libFuzzer harnesses (tests/fuzz)
 )
+
+# Node.js for the replay's test (the Khronos glTF validator, tools/gltf):
+# the machine's own when it has one, else Debian's.
+command -v node >/dev/null && command -v npm >/dev/null || packages+=(nodejs npm)
+
+# The validator from the npm registry, at the version of tools/gltf/package-lock.json.
+npm_tools() {
+  if [[ ! -d tools/gltf/node_modules/gltf-validator ]]; then
+    echo "safecell setup: npm ci in tools/gltf (the Khronos glTF validator)"
+    npm ci --prefix tools/gltf --no-audit --no-fund --loglevel=error >/dev/null
+  fi
+}
+cd "$(dirname "$0")/.."
 
 missing=()
 for p in "${packages[@]}"; do
@@ -33,7 +48,10 @@ for p in "${packages[@]}"; do
     missing+=("$p")
   fi
 done
-((${#missing[@]} == 0)) && exit 0
+if ((${#missing[@]} == 0)); then
+  npm_tools
+  exit 0
+fi
 
 echo "safecell setup: installing ${missing[*]}"
 sudo_cmd=()
@@ -44,3 +62,4 @@ fi
 export DEBIAN_FRONTEND=noninteractive
 "${sudo_cmd[@]}" apt-get update -qq
 "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+npm_tools

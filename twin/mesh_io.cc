@@ -85,14 +85,85 @@ MeshSet LoadMeshSet(const std::string& path, const std::string& owner, const Mes
   return set;
 }
 
-void WriteMeshes(const std::string& path, const std::vector<ColoredMesh>& parts) {
+namespace {
+
+// One triangle mesh for export: one vertex per face corner, each with its
+// face's normal (from the winding): flat normals a viewer shades correctly.
+// (Shared vertices without normals made assimp 5.2's OBJ exporter give a
+// face the normal of a neighbour: sideways or inward.)
+aiMesh* ExportMesh(const TriangleMesh& src, unsigned material) {
+  auto* m = new aiMesh;
+  m->mName = src.name;
+  m->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
+  m->mMaterialIndex = material;
+  m->mNumFaces = static_cast<unsigned>(src.triangles.size());
+  m->mNumVertices = 3 * m->mNumFaces;
+  m->mVertices = new aiVector3D[m->mNumVertices];
+  m->mNormals = new aiVector3D[m->mNumVertices];
+  m->mFaces = new aiFace[m->mNumFaces];
+  for (unsigned f = 0; f < m->mNumFaces; ++f) {
+    const Eigen::Vector3d& a = src.vertices[static_cast<size_t>(src.triangles[f](0))];
+    const Eigen::Vector3d& b = src.vertices[static_cast<size_t>(src.triangles[f](1))];
+    const Eigen::Vector3d& c = src.vertices[static_cast<size_t>(src.triangles[f](2))];
+    Eigen::Vector3d normal = (b - a).cross(c - a);
+    normal = normal.norm() > 0.0 ? Eigen::Vector3d(normal.normalized()) : Eigen::Vector3d::UnitZ();
+    m->mFaces[f].mNumIndices = 3;
+    m->mFaces[f].mIndices = new unsigned[3];
+    const Eigen::Vector3d* corner[3] = {&a, &b, &c};
+    for (unsigned k = 0; k < 3; ++k) {
+      const unsigned v = 3 * f + k;
+      const Eigen::Vector3d& p = *corner[k];
+      m->mVertices[v] = aiVector3D(static_cast<ai_real>(p.x()), static_cast<ai_real>(p.y()), static_cast<ai_real>(p.z()));
+      m->mNormals[v] = aiVector3D(static_cast<ai_real>(normal.x()), static_cast<ai_real>(normal.y()),
+                                  static_cast<ai_real>(normal.z()));
+      m->mFaces[f].mIndices[k] = v;
+    }
+  }
+  return m;
+}
+
+aiMaterial* ExportMaterial(const std::string& name_text, const Eigen::Vector3d& rgb) {
+  auto* mat = new aiMaterial;
+  const aiString name(name_text);
+  mat->AddProperty(&name, AI_MATKEY_NAME);
+  const aiColor4D rgba(static_cast<float>(rgb.x()), static_cast<float>(rgb.y()), static_cast<float>(rgb.z()), 1.0f);
+  mat->AddProperty(&rgba, 1, AI_MATKEY_COLOR_DIFFUSE);
+  mat->AddProperty(&rgba, 1, AI_MATKEY_BASE_COLOR);
+  return mat;
+}
+
+const char* ExportFormat(const std::string& path, bool animated) {
   const std::string ext = std::filesystem::path(path).extension().string();
-  static const std::map<std::string, std::string> kFormats = {
+  static const std::map<std::string, const char*> kFormats = {
       {".obj", "objnomtl"}, {".stl", "stlb"}, {".glb", "glb2"}, {".gltf", "gltf2"}, {".dae", "collada"}};
   const auto fmt = kFormats.find(ext);
-  if (fmt == kFormats.end()) {
-    throw MeshError("cannot write '" + path + "': unknown extension '" + ext + "' (use .obj, .stl, .glb, .gltf, .dae)");
+  if (fmt == kFormats.end() || (animated && ext != ".glb" && ext != ".gltf")) {
+    throw MeshError("cannot write '" + path + "': unknown extension '" + ext + "' (use " +
+                    (animated ? ".glb or .gltf: an animation" : ".obj, .stl, .glb, .gltf, .dae") + ")");
   }
+  return fmt->second;
+}
+
+void Export(const aiScene& scene, const char* format, const std::string& path) {
+  Assimp::Exporter exporter;
+  if (exporter.Export(&scene, format, path) != AI_SUCCESS) {
+    throw MeshError("assimp could not write '" + path + "': " + exporter.GetErrorString());
+  }
+}
+
+aiMatrix4x4 ToAi(const Eigen::Isometry3d& X) {
+  const Eigen::Matrix4d M = X.matrix();
+  aiMatrix4x4 A;
+  for (unsigned r = 0; r < 4; ++r) {
+    for (unsigned c = 0; c < 4; ++c) A[r][c] = static_cast<ai_real>(M(r, c));
+  }
+  return A;
+}
+
+}  // namespace
+
+void WriteMeshes(const std::string& path, const std::vector<ColoredMesh>& parts) {
+  const char* format = ExportFormat(path, false);
   // The exporter takes ownership-free access; the scene frees what it owns.
   aiScene scene;
   scene.mRootNode = new aiNode("safecell");
@@ -105,56 +176,84 @@ void WriteMeshes(const std::string& path, const std::vector<ColoredMesh>& parts)
   scene.mRootNode->mChildren = new aiNode*[n];
   for (unsigned i = 0; i < n; ++i) {
     const TriangleMesh& src = parts[i].mesh;
-    auto* m = new aiMesh;
-    m->mName = src.name;
-    m->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
-    m->mMaterialIndex = i;
-    // One vertex per face corner, each with its face's normal (from the
-    // winding): flat normals a viewer shades correctly. (Shared vertices
-    // without normals made assimp 5.2's OBJ exporter give a face the normal
-    // of a neighbour: sideways or inward.)
-    m->mNumFaces = static_cast<unsigned>(src.triangles.size());
-    m->mNumVertices = 3 * m->mNumFaces;
-    m->mVertices = new aiVector3D[m->mNumVertices];
-    m->mNormals = new aiVector3D[m->mNumVertices];
-    m->mFaces = new aiFace[m->mNumFaces];
-    for (unsigned f = 0; f < m->mNumFaces; ++f) {
-      const Eigen::Vector3d& a = src.vertices[static_cast<size_t>(src.triangles[f](0))];
-      const Eigen::Vector3d& b = src.vertices[static_cast<size_t>(src.triangles[f](1))];
-      const Eigen::Vector3d& c = src.vertices[static_cast<size_t>(src.triangles[f](2))];
-      Eigen::Vector3d normal = (b - a).cross(c - a);
-      normal = normal.norm() > 0.0 ? Eigen::Vector3d(normal.normalized()) : Eigen::Vector3d::UnitZ();
-      m->mFaces[f].mNumIndices = 3;
-      m->mFaces[f].mIndices = new unsigned[3];
-      const Eigen::Vector3d* corner[3] = {&a, &b, &c};
-      for (unsigned k = 0; k < 3; ++k) {
-        const unsigned v = 3 * f + k;
-        const Eigen::Vector3d& p = *corner[k];
-        m->mVertices[v] = aiVector3D(static_cast<ai_real>(p.x()), static_cast<ai_real>(p.y()), static_cast<ai_real>(p.z()));
-        m->mNormals[v] = aiVector3D(static_cast<ai_real>(normal.x()), static_cast<ai_real>(normal.y()),
-                                    static_cast<ai_real>(normal.z()));
-        m->mFaces[f].mIndices[k] = v;
-      }
-    }
-    scene.mMeshes[i] = m;
-    auto* mat = new aiMaterial;
-    const aiString name(src.name);
-    mat->AddProperty(&name, AI_MATKEY_NAME);
-    const aiColor4D rgba(static_cast<float>(parts[i].rgb.x()), static_cast<float>(parts[i].rgb.y()),
-                         static_cast<float>(parts[i].rgb.z()), 1.0f);
-    mat->AddProperty(&rgba, 1, AI_MATKEY_COLOR_DIFFUSE);
-    mat->AddProperty(&rgba, 1, AI_MATKEY_BASE_COLOR);
-    scene.mMaterials[i] = mat;
+    scene.mMeshes[i] = ExportMesh(src, i);
+    scene.mMaterials[i] = ExportMaterial(src.name, parts[i].rgb);
     auto* node = new aiNode(src.name);
     node->mParent = scene.mRootNode;
     node->mNumMeshes = 1;
     node->mMeshes = new unsigned[1]{i};
     scene.mRootNode->mChildren[i] = node;
   }
-  Assimp::Exporter exporter;
-  if (exporter.Export(&scene, fmt->second, path) != AI_SUCCESS) {
-    throw MeshError("assimp could not write '" + path + "': " + exporter.GetErrorString());
+  Export(scene, format, path);
+}
+
+void WriteAnimatedScene(const std::string& path, const std::vector<AnimatedBody>& bodies, const std::string& animation) {
+  const char* format = ExportFormat(path, true);
+  aiScene scene;
+  scene.mRootNode = new aiNode("safecell");
+  // z-up (the world) to y-up (glTF): a rotation of -90 degrees about x.
+  scene.mRootNode->mTransformation = aiMatrix4x4(1, 0, 0, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 0, 0, 1);
+  unsigned meshes = 0, channels = 0;
+  for (const auto& b : bodies) {
+    meshes += static_cast<unsigned>(b.parts.size());
+    channels += b.t.empty() ? 0 : 1;
   }
+  scene.mNumMeshes = scene.mNumMaterials = meshes;
+  scene.mMeshes = new aiMesh*[meshes];
+  scene.mMaterials = new aiMaterial*[meshes];
+  const unsigned n = static_cast<unsigned>(bodies.size());
+  scene.mRootNode->mNumChildren = n;
+  scene.mRootNode->mChildren = new aiNode*[n];
+  auto* anim = new aiAnimation;
+  anim->mName = animation;
+  anim->mTicksPerSecond = 1.0;  // key times in seconds
+  anim->mNumChannels = channels;
+  anim->mChannels = new aiNodeAnim*[channels];
+  unsigned mesh = 0, channel = 0;
+  double duration = 0.0;
+  for (unsigned i = 0; i < n; ++i) {
+    const AnimatedBody& b = bodies[i];
+    auto* node = new aiNode(b.name);
+    node->mParent = scene.mRootNode;
+    node->mTransformation = ToAi(b.X_WB);
+    node->mNumMeshes = static_cast<unsigned>(b.parts.size());
+    node->mMeshes = new unsigned[node->mNumMeshes];
+    for (unsigned k = 0; k < node->mNumMeshes; ++k) {
+      scene.mMeshes[mesh] = ExportMesh(b.parts[k].mesh, mesh);
+      scene.mMeshes[mesh]->mName = b.name + (b.parts.size() > 1 ? "/" + b.parts[k].mesh.name : "");
+      scene.mMaterials[mesh] = ExportMaterial(scene.mMeshes[mesh]->mName.C_Str(), b.parts[k].rgb);
+      node->mMeshes[k] = mesh++;
+    }
+    scene.mRootNode->mChildren[i] = node;
+    if (b.t.empty()) continue;
+    if (b.p_WB.size() != b.t.size() || b.q_WB.size() != b.t.size() ||
+        (!b.visible.empty() && b.visible.size() != b.t.size())) {
+      throw MeshError("cannot write '" + path + "': body '" + b.name + "' has keyframes of unequal lengths");
+    }
+    auto* ch = new aiNodeAnim;
+    ch->mNodeName = b.name;
+    const unsigned keys = static_cast<unsigned>(b.t.size());
+    ch->mNumPositionKeys = ch->mNumRotationKeys = ch->mNumScalingKeys = keys;
+    ch->mPositionKeys = new aiVectorKey[keys];
+    ch->mRotationKeys = new aiQuatKey[keys];
+    ch->mScalingKeys = new aiVectorKey[keys];
+    for (unsigned k = 0; k < keys; ++k) {
+      const Eigen::Vector3d& p = b.p_WB[k];
+      const Eigen::Quaterniond& q = b.q_WB[k];
+      const ai_real scale = b.visible.empty() || b.visible[k] ? 1 : 0;
+      ch->mPositionKeys[k] = aiVectorKey(b.t[k], aiVector3D(static_cast<ai_real>(p.x()), static_cast<ai_real>(p.y()),
+                                                            static_cast<ai_real>(p.z())));
+      ch->mRotationKeys[k] = aiQuatKey(b.t[k], aiQuaternion(static_cast<ai_real>(q.w()), static_cast<ai_real>(q.x()),
+                                                            static_cast<ai_real>(q.y()), static_cast<ai_real>(q.z())));
+      ch->mScalingKeys[k] = aiVectorKey(b.t[k], aiVector3D(scale, scale, scale));
+    }
+    duration = std::max(duration, b.t.back());
+    anim->mChannels[channel++] = ch;
+  }
+  anim->mDuration = duration;
+  scene.mNumAnimations = 1;
+  scene.mAnimations = new aiAnimation*[1]{anim};
+  Export(scene, format, path);
 }
 
 long CountTrianglesInFile(const std::string& path) {

@@ -29,6 +29,25 @@ struct ColoredMesh {
 // Writes the parts, one mesh and material each, in the format the
 // extension names (.obj, .stl, .glb, .gltf, .dae). Throws MeshError.
 void WriteMeshes(const std::string& path, const std::vector<ColoredMesh>& parts);
+// A body of an animated scene: its parts in its own frame, and its pose
+// over time (keyframes at times t, seconds) or fixed (X_WB when t is empty).
+// `visible`, when not empty, switches the body on and off at the same
+// times (a marker shown only around its moment: scale 1 or 0).
+struct AnimatedBody {
+  std::string name;
+  std::vector<ColoredMesh> parts;
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+  std::vector<double> t;
+  std::vector<Eigen::Vector3d> p_WB;
+  std::vector<Eigen::Quaterniond> q_WB;
+  std::vector<bool> visible;
+};
+// Writes the bodies as one scene with one animation `animation` (node
+// animation: a channel per moving body) to a .glb or .gltf (glTF 2.0,
+// assimp's exporter). The world's z-up frame is turned to glTF's y-up by
+// the root node. Throws MeshError.
+void WriteAnimatedScene(const std::string& path, const std::vector<AnimatedBody>& bodies, const std::string& animation);
+
 // Reads `path` back (assimp) and counts its triangles: a truncated or empty
 // export (a full disk, which assimp's exporter does not report) reads as
 // fewer or none. -1 when the file cannot be read at all.
