@@ -136,10 +136,10 @@ set_tests_properties(package.install_consume PROPERTIES TIMEOUT 900)
 # debootstrap, where it runs and reports the paper scenario (root and
 # Debian's archive needed, else skipped saying why; full tier).
 add_test(NAME package.deb_clean_root COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/deb_test.sh ${PROJECT_BINARY_DIR})
-set_tests_properties(package.deb_clean_root PROPERTIES TIMEOUT 1200 SKIP_RETURN_CODE 77)
+set_tests_properties(package.deb_clean_root PROPERTIES TIMEOUT 1200 SKIP_RETURN_CODE 77 COST 100)
 
 # The replay of a 100 s run: the Khronos glTF validator on the .glb, and
 # replay.html in headless Chromium at three moments (tests/replay; full tier).
 add_test(NAME replay.validator_and_page
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/replay/replay_page_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-set_tests_properties(replay.validator_and_page PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+set_tests_properties(replay.validator_and_page PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 COST 100)
