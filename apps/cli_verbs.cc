@@ -88,7 +88,7 @@ int Run(const RunArgs& a) {
   opt.out_dir = a.out;
   opt.seed = a.seed;
   opt.duration = a.duration;
-  opt.perception = a.perception;
+  if (a.perception) opt.perception = scenario::ParsePerceptionMode(*a.perception);  // checked by PerceptionMode()
   opt.progress = true;
   const auto config = a.Load();
   const auto s = runner::RunScenario(config, opt);
@@ -110,15 +110,15 @@ int Run(const RunArgs& a) {
   if (s.world_enabled) {
     std::printf("  contacts:");
     for (const auto& [kind, n] : s.contacts) {
-      if (kind == "robot-human" || kind == "load-human") {
-        std::printf(" %s %ld (critical %ld)", kind.c_str(), n.count, n.critical);
+      if (kind == twin::ContactKind::kRobotHuman || kind == twin::ContactKind::kLoadHuman) {
+        std::printf(" %s %ld (critical %ld)", twin::ToString(kind), n.count, n.critical);
       } else {
-        std::printf(" %s %ld", kind.c_str(), n.count);
+        std::printf(" %s %ld", twin::ToString(kind), n.count);
       }
     }
     std::printf("\n");
   }
-  if (s.perception.mode == "watchers") {
+  if (s.perception.mode == scenario::PerceptionMode::kWatchers) {
     std::printf("  perception (watchers): position RMSE %.3f m (max %.3f), velocity RMSE %.3f m/s, mean latency %.3f s, "
                 "lost %.2f s\n",
                 s.perception.position_rmse(), s.perception.max_position_error, s.perception.velocity_rmse(),

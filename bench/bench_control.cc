@@ -46,7 +46,7 @@ struct RingCell {
     std::mt19937_64 rng(1);
     std::normal_distribution<double> g(0.0, 1.0);
     Eigen::VectorXd x0, dx, ddx;
-    path.EvalPoses(0.0, &x0, &dx, &ddx);
+    path.PosesAt(0.0, &x0, &dx, &ddx);
     std::vector<control::AgentMessage> init;
     std::vector<Eigen::VectorXd> postures, weights;
     for (int i = 0; i < n; ++i) {
@@ -226,7 +226,7 @@ BENCHMARK(BM_KinematicsKdlReference)->Unit(benchmark::kMicrosecond);
 
 void BM_SimulationTick(benchmark::State& state) {
   auto config = scenario::LoadScenario(Source("scenarios/paper.yaml"));
-  config.perception.mode = "ideal";  // the watchers have their own benchmarks
+  config.perception.mode = safecell::scenario::PerceptionMode::kIdeal;  // the watchers have their own benchmarks
   config.validation.enabled = state.range(0) != 0;
   control::NullEventSink events;
   auto sim = std::make_unique<sim::CellSimulation>(config, config.seed, &events);
@@ -246,7 +246,7 @@ BENCHMARK(BM_SimulationTick)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 // Bullet's collision detection), at a few states of the run.
 void BM_WorldTick(benchmark::State& state) {
   auto config = scenario::LoadScenario(Source("scenarios/paper.yaml"));
-  config.perception.mode = "ideal";
+  config.perception.mode = safecell::scenario::PerceptionMode::kIdeal;
   control::NullEventSink events;
   sim::CellSimulation sim(config, config.seed, &events);
   const double t_state = static_cast<double>(state.range(0));
@@ -265,7 +265,7 @@ BENCHMARK(BM_WorldTick)->Arg(1)->Arg(8)->Arg(36)->Unit(benchmark::kMicrosecond);
 // then render + noise), and detection + fusion of the two views.
 std::unique_ptr<sim::CellSimulation> WatcherCell(double t, const std::vector<scenario::FieldOverride>& set = {}) {
   auto config = scenario::LoadScenario(Source("scenarios/paper.yaml"), set);
-  config.perception.mode = "watchers";
+  config.perception.mode = safecell::scenario::PerceptionMode::kWatchers;
   static control::NullEventSink events;
   auto sim = std::make_unique<sim::CellSimulation>(config, config.seed, &events);
   while (sim->time() < t) {
@@ -344,7 +344,7 @@ BENCHMARK(BM_DetectAndFuse)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_PaperScenario(benchmark::State& state) {
   auto config = scenario::LoadScenario(Source("scenarios/paper.yaml"));
-  config.perception.mode = state.range(0) ? "watchers" : "ideal";
+  config.perception.mode = state.range(0) ? safecell::scenario::PerceptionMode::kWatchers : safecell::scenario::PerceptionMode::kIdeal;
   config.validation.enabled = state.range(1) != 0;
   config.perception.render_windows = state.range(2) != 0;  // 0: every watcher frame drawn whole (the numbers are the same)
   config.perception.sensor.motion_blur = state.range(4) != 0;  // 0: no motion blur (what it costs)

@@ -17,7 +17,7 @@ FormationMotion::FormationMotion(const LoadTransportPath& path, FormationEnvelop
 }
 
 FormationPose FormationMotion::PoseAt(double s, const Vector2& dp) const {
-  const LoadTransportPath::LoadSample L = path_.EvalLoad(s);
+  const LoadTransportPath::LoadSample L = path_.LoadAt(s);
   FormationPose pose;
   pose.p_WL = L.p;
   pose.p_WL.head<2>() += dp;

@@ -34,7 +34,7 @@ LoadTransportPath::LoadTransportPath(const TaskFunction& task, std::vector<LoadW
   final_s_ = s;
 }
 
-LoadTransportPath::LoadSample LoadTransportPath::EvalLoad(double s) const {
+LoadTransportPath::LoadSample LoadTransportPath::LoadAt(double s) const {
   LoadSample out;
   s = std::clamp(s, 0.0, final_s_);
   // The move that contains s, if any: waypoint k is reached at arrival_s_[k],
@@ -80,8 +80,8 @@ double LoadTransportPath::DwellEnd(double s) const {
   return s;
 }
 
-void LoadTransportPath::EvalPoses(double s, Vector* x, Vector* dx, Vector* ddx) const {
-  const LoadSample L = EvalLoad(s);
+void LoadTransportPath::PosesAt(double s, Vector* x, Vector* dx, Vector* ddx) const {
+  const LoadSample L = LoadAt(s);
   const int n = task_.num_workers();
   x->resize(6 * n);
   dx->resize(6 * n);
@@ -102,8 +102,8 @@ void LoadTransportPath::EvalPoses(double s, Vector* x, Vector* dx, Vector* ddx) 
   }
 }
 
-void LoadTransportPath::Eval(double s, PathSample* out) const {
-  EvalPoses(s, &x_, &dx_, &ddx_);
+void LoadTransportPath::SampleAt(double s, PathSample* out) const {
+  PosesAt(s, &x_, &dx_, &ddx_);
   task_.Apply(x_, &out->sigma);
   task_.Apply(dx_, &out->dsigma);
   task_.Apply(ddx_, &out->ddsigma);

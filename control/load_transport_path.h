@@ -34,16 +34,16 @@ class LoadTransportPath final : public ReferencePath {
 
   int dim() const override { return task_.dim(); }
   double final_s() const override { return final_s_; }
-  void Eval(double s, PathSample* out) const override;
+  void SampleAt(double s, PathSample* out) const override;
 
   // The load's own pose and its derivatives at s.
   struct LoadSample {
     Vector3 p, dp, ddp;
     double yaw = 0.0, dyaw = 0.0, ddyaw = 0.0;
   };
-  LoadSample EvalLoad(double s) const;
+  LoadSample LoadAt(double s) const;
   // Stacked end-effector poses x(s) and derivatives, (Np) each.
-  void EvalPoses(double s, Vector* x, Vector* dx, Vector* ddx) const;
+  void PosesAt(double s, Vector* x, Vector* dx, Vector* ddx) const;
 
   const std::vector<LoadWaypoint>& waypoints() const { return waypoints_; }
   // Path parameter at which the load arrives at waypoint k.
@@ -59,7 +59,7 @@ class LoadTransportPath final : public ReferencePath {
   std::vector<GraspFrame> grasps_;
   std::vector<double> arrival_s_;
   double final_s_ = 0.0;
-  mutable Vector x_, dx_, ddx_;  // scratch for Eval
+  mutable Vector x_, dx_, ddx_;  // scratch for SampleAt
 };
 
 }  // namespace safecell::control

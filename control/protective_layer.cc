@@ -1,4 +1,5 @@
 #include "control/protective_layer.h"
+#include "control/format.h"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -11,11 +12,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::string Fmt(const char* fmt, double a, double b = 0.0, double c = 0.0, double d = 0.0, double e = 0.0) {
-  char buf[320];
-  std::snprintf(buf, sizeof(buf), fmt, a, b, c, d, e);
-  return buf;
-}
 
 Vector2 ClampNorm(const Vector2& v, double max_norm) {
   const double n = v.norm();
@@ -38,7 +34,7 @@ ProtectiveLayer::ProtectiveLayer(const LoadTransportPath& path, const SafetyLaye
   sigma_r_.setZero(m);
   sigma_r_dot_.setZero(m);
   sigma_r_ddot_.setZero(m);
-  path_.Eval(0.0, &sample_);
+  path_.SampleAt(0.0, &sample_);
   sigma_r_ = sample_.sigma;
 }
 
@@ -54,7 +50,7 @@ PersonDisc ProtectiveLayer::DiscOf(const OperatorEstimate& op) const {
   return disc;
 }
 
-ProtectiveLayer::PersonRule ProtectiveLayer::EvalRule(const OperatorEstimate& op, double t, double s,
+ProtectiveLayer::PersonRule ProtectiveLayer::RuleFor(const OperatorEstimate& op, double t, double s,
                                                       const Vector2& dp, double s_dot) const {
   const SeparationParams& sp = pp_.separation;
   PersonRule r;
@@ -89,15 +85,15 @@ bool ProtectiveLayer::ReleaseCheck(const std::vector<OperatorEstimate>& persons,
     // estimated velocity takes her over the hold and her reaction time (the
     // switch back to avoidance predicts her motion too: without it, a person
     // walking up would be released into and re-trigger at once).
-    const PersonRule here = EvalRule(op, t, s_r_, zero, 0.0);
+    const PersonRule here = RuleFor(op, t, s_r_, zero, 0.0);
     *worst = std::min(*worst, here.margin - pp_.release_margin);
     OperatorEstimate later = op;
     later.p_WO += op.v_WO * (pp_.release_hold + here.t_r);
-    *worst = std::min(*worst, EvalRule(later, t, s_r_, zero, 0.0).margin - pp_.release_margin);
+    *worst = std::min(*worst, RuleFor(later, t, s_r_, zero, 0.0).margin - pp_.release_margin);
     // The path ahead at rest (she stays where she is): every 0.1 s of it.
     const double s_end = std::min(path_.final_s(), s_r_ + pp_.release_horizon);
     for (double s = s_r_; s <= s_end + 1e-9; s += 0.1) {
-      const PersonRule ahead = EvalRule(op, t, s, zero, 0.0);
+      const PersonRule ahead = RuleFor(op, t, s, zero, 0.0);
       *worst = std::min(*worst, ahead.margin - pp_.switch_margin);
     }
   }
@@ -168,7 +164,7 @@ void ProtectiveLayer::Step(double t, const std::vector<OperatorEstimate>& person
   const SeparationParams& sp = pp_.separation;
   status_ = SafetyStatus{};
   status_.s_n = s_n;
-  path_.Eval(s_n, &sample_);
+  path_.SampleAt(s_n, &sample_);
   status_.p_n = sample_.sigma.head<3>();
   if (mode_ == SafetyMode::kNominal) {
     s_r_ = s_n;
@@ -181,7 +177,7 @@ void ProtectiveLayer::Step(double t, const std::vector<OperatorEstimate>& person
     *min_cap = kInf;
     *binding = -1;
     for (size_t k = 0; k < persons.size(); ++k) {
-      const PersonRule r = EvalRule(persons[k], t, s_r_, dp_, s_dot);
+      const PersonRule r = RuleFor(persons[k], t, s_r_, dp_, s_dot);
       *min_cap = std::min(*min_cap, r.rate_cap);
       if (r.margin < *min_margin) {
         *min_margin = r.margin;
@@ -204,7 +200,7 @@ void ProtectiveLayer::Step(double t, const std::vector<OperatorEstimate>& person
     const double s_stop = std::min(s_f, s_r_ + s_r_dot_ * t_r + s_r_dot_ * s_r_dot_ / (2.0 * sp.brake_accel));
     OperatorEstimate later = op;
     later.p_WO += op.v_WO * (t_r + t_s);
-    stop_margin = std::min(stop_margin, EvalRule(later, t, s_stop, dp_, 0.0).margin);
+    stop_margin = std::min(stop_margin, RuleFor(later, t, s_stop, dp_, 0.0).margin);
   }
 
   if (mode_ != SafetyMode::kAvoidance) {
@@ -221,7 +217,7 @@ void ProtectiveLayer::Step(double t, const std::vector<OperatorEstimate>& person
                  Fmt("the rule at the predicted standstill has %.3f m < switch_margin %.3f m (s_r_dot = %.3f, D = %.3f m)",
                      stop_margin, pp_.switch_margin, s_r_dot_, bind_rule.distance),
                  events);
-      path_.Eval(s_r_, &sample_);
+      path_.SampleAt(s_r_, &sample_);
       p_rs_ = sample_.sigma.head<3>();
       dp_.setZero();
       dp_dot_.setZero();
@@ -285,7 +281,7 @@ void ProtectiveLayer::Step(double t, const std::vector<OperatorEstimate>& person
     Vector2 v_des = Vector2::Zero();
     if (!lost) {
       for (const auto& op : persons) {
-        const PersonRule r = EvalRule(op, t, s_r_, dp_, 0.0);
+        const PersonRule r = RuleFor(op, t, s_r_, dp_, 0.0);
         const double shortfall = (r.required + pp_.release_margin) - r.distance;
         if (shortfall > 0.0) v_des += pp_.evade_gain * shortfall * r.proximity.normal;
       }
@@ -313,7 +309,7 @@ void ProtectiveLayer::Step(double t, const std::vector<OperatorEstimate>& person
   }
 
   // The reference: the path at s_r, shifted by the plan offset.
-  path_.Eval(s_r_, &sample_);
+  path_.SampleAt(s_r_, &sample_);
   ReferenceOnPath(sample_, s_r_dot_, s_r_ddot, &sigma_r_, &sigma_r_dot_, &sigma_r_ddot_);
   sigma_r_.head<2>() += dp_;
   sigma_r_dot_.head<2>() += dp_dot_;

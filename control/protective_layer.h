@@ -78,7 +78,7 @@ class ProtectiveLayer final : public SafetyGovernor {
     double distance = 0.0, required = 0.0, margin = 0.0, rate_cap = 0.0, v_h = 0.0, t_r = 0.0;
     EnvelopeProximity proximity;
   };
-  PersonRule EvalRule(const OperatorEstimate& op, double t, double s, const Vector2& dp, double s_dot) const;
+  PersonRule RuleFor(const OperatorEstimate& op, double t, double s, const Vector2& dp, double s_dot) const;
 
  private:
   void Transition(SafetyMode to, double t, const std::string& cause, EventSink* events);

@@ -27,9 +27,10 @@ class ReferencePath {
  public:
   virtual ~ReferencePath() = default;
   virtual int dim() const = 0;
-  // The path is defined on [0, final_s]; Eval clamps s to it (at rest outside).
+  // The path is defined on [0, final_s]; SampleAt computes sigma_d(s) and its
+  // derivatives afresh (nothing cached), clamping s to it (at rest outside).
   virtual double final_s() const = 0;
-  virtual void Eval(double s, PathSample* out) const = 0;
+  virtual void SampleAt(double s, PathSample* out) const = 0;
 };
 
 }  // namespace safecell::control

@@ -18,6 +18,10 @@
 namespace safecell::control {
 
 enum class SafetyMethod { kPaper, kProtective, kShield };
+// The scenario's word for it (safety.method): "paper", "protective", "shield".
+inline const char* ToString(SafetyMethod method) {
+  return method == SafetyMethod::kPaper ? "paper" : method == SafetyMethod::kProtective ? "protective" : "shield";
+}
 
 // The nominal timing at time t: s_n = t - t0 on [0, s_f], and its rate.
 // Before the task's clock starts (the cell's start hold) s_n = 0, rate 0.

@@ -5,16 +5,9 @@
 #include <cstdio>
 #include <limits>
 
+#include "control/format.h"
+
 namespace safecell::control {
-namespace {
-
-std::string Fmt(const char* fmt, double a, double b = 0.0, double c = 0.0, double d = 0.0) {
-  char buf[256];
-  std::snprintf(buf, sizeof(buf), fmt, a, b, c, d);
-  return buf;
-}
-
-}  // namespace
 
 void SetComparisonF(const SafetyFunctionParams& p, const Vector& sigma_r, const Vector& sigma_r_dot,
                     const Vector& sigma_r_ddot, const OperatorEstimate& op, SafetyStatus* st) {
@@ -52,7 +45,7 @@ SafetyLayer::SafetyLayer(const ReferencePath& path, const SafetyLayerParams& par
   sigma_r_.setZero(m);
   sigma_r_dot_.setZero(m);
   sigma_r_ddot_.setZero(m);
-  path_.Eval(0.0, &sample_);
+  path_.SampleAt(0.0, &sample_);
   sigma_r_ = sample_.sigma;
 }
 
@@ -63,8 +56,8 @@ void SafetyLayer::Transition(SafetyMode to, double t, const std::string& cause, 
   mode_ = to;
 }
 
-PathPoint SafetyLayer::EvalPath(double s) {
-  path_.Eval(s, &sample_);
+PathPoint SafetyLayer::PathPointAt(double s) {
+  path_.SampleAt(s, &sample_);
   return PathPoint{sample_.sigma.head<3>(), sample_.dsigma.head<3>(), sample_.ddsigma.head<3>()};
 }
 
@@ -154,7 +147,7 @@ void SafetyLayer::Step(double t, const OperatorEstimate& op_in, double dt, Event
 
   status_ = SafetyStatus{};
   status_.s_n = s_n;
-  path_.Eval(s_n, &sample_);
+  path_.SampleAt(s_n, &sample_);
   status_.p_n = sample_.sigma.head<3>();
   status_.p_rs = imp_.p_rs;
 
@@ -178,7 +171,7 @@ void SafetyLayer::Step(double t, const OperatorEstimate& op_in, double dt, Event
   // SCALING with Ds back at zero: return to NOMINAL if the nominal step is safe.
   if (mode_ == SafetyMode::kScaling && !lost && std::abs(s_r_ - s_n) <= params_.ds_return_tol &&
       std::abs(s_r_dot_ - s_n_dot) <= params_.ds_return_tol) {
-    const ScalingCoefficients c = CalcScalingCoefficients(fp, EvalPath(s_n), s_n_dot, s_n_ddot, op);
+    const ScalingCoefficients c = CalcScalingCoefficients(fp, PathPointAt(s_n), s_n_dot, s_n_ddot, op);
     if (c.A2 > params_.f_min) {
       Transition(SafetyMode::kNominal, t,
                  Fmt("Ds = %.2e s, Ds_dot = %.2e back to zero; nominal f = %.3f > f_min", s_r_ - s_n,
@@ -197,7 +190,7 @@ void SafetyLayer::Step(double t, const OperatorEstimate& op_in, double dt, Event
     StepNeverSeen(t, dt, s_n_dot, events);
     return;
   }
-  const PathPoint pp = EvalPath(s_r_);
+  const PathPoint pp = PathPointAt(s_r_);
   const ScalingCoefficients c = CalcScalingCoefficients(fp, pp, s_r_dot_, s_n_ddot, op);
   status_.A1 = c.A1;
   status_.A2 = c.A2;
@@ -274,7 +267,7 @@ void SafetyLayer::StepNeverSeen(double t, double dt, double s_n_dot, EventSink* 
     const PathConstraints pc{path_.final_s(), params_.max_rate, params_.max_accel, params_.max_path_accel};
     s_r_ddot = CalcHardConstraintBounds(pc, s_r_, s_r_dot_, dt).lo;
   }
-  path_.Eval(s_r_, &sample_);
+  path_.SampleAt(s_r_, &sample_);
   ReferenceOnPath(sample_, s_r_dot_, s_r_ddot, &sigma_r_, &sigma_r_dot_, &sigma_r_ddot_);
   status_.SetOnPath(mode_, s_r_, s_r_dot_, s_r_ddot, s_n_dot);
   status_.p_r = sample_.sigma.head<3>();

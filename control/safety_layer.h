@@ -73,7 +73,7 @@ class SafetyLayer final : public SafetyGovernor {
 
  private:
   void Transition(SafetyMode to, double t, const std::string& cause, EventSink* events);
-  PathPoint EvalPath(double s);
+  PathPoint PathPointAt(double s);
   void StepImpedance(double dt, double s_n, double s_n_dot, const ImpedanceOutput& out);
   // No estimate has ever arrived: brake on the path, everything about the operator unknown.
   void StepNeverSeen(double t, double dt, double s_n_dot, EventSink* events);

@@ -1,4 +1,5 @@
 #include "control/shield.h"
+#include "control/format.h"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -12,11 +13,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::string Fmt(const char* fmt, double a, double b = 0.0, double c = 0.0, double d = 0.0) {
-  char buf[320];
-  std::snprintf(buf, sizeof(buf), fmt, a, b, c, d);
-  return buf;
-}
 
 // The plan distance from the posed envelope's surface to the point p.
 double DistanceTo(const std::vector<PlanCapsule>& posed, const Vector2& p) {
@@ -35,7 +31,7 @@ Shield::Shield(const LoadTransportPath& path, const SafetyLayerParams& params, F
   const int m = path.dim();
   sigma_r_dot_.setZero(m);
   sigma_r_ddot_.setZero(m);
-  path.Eval(0.0, &sample_);
+  path.SampleAt(0.0, &sample_);
   sigma_r_ = sample_.sigma;
 }
 
@@ -170,7 +166,7 @@ void Shield::Step(double t, const std::vector<OperatorEstimate>& persons_in, dou
   const double s_n_dot = nominal.s_dot;
   status_ = SafetyStatus{};
   status_.s_n = s_n;
-  path.Eval(s_n, &sample_);
+  path.SampleAt(s_n, &sample_);
   status_.p_n = sample_.sigma.head<3>();
   if (mode_ == SafetyMode::kNominal) {
     s_r_ = s_n;
@@ -261,7 +257,7 @@ void Shield::Step(double t, const std::vector<OperatorEstimate>& persons_in, dou
   }
 
   // The reference: the path at s_r.
-  path.Eval(s_r_, &sample_);
+  path.SampleAt(s_r_, &sample_);
   ReferenceOnPath(sample_, s_r_dot_, a, &sigma_r_, &sigma_r_dot_, &sigma_r_ddot_);
   status_.SetOnPath(mode_, s_r_, s_r_dot_, a, s_n_dot);
   status_.p_r = sigma_r_.head<3>();

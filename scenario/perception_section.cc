@@ -15,6 +15,20 @@
 #include "scenario/yaml_reader.h"
 #include "validation/sha256.h"
 
+namespace safecell::scenario {
+
+const char* ToString(PerceptionMode mode) {
+  return mode == PerceptionMode::kIdeal ? "ideal" : "watchers";
+}
+
+std::optional<PerceptionMode> ParsePerceptionMode(const std::string& text) {
+  if (text == "ideal") return PerceptionMode::kIdeal;
+  if (text == "watchers") return PerceptionMode::kWatchers;
+  return std::nullopt;
+}
+
+}  // namespace safecell::scenario
+
 namespace safecell::scenario::internal {
 
 void ReadPerceptionSection(const YAML::Node &n, const std::string &path,
@@ -24,11 +38,15 @@ void ReadPerceptionSection(const YAML::Node &n, const std::string &path,
     return;
   MapReader m(n, path, problems);
   auto &p = config->perception;
-  if (m.String("mode", &p.mode, true) && p.mode != "ideal" &&
-      p.mode != "watchers") {
-    m.Problem("mode", "must be 'watchers' (camera estimates) or 'ideal' "
-                      "(ground truth), got '" +
-                          p.mode + "'");
+  std::string mode = ToString(p.mode);
+  if (m.String("mode", &mode, true)) {
+    if (const auto parsed = ParsePerceptionMode(mode)) {
+      p.mode = *parsed;
+    } else {
+      m.Problem("mode", "must be 'watchers' (camera estimates) or 'ideal' "
+                        "(ground truth), got '" +
+                            mode + "'");
+    }
   }
   if (m.Number("latency", &p.latency, false) && p.latency < 0.0)
     m.Problem("latency", "must be >= 0 (s)");

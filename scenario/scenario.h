@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <stdexcept>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -105,8 +106,15 @@ struct WatcherConfig {
   double drop_probability = 0.0;  // each frame is lost with this probability (seeded)
 };
 
+// What the leader learns of the persons: the watcher cameras' estimates, or
+// the truth (an ideal observer).
+enum class PerceptionMode { kIdeal, kWatchers };
+const char* ToString(PerceptionMode mode);  // "ideal", "watchers" (the file's words)
+// The file's word for a mode; nullopt for anything else.
+std::optional<PerceptionMode> ParsePerceptionMode(const std::string& text);
+
 struct PerceptionConfig {
-  std::string mode = "watchers";  // or "ideal"
+  PerceptionMode mode = PerceptionMode::kWatchers;
   double latency = 0.05;          // s
   double lost_after = 0.5;        // s
   perception::SensorParams sensor;  // every watcher's sensor (EMVA 1288 terms; defaults and source there)

@@ -61,9 +61,9 @@ void ValidateScenario(const ScenarioConfig& c, std::vector<std::string>* problem
   }
   if (c.waypoints.size() < 2) add("task.waypoints: need at least 2 waypoints, got " + std::to_string(c.waypoints.size()));
   if (c.world_enabled && c.world_period < c.time_step) add("world.period: must be >= time_step");
-  if (c.perception.mode == "watchers" && !c.world_enabled)
+  if (c.perception.mode == PerceptionMode::kWatchers && !c.world_enabled)
     add("perception.mode: the watchers render the world: set world.enabled: true, or use mode: ideal");
-  if (c.perception.mode == "watchers" && c.watchers.empty())
+  if (c.perception.mode == PerceptionMode::kWatchers && c.watchers.empty())
     add("watchers: perception.mode 'watchers' needs at least one watcher camera");
   // Every watcher's exposure must fit in its frame period.
   for (size_t i = 0; i < c.watchers.size(); ++i) {

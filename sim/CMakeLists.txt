@@ -10,6 +10,7 @@ safecell_module(safecell_sim
     kinematics_stage.cc
     load_stage.cc
     operator_stage.cc
+    perception_scoring.cc
     perception_stage.cc
     plant_stage.cc
     validation_stage.cc

@@ -4,7 +4,7 @@
 #include <random>
 
 #include "control/cell_controller.h"
-#include "sim/format.h"
+#include "control/format.h"
 #include "twin/euler_zyx.h"
 
 namespace safecell::sim {
@@ -13,7 +13,7 @@ std::vector<RobotState> SolveStartConfigurations(const CellModel& model, Kinemat
   const scenario::ScenarioConfig& config = model.config;
   const int nq = model.robot->num_joints();
   Eigen::VectorXd x0_d, dx, ddx;
-  model.path->EvalPoses(0.0, &x0_d, &dx, &ddx);
+  model.path->PosesAt(0.0, &x0_d, &dx, &ddx);
   std::vector<RobotState> robots(static_cast<size_t>(model.num_workers));
   std::vector<std::string> problems;
   for (int i = 0; i < model.num_workers; ++i) {

@@ -2,7 +2,7 @@
 // What a scenario builds once and nothing changes afterwards: the robot
 // model, the task function, the communication graph, the nominal path, the
 // loads' schedule, the periods of the stages. (Pinocchio's Model; the
-// per-tick data lives in the stages and in CellState.)
+// per-tick data lives in the stages and in RobotState, sim/robot_state.h.)
 
 #include <Eigen/Geometry>
 #include <memory>

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "sim/cell_builder.h"
-#include "sim/format.h"
+#include "control/format.h"
 
 namespace safecell::sim {
 
@@ -27,6 +27,7 @@ CellSimulation::CellSimulation(const scenario::ScenarioConfig& config, std::uint
   if (config.world_enabled) world_ = std::make_unique<WorldStage>(*model_);
   perception_ = std::make_unique<PerceptionStage>(*model_, world_ ? &world_->world() : nullptr, seed);
   perception_->set_events(events_);
+  scoring_ = std::make_unique<PerceptionScoring>(*model_, perception_->watchers(), world_ ? &world_->world() : nullptr);
   plant_ = std::make_unique<PlantStage>(*model_);
   divergence_ = std::make_unique<DivergenceCheck>(*model_);
   if (world_ && config.validation.enabled) {
@@ -48,12 +49,13 @@ void CellSimulation::Evaluate() {
   loads_->Run(t, control_->load_command(), kinematics_->output().x, events_); // 3 loads: last tick's command
   if (world_ && (contacts_due || perception_->watchers() || validation_)) PoseWorld();  // 4 world poses
   perception_->Run(t, operator_->truths());                                  // 5 perception (watchers' belief)
+  scoring_->Run(t, perception_->estimates(), operator_->truths(), events_);  // 5b scoring (truth vs belief)
   control_->Run(clock_, kinematics_->output().sensors, perception_->estimates(), events_);  // 6 control
   if (contacts_due) world_->DetectContacts(t, events_);                      // 7 contacts (truth)
   if (validation_) {                                                         // 8 validation (truth vs belief)
     beliefs_.resize(static_cast<size_t>(num_persons()));
     for (int p = 0; p < num_persons(); ++p) {
-      beliefs_[static_cast<size_t>(p)] = {&perception_->estimate_of_person(p), &operator_->truths()[static_cast<size_t>(p)]};
+      beliefs_[static_cast<size_t>(p)] = {&scoring_->estimate_of_person(p), &operator_->truths()[static_cast<size_t>(p)]};
     }
     validation_->Run(clock_, loads_->attached_load(), perception_->estimates(), beliefs_,
                      controller().safety().status(), controller().safety().f_min(), events_);

@@ -33,6 +33,7 @@
 #include "sim/kinematics_stage.h"
 #include "sim/load_stage.h"
 #include "sim/operator_stage.h"
+#include "sim/perception_scoring.h"
 #include "sim/perception_stage.h"
 #include "sim/plant_stage.h"
 #include "sim/robot_state.h"
@@ -81,6 +82,8 @@ class CellSimulation {
   const std::vector<control::OperatorEstimate>& person_estimates() const { return perception_->estimates(); }
   perception::WatcherObserver* watchers() const { return perception_->watchers(); }  // null in ideal mode
   const PerceptionStage& perception() const { return *perception_; }
+  // Stage 5b: which estimate follows which person, swaps, hidden time (judged against the truth).
+  const PerceptionScoring& scoring() const { return *scoring_; }
   const control::CellController& controller() const { return control_->controller(); }
   const std::vector<Eigen::VectorXd>& joint_accelerations() const { return control_->joint_accelerations(); }
   const twin::CellWorld* world() const { return world_ ? &world_->world() : nullptr; }  // null when world.enabled is false
@@ -107,6 +110,7 @@ class CellSimulation {
   std::unique_ptr<LoadStage> loads_;
   std::unique_ptr<WorldStage> world_;  // null when world.enabled is false
   std::unique_ptr<PerceptionStage> perception_;
+  std::unique_ptr<PerceptionScoring> scoring_;
   std::unique_ptr<ControlStage> control_;
   std::unique_ptr<ValidationStage> validation_;  // null when off
   std::vector<PersonBelief> beliefs_;            // stage 8's view of each person: her estimate, her truth

@@ -1,6 +1,6 @@
 #include "sim/control_stage.h"
 
-#include "sim/format.h"
+#include "control/format.h"
 #include "sim/formation_geometry.h"
 
 namespace safecell::sim {

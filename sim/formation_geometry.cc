@@ -48,7 +48,7 @@ std::vector<Eigen::Vector3d> LinkVertices_L(const CellModel& model, const Kinema
 
 control::FormationEnvelope BuildFormationEnvelope(const CellModel& model, const KinematicsStage& kinematics) {
   const double margin = model.config.envelope_margin;
-  const auto L0 = model.path->EvalLoad(0.0);
+  const auto L0 = model.path->LoadAt(0.0);
   Eigen::Isometry3d X_WL = Eigen::Isometry3d::Identity();
   X_WL.translation() = L0.p;
   X_WL.linear() = Eigen::AngleAxisd(L0.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();

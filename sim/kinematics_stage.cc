@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "sim/format.h"
+#include "control/format.h"
 
 namespace safecell::sim {
 

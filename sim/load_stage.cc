@@ -1,6 +1,6 @@
 #include "sim/load_stage.h"
 
-#include "sim/format.h"
+#include "control/format.h"
 
 namespace safecell::sim {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "sim/format.h"
+#include "control/format.h"
 
 namespace safecell::sim {
 

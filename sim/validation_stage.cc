@@ -5,7 +5,7 @@
 #include <limits>
 
 #include "control/human_reach.h"
-#include "sim/format.h"
+#include "control/format.h"
 #include "twin/human_body.h"
 
 namespace safecell::sim {
@@ -174,7 +174,7 @@ void ValidationStage::Run(const Clock& clock, int attached_load, const std::vect
   // estimate, or a covariance that is not finite), what she can walk in
   // the time the watchers take to declare her lost is added.
   // With several persons, the largest of theirs (one Z_d for every pair).
-  const bool watchers = model_.config.perception.mode == "watchers";
+  const bool watchers = model_.config.perception.mode == scenario::PerceptionMode::kWatchers;
   double z_d = sp.position_uncertainty;
   for (const control::OperatorEstimate& estimate : estimates) {
     if (!watchers) break;

@@ -108,7 +108,7 @@ struct ValidationTotals {
 };
 
 // A person's belief beside her truth: stage 5's estimate that follows her
-// (PerceptionStage::estimate_of_person) and stage 1's chest.
+// (PerceptionScoring::estimate_of_person) and stage 1's chest.
 struct PersonBelief {
   const control::OperatorEstimate* estimate = nullptr;
   const twin::OperatorState* truth = nullptr;

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <limits>
 
-#include "sim/format.h"
+#include "control/format.h"
 
 namespace safecell::sim {
 

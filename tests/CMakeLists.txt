@@ -36,6 +36,9 @@ safecell_test(control_test
   control/impedance_avoidance_test.cc
   control/safety_layer_test.cc
   control/protective_layer_test.cc
+  control/plan_geometry_test.cc
+  control/formation_envelope_test.cc
+  control/separation_rule_test.cc
   control/shield_test.cc
   LIBS safecell_control)
 
@@ -116,6 +119,7 @@ add_dependencies(sweep_test safecell)
 
 safecell_test(validation_report_test
   validation/report_test.cc
+  validation/csv_table_test.cc
   LIBS safecell_validation_report opencv_imgcodecs opencv_core)
 add_dependencies(validation_report_test safecell)
 

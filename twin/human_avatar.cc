@@ -82,7 +82,7 @@ double HumanAvatar::Phase(double t) const {
   return (2 * s3 - 3 * s2 + 1) * p0 + (s3 - 2 * s2 + s) * m0 + (-2 * s3 + 3 * s2) * p1 + (s3 - s2) * m1;
 }
 
-HumanAvatar::Body HumanAvatar::EvalBody(double t) const {
+HumanAvatar::Body HumanAvatar::BodyAt(double t) const {
   const OperatorState path = script_.At(t);
   const Eigen::Vector2d e = path.heading;
   const Eigen::Vector2d lat(-e.y(), e.x());
@@ -111,10 +111,10 @@ HumanAvatar::Body HumanAvatar::EvalBody(double t) const {
   return b;
 }
 
-OperatorState HumanAvatar::Chest(double t) const { return ChestOf(t, EvalBody(t)); }
-HumanPose HumanAvatar::Pose(double t) const { return PoseOf(t, EvalBody(t)); }
+OperatorState HumanAvatar::Chest(double t) const { return ChestOf(t, BodyAt(t)); }
+HumanPose HumanAvatar::Pose(double t) const { return PoseOf(t, BodyAt(t)); }
 void HumanAvatar::Sample(double t, OperatorState* chest, HumanPose* pose) const {
-  const Body b = EvalBody(t);
+  const Body b = BodyAt(t);
   *chest = ChestOf(t, b);
   *pose = PoseOf(t, b);
 }

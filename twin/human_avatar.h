@@ -54,7 +54,7 @@ class HumanAvatar {
  private:
   double PhaseRate(double speed) const;  // strides per second
   struct Body;                           // pelvis pose and gait state at t
-  Body EvalBody(double t) const;
+  Body BodyAt(double t) const;
   OperatorState ChestOf(double t, const Body& b) const;
   HumanPose PoseOf(double t, const Body& b) const;
 

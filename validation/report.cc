@@ -30,23 +30,23 @@ constexpr const char* kStatement =
 
 // ---- text ----
 
-std::string Fmt(const char* format, double v) {
+std::string Num(const char* format, double v) {
   char buf[64];
   std::snprintf(buf, sizeof(buf), format, v);
   return buf;
 }
 
 // "0.123 m", or "not recorded".
-std::string Meters(const std::optional<double>& v) { return v ? Fmt("%.3f m", *v) : kNotRecorded; }
-std::string Seconds(const std::optional<double>& v) { return v ? Fmt("%.2f s", *v) : kNotRecorded; }
+std::string Meters(const std::optional<double>& v) { return v ? Num("%.3f m", *v) : kNotRecorded; }
+std::string Seconds(const std::optional<double>& v) { return v ? Num("%.2f s", *v) : kNotRecorded; }
 // A length of time: short ones keep their digits (0.001 s, not 0.00 s).
 std::string Duration(const std::optional<double>& v) {
   if (!v) return kNotRecorded;
-  return std::abs(*v) < 1.0 ? Fmt("%.3g s", *v) : Fmt("%.2f s", *v);
+  return std::abs(*v) < 1.0 ? Num("%.3g s", *v) : Num("%.2f s", *v);
 }
 std::string Text(const std::optional<std::string>& v) { return v ? *v : kNotRecorded; }
 std::string Count(const std::optional<long>& v) { return v ? std::to_string(*v) : kNotRecorded; }
-std::string General(const std::optional<double>& v) { return v ? Fmt("%.4g", *v) : kNotRecorded; }
+std::string General(const std::optional<double>& v) { return v ? Num("%.4g", *v) : kNotRecorded; }
 
 std::string PairText(const std::optional<std::array<std::string, 2>>& p) {
   return p ? (*p)[0] + " and " + (*p)[1] : std::string("(pair not recorded)");
@@ -107,7 +107,7 @@ const Event* FirstContact(const std::vector<Event>& events) {
   return First(events, "contact_");
 }
 
-std::string At(const Event& e) { return e.t_known ? Fmt("t = %.2f s", e.t) : "an unrecorded time"; }
+std::string At(const Event& e) { return e.t_known ? Num("t = %.2f s", e.t) : "an unrecorded time"; }
 
 // Events a safety engineer looks for (transitions are in the phases).
 bool Notable(const std::string& kind) {
@@ -281,7 +281,7 @@ void Story(const RunFolder& run, const std::vector<Event>& events, Page* p) {
   const auto& cl = s.clearance;
   if (cl.human.min_m) {
     std::string t = "<strong>Worst clearance</strong> between the operator and a robot or load: " +
-                    Esc(Meters(cl.human.min_m)) + " at " + Esc(cl.human.t_s ? Fmt("t = %.2f s", *cl.human.t_s) : "an unrecorded time") +
+                    Esc(Meters(cl.human.min_m)) + " at " + Esc(cl.human.t_s ? Num("t = %.2f s", *cl.human.t_s) : "an unrecorded time") +
                     ", between " + Esc(PairText(cl.human.pair));
     if (cl.backend) t += " (" + Esc(*cl.backend) + ")";
     items.push_back(t + ".");
@@ -300,7 +300,7 @@ void Story(const RunFolder& run, const std::vector<Event>& events, Page* p) {
   const auto& ssm = s.ssm;
   if (ssm.worst_margin_m) {
     std::string t = "<strong>Worst SSM margin</strong>: " + Esc(Meters(ssm.worst_margin_m)) + " at " +
-                    Esc(ssm.worst_t_s ? Fmt("t = %.2f s", *ssm.worst_t_s) : "an unrecorded time") +
+                    Esc(ssm.worst_t_s ? Num("t = %.2f s", *ssm.worst_t_s) : "an unrecorded time") +
                     " (S_p = " + Esc(Meters(ssm.worst_sp_m)) + " there)";
     if (ssm.violations) {
       t += *ssm.violations == 0 ? "; never violated"
@@ -331,14 +331,14 @@ void Story(const RunFolder& run, const std::vector<Event>& events, Page* p) {
     if (s.phases->empty()) t += "never left nominal operation";
     for (size_t i = 0; i < s.phases->size(); ++i) {
       const auto& ph = (*s.phases)[i];
-      t += (i ? ", " : "") + Esc(ph.state) + Fmt(" %.2f", ph.t_start) + Fmt("-%.2f s", ph.t_end);
+      t += (i ? ", " : "") + Esc(ph.state) + Num(" %.2f", ph.t_start) + Num("-%.2f s", ph.t_end);
     }
     items.push_back(t + ".");
   }
   if (s.task_completed) {
     std::string t = *s.task_completed ? "Task completed" : "<strong>Task NOT completed</strong>";
-    if (s.completion_time_s && *s.completion_time_s >= 0.0) t += Fmt(" at %.2f s", *s.completion_time_s);
-    if (s.nominal_completion_time_s) t += Fmt(" (nominal %.2f s)", *s.nominal_completion_time_s);
+    if (s.completion_time_s && *s.completion_time_s >= 0.0) t += Num(" at %.2f s", *s.completion_time_s);
+    if (s.nominal_completion_time_s) t += Num(" (nominal %.2f s)", *s.nominal_completion_time_s);
     if (s.task_start_s && *s.task_start_s > 0.0)
       t += "; the robots held still for the first " + Seconds(s.task_start_s) + ", until the agents' estimates agreed";
     items.push_back(t + ".");
@@ -402,10 +402,10 @@ void FiguresTable(const RunFolder& run, Page* p) {
   row("Operator position error (RMSE; max)", Meters(s.perception.position_rmse_m) + "; " +
                                                  Meters(s.perception.max_position_error_m));
   if (const auto& c = s.perception.consistency) {
-    auto pct = [](const std::optional<double>& v) { return v ? Fmt("%.1f", 100.0 * *v) : std::string("?"); };
+    auto pct = [](const std::optional<double>& v) { return v ? Num("%.1f", 100.0 * *v) : std::string("?"); };
     std::string text = "NEES " + General(c->nees_mean);
     if (c->band)
-      text += Fmt(" (95 %% band %.2f", (*c->band)[0]) + Fmt("-%.2f", (*c->band)[1]) + Fmt(" at %.0f effective samples", c->n_eff.value_or(0.0)) +
+      text += Num(" (95 %% band %.2f", (*c->band)[0]) + Num("-%.2f", (*c->band)[1]) + Num(" at %.0f effective samples", c->n_eff.value_or(0.0)) +
               (c->inside_band.value_or(false) ? ": inside)" : ": <strong>outside</strong>)");
     text += "; error beyond 1 / 2 / 3 sigma on " + pct(c->exceed[0]) + " / " + pct(c->exceed[1]) + " / " +
             pct(c->exceed[2]) + " % of the ticks (a consistent estimate: " + pct(c->gaussian[0]) + " / " +
@@ -543,7 +543,7 @@ void EventsSection(const RunFolder& run, const std::vector<Event>& events, Page*
     h << "<table class=\"events\">\n<tr><th>t [s]</th><th>kind</th><th>detail</th></tr>\n";
     for (size_t i = 0; i < notable.size() && i < kShown; ++i) {
       const Event& e = *notable[i];
-      h << "<tr><td>" << (e.t_known ? Fmt("%.3f", e.t) : std::string("?")) << "</td><td>" << Esc(e.kind) << "</td><td>"
+      h << "<tr><td>" << (e.t_known ? Num("%.3f", e.t) : std::string("?")) << "</td><td>" << Esc(e.kind) << "</td><td>"
         << Esc(e.detail) << "</td></tr>\n";
     }
     h << "</table>\n";

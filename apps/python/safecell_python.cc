@@ -42,7 +42,13 @@ void Run(const std::string& scenario_path, const std::string& out_dir, const std
          std::optional<std::string> perception, std::optional<std::uint64_t> seed, std::optional<double> duration) {
   runner::RunOptions options;
   options.out_dir = out_dir;
-  options.perception = std::move(perception);
+  if (perception) {
+    options.perception = scenario::ParsePerceptionMode(*perception);
+    if (!options.perception) {
+      throw scenario::ScenarioError(scenario_path, {"perception: \"" + *perception +
+                                                   "\" is not a perception mode; use \"ideal\" or \"watchers\""});
+    }
+  }
   options.seed = seed;
   options.duration = duration;
   const auto config = scenario::LoadScenario(scenario_path, Overrides(sets));

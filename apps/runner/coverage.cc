@@ -33,7 +33,7 @@ CoverageModel::CoverageModel(const scenario::ScenarioConfig& config_in, const Co
   if (config.watchers.empty()) throw scenario::ScenarioError(config.source, {"watchers: the scenario has no watcher camera"});
   if (!(req.cell_m >= 0.01 && req.cell_m <= 1.0)) throw std::invalid_argument("--cell: the grid spacing must be in [0.01, 1] m");
   config.world_enabled = true;
-  config.perception.mode = "ideal";  // the world only: the cameras are evaluated here
+  config.perception.mode = scenario::PerceptionMode::kIdeal;  // the world only: the cameras are evaluated here
   control::NullEventSink events;
   sim::CellSimulation sim(config, config.seed, &events);
   sim.PoseWorld();

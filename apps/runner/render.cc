@@ -75,7 +75,7 @@ void Write(const std::string& path, const cv::Mat& img, std::vector<std::string>
 std::vector<std::string> RenderWatchers(const scenario::ScenarioConfig& config_in, const RenderRequest& req) {
   scenario::ScenarioConfig config = config_in;
   config.world_enabled = true;
-  config.perception.mode = "watchers";
+  config.perception.mode = scenario::PerceptionMode::kWatchers;
   if (config.watchers.empty()) throw scenario::ScenarioError(config.source, {"watchers: the scenario has no watcher camera"});
   std::vector<double> times = req.times;
   std::sort(times.begin(), times.end());

@@ -173,7 +173,7 @@ ReplayInfo WriteReplay(const ReplayRequest& req) {
   scenario::ScenarioConfig config =
       scenario::LoadScenarioFromString(ReadText(resolved), resolved.string(), dir.string());
   config.duration = duration;
-  if (mode == "ideal" || mode == "watchers") config.perception.mode = mode;
+  if (const auto parsed = scenario::ParsePerceptionMode(mode)) config.perception.mode = *parsed;
   config.world_enabled = true;  // the bodies to animate (the world only observes: the run is the same)
   if (!(req.rate <= 1.0 / config.time_step)) {
     throw ReplayError("replay: --rate " + Fixed(req.rate, 1) + " is faster than the run's ticks (" +
@@ -225,7 +225,7 @@ ReplayInfo WriteReplay(const ReplayRequest& req) {
       frames.X_WB.push_back(std::move(poses));
       std::vector<std::optional<Eigen::Vector3d>> est;
       for (int p = 0; p < sim.num_persons(); ++p) {
-        const auto& e = sim.perception().estimate_of_person(p);
+        const auto& e = sim.scoring().estimate_of_person(p);
         est.push_back(e.valid ? std::optional<Eigen::Vector3d>(e.p_WO) : std::nullopt);
       }
       frames.estimate.push_back(std::move(est));

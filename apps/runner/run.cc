@@ -94,10 +94,7 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
                                                  config.controller.gains.observer.k_sigma);
   s.f_min_observed = s.f_min_observed_scaling = std::numeric_limits<double>::infinity();
   s.min_operator_distance = std::numeric_limits<double>::infinity();
-  s.safety_method = !config.controller.safety.enabled                                ? "off"
-                     : config.controller.method == control::SafetyMethod::kPaper      ? "paper"
-                     : config.controller.method == control::SafetyMethod::kShield     ? "shield"
-                                                                                      : "protective";
+  if (config.controller.safety.enabled) s.safety_method = config.controller.method;
 
   const long n_ticks = std::lround(config.duration / config.time_step);
   const long log_every = std::max(1L, std::lround(config.log_period / config.time_step));
@@ -157,7 +154,7 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
       }
     }
     for (int person = 0; person < sim.num_persons(); ++person) {  // over every person's estimate
-      const auto& est = sim.perception().estimate_of_person(person);
+      const auto& est = sim.scoring().estimate_of_person(person);
       const auto& tru = sim.operator_truth(person);
       if (est.valid) {
         const double ep = (est.p_WO - tru.p_WC).squaredNorm();
@@ -216,14 +213,14 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
     for (int k = 0; k < twin::kNumContactKinds; ++k) {
       const auto kind = static_cast<twin::ContactKind>(k);
       const sim::ContactCounts& n = ws->contacts(kind);
-      s.contacts[twin::ToString(kind)] = {n.onsets, n.ticks, n.critical, n.standing, n.planned, n.unplanned};
+      s.contacts[kind] = {n.onsets, n.ticks, n.critical, n.standing, n.planned, n.unplanned};
     }
     for (size_t p = 0; p < ws->person_contacts().size() && p < config.persons.size(); ++p) {
       const sim::PersonContacts& pc = ws->person_contacts()[p];
       s.person_contacts.emplace_back(config.persons[p].name, RunSummary::PersonContacts{pc.critical, pc.standing});
     }
   }
-  s.perception.mode = sim.watchers() ? "watchers" : "ideal";
+  s.perception.mode = sim.watchers() ? scenario::PerceptionMode::kWatchers : scenario::PerceptionMode::kIdeal;
   if (sim.watchers()) {
     const perception::WatcherObserver& w = *sim.watchers();
     for (int i = 0; i < w.num_cameras(); ++i) {
@@ -243,13 +240,13 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
       cam = {cs.dropped, cs.dark, cs.frozen, cs.blind_s, cs.frozen_s, w.exposure_ms(i), {}, cs.searched_whole,
              cs.searched_predicted, cs.blurred, cs.subframes, cs.max_motion_px};
       for (int person = 0; person < w.num_persons(); ++person) {
-        cam.hidden_s[config.persons[static_cast<size_t>(person)].name] = sim.perception().hidden_s(i, person);
+        cam.hidden_s[config.persons[static_cast<size_t>(person)].name] = sim.scoring().hidden_s(i, person);
       }
     }
     s.perception.link_sent = w.link_sent();
     s.perception.link_dropped = w.link_dropped();
     s.perception.track_births = w.track_births();
-    s.perception.id_swaps = sim.perception().id_swaps();
+    s.perception.id_swaps = sim.scoring().id_swaps();
     for (int person = 0; person < w.num_persons(); ++person) {
       s.perception.fused_two += w.stats(person).fused_two;
       s.perception.fused_one += w.stats(person).fused_one;
@@ -309,14 +306,14 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
     s.ssm.violation_time_s = static_cast<double>(tot.violation_ticks) * dt;
     s.ssm.params = config.validation.ssm;
     char zd[160];
-    if (config.perception.mode == "watchers") {
+    if (config.perception.mode == scenario::PerceptionMode::kWatchers) {
       std::snprintf(zd, sizeof(zd), "%.2f x the tracker's position std (sqrt of the covariance's trace), each tick",
                     config.validation.ssm.uncertainty_sigmas);
     } else {
       std::snprintf(zd, sizeof(zd), "%.3f m (ideal perception: a stated constant)", config.validation.ssm.position_uncertainty);
     }
     s.ssm.z_d = zd;
-    if (config.perception.mode == "watchers" && !config.validation.ssm.z_d_source.empty()) {
+    if (config.perception.mode == scenario::PerceptionMode::kWatchers && !config.validation.ssm.z_d_source.empty()) {
       s.ssm.z_d += " (k from " + config.validation.ssm.z_d_source + ")";
     }
     s.z_d_check = {tot.over_z_d, tot.over_z_d_uncovered, tot.over_z_d_worst_excess};
@@ -325,11 +322,12 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
   }
   validation::VerdictInputs vin;
   if (s.world_enabled) {
-    auto of = [&](const char* kind) { return s.contacts.at(kind); };
-    vin.critical_contacts = of("robot-human").critical + of("load-human").critical;
-    vin.standing_contacts = of("robot-human").standing + of("load-human").standing;
-    vin.furniture_contacts = of("robot-station").unplanned + of("robot-load").unplanned +
-                             of("load-station").unplanned + of("load-load").unplanned;
+    using K = twin::ContactKind;
+    auto of = [&](K kind) { return s.contacts.at(kind); };
+    vin.critical_contacts = of(K::kRobotHuman).critical + of(K::kLoadHuman).critical;
+    vin.standing_contacts = of(K::kRobotHuman).standing + of(K::kLoadHuman).standing;
+    vin.furniture_contacts = of(K::kRobotStation).unplanned + of(K::kRobotLoad).unplanned +
+                             of(K::kLoadStation).unplanned + of(K::kLoadLoad).unplanned;
   }
   if (s.clearance.ran) {
     // Of moving robots and the carried load while moving; a run in which
@@ -347,12 +345,12 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
     vin.perception_over_z_d_worst_excess = s.z_d_check.worst_excess;
   }
   vin.min_human_clearance_threshold = config.validation.min_human_clearance;
-  vin.protective = s.safety_method == "protective";
-  vin.shield = s.safety_method == "shield";
+  vin.protective = s.safety_method == control::SafetyMethod::kProtective;
+  vin.shield = s.safety_method == control::SafetyMethod::kShield;
   vin.standstill_s = s.shield.standstill_s;
   vin.standstill_moving_s = s.shield.standstill_moving_s;
   vin.standstill_max_joint_speed = s.shield.standstill_max_joint_speed;
-  vin.safety_layer_on = s.safety_method != "off";
+  vin.safety_layer_on = s.safety_method.has_value();
   vin.rule_short_moving_s = s.sep_short_moving_s;
   vin.rule_min_margin = std::isnan(s.sep_margin_min) ? 0.0 : s.sep_margin_min;
   vin.had_scaling = s.had_scaling;
@@ -417,10 +415,6 @@ RunSummary RunScenario(const scenario::ScenarioConfig& config_in, const RunOptio
     if (!problems.empty()) throw scenario::ScenarioError(config.source, problems);
   }
   if (!(config.duration > 0.0)) throw scenario::ScenarioError(config.source, {"--duration: must be > 0 s"});
-  if (options.perception && *options.perception != "ideal" && *options.perception != "watchers") {
-    throw scenario::ScenarioError(config.source, {"--perception: \"" + *options.perception +
-                                                  "\" is not a perception mode; use ideal or watchers"});
-  }
 
   // The outputs go to a partial folder beside --out, swapped in whole at
   // the end (run_folder.h): earlier results survive a failing run.

@@ -22,10 +22,12 @@
 #include <vector>
 
 #include "control/graph.h"
+#include "control/safety_governor.h"
 #include "validation/estimate_consistency.h"
 #include "validation/ssm.h"
 #include "validation/verdict.h"
 #include "scenario/scenario.h"
+#include "twin/cell_world.h"
 
 namespace safecell::runner {
 
@@ -34,7 +36,7 @@ struct RunOptions {
   std::optional<std::uint64_t> seed;    // overrides the scenario's
   std::optional<double> duration;       // overrides the scenario's, s
   bool progress = false;                // progress line on stderr
-  std::optional<std::string> perception; // "ideal" or "watchers": overrides the scenario's
+  std::optional<scenario::PerceptionMode> perception;  // overrides the scenario's perception.mode
   bool parallel_cameras = true;          // false: one thread per run (a sweep's runs)
   // DIR/error_over_sigma.json: every tracked tick's error over sigma, binned
   // over the run and over the floor (validation/error_calibration.h), for
@@ -67,7 +69,9 @@ struct RunSummary {
   long limit_hits = 0, damping_events = 0, messages_dropped = 0, messages_delivered = 0;
   std::map<std::string, long> event_counts;  // events.csv's rows by kind (every kind listed, 0 too)
   double min_operator_distance = 0.0;      // min ||p_r - p_o|| over the run (the paper's d, not a clearance), m
-  std::string safety_method;               // "paper", "protective", "shield", or "off" (safety.enabled: false)
+  std::optional<control::SafetyMethod> safety_method;  // nullopt: off (safety.enabled: false)
+  // summary.json's safety_method: the method's name, or "off".
+  std::string safety_method_name() const { return safety_method ? control::ToString(*safety_method) : "off"; }
   // The protective layer's own rule (NaN in the paper's mode / never known).
   double sep_margin_min = std::numeric_limits<double>::quiet_NaN();  // m, min of D - S_p over the run
   double sep_short_s = 0.0;                // s with D - S_p < -1 mm (the leader knows it is short)
@@ -87,18 +91,18 @@ struct RunSummary {
     long critical = 0, standing = 0;  // robot-human, load-human: a moving robot or load / she walked into it
     long planned = 0, unplanned = 0;  // furniture kinds: the carry's own support / anything else
   };
-  std::map<std::string, Contacts> contacts;
+  std::map<twin::ContactKind, Contacts> contacts;  // every kind, when the world ran
   struct PersonContacts {
     long critical = 0, standing = 0;
   };
   std::vector<std::pair<std::string, PersonContacts>> person_contacts;  // in the scenario's order
-  long contacts_of(const std::string& kind) const {
+  long contacts_of(twin::ContactKind kind) const {
     const auto it = contacts.find(kind);
     return it == contacts.end() ? 0 : it->second.count;
   }
   bool world_enabled = false;
   struct Perception {
-    std::string mode;
+    scenario::PerceptionMode mode = scenario::PerceptionMode::kIdeal;
     double position_sq = 0, velocity_sq = 0, acceleration_sq = 0, max_position_error = 0, age_sum = 0, lost_s = 0;
     long valid_ticks = 0, fused_two = 0, fused_one = 0;
     long partial_views = 0, dropped_views = 0;  // blobs smaller than the vest's predicted footprint: widened, or not used

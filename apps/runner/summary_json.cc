@@ -71,8 +71,8 @@ nlohmann::json SummaryJson(const RunSummary& s, const scenario::ScenarioConfig& 
   // not a clearance: that is clearance.min_human_m. Null when never known.
   j["min_centroid_chest_distance_m"] =
       std::isfinite(s.min_operator_distance) ? nlohmann::json(s.min_operator_distance) : nlohmann::json(nullptr);
-  j["safety_method"] = s.safety_method;
-  if (s.safety_method == "shield") {
+  j["safety_method"] = s.safety_method_name();
+  if (s.safety_method == control::SafetyMethod::kShield) {
     j["shield"] = {{"failsafes", s.shield.failsafes},
                    {"failsafe_s", s.shield.failsafe_s},
                    {"standstill_s", s.shield.standstill_s},
@@ -88,15 +88,16 @@ nlohmann::json SummaryJson(const RunSummary& s, const scenario::ScenarioConfig& 
   // Every kind, with the classes that apply to it (docs/CONTACTS.md).
   nlohmann::json contacts = nlohmann::json::object();
   for (const auto& [kind, n] : s.contacts) {
+    using K = twin::ContactKind;
     nlohmann::json c = {{"count", n.count}, {"ticks", n.ticks}};
-    if (kind == "robot-human" || kind == "load-human") {
+    if (kind == K::kRobotHuman || kind == K::kLoadHuman) {
       c["critical"] = n.critical;
       c["standing"] = n.standing;
-    } else if (kind == "robot-station" || kind == "robot-load" || kind == "load-station" || kind == "load-load") {
+    } else if (kind == K::kRobotStation || kind == K::kRobotLoad || kind == K::kLoadStation || kind == K::kLoadLoad) {
       c["planned"] = n.planned;
       c["unplanned"] = n.unplanned;
     }
-    contacts[kind] = c;
+    contacts[twin::ToString(kind)] = c;
   }
   nlohmann::json by_person = nlohmann::json::object();
   for (const auto& [name, pc] : s.person_contacts) by_person[name] = {{"critical", pc.critical}, {"standing", pc.standing}};
@@ -105,7 +106,7 @@ nlohmann::json SummaryJson(const RunSummary& s, const scenario::ScenarioConfig& 
   const auto& p = s.perception;
   // No valid estimate in the whole run: the errors are unknown (null), not 0.
   auto known = [&](double v) { return p.valid_ticks > 0 ? nlohmann::json(v) : nlohmann::json(nullptr); };
-  nlohmann::json per = {{"mode", p.mode},
+  nlohmann::json per = {{"mode", scenario::ToString(p.mode)},
                         {"position_rmse_m", known(p.position_rmse())},
                         {"velocity_rmse_m_s", known(p.velocity_rmse())},
                         {"acceleration_rmse_m_s2", known(p.acceleration_rmse())},
@@ -134,7 +135,7 @@ nlohmann::json SummaryJson(const RunSummary& s, const scenario::ScenarioConfig& 
     cams[name]["max_image_motion_px"] = c.blurred > 0 ? nlohmann::json(c.max_motion_px) : nlohmann::json();
   }
   per["watchers"] = cams;
-  if (p.mode == "watchers") {
+  if (p.mode == scenario::PerceptionMode::kWatchers) {
     per["link"] = {{"sent", p.link_sent}, {"dropped", p.link_dropped}};
     per["track_births"] = p.track_births;  // persons in look-alike vests (0 when every vest is distinct)
     per["id_swaps"] = p.id_swaps;
@@ -158,13 +159,13 @@ nlohmann::json SummaryJson(const RunSummary& s, const scenario::ScenarioConfig& 
   }
   per["fused_two_views"] = p.fused_two;
   per["fused_one_view"] = p.fused_one;
-  if (p.mode == "watchers") {
+  if (p.mode == scenario::PerceptionMode::kWatchers) {
     per["partial_views"] = p.partial_views;
     per["dropped_views"] = p.dropped_views;
   }
   // Per person and tick: her estimate farther from her chest than Z_d; of
   // those, with the true SSM margin below the error (the verdict's criterion).
-  if (p.mode == "watchers" && s.clearance.ran) {
+  if (p.mode == scenario::PerceptionMode::kWatchers && s.clearance.ran) {
     const auto& z = s.z_d_check;
     per["over_z_d"] = {{"ticks", z.over},
                        {"tracked_ticks", p.valid_ticks},

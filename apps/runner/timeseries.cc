@@ -85,7 +85,7 @@ std::string TimeseriesHeader(const sim::CellSimulation& sim) {
 
 void WriteTimeseriesRow(std::ostream& out, const sim::CellSimulation& sim, double task_error) {
   const auto& st = sim.controller().safety().status();
-  const auto& op = sim.perception().estimate_of_person(0);
+  const auto& op = sim.scoring().estimate_of_person(0);
   Eigen::Vector3d p_c = Eigen::Vector3d::Zero();  // true centroid of the end-effectors
   double sigma_min = std::numeric_limits<double>::infinity();
   int damped = 0;
@@ -145,7 +145,7 @@ void WriteTimeseriesRow(std::ostream& out, const sim::CellSimulation& sim, doubl
     for (int i = 0; i < sim.watchers()->num_cameras(); ++i) out << ',' << sim.watchers()->last_detection(i).area_px;
   }
   for (int p = 1; p < sim.num_persons(); ++p) {
-    const auto& e = sim.perception().estimate_of_person(p);
+    const auto& e = sim.scoring().estimate_of_person(p);
     vec(e.p_WO, e.valid);
     out << ',' << (e.valid ? 1 : 0);
     vec(sim.operator_truth(p).p_WC, true);

@@ -182,7 +182,7 @@ void ReadFigures(const nlohmann::json& s, SweepRun* run) {
   run->completion_delay = run->completed ? run->completion_time - Real(at({"nominal_completion_time_s"})) : kNaN;
   run->f_min_observed = Real(at({"f_min_observed"}));
   const nlohmann::json mode = at({"perception", "mode"});
-  run->perception_rmse = mode.is_string() && mode.get<std::string>() == "watchers"
+  run->perception_rmse = mode.is_string() && mode.get<std::string>() == scenario::ToString(scenario::PerceptionMode::kWatchers)
                              ? Real(at({"perception", "position_rmse_m"}))
                              : kNaN;
   const auto whole = [&](std::initializer_list<const char*> path) {

@@ -35,7 +35,7 @@ const Metric kMetrics[] = {
     {"delay", "completion delay (s)", &SweepRun::completion_delay, kNaN},
 };
 
-std::string Fmt(double v, const char* format = "%.3f") {
+std::string HtmlNumber(double v, const char* format = "%.3f") {
   if (!std::isfinite(v)) return "&ndash;";
   char b[48];
   std::snprintf(b, sizeof(b), format, v);
@@ -231,7 +231,7 @@ void WriteSweepHtml(const SweepSpec& spec, const std::vector<SweepRun>& runs, co
   row("verdict", "<span class=\"pass\">PASS " + std::to_string(pass) + "</span>, <span class=\"fail\">FAIL " +
                      std::to_string(ok - pass) + "</span>");
   row("runs with an SSM violation or a critical contact (a moving robot touches her)",
-      std::to_string(violated) + " of " + std::to_string(ok) + " (" + Fmt(ok ? 100.0 * violated / ok : kNaN, "%.1f") + " %)");
+      std::to_string(violated) + " of " + std::to_string(ok) + " (" + HtmlNumber(ok ? 100.0 * violated / ok : kNaN, "%.1f") + " %)");
   row("runs with a standing contact (she walked into a robot at standstill; reported, not a failure)",
       std::to_string(standing) + " of " + std::to_string(ok));
   row("runs with a robot or the carried load against the furniture beyond the plan",
@@ -240,21 +240,21 @@ void WriteSweepHtml(const SweepSpec& spec, const std::vector<SweepRun>& runs, co
                                                                                  std::to_string(ok));
   if (tracked > 0) {
     row("the watchers' error over Z_d (tracked ticks of every run; a calibrated Z_d budgets 1e-4)",
-        std::to_string(over) + " of " + std::to_string(tracked) + " (" + Fmt(static_cast<double>(over) / tracked, "%.1e") +
+        std::to_string(over) + " of " + std::to_string(tracked) + " (" + HtmlNumber(static_cast<double>(over) / tracked, "%.1e") +
             "); with the true SSM margin below the error: " + std::to_string(uncovered));
   }
   if (worst) {
-    row("worst minimum human clearance", Fmt(worst->min_clearance) + " m, run " + std::to_string(worst->index) +
+    row("worst minimum human clearance", HtmlNumber(worst->min_clearance) + " m, run " + std::to_string(worst->index) +
                                              ": <code>" + Esc(worst->command) + "</code>");
   } else {
     row("worst minimum human clearance", "not known in any run");
   }
   row("task completed", std::to_string(completed) + " of " + std::to_string(ok));
   if (!delays.empty()) {
-    row("completion delay (completed runs)", "median " + Fmt(delays[delays.size() / 2], "%.1f") + " s, max " +
-                                                 Fmt(delays.back(), "%.1f") + " s");
+    row("completion delay (completed runs)", "median " + HtmlNumber(delays[delays.size() / 2], "%.1f") + " s, max " +
+                                                 HtmlNumber(delays.back(), "%.1f") + " s");
   }
-  if (rmse_n > 0) row("perception position RMSE (mean over runs)", Fmt(rmse_sum / rmse_n) + " m");
+  if (rmse_n > 0) row("perception position RMSE (mean over runs)", HtmlNumber(rmse_sum / rmse_n) + " m");
   h << "</table>\n";
 
   h << "<h2>Distributions</h2>\n<p class=\"caption\">Runs by their minimum human clearance (link-level, FCL), their "
@@ -289,7 +289,7 @@ void WriteSweepHtml(const SweepSpec& spec, const std::vector<SweepRun>& runs, co
     for (const SweepRun* r : failing) {
       h << "<tr><td class=\"num\">" << r->index << "</td>";
       for (const std::string& v : r->values) h << "<td class=\"num\">" << Esc(v) << "</td>";
-      h << "<td class=\"num\">" << Fmt(r->min_clearance) << "</td><td class=\"num\">" << Fmt(r->ssm_margin)
+      h << "<td class=\"num\">" << HtmlNumber(r->min_clearance) << "</td><td class=\"num\">" << HtmlNumber(r->ssm_margin)
         << "</td><td class=\"num\">" << r->ssm_violations << "</td><td class=\"num\">" << r->critical_contacts << " / "
         << r->standing_contacts
         << "</td><td>" << (r->completed ? "yes" : "no") << "</td><td>" << Esc(r->failed_criteria) << "</td><td><code>"

@@ -36,8 +36,8 @@ TEST_F(PathFixture, DwellEndIsWhereTheRestEnds) {
   EXPECT_DOUBLE_EQ(path.DwellEnd(20.5), 21.0);
   EXPECT_DOUBLE_EQ(path.DwellEnd(21.0), 21.0);  // the path's end
   Vector x0, x1, dx, ddx;
-  path.EvalPoses(0.0, &x0, &dx, &ddx);
-  path.EvalPoses(path.DwellEnd(0.0) - 1e-12, &x1, &dx, &ddx);
+  path.PosesAt(0.0, &x0, &dx, &ddx);
+  path.PosesAt(path.DwellEnd(0.0) - 1e-12, &x1, &dx, &ddx);
   EXPECT_EQ((x1 - x0).norm(), 0.0);
 }
 
@@ -48,10 +48,10 @@ TEST_F(PathFixture, DwellEndIsWhereTheRestEnds) {
 TEST_F(PathFixture, DerivativesMatchFiniteDifferences) {
   PathSample a, b, c;
   for (double s : {0.5, 2.7, 3.99, 5.0, 11.3, 19.5}) {
-    path.Eval(s, &b);
+    path.SampleAt(s, &b);
     for (double h : {1e-5, 1e-4}) {
-      path.Eval(s - h, &a);
-      path.Eval(s + h, &c);
+      path.SampleAt(s - h, &a);
+      path.SampleAt(s + h, &c);
       if (h == 1e-5) {
         EXPECT_LT(((c.sigma - a.sigma) / (2 * h) - b.dsigma).cwiseAbs().maxCoeff(), 1e-8) << "s = " << s;
       } else {
@@ -63,17 +63,17 @@ TEST_F(PathFixture, DerivativesMatchFiniteDifferences) {
 
 TEST_F(PathFixture, RestsAtWaypointsAndHoldsTheFormation) {
   PathSample at, later;
-  path.Eval(4.0, &at);
+  path.SampleAt(4.0, &at);
   EXPECT_LT(at.dsigma.norm(), 1e-12);
   EXPECT_LT(at.ddsigma.norm(), 1e-12);
   EXPECT_TRUE(at.sigma.head<3>().isApprox(Vector3(-3, 1.8, 1.1)));  // symmetric grasps: centroid = load
-  path.Eval(30.0, &later);                                          // past the end: at rest at the end
+  path.SampleAt(30.0, &later);                                          // past the end: at rest at the end
   EXPECT_TRUE(later.sigma.head<3>().isApprox(Vector3(3, 0, 1.1)));
   // Fixed formation in the load frame: |x3 - x2| is constant while the load yaws.
   Vector x, dx, ddx;
-  path.EvalPoses(0.0, &x, &dx, &ddx);
+  path.PosesAt(0.0, &x, &dx, &ddx);
   const double span0 = (x.segment<3>(12) - x.segment<3>(6)).norm();
-  path.EvalPoses(12.0, &x, &dx, &ddx);
+  path.PosesAt(12.0, &x, &dx, &ddx);
   EXPECT_NEAR((x.segment<3>(12) - x.segment<3>(6)).norm(), span0, 1e-12);
   EXPECT_GT(x(3), 0.1);  // worker 1's tool yaw = grasp yaw + load yaw
 }

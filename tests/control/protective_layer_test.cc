@@ -1,11 +1,9 @@
-// The protective layer's ingredients, each on hand-made cases: the plan
-// geometry (closed forms), the envelope distance's derivatives (finite
-// differences), the separation rule's guarantee (a worst-case braking
-// simulated), and the layer itself on a straight carry: the rule holds on
-// every moving tick, the switch to avoidance comes while the path still
-// brakes, the release lets the task finish, noisy estimates do not make it
-// toggle, the evasion keeps its clearance from a station, and two persons
-// are each kept by the rule.
+// The protective layer on a straight carry: the rule holds on every moving
+// tick, the switch to avoidance comes while the path still brakes, the
+// release lets the task finish, noisy estimates do not make it toggle, the
+// evasion keeps its clearance from a station, and two persons are each kept
+// by the rule. Its ingredients have their own tests (plan_geometry_test,
+// formation_envelope_test, separation_rule_test).
 #include "control/protective_layer.h"
 
 #include <gtest/gtest.h>
@@ -22,137 +20,6 @@ namespace safecell::control {
 namespace {
 
 // ---- plan geometry --------------------------------------------------------
-
-TEST(PlanGeometry, CapsuleToDiscIsTheClosedForm) {
-  const PlanCapsule c{Vector2(0, 0), Vector2(2, 0), 0.3, 0, 1};
-  // Beside the segment: distance to the line minus both radii.
-  PlanDistance d = CapsuleToDisc(c, Vector2(1.0, 1.5), 0.2);
-  EXPECT_NEAR(d.distance, 1.5 - 0.3 - 0.2, 1e-15);
-  EXPECT_NEAR(d.normal.y(), -1.0, 1e-15);  // from the disc towards the capsule
-  EXPECT_NEAR(d.witness_a.x(), 1.0, 1e-15);
-  // Beyond an end: distance to the end point.
-  d = CapsuleToDisc(c, Vector2(5.0, 4.0), 0.0);
-  EXPECT_NEAR(d.distance, 5.0 - 0.3, 1e-15);
-  // Overlapping: negative by the overlap.
-  d = CapsuleToDisc(c, Vector2(1.0, 0.1), 0.5);
-  EXPECT_NEAR(d.distance, 0.1 - 0.8, 1e-15);
-}
-
-TEST(PlanGeometry, CapsuleToBoxApartAndOverlapping) {
-  const PlanBox box{Vector2(0, 0), Vector2(1.0, 0.5), 0, 1};
-  // A disc (degenerate capsule) off a corner: Euclidean to the corner.
-  PlanCapsule disc{Vector2(4, 4.5), Vector2(4, 4.5), 0.5, 0, 1};
-  PlanDistance d = CapsuleToBox(disc, box);
-  EXPECT_NEAR(d.distance, 5.0 - 0.5, 1e-12);
-  EXPECT_NEAR(d.normal.x(), 0.6, 1e-12);
-  EXPECT_NEAR(d.normal.y(), 0.8, 1e-12);
-  // A segment passing over a corner at 45 degrees: corner to the segment.
-  const PlanCapsule diag{Vector2(1.5, 0.0), Vector2(0.0, 1.5), 0.0, 0, 1};
-  d = CapsuleToBox(diag, box);
-  // The line x + y = 1.5 is 0 / sqrt(2) from (1, 0.5): touching.
-  EXPECT_NEAR(d.distance, 0.0, 1e-12);
-  // A capsule through the box along x, 0.2 above its centre line, radius
-  // 0.1: the least separating translation is up, 0.5 - 0.2 = 0.3 (down would
-  // take 0.7, along x 4), plus the radius.
-  const PlanCapsule through{Vector2(-3, 0.2), Vector2(3, 0.2), 0.1, 0, 1};
-  d = CapsuleToBox(through, box);
-  EXPECT_NEAR(d.distance, -0.3 - 0.1, 1e-12);
-  EXPECT_NEAR(d.normal.y(), 1.0, 1e-12);  // out through the top side
-}
-
-// ---- envelope derivatives -------------------------------------------------
-
-FormationEnvelope TwoPartEnvelope() {
-  return FormationEnvelope({{"base", Vector2(1.2, -0.6), Vector2(1.2, -0.6), 0.6, 0.0, 1.1, false},
-                            {"arm", Vector2(1.2, -0.6), Vector2(0.3, -0.2), 0.35, -0.1, 0.6, true},
-                            {"load", Vector2::Zero(), Vector2::Zero(), 0.6, -0.1, 0.1, true}});
-}
-
-FormationPose PoseAlong(double s) {
-  // Translating and turning: p_L(s) = p0 + s v, yaw(s) = yaw0 + s w.
-  FormationPose p;
-  p.p_WL = Vector3(0.3 + 0.4 * s, -0.2 + 0.25 * s, 1.1);
-  p.yaw = 0.3 + 0.2 * s;
-  p.dp_ds = Vector2(0.4, 0.25);
-  p.dyaw_ds = 0.2;
-  return p;
-}
-
-TEST(FormationEnvelope, DistanceRatesMatchFiniteDifferences) {
-  const FormationEnvelope env = TwoPartEnvelope();
-  std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> u(-4.0, 4.0);
-  int checked = 0;
-  for (int trial = 0; trial < 200; ++trial) {
-    PersonDisc person{Vector2(u(rng), u(rng)), Vector2(0.3 * u(rng), 0.3 * u(rng)), 0.4};
-    const double s = 0.25 * (u(rng) + 4.0);
-    const EnvelopeProximity e = env.Proximity(PoseAlong(s), person);
-    if (e.distance < 0.05) continue;  // the derivative is of the smooth part (apart)
-    const double h = 1e-6;
-    const double d_plus = env.Proximity(PoseAlong(s + h), person).distance;
-    const double d_minus = env.Proximity(PoseAlong(s - h), person).distance;
-    const double fd_s = (d_plus - d_minus) / (2 * h);
-    PersonDisc ahead = person, behind = person;
-    ahead.p += h * person.v;
-    behind.p -= h * person.v;
-    const double fd_t = (env.Proximity(PoseAlong(s), ahead).distance - env.Proximity(PoseAlong(s), behind).distance) /
-                        (2 * h);
-    // Central differences of a C^1 function with h = 1e-6: O(h^2) truncation,
-    // O(1e-16 / h) rounding; 1e-7 bounds both. A witness switching part
-    // inside [s - h, s + h] would break it: those are the only skips.
-    if (env.Proximity(PoseAlong(s + h), person).part != e.part ||
-        env.Proximity(PoseAlong(s - h), person).part != e.part) {
-      continue;
-    }
-    EXPECT_NEAR(e.dD_ds, fd_s, 1e-7) << "trial " << trial;
-    EXPECT_NEAR(e.dD_dt_person, fd_t, 1e-7) << "trial " << trial;
-    ++checked;
-  }
-  EXPECT_GT(checked, 150);
-  // The speed bound bounds the rate of every part (here of the witness).
-  EXPECT_NEAR(env.SpeedPerRate(PoseAlong(0.0)), std::hypot(0.4, 0.25) + 0.2 * env.plan_radius(), 1e-15);
-}
-
-// ---- the separation rule --------------------------------------------------
-
-TEST(SeparationRule, AllowedRateInvertsTheSeparation) {
-  const SeparationParams p;
-  for (double lambda : {0.0, 0.3, 0.8}) {
-    for (double D : {0.6, 1.0, 2.5, 6.0}) {
-      const double v = AllowedRate(p, 1.6, 0.3, lambda, D);
-      ASSERT_GT(v, 0.0);
-      EXPECT_NEAR(ProtectiveSeparation(p, 1.6, 0.3, lambda, v), D, 1e-12);
-    }
-  }
-  // Closer than her reaction-time travel plus C: no rate at all, by how much.
-  EXPECT_NEAR(AllowedRate(p, 1.6, 0.25, 0.5, 0.3), -(1.6 * 0.25 + 0.1 - 0.3), 1e-15);
-}
-
-// The guarantee, worst case in one dimension: the formation heads straight at
-// her at lambda s_dot, she walks straight at it at v_h; at t = 0, D = S_p.
-// The formation reacts after T_r and brakes at a_b; at its standstill the
-// gap is still >= C.
-TEST(SeparationRule, BrakingFromTheRuleStopsAtLeastCFromHer) {
-  const SeparationParams p;  // v_h 1.6, T_r 0.25, a_b 2, C 0.1
-  for (double lambda : {0.3, 0.6, 1.0}) {
-    for (double s_dot0 : {0.2, 0.7, 1.0, 1.25}) {
-      for (double v_h : {1.6, 2.0}) {
-        const double D0 = ProtectiveSeparation(p, v_h, p.t_reaction, lambda, s_dot0);
-        double D = D0, s_dot = s_dot0, t = 0.0;
-        const double dt = 1e-5;
-        while (s_dot > 0.0) {
-          if (t >= p.t_reaction) s_dot = std::max(0.0, s_dot - p.brake_accel * dt);
-          D -= (lambda * s_dot + v_h) * dt;
-          t += dt;
-        }
-        // At the standstill (she keeps coming, but the formation is still):
-        // the gap is C + what she has not yet covered of S_p's own terms.
-        EXPECT_GE(D, p.intrusion - 1e-4) << "lambda " << lambda << " s_dot " << s_dot0 << " v_h " << v_h;
-        EXPECT_NEAR(D, p.intrusion, 2e-4 + 1e-3 * s_dot0);  // and S_p is tight, not a loose bound
-      }
-    }
-  }
-}
 
 // ---- the layer on a straight carry -----------------------------------------
 
@@ -351,7 +218,7 @@ TEST(ProtectiveLayer, TwoPersonsAreEachKeptByTheRule) {
     const Tick& tk = ticks[k];
     if (IsOffPath(tk.st.mode) || tk.st.s_r_dot <= 1e-9) continue;
     for (const auto& p : persons(tk.t)) {
-      const auto r = cell.layer->EvalRule(p, tk.t, tk.st.s_r, tk.offset, tk.st.s_r_dot);
+      const auto r = cell.layer->RuleFor(p, tk.t, tk.st.s_r, tk.offset, tk.st.s_r_dot);
       ASSERT_GE(r.margin, tk.st.sep_margin - 1e-9);
     }
   }

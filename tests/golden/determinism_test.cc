@@ -100,7 +100,7 @@ TEST(Determinism, DrawingOnlyTheSearchWindowsChangesNoNumber) {
                                 {"perception.sensor.photons_white_per_ms", "500"}}}}) {
     SCOPED_TRACE(run.file + std::string(" ") + run.set.back().path);
     scenario::ScenarioConfig c = scenario::LoadScenario(testing::SourcePath(run.file), run.set);
-    ASSERT_EQ(c.perception.mode, "watchers");
+    ASSERT_EQ(c.perception.mode, safecell::scenario::PerceptionMode::kWatchers);
     const fs::path a = RunWithSeed(c, 5, "windows");
     c.perception.render_windows = false;
     const fs::path b = RunWithSeed(c, 5, "whole");
@@ -126,7 +126,7 @@ TEST(Determinism, SearchingWhereTheTrackPredictsHerChangesNoNumberHere) {
   for (const Case& run : {Case{"tests/scenarios/pillar_at_bs1.yaml", "20.0", 200}, Case{"scenarios/paper.yaml", "25.0", 3}}) {
     SCOPED_TRACE(run.file);
     scenario::ScenarioConfig c = scenario::LoadScenario(testing::SourcePath(run.file), {{"duration", run.duration}});
-    ASSERT_EQ(c.perception.mode, "watchers");
+    ASSERT_EQ(c.perception.mode, safecell::scenario::PerceptionMode::kWatchers);
     ASSERT_EQ(c.perception.full_search_every, 10);
     const fs::path a = RunWithSeed(c, 5, "predicted");
     c.perception.full_search_every = 1;

@@ -121,7 +121,7 @@ TEST_P(Golden, KeyFiguresMatchTheGoldenFile) {
   // The estimate's consistency is measured wherever it has a covariance
   // (the watchers), over every tick it was valid, and is unknown otherwise.
   const validation::ConsistencyFigures& cf = summary.perception.consistency;
-  if (config.perception.mode == "watchers") {
+  if (config.perception.mode == safecell::scenario::PerceptionMode::kWatchers) {
     EXPECT_EQ(cf.samples + cf.singular, summary.perception.valid_ticks) << replay;
     EXPECT_GT(cf.samples, 0) << replay;
     EXPECT_LT(cf.band_lo, 2.0) << replay;

@@ -38,7 +38,7 @@ TEST(CameraFaults, EachFaultIsLoggedAtItsTimeSeenInTheImagesAndCounted) {
   RunOptions opt;
   opt.out_dir = (fs::temp_directory_path() / ("safecell_faults_test_" + std::to_string(getpid()))).string();
   opt.duration = 13.0;
-  opt.perception = "watchers";
+  opt.perception = safecell::scenario::PerceptionMode::kWatchers;
   RunScenario(c, opt);
   const auto events = ReadEvents(opt.out_dir + "/events.csv");
   const auto j = nlohmann::json::parse(testing::ReadFile(opt.out_dir + "/summary.json"))["perception"];

@@ -69,11 +69,11 @@ void ExpectOnlyStanding(const Run& r, const std::string& robot) {
     EXPECT_NE(e.detail.find("standing: " + robot), std::string::npos) << e.t << " " << e.detail;
   }
   EXPECT_GT(onsets, 0);
-  EXPECT_EQ(onsets, r.s.contacts.at("robot-human").count + r.s.contacts.at("load-human").count);
+  EXPECT_EQ(onsets, r.s.contacts.at(twin::ContactKind::kRobotHuman).count + r.s.contacts.at(twin::ContactKind::kLoadHuman).count);
 }
 
 void ExpectStandingPass(const Run& r, const std::string& robot) {
-  const auto& rh = r.s.contacts.at("robot-human");
+  const auto& rh = r.s.contacts.at(twin::ContactKind::kRobotHuman);
   EXPECT_GT(rh.standing, 0);
   EXPECT_EQ(rh.critical, 0);
   EXPECT_EQ(rh.standing + rh.critical, rh.count);
@@ -108,9 +108,9 @@ TEST(ContactClasses, SheWalksIntoAnotherRobotAtStandstillFromItsOtherSide) {
 }
 
 void ExpectFurnitureOnly(const Run& r, const std::string& load) {
-  EXPECT_EQ(r.s.contacts_of("robot-human"), 0);
-  EXPECT_EQ(r.s.contacts_of("load-human"), 0);
-  EXPECT_GE(r.s.contacts_of("human-station"), 1);
+  EXPECT_EQ(r.s.contacts_of(twin::ContactKind::kRobotHuman), 0);
+  EXPECT_EQ(r.s.contacts_of(twin::ContactKind::kLoadHuman), 0);
+  EXPECT_GE(r.s.contacts_of(twin::ContactKind::kHumanStation), 1);
   bool on_load = false;
   for (const auto& e : r.events) {
     on_load = on_load || (e.kind == "contact_human-station" && e.detail.find(load + " <-> ") != std::string::npos &&
@@ -143,8 +143,8 @@ TEST(ContactClasses, AHandOnALoadPutDownAtTheDepositIsNoPersonContactEither) {
 
 // Without its layer the formation drives into her: every contact critical.
 void ExpectCriticalFail(const Run& r) {
-  EXPECT_EQ(r.s.safety_method, "off");
-  const auto& rh = r.s.contacts.at("robot-human");
+  EXPECT_EQ(r.s.safety_method_name(), "off");
+  const auto& rh = r.s.contacts.at(twin::ContactKind::kRobotHuman);
   EXPECT_GT(rh.critical, 0);
   EXPECT_EQ(rh.standing, 0);
   for (const auto& e : r.events) {
@@ -182,7 +182,7 @@ namespace {
 TEST(ContactClasses, WithoutTheWorldTheContactsAreUnknownNotZero) {
   scenario::ScenarioConfig c = scenario::LoadScenario(testing::SourcePath("scenarios/paper.yaml"));
   c.world_enabled = false;
-  c.perception.mode = "ideal";
+  c.perception.mode = safecell::scenario::PerceptionMode::kIdeal;
   RunOptions opt;
   opt.out_dir = (fs::temp_directory_path() / ("safecell_contact_classes_noworld_" + std::to_string(getpid()))).string();
   opt.duration = 0.5;

@@ -48,7 +48,7 @@ TEST(LookAlikes, TwoPersonsInOneVestKeepTheirTracksThroughTwoCrossings) {
   }
   EXPECT_GT(both, 4000);  // most of the 45 s
   ASSERT_FALSE(s.contacts.empty());
-  EXPECT_EQ(s.contacts_of("robot-human"), 0);
+  EXPECT_EQ(s.contacts_of(twin::ContactKind::kRobotHuman), 0);
   fs::remove_all(opt.out_dir);
 }
 

@@ -64,7 +64,7 @@ TEST_P(Occluders, HideThePersonFromAWatcherAsTheGeometrySaysAndTheLogsTellIt) {
                                               std::to_string(getpid())))
                     .string();
   opt.duration = 20.0;
-  opt.perception = "watchers";
+  opt.perception = safecell::scenario::PerceptionMode::kWatchers;
   const RunSummary s = RunScenario(c, opt);
   const auto ts = testing::ReadCsv(opt.out_dir + "/timeseries.csv");
   const auto events = ReadEvents(opt.out_dir + "/events.csv");
@@ -146,7 +146,7 @@ TEST_P(Occluders, HideThePersonFromAWatcherAsTheGeometrySaysAndTheLogsTellIt) {
   ASSERT_FALSE(s.contacts.empty());
   for (const auto& [kind, n] : s.contacts) {
     // The loads' planned contacts with their stations at pick-up and put-down aside.
-    EXPECT_EQ(n.count - n.planned, 0) << kind;
+    EXPECT_EQ(n.count - n.planned, 0) << twin::ToString(kind);
   }
   ASSERT_TRUE(j["cell"]["occluders"].is_array());
   EXPECT_EQ(j["cell"]["occluders"][0]["name"], layout.occluder.name);
@@ -220,10 +220,10 @@ TEST(Occluders, ARobotInsideOneIsAContact) {
   RunOptions opt;
   opt.out_dir = (fs::temp_directory_path() / ("safecell_occluder_contact_" + std::to_string(getpid()))).string();
   opt.duration = 0.5;
-  opt.perception = "ideal";
+  opt.perception = safecell::scenario::PerceptionMode::kIdeal;
   const RunSummary s = RunScenario(c, opt);
-  EXPECT_GE(s.contacts_of("robot-station"), 1);
-  EXPECT_GE(s.contacts.at("robot-station").unplanned, 1);
+  EXPECT_GE(s.contacts_of(twin::ContactKind::kRobotStation), 1);
+  EXPECT_GE(s.contacts.at(twin::ContactKind::kRobotStation).unplanned, 1);
   EXPECT_FALSE(s.verdict.pass) << "a robot in the furniture fails the run";
   const auto events = ReadEvents(opt.out_dir + "/events.csv");
   bool named = false;

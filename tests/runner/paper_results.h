@@ -24,7 +24,7 @@ namespace safecell::runner {
 
 inline void ExpectThePapersResultsWithTheWatchers(const scenario::ScenarioConfig& c, const RunSummary& s,
                                                   const std::string& replay) {
-  ASSERT_EQ(c.perception.mode, "watchers") << replay;
+  ASSERT_EQ(c.perception.mode, safecell::scenario::PerceptionMode::kWatchers) << replay;
   // A scaling phase after the first second (until the first estimate
   // arrives the operator is unknown and the leader holds the task), and the
   // impedance phase when she crosses the second carry's path (after 50 s).
@@ -41,7 +41,7 @@ inline void ExpectThePapersResultsWithTheWatchers(const scenario::ScenarioConfig
   std::printf("watchers: position RMSE %.4f m, max %.4f m, acceleration RMSE %.3f m/s^2\n", rmse,
               s.perception.max_position_error, s.perception.acceleration_rmse());
   ASSERT_FALSE(s.contacts.empty()) << replay << ": the world ran";
-  const long contacts = s.contacts_of("robot-human");
+  const long contacts = s.contacts_of(twin::ContactKind::kRobotHuman);
   EXPECT_EQ(contacts, 0) << replay;
   ASSERT_TRUE(s.clearance.human.value.has_value()) << replay;
   EXPECT_GE(*s.clearance.human.value, c.validation.min_human_clearance) << replay;

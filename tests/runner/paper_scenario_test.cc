@@ -24,7 +24,7 @@ class PaperScenario : public ::testing::Test {
     config_ = new scenario::ScenarioConfig(scenario::LoadScenario(testing::SourcePath("scenarios/paper.yaml")));
     // The method's regressions run on the truth (ideal perception); the
     // watchers have their own tests below.
-    config_->perception.mode = "ideal";
+    config_->perception.mode = safecell::scenario::PerceptionMode::kIdeal;
     dir_ = new fs::path(fs::temp_directory_path() / ("safecell_paper_test_" + std::to_string(getpid())));
     fs::remove_all(*dir_);
     RunOptions opt;
@@ -217,9 +217,9 @@ TEST_F(PaperScenario, WithoutTheSafetyLayerAnOperatorInThePathIsHit) {
   opt.duration = 25.0;
   const RunSummary s = RunScenario(c, opt);
   EXPECT_TRUE(s.phases.empty());  // always nominal
-  EXPECT_EQ(s.safety_method, "off");
+  EXPECT_EQ(s.safety_method_name(), "off");
   // The formation drives into her: every contact is critical, and the verdict says FAIL.
-  EXPECT_GT(s.contacts.at("robot-human").critical, 0);
+  EXPECT_GT(s.contacts.at(twin::ContactKind::kRobotHuman).critical, 0);
   EXPECT_FALSE(s.verdict.pass);
   const std::string events = testing::ReadFile(opt.out_dir + "/events.csv");
   EXPECT_NE(events.find("contact_robot-human"), std::string::npos);
@@ -233,7 +233,7 @@ TEST_F(PaperScenario, WatchersEstimateTheOperatorWithinFiveCentimetres) {
   RunOptions opt;
   opt.out_dir = (fs::temp_directory_path() / ("safecell_paper_test_watchers_" + std::to_string(getpid()))).string();
   opt.duration = 12.0;
-  opt.perception = "watchers";
+  opt.perception = safecell::scenario::PerceptionMode::kWatchers;
   const RunSummary s = RunScenario(*config_, opt);
   const auto j = nlohmann::json::parse(testing::ReadFile(opt.out_dir + "/summary.json"))["perception"];
   EXPECT_EQ(j["mode"], "watchers");

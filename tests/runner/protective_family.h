@@ -15,13 +15,13 @@ namespace safecell::runner {
 
 inline void ExpectKeptSafeAndTaskDone(const scenario::ScenarioConfig& c, const RunSummary& s, const std::string& replay) {
   ASSERT_FALSE(s.contacts.empty()) << replay << ": the world ran";
-  EXPECT_EQ(s.contacts_of("robot-human"), 0) << replay;
-  EXPECT_EQ(s.contacts_of("load-human"), 0) << replay;
+  EXPECT_EQ(s.contacts_of(twin::ContactKind::kRobotHuman), 0) << replay;
+  EXPECT_EQ(s.contacts_of(twin::ContactKind::kLoadHuman), 0) << replay;
   // The nominal task touches no station with a robot; any contact is the
   // avoidance's. The carried load touches only its own supports.
-  EXPECT_EQ(s.contacts_of("robot-station"), 0) << replay;
-  EXPECT_EQ(s.contacts.at("load-station").unplanned, 0) << replay;
-  EXPECT_EQ(s.contacts.at("load-load").unplanned, 0) << replay;
+  EXPECT_EQ(s.contacts_of(twin::ContactKind::kRobotStation), 0) << replay;
+  EXPECT_EQ(s.contacts.at(twin::ContactKind::kLoadStation).unplanned, 0) << replay;
+  EXPECT_EQ(s.contacts.at(twin::ContactKind::kLoadLoad).unplanned, 0) << replay;
   ASSERT_TRUE(s.clearance.human.value) << replay;
   EXPECT_GE(*s.clearance.human.value, c.validation.min_human_clearance) << replay;
   EXPECT_EQ(s.ssm.violations, 0) << replay;

@@ -34,7 +34,7 @@ TEST_P(ProtectiveFamily, KeepsThePersonSafeAndFinishesTheTask) {
   // (the default method is the shield).
   ASSERT_EQ(c.controller.method, control::SafetyMethod::kShield) << name << " must use the default method";
   c.controller.method = control::SafetyMethod::kProtective;
-  c.perception.mode = mode;
+  c.perception.mode = *safecell::scenario::ParsePerceptionMode(mode);
   RunOptions opt;
   opt.out_dir = (fs::temp_directory_path() / ("safecell_family_" + name + "_" + mode + "_" + std::to_string(getpid())))
                     .string();

@@ -14,11 +14,11 @@ namespace safecell::runner {
 
 inline void ExpectShielded(const RunSummary& s, const std::string& replay) {
   ASSERT_FALSE(s.contacts.empty()) << replay << ": the world ran";
-  EXPECT_EQ(s.contacts.at("robot-human").critical, 0) << replay;
-  EXPECT_EQ(s.contacts.at("load-human").critical, 0) << replay;
-  EXPECT_EQ(s.contacts_of("robot-station"), 0) << replay;
-  EXPECT_EQ(s.contacts.at("load-station").unplanned, 0) << replay;
-  EXPECT_EQ(s.contacts.at("load-load").unplanned, 0) << replay;
+  EXPECT_EQ(s.contacts.at(twin::ContactKind::kRobotHuman).critical, 0) << replay;
+  EXPECT_EQ(s.contacts.at(twin::ContactKind::kLoadHuman).critical, 0) << replay;
+  EXPECT_EQ(s.contacts_of(twin::ContactKind::kRobotStation), 0) << replay;
+  EXPECT_EQ(s.contacts.at(twin::ContactKind::kLoadStation).unplanned, 0) << replay;
+  EXPECT_EQ(s.contacts.at(twin::ContactKind::kLoadLoad).unplanned, 0) << replay;
   EXPECT_EQ(s.ssm.violations, 0) << replay;
   EXPECT_EQ(s.clearance.unknown_ticks, 0) << replay;
   EXPECT_EQ(s.shield.standstill_moving_s, 0.0) << replay << ": a joint moved while the shield held";

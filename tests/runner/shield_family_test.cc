@@ -34,7 +34,7 @@ namespace fs = std::filesystem;
 RunSummary RunShielded(scenario::ScenarioConfig c, const std::string& tag) {
   // paper.yaml sets method: paper; the others use the default, the shield.
   c.controller.method = control::SafetyMethod::kShield;
-  c.perception.mode = "ideal";
+  c.perception.mode = safecell::scenario::PerceptionMode::kIdeal;
   RunOptions opt;
   opt.out_dir = (fs::temp_directory_path() / ("safecell_shield_" + tag + "_" + std::to_string(getpid()))).string();
   RunSummary s = RunScenario(c, opt);
@@ -47,8 +47,8 @@ void ExpectShieldedAndPassed(const RunSummary& s, const std::string& replay) {
   ASSERT_TRUE(s.verdict.pass) << replay;
   const double eff = s.completion_time_s > 0.0 ? s.nominal_completion_time_s / s.completion_time_s : 0.0;
   std::printf("  %-60s efficiency %.3f, %ld failsafes, held %.1f s, standing contacts %ld + %ld\n", replay.c_str(), eff,
-              s.shield.failsafes, s.shield.standstill_s, s.contacts.at("robot-human").standing,
-              s.contacts.at("load-human").standing);
+              s.shield.failsafes, s.shield.standstill_s, s.contacts.at(twin::ContactKind::kRobotHuman).standing,
+              s.contacts.at(twin::ContactKind::kLoadHuman).standing);
 }
 
 class ShieldOnShippedScenarios : public ::testing::TestWithParam<std::string> {};

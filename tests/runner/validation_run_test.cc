@@ -43,7 +43,7 @@ Ran RunIt(scenario::ScenarioConfig c, const std::string& tag, std::optional<doub
 
 scenario::ScenarioConfig Load(const std::string& name) {
   scenario::ScenarioConfig c = scenario::LoadScenario(testing::SourcePath("scenarios/" + name));
-  c.perception.mode = "ideal";
+  c.perception.mode = safecell::scenario::PerceptionMode::kIdeal;
   return c;
 }
 
@@ -132,7 +132,7 @@ TEST(ValidationRun, APersonBesideAStationIsMeasured) {
 // is written as inf, not as 1e300.
 TEST(ValidationRun, AnUnknownOperatorIsAnEmptyFieldNotAStandIn) {
   scenario::ScenarioConfig c = scenario::LoadScenario(testing::SourcePath("scenarios/paper.yaml"));
-  c.perception.mode = "watchers";
+  c.perception.mode = safecell::scenario::PerceptionMode::kWatchers;
   const Ran r = RunIt(c, "unknown_operator", 0.5);
   size_t unknown_rows = 0;
   for (size_t k = 0; k < r.csv.rows(); ++k) {

@@ -22,7 +22,7 @@ namespace {
 
 scenario::ScenarioConfig PaperCell(control::SafetyMethod method) {
   scenario::ScenarioConfig c = scenario::LoadScenario(testing::SourcePath("scenarios/paper.yaml"));
-  c.perception.mode = "ideal";
+  c.perception.mode = safecell::scenario::PerceptionMode::kIdeal;
   c.world_enabled = false;
   c.validation.enabled = false;
   c.controller.method = method;
@@ -75,7 +75,7 @@ TEST(FormationGeometry, TheEnvelopeHoldsEveryRobotAtTheStart) {
                 p.a_L.y(), p.b_L.x(), p.b_L.y(), p.radius, p.z_lo, p.z_hi, p.z_relative ? " (above the load)" : "");
   }
   control::FormationPose pose;
-  const auto L = model->path->EvalLoad(0.0);
+  const auto L = model->path->LoadAt(0.0);
   pose.p_WL = L.p;
   pose.yaw = L.yaw;
   std::string part;
@@ -100,7 +100,7 @@ TEST(FormationGeometry, TheEnvelopePosedFromTheReferenceHoldsTheRobotsOverAWhole
       const auto& st = layer->status();
       const Eigen::Vector2d offset = st.p_r.head<2>() - [&] {
         control::PathSample ps;
-        sim.path().Eval(st.s_r, &ps);
+        sim.path().SampleAt(st.s_r, &ps);
         return Eigen::Vector2d(ps.sigma.head<2>());
       }();
       std::string part;

@@ -23,7 +23,7 @@ namespace {
 
 scenario::ScenarioConfig Cell(const std::string& file, bool hold) {
   scenario::ScenarioConfig c = scenario::LoadScenario(testing::SourcePath("scenarios/" + file));
-  c.perception.mode = "ideal";
+  c.perception.mode = safecell::scenario::PerceptionMode::kIdeal;
   c.world_enabled = false;
   c.validation.enabled = false;
   c.controller.start.enabled = hold;

@@ -15,7 +15,7 @@ namespace {
 
 TEST(TwoPersons, EachBindsTheLeaderInTurn) {
   scenario::ScenarioConfig c = scenario::LoadScenario(testing::SourcePath("scenarios/two_operators.yaml"));
-  c.perception.mode = "ideal";
+  c.perception.mode = safecell::scenario::PerceptionMode::kIdeal;
   c.validation.enabled = false;
   control::NullEventSink events;
   CellSimulation sim(c, c.seed, &events);

@@ -27,7 +27,7 @@ class ValidationStageTest : public ::testing::Test {
   ValidationStageTest() { Build("ideal", 1); }
   void Build(const std::string& perception, long check_every) {
     scenario::ScenarioConfig c = scenario::LoadScenario(testing::SourcePath("scenarios/paper.yaml"));
-    c.perception.mode = perception;
+    c.perception.mode = *scenario::ParsePerceptionMode(perception);
     model = BuildCellModel(c);
     kinematics = std::make_unique<KinematicsStage>(*model);
     robots = SolveStartConfigurations(*model, kinematics.get());
@@ -53,7 +53,8 @@ class ValidationStageTest : public ::testing::Test {
     Clock clock;
     clock.tick = tick;
     clock.dt = model->dt;
-    control::SafetyStatus leader;  // nominal: the leader believes the person safe
+    control::SafetyStatus leader;  // nominal, and the leader believes the person safe
+    leader.believes_safe = true;
     validation->Run(clock, -1, estimates, persons, leader, 3.5, nullptr);
   }
 
