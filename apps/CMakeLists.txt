@@ -2,6 +2,7 @@
 # apps/safecell: the command-line program.
 add_library(safecell_runner STATIC
   runner/coverage.cc
+  runner/png_file.cc
   runner/render.cc
   runner/replay.cc
   runner/replay_html.cc
@@ -9,7 +10,8 @@ add_library(safecell_runner STATIC
   runner/run_folder.cc
   runner/snapshot.cc
   runner/summary_json.cc
-  runner/timeseries.cc)
+  runner/timeseries.cc
+  runner/video_writer.cc)
 add_library(safecell::safecell_runner ALIAS safecell_runner)
 # The version, build type and git commit, written at every build
 # (cmake/BuildInfo.cmake; the commit is "" without git): summary.json's
@@ -27,8 +29,18 @@ target_include_directories(safecell_runner PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/safecell>)
 target_link_libraries(safecell_runner
   PUBLIC safecell_sim safecell_scenario safecell_control safecell_twin safecell_perception
-  PRIVATE safecell_validation_report nlohmann_json::nlohmann_json OpenSSL::Crypto opencv_imgproc opencv_imgcodecs
-          opencv_videoio $<BUILD_INTERFACE:safecell_warnings>)
+  PRIVATE safecell_validation_report nlohmann_json::nlohmann_json OpenSSL::Crypto PNG::PNG ${CMAKE_DL_LIBS}
+          opencv_imgproc $<BUILD_INTERFACE:safecell_warnings>)
+# The watchers' videos: OpenCV's videoio in a plugin loaded only for
+# `render --video` (runner/video_writer.h), beside the program in the build
+# tree, in lib/safecell/ once installed.
+add_library(safecell_video MODULE runner/video_plugin.cc)
+target_link_libraries(safecell_video PRIVATE opencv_core opencv_videoio)
+set_target_properties(safecell_video PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR} PREFIX "lib")
+file(RELATIVE_PATH SAFECELL_PLUGIN_RELDIR ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR}/safecell)
+target_compile_definitions(safecell_runner PRIVATE SAFECELL_PLUGIN_RELDIR="${SAFECELL_PLUGIN_RELDIR}"
+                           SAFECELL_BUILD_PLUGIN_DIR="${PROJECT_BINARY_DIR}")
+add_dependencies(safecell_runner safecell_video)
 # replay.html inlines three.js from Debian's libjs-three.
 set(SAFECELL_THREE_JS_DIR /usr/share/javascript/three CACHE PATH "three.js (libjs-three) for replay.html")
 target_compile_definitions(safecell_runner PRIVATE SAFECELL_THREE_JS_DIR="${SAFECELL_THREE_JS_DIR}")
@@ -43,7 +55,7 @@ add_library(safecell_sweep STATIC
 target_link_libraries(safecell_sweep
   PUBLIC safecell_runner
   PRIVATE safecell_validation_report safecell_validation nlohmann_json::nlohmann_json opencv_core opencv_imgproc
-          opencv_imgcodecs $<BUILD_INTERFACE:safecell_warnings>)
+          $<BUILD_INTERFACE:safecell_warnings>)
 find_package(MPI COMPONENTS CXX)
 if(MPI_CXX_FOUND)
   target_sources(safecell_sweep PRIVATE sweep/sweep_mpi.cc)

@@ -22,7 +22,8 @@ safecell_dependency(nlohmann_json 3)
 safecell_dependency(assimp)
 safecell_dependency(Threads)
 safecell_dependency(OpenSSL COMPONENTS Crypto)  # the scenario's content hash (SHA-256) in summary.json
-safecell_dependency(OpenCV 4 COMPONENTS core imgproc calib3d imgcodecs videoio)
+safecell_dependency(OpenCV 4 COMPONENTS core imgproc calib3d imgcodecs videoio)  # imgcodecs: the tests; videoio: the video plugin
+safecell_dependency(PNG)  # libpng: the program's PNG images (apps/runner/png_file.h)
 # Bullet in double precision (Debian ships both builds; the float64 config
 # names the -float64 libraries and BT_USE_DOUBLE_PRECISION).
 safecell_dependency(Bullet CONFIG CONFIGS BulletConfig-float64.cmake)

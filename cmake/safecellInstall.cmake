@@ -15,6 +15,7 @@ install(TARGETS ${SAFECELL_LIBRARIES} EXPORT safecellTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/safecell)
 install(TARGETS safecell EXPORT safecellTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
+install(TARGETS safecell_video LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/safecell COMPONENT runtime)
 
 foreach(module control twin perception scenario sim validation apps/runner apps/sweep)
   get_filename_component(leaf ${module} NAME)

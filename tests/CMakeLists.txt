@@ -100,6 +100,7 @@ safecell_test(runner_test
   runner/contact_classes_test.cc
   runner/shield_family_test.cc
   runner/replay_test.cc
+  runner/png_file_test.cc
   LIBS safecell_runner nlohmann_json::nlohmann_json opencv_imgcodecs assimp::assimp)
 add_dependencies(runner_test safecell)
 

@@ -11,7 +11,8 @@ packages=(
   libbullet-dev          # twin/: the collision world, the clearance cross-check
   libfcl-dev libccd-dev  # twin/: the clearance reference (FCL with libccd's GJK)
   libassimp-dev          # twin/: meshes in, scene snapshots out
-  libopencv-dev          # perception/: camera model, detection, video
+  libopencv-dev          # perception/: camera model, detection; the video plugin (videoio)
+  libpng-dev             # apps/runner: the program's PNG images
   libyaml-cpp-dev        # apps/runner: scenario files
   nlohmann-json3-dev     # apps/runner: summary.json
   libcli11-dev           # apps/: the command line (CLI11)

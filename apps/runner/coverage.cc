@@ -1,10 +1,10 @@
 #include "runner/coverage.h"
+#include "runner/png_file.h"
 
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "perception/camera_model.h"
@@ -234,8 +234,7 @@ CoverageSummary WriteCoverage(const scenario::ScenarioConfig& config, const Cove
   cv::putText(img, "white: stations and occluders; red: watchers (clamped to the floor's edge), aimed", cv::Point(margin, ty + 58),
               cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(0, 0, 0), 1);
 
-  std::vector<uchar> png;
-  if (!cv::imencode(".png", img, png)) throw std::runtime_error("coverage: PNG encoding failed");
+  const std::vector<unsigned char> png = EncodePng(img);
   {
     StagedFile f(folder.staging(), "coverage.png");
     f.out().write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));

@@ -4,11 +4,11 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 
 #include "perception/camera_model.h"
+#include "runner/png_file.h"
+#include "runner/video_writer.h"
 #include "perception/renderer.h"
 #include "sim/cell_simulation.h"
 
@@ -66,7 +66,7 @@ std::vector<perception::VestDetection> DetectAll(const std::vector<perception::V
 }
 
 void Write(const std::string& path, const cv::Mat& img, std::vector<std::string>* written) {
-  if (!cv::imwrite(path, img)) throw std::runtime_error("cannot write '" + path + "'");
+  WritePng(path, img);
   written->push_back(path);
 }
 
@@ -101,14 +101,13 @@ std::vector<std::string> RenderWatchers(const scenario::ScenarioConfig& config_i
   for (const auto& p : config.persons) detectors.emplace_back(perception::VestDetectorParams::ForVest(p.vest));
   std::vector<std::string> written;
 
-  std::vector<cv::VideoWriter> videos;
+  std::vector<VideoWriter> videos;
   std::vector<double> next_video_frame;
   if (req.video) {
     for (int i = 0; i < w.num_cameras(); ++i) {
       const auto& c = w.camera(i).config();
       const std::string path = req.out_dir + "/" + c.name + ".avi";
-      videos.emplace_back(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), c.fps, cv::Size(c.width, c.height));
-      if (!videos.back().isOpened()) throw std::runtime_error("cannot open a video writer for '" + path + "'");
+      videos.emplace_back(path, c.fps, c.width, c.height);
       written.push_back(path);
       next_video_frame.push_back(0.0);
     }
@@ -144,7 +143,7 @@ std::vector<std::string> RenderWatchers(const scenario::ScenarioConfig& config_i
       w.RenderView(static_cast<int>(i), true, frame, &img);
       char label[128];
       std::snprintf(label, sizeof(label), "%s  t = %.2f s", w.camera(static_cast<int>(i)).config().name.c_str(), t);
-      videos[i].write(Overlay(img.bgr, DetectAll(detectors, img.bgr), label));
+      videos[i].Write(Overlay(img.bgr, DetectAll(detectors, img.bgr), label));
       ++video_frames[i];
       next_video_frame[i] += 1.0 / w.camera(static_cast<int>(i)).config().fps;
     }
@@ -155,11 +154,9 @@ std::vector<std::string> RenderWatchers(const scenario::ScenarioConfig& config_i
   // OpenCV's writer reports no failed write (a full disk cut videos short
   // with exit 0): each video is read back and its frames counted.
   for (size_t i = 0; i < videos.size(); ++i) {
-    videos[i].release();
+    videos[i].Close();
     const std::string path = req.out_dir + "/" + w.camera(static_cast<int>(i)).config().name + ".avi";
-    cv::VideoCapture check(path);
-    long frames = 0;
-    for (cv::Mat f; check.read(f);) ++frames;
+    const long frames = VideoWriter::CountFrames(path);
     if (frames != video_frames[i]) {
       throw std::runtime_error("writing '" + path + "' failed: it reads back with " + std::to_string(frames) + " of " +
                                std::to_string(video_frames[i]) + " frames (disk full?)");
@@ -218,7 +215,7 @@ bool WriteWorstClearanceImage(const sim::CellSimulation& sim, const std::string&
                 name_a.c_str(), name_b.c_str(), 1e3 * worst.value);
   cv::rectangle(img.bgr, cv::Point(0, 0), cv::Point(cam.width, 34), cv::Scalar(255, 255, 255), cv::FILLED);
   cv::putText(img.bgr, label, cv::Point(10, 23), cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(20, 20, 20), 1, cv::LINE_AA);
-  if (!cv::imwrite(path, img.bgr)) throw std::runtime_error("cannot write '" + path + "'");
+  WritePng(path, img.bgr);
   return true;
 }
 

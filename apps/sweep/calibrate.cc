@@ -1,5 +1,7 @@
 #include "sweep/calibrate.h"
 
+#include "runner/png_file.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -10,7 +12,6 @@
 #include <sstream>
 
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "runner/coverage.h"
@@ -104,7 +105,7 @@ void DrawFloorMap(const ErrorRatioHistogram& h, double k, const std::vector<std:
               cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   cv::putText(img, "share of the cell's ticks over " + Num(k, "%.1f") + " sigma (k rounded up, sigma alone: no floor; log 1e-5 .. 1e-2; black: none)",
               cv::Point(2 * margin + pw, y_text), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  if (!cv::imwrite(file.string(), img)) throw std::runtime_error("cannot write '" + file.string() + "'");
+  runner::WritePng(file.string(), img);
 }
 
 }  // namespace

@@ -4,7 +4,7 @@
 #   cpack -G DEB in BUILD_DIR; debootstrap a minimal bookworm into a fresh
 #   folder; apt-get install the safecell package there (its dependencies from
 #   the archive, nothing from this machine); in that root, `safecell
-#   --version`, the manual, and the paper scenario run, reported and replayed.
+#   --version`, the manual, and the paper scenario run, reported and replayed, a video written.
 #   deb_test.sh BUILD_DIR [MIRROR]
 set -euo pipefail
 build=$(cd "$1" && pwd)
@@ -50,4 +50,7 @@ grep -q '"result"' "$root/tmp/paper/summary.json" || fail "summary.json has no v
 in_root safecell replay /tmp/paper --out /tmp/replay/paper.glb > "$build/deb_replay.log" 2>&1 \
   || { cat "$build/deb_replay.log"; fail "the installed safecell did not replay the run"; }
 [[ -s $root/tmp/replay/paper.glb && -s $root/tmp/replay/replay.html ]] || fail "no replay from the installed safecell"
+in_root safecell render /usr/share/safecell/scenarios/paper.yaml --video --duration 0.2 --out /tmp/video > "$build/deb_video.log" 2>&1 \
+  || { cat "$build/deb_video.log"; fail "the installed safecell could not load its video plugin"; }
+[[ -s $root/tmp/video/wa1.avi ]] || fail "no video from the installed safecell"
 echo "deb_test: $(in_root safecell --version); the paper scenario ran, was reported and replayed in a clean Debian 12 root"

@@ -20,7 +20,7 @@ for f in bin/safecell lib/cmake/safecell/safecellConfig.cmake lib/cmake/safecell
          include/safecell/scenario/scenario.h include/safecell/safecell_build_info.h \
          share/safecell/scenarios/paper.yaml share/safecell/assets/worker/smart5six_worker.urdf \
          share/safecell/scenarios/calibration/paper_cell.json share/man/man1/safecell.1 \
-         share/bash-completion/completions/safecell; do
+         share/bash-completion/completions/safecell lib/safecell/libsafecell_video.so; do
   [[ -e $prefix/$f ]] || fail "the install has no $f"
 done
 head -1 "$prefix/share/man/man1/safecell.1" | grep -q '^\.TH SAFECELL 1' || fail "safecell.1 does not start with .TH"
@@ -34,6 +34,10 @@ cd "$tmp"
 "$prefix/bin/safecell" run "$prefix/share/safecell/scenarios/paper.yaml" --duration 2 --out "$tmp/run" > "$tmp/run.log" \
   || { cat "$tmp/run.log"; fail "the installed safecell did not run the installed paper.yaml"; }
 [[ -f $tmp/run/summary.json ]] || fail "the installed run wrote no summary.json"
+# The video plugin, found from the installed program (lib/safecell/).
+"$prefix/bin/safecell" render "$prefix/share/safecell/scenarios/paper.yaml" --video --duration 0.2 --out "$tmp/video" \
+  > "$tmp/render.log" 2>&1 || { cat "$tmp/render.log"; fail "the installed safecell could not write a video"; }
+[[ -s $tmp/video/wa1.avi ]] || fail "no video from the installed safecell"
 
 # A consumer that sees only the installed prefix.
 cmake -S "$here/consumer" -B "$tmp/consumer" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release \
