@@ -101,9 +101,9 @@ bool ValidationStage::NeedsQuery(const Clock& clock, int attached_load, double z
     g = std::max(g, delta);
   }
   for (size_t g = 0; g < travel_.size(); ++g) travel_[g] += step_[g];
-  X_W_prev_ = X_W_tick_;  // one tick ago: the speeds of this tick's query
-  X_W_tick_.clear();
-  for (const auto& b : bodies) X_W_tick_.push_back(b.X_WB);
+  X_W_prev_.swap(X_W_tick_);  // one tick ago: the speeds of this tick's query (no copy)
+  X_W_tick_.resize(bodies.size());
+  for (size_t b = 0; b < bodies.size(); ++b) X_W_tick_[b] = bodies[b].X_WB;
   if (first || must_query_ || force || clock.Due(check_every_)) return true;
 
   // What a pair must stay above for this tick not to matter.
