@@ -39,6 +39,7 @@ safecell_test(control_test
   control/plan_geometry_test.cc
   control/formation_envelope_test.cc
   control/separation_rule_test.cc
+  control/format_test.cc
   control/shield_test.cc
   LIBS safecell_control)
 
@@ -86,6 +87,7 @@ safecell_test(sim_test
   sim/start_hold_test.cc
   sim/divergence_check_test.cc
   sim/motion_blur_frames_test.cc
+  sim/plant_stage_test.cc
   LIBS safecell_sim)
 
 safecell_test(runner_test
