@@ -9,6 +9,8 @@ safecell_module(safecell_validation_report
     html.cc
     report.cc
     report_figures.cc
+    report_plot.cc
+    report_topview.cc
     csv_table.cc
     run_reader.cc
   PUBLIC_DEPS safecell_validation
