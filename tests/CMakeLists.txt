@@ -88,6 +88,7 @@ safecell_test(sim_test
   sim/divergence_check_test.cc
   sim/motion_blur_frames_test.cc
   sim/plant_stage_test.cc
+  sim/kinematics_stage_test.cc
   LIBS safecell_sim)
 
 safecell_test(runner_test
