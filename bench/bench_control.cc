@@ -27,6 +27,7 @@
 #include "sim/cell_simulation.h"
 #include <opencv2/core.hpp>
 #include "twin/robot_model.h"
+#include "perception/watcher_observer.h"
 
 #ifndef SAFECELL_SOURCE_DIR
 #error "SAFECELL_SOURCE_DIR must point at the project root"

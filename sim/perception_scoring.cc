@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <string>
 
+#include "perception/watcher_observer.h"
+
 namespace safecell::sim {
 
 PerceptionScoring::PerceptionScoring(const CellModel& model, const perception::WatcherObserver* watchers,

@@ -16,10 +16,13 @@
 
 #include "control/event_sink.h"
 #include "control/operator_estimate.h"
-#include "perception/watcher_observer.h"
 #include "sim/cell_model.h"
 #include "twin/cell_world.h"
 #include "twin/human_avatar.h"
+
+namespace safecell::perception {
+class WatcherObserver;  // perception/watcher_observer.h (OpenCV stays out of this header)
+}  // namespace safecell::perception
 
 namespace safecell::sim {
 

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <string>
 
+#include "perception/watcher_observer.h"
+
 namespace safecell::sim {
 
 perception::CameraConfig CameraConfigOf(const scenario::WatcherConfig& w) {
@@ -68,6 +70,8 @@ PerceptionStage::PerceptionStage(const CellModel& model, const twin::CellWorld* 
   watchers_ = w.get();
   observer_ = std::move(w);
 }
+
+PerceptionStage::~PerceptionStage() = default;
 
 void PerceptionStage::set_events(control::EventSink* events) {
   if (watchers_) watchers_->set_events(events);

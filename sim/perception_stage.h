@@ -12,10 +12,14 @@
 #include <vector>
 
 #include "control/operator_estimate.h"
+#include "perception/camera_model.h"
 #include "perception/operator_observer.h"
-#include "perception/watcher_observer.h"
 #include "sim/cell_model.h"
 #include "twin/cell_world.h"
+
+namespace safecell::perception {
+class WatcherObserver;  // perception/watcher_observer.h (OpenCV stays out of this header)
+}  // namespace safecell::perception
 
 namespace safecell::sim {
 
@@ -27,6 +31,7 @@ class PerceptionStage {
   // `world` is needed (and must outlive the stage) in watchers mode.
   // The one-view height prior of each person: her standing chest height, from her declared stature.
   PerceptionStage(const CellModel& model, const twin::CellWorld* world, std::uint64_t seed);
+  ~PerceptionStage();
   void Run(double t, const std::vector<twin::OperatorState>& truths);
   const control::OperatorEstimate& estimate(int person = 0) const { return estimates_[static_cast<size_t>(person)]; }
   const std::vector<control::OperatorEstimate>& estimates() const { return estimates_; }

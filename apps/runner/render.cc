@@ -10,6 +10,7 @@
 #include "runner/png_file.h"
 #include "runner/video_writer.h"
 #include "perception/renderer.h"
+#include "perception/watcher_observer.h"
 #include "sim/cell_simulation.h"
 
 namespace safecell::runner {

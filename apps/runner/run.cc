@@ -23,6 +23,7 @@
 #include "runner/summary_json.h"
 #include "scenario/field_bounds.h"
 #include "runner/timeseries.h"
+#include "perception/watcher_observer.h"
 #include "sim/cell_simulation.h"
 #include "validation/error_calibration.h"
 #include "validation/sha256.h"

@@ -1,4 +1,5 @@
 #include "runner/timeseries.h"
+#include "perception/watcher_observer.h"
 
 #include <cmath>
 #include <cstdio>

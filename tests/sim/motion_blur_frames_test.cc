@@ -9,6 +9,7 @@
 #include "perception/image_noise.h"
 #include "sim/cell_simulation.h"
 #include "tests/test_util.h"
+#include "perception/watcher_observer.h"
 
 namespace safecell::sim {
 namespace {
