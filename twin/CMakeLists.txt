@@ -9,6 +9,8 @@ safecell_module(safecell_twin
     clearance_fcl.cc
     clearance_query.cc
     clearance_query_base.cc
+    clearance_answer_checks.cc
+    clearance_broadphase.cc
     euler_zyx.cc
     human_avatar.cc
     human_body.cc

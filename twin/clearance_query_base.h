@@ -5,6 +5,7 @@
 // broadphase by bounding-sphere lower bounds. A backend supplies the narrow
 // phase of one shape pair and may replace the broadphase of ComputeMinimum.
 
+#include <limits>
 #include <array>
 #include <cstdint>
 #include <string>
@@ -34,6 +35,24 @@ struct BoundingVolume {
 // the largest of the spheres', the world AABBs' (their distance, or their
 // largest gap along an axis when they overlap) and the boxes' gap along the
 // centres' line.
+// max over the shape S of u_S . p_S (its support function), in S.
+inline double SupportS(const ConvexShape& s, const Eigen::Vector3d& u_S) {
+  switch (s.kind) {
+    case ShapeKind::kSphere:
+      return s.radius * u_S.norm();
+    case ShapeKind::kBox:
+      return s.half_extents.dot(u_S.cwiseAbs());
+    case ShapeKind::kCapsule:
+      return s.half_length * std::abs(u_S.z()) + s.radius * u_S.norm();
+    case ShapeKind::kConvexHull: {
+      double h = -std::numeric_limits<double>::infinity();
+      for (const Eigen::Vector3d& v : s.hull.vertices) h = std::max(h, u_S.dot(v));
+      return h;
+    }
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
 double SphereLowerBound(const BoundingVolume& a, const BoundingVolume& b);
 double TightLowerBound(const BoundingVolume& a, const BoundingVolume& b);
 
