@@ -124,6 +124,7 @@ add_dependencies(sweep_test safecell)
 safecell_test(validation_report_test
   validation/report_test.cc
   validation/csv_table_test.cc
+  validation/run_reader_test.cc
   LIBS safecell_validation_report opencv_imgcodecs opencv_core)
 add_dependencies(validation_report_test safecell)
 

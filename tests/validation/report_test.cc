@@ -267,31 +267,6 @@ TEST(Sha256, KnownDigests) {
             "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
 }
 
-TEST(RunReader, SplitsQuotedCsvFields) {
-  const auto f = SplitCsvLine("1.5,contact_robot-human,\"a, b \"\"c\"\"\",");
-  ASSERT_EQ(f.size(), 4u);
-  EXPECT_EQ(f[2], "a, b \"c\"");
-  EXPECT_EQ(f[3], "");
-}
-
-TEST(RunReader, MissingAndMistypedFieldsAreNotRecorded) {
-  const SummaryRecord s = ParseSummary(
-      R"({"scenario": 5, "seed": 3, "clearance": {"min_human_m": "near", "min_human_t_s": null},
-          "verdict": {"criteria": [{"name": "x", "pass": null}]}})", "summary.json");
-  EXPECT_FALSE(s.scenario);
-  EXPECT_EQ(s.seed, 3u);
-  EXPECT_TRUE(s.clearance.recorded);
-  EXPECT_FALSE(s.clearance.human.min_m);
-  EXPECT_FALSE(s.clearance.human.t_s);
-  EXPECT_FALSE(s.ssm.recorded);
-  ASSERT_EQ(s.verdict.criteria.size(), 1u);
-  EXPECT_FALSE(s.verdict.criteria[0].pass.has_value());
-  EXPECT_FALSE(s.verdict.result);
-  ASSERT_EQ(s.problems.size(), 2u);
-  EXPECT_NE(s.problems[0].find("scenario"), std::string::npos);
-  EXPECT_NE(s.problems[1].find("clearance.min_human_m"), std::string::npos);
-}
-
 // ---- the page ----
 
 class ReportTest : public ::testing::Test {
