@@ -145,6 +145,179 @@ Vector2 ProtectiveLayer::ProjectOnBarriers(const Vector2& v_next, double /*dt*/)
   return overflow ? Vector2::Zero() : v;
 }
 
+ProtectiveLayer::TickRule ProtectiveLayer::EvaluateRule(const std::vector<OperatorEstimate>& persons, double t,
+                                                        double s_f) const {
+  const SeparationParams& sp = pp_.separation;
+  TickRule rule;
+  // The rule for everyone at the current reference.
+  rule.margin = kInf;
+  rule.rate_cap = kInf;
+  for (size_t k = 0; k < persons.size(); ++k) {
+    const PersonRule r = RuleFor(persons[k], t, s_r_, dp_, s_r_dot_);
+    rule.rate_cap = std::min(rule.rate_cap, r.rate_cap);
+    if (r.margin < rule.margin) {
+      rule.margin = r.margin;
+      rule.binding = static_cast<int>(k);
+      rule.bind_rule = r;
+    }
+  }
+  // The rule at the standstill that braking at a_b reaches, each person
+  // moving on at her estimated velocity meanwhile.
+  rule.stop_margin = kInf;
+  for (const auto& op : persons) {
+    const double t_r = sp.t_reaction + std::max(0.0, t - op.t_capture);
+    const double t_s = s_r_dot_ / sp.brake_accel;
+    const double s_stop = std::min(s_f, s_r_ + s_r_dot_ * t_r + s_r_dot_ * s_r_dot_ / (2.0 * sp.brake_accel));
+    OperatorEstimate later = op;
+    later.p_WO += op.v_WO * (t_r + t_s);
+    rule.stop_margin = std::min(rule.stop_margin, RuleFor(later, t, s_stop, dp_, 0.0).margin);
+  }
+  return rule;
+}
+
+void ProtectiveLayer::NextMode(const TickRule& rule, bool lost, double t, double s_n_dot,
+                               const std::vector<int>& index_of, EventSink* events) {
+  if (mode_ == SafetyMode::kAvoidance) return;  // it leaves avoidance from AvoidanceStep (the release)
+  const int binding = rule.binding;
+  const PersonRule& bind_rule = rule.bind_rule;
+  if (mode_ == SafetyMode::kNominal && lost) Transition(SafetyMode::kScaling, t, "a person is lost: stopping on the path", events);
+  if (mode_ == SafetyMode::kNominal && rule.rate_cap < s_n_dot) {
+    Transition(SafetyMode::kScaling, t,
+               Fmt("the rule allows a path rate of %.3f < 1 (person %.0f: D = %.3f m, S_p = %.3f m at nominal)",
+                   rule.rate_cap, binding >= 0 ? index_of[static_cast<size_t>(binding)] + 1.0 : 0.0, bind_rule.distance,
+                   bind_rule.required),
+               events);
+  }
+  if (!lost && rule.stop_margin < pp_.switch_margin) {
+    Transition(SafetyMode::kAvoidance, t,
+               Fmt("the rule at the predicted standstill has %.3f m < switch_margin %.3f m (s_r_dot = %.3f, D = %.3f m)",
+                   rule.stop_margin, pp_.switch_margin, s_r_dot_, bind_rule.distance),
+               events);
+    path_.SampleAt(s_r_, &sample_);
+    p_rs_ = sample_.sigma.head<3>();
+    dp_.setZero();
+    dp_dot_.setZero();
+    released_ = false;
+    release_since_ = -1.0;
+  }
+}
+
+double ProtectiveLayer::ScalingStep(const TickRule& rule, bool lost, double t, double s_n, double s_n_dot, double dt,
+                                    EventSink* events) {
+  const PathConstraints pc{path_.final_s(), params_.max_rate, params_.max_accel, params_.max_path_accel};
+  const double rate_cap = rule.rate_cap;
+  double s_r_ddot = 0.0;
+  const DsBounds hard = CalcHardConstraintBounds(pc, s_r_, s_r_dot_, dt);
+  const double catch_up = CalcCatchUpBound(pc, s_r_dot_, dt);
+  const double ds = s_r_ - s_n, ds_dot = s_r_dot_ - s_n_dot;
+  const double recovery = -params_.k_d * ds_dot - params_.k_p * ds;
+  bool violated = false;
+  if (lost) {
+    s_r_ddot = hard.lo;
+  } else {
+    const double rule_hi = (std::max(rate_cap, 0.0) - s_r_dot_) / dt;
+    const double lo = hard.lo;
+    const double hi = std::min(hard.hi, std::max(catch_up, lo));
+    if (rule_hi < lo) {
+      violated = true;
+      s_r_ddot = lo;  // as hard as (20) and max_path_accel allow
+    } else {
+      s_r_ddot = std::clamp(recovery, lo, std::min(hi, rule_hi));
+    }
+  }
+  if (violated != violated_ && events) {
+    events->Emit(t, violated ? EventKind::kSeparationViolated : EventKind::kSeparationRestored,
+                 violated ? Fmt("braking cannot keep the rule: rate cap %.3f, s_r_dot %.3f (D = %.3f m)", rate_cap,
+                                s_r_dot_, rule.bind_rule.distance)
+                          : std::string("the rule holds again"));
+  }
+  violated_ = violated;
+  if (!lost && std::abs(ds) <= params_.ds_return_tol && std::abs(ds_dot) <= params_.ds_return_tol &&
+      rate_cap >= s_n_dot) {
+    Transition(SafetyMode::kNominal, t,
+               Fmt("Ds = %.2e s, Ds_dot = %.2e back to zero; the rule allows %.3f >= 1", ds, ds_dot, rate_cap), events);
+  }
+  return s_r_ddot;
+}
+
+double ProtectiveLayer::AvoidanceStep(const std::vector<OperatorEstimate>& persons, bool lost, double t, double dt,
+                                      Vector2* dp_ddot_out, double* release_worst, EventSink* events) {
+  const SeparationParams& sp = pp_.separation;
+  Vector2& dp_ddot = *dp_ddot_out;
+  // The path brakes at a_b to a standstill; the offset evades.
+  const double s_r_ddot = s_r_dot_ > 0.0 ? std::max(-sp.brake_accel, -s_r_dot_ / dt) : 0.0;
+  double worst = SafetyStatus::kUnknown;
+  const bool ok = !lost && ReleaseCheck(persons, t, &worst);
+  *release_worst = worst;
+  if (ok) {
+    if (release_since_ < 0.0) release_since_ = t;
+    if (!released_ && t - release_since_ >= pp_.release_hold) {
+      released_ = true;
+      if (events) events->Emit(t, EventKind::kPathRelease, Fmt("resuming is safe by the rule (worst margin %+.3f m): returning to the path", worst));
+    }
+  } else {
+    if (released_ && events) events->Emit(t, EventKind::kPathReleaseWithdrawn, Fmt("the rule no longer allows resuming (%+.3f m)", worst));
+    released_ = false;
+    release_since_ = -1.0;
+  }
+  Vector2 v_des = Vector2::Zero();
+  if (!lost) {
+    for (const auto& op : persons) {
+      const PersonRule r = RuleFor(op, t, s_r_, dp_, 0.0);
+      const double shortfall = (r.required + pp_.release_margin) - r.distance;
+      if (shortfall > 0.0) v_des += pp_.evade_gain * shortfall * r.proximity.normal;
+    }
+    v_des = ClampNorm(v_des, pp_.evade_speed);
+    if (released_) v_des += ClampNorm(-pp_.return_gain * dp_, pp_.return_speed);
+  }
+  dp_ddot = ClampNorm((v_des - dp_dot_) / pp_.response_time, pp_.evade_accel);
+  // The barriers bound the evasion; the return retraces the offset to the
+  // path, which the cell's author laid out clear of the stations (and a
+  // base disc, widened for its lag behind the load, may overlap a station
+  // the formation is working at: its half-plane would freeze the return).
+  if (!released_) {
+    const Vector2 v_next = ProjectOnBarriers(dp_dot_ + dt * dp_ddot, dt);
+    dp_ddot = (v_next - dp_dot_) / dt;
+  }
+  if (released_ && dp_.norm() <= pp_.return_tol && dp_dot_.norm() <= pp_.return_tol) {
+    Transition(SafetyMode::kScaling, t,
+               Fmt("released; |Dp| = %.2e m, |Dp'| = %.2e m/s: back on the path at s_r = %.3f s", dp_.norm(),
+                   dp_dot_.norm(), s_r_),
+               events);
+    dp_.setZero();
+    dp_dot_.setZero();
+    dp_ddot.setZero();
+  }
+  return s_r_ddot;
+}
+
+void ProtectiveLayer::WriteStatus(const TickRule& rule, const std::vector<OperatorEstimate>& persons,
+                                  const std::vector<int>& index_of, bool lost, double s_n_dot, double s_r_ddot,
+                                  const Vector2& dp_ddot, double release_worst) {
+  status_.SetOnPath(mode_, s_r_, s_r_dot_, s_r_ddot, s_n_dot);
+  status_.p_r = sigma_r_.head<3>();
+  status_.p_rs = p_rs_;
+  status_.f_r.head<2>() = dp_ddot;  // the offset's acceleration (no force in this method)
+  const int binding = rule.binding;
+  const PersonRule& bind_rule = rule.bind_rule;
+  if (binding >= 0) {
+    status_.sep_distance = bind_rule.distance;
+    status_.sep_required = bind_rule.required;
+    status_.sep_margin = bind_rule.margin;
+    status_.sep_uncertainty = DiscOf(persons[static_cast<size_t>(binding)]).radius - pp_.body_radius;
+    status_.stop_margin = rule.stop_margin;
+    status_.rate_cap = rule.rate_cap;
+    status_.release_margin = release_worst;
+    status_.binding_person = index_of[static_cast<size_t>(binding)];  // the caller's index
+    // The paper's f on the centroid distance to the binding person, for comparison.
+    SetComparisonF(params_.f, sigma_r_, sigma_r_dot_, sigma_r_ddot_, persons[static_cast<size_t>(binding)], &status_);
+  } else {
+    status_.f = status_.d = status_.d_dot = status_.d_ddot = SafetyStatus::kUnknown;
+  }
+  status_.A1 = status_.A2 = status_.bound_lo = status_.bound_hi = SafetyStatus::kUnknown;
+  status_.believes_safe = !lost && rule.margin >= 0.0;
+}
+
 void ProtectiveLayer::Step(double t, const std::vector<OperatorEstimate>& persons_in, double dt, EventSink* events) {
   // Persons: the last valid estimate of each lost one stands in for her.
   const bool lost = roster_.Update(persons_in);
@@ -161,7 +334,6 @@ void ProtectiveLayer::Step(double t, const std::vector<OperatorEstimate>& person
   const NominalTiming nominal = Nominal(t, s_f);
   const double s_n = nominal.s;
   const double s_n_dot = nominal.s_dot;
-  const SeparationParams& sp = pp_.separation;
   status_ = SafetyStatus{};
   status_.s_n = s_n;
   path_.SampleAt(s_n, &sample_);
@@ -171,141 +343,15 @@ void ProtectiveLayer::Step(double t, const std::vector<OperatorEstimate>& person
     s_r_dot_ = s_n_dot;
   }
 
-  // The rule for everyone at the current reference.
-  auto evaluate = [&](double s_dot, double* min_margin, double* min_cap, int* binding, PersonRule* bind_rule) {
-    *min_margin = kInf;
-    *min_cap = kInf;
-    *binding = -1;
-    for (size_t k = 0; k < persons.size(); ++k) {
-      const PersonRule r = RuleFor(persons[k], t, s_r_, dp_, s_dot);
-      *min_cap = std::min(*min_cap, r.rate_cap);
-      if (r.margin < *min_margin) {
-        *min_margin = r.margin;
-        *binding = static_cast<int>(k);
-        *bind_rule = r;
-      }
-    }
-  };
-  double margin = kInf, rate_cap = kInf;
-  int binding = -1;
-  PersonRule bind_rule;
-  evaluate(s_r_dot_, &margin, &rate_cap, &binding, &bind_rule);
-
-  // The rule at the standstill that braking at a_b reaches, each person
-  // moving on at her estimated velocity meanwhile.
-  double stop_margin = kInf;
-  for (const auto& op : persons) {
-    const double t_r = sp.t_reaction + std::max(0.0, t - op.t_capture);
-    const double t_s = s_r_dot_ / sp.brake_accel;
-    const double s_stop = std::min(s_f, s_r_ + s_r_dot_ * t_r + s_r_dot_ * s_r_dot_ / (2.0 * sp.brake_accel));
-    OperatorEstimate later = op;
-    later.p_WO += op.v_WO * (t_r + t_s);
-    stop_margin = std::min(stop_margin, RuleFor(later, t, s_stop, dp_, 0.0).margin);
-  }
-
-  if (mode_ != SafetyMode::kAvoidance) {
-    if (mode_ == SafetyMode::kNominal && lost) Transition(SafetyMode::kScaling, t, "a person is lost: stopping on the path", events);
-    if (mode_ == SafetyMode::kNominal && rate_cap < s_n_dot) {
-      Transition(SafetyMode::kScaling, t,
-                 Fmt("the rule allows a path rate of %.3f < 1 (person %.0f: D = %.3f m, S_p = %.3f m at nominal)",
-                     rate_cap, binding >= 0 ? index_of[static_cast<size_t>(binding)] + 1.0 : 0.0, bind_rule.distance,
-                     bind_rule.required),
-                 events);
-    }
-    if (!lost && stop_margin < pp_.switch_margin) {
-      Transition(SafetyMode::kAvoidance, t,
-                 Fmt("the rule at the predicted standstill has %.3f m < switch_margin %.3f m (s_r_dot = %.3f, D = %.3f m)",
-                     stop_margin, pp_.switch_margin, s_r_dot_, bind_rule.distance),
-                 events);
-      path_.SampleAt(s_r_, &sample_);
-      p_rs_ = sample_.sigma.head<3>();
-      dp_.setZero();
-      dp_dot_.setZero();
-      released_ = false;
-      release_since_ = -1.0;
-    }
-  }
-
+  const TickRule rule = EvaluateRule(persons, t, s_f);
+  NextMode(rule, lost, t, s_n_dot, index_of, events);
   double s_r_ddot = 0.0;
   double release_worst = SafetyStatus::kUnknown;
   Vector2 dp_ddot = Vector2::Zero();
-  const PathConstraints pc{s_f, params_.max_rate, params_.max_accel, params_.max_path_accel};
   if (mode_ == SafetyMode::kScaling) {
-    const DsBounds hard = CalcHardConstraintBounds(pc, s_r_, s_r_dot_, dt);
-    const double catch_up = CalcCatchUpBound(pc, s_r_dot_, dt);
-    const double ds = s_r_ - s_n, ds_dot = s_r_dot_ - s_n_dot;
-    const double recovery = -params_.k_d * ds_dot - params_.k_p * ds;
-    bool violated = false;
-    if (lost) {
-      s_r_ddot = hard.lo;
-    } else {
-      const double rule_hi = (std::max(rate_cap, 0.0) - s_r_dot_) / dt;
-      const double lo = hard.lo;
-      const double hi = std::min(hard.hi, std::max(catch_up, lo));
-      if (rule_hi < lo) {
-        violated = true;
-        s_r_ddot = lo;  // as hard as (20) and max_path_accel allow
-      } else {
-        s_r_ddot = std::clamp(recovery, lo, std::min(hi, rule_hi));
-      }
-    }
-    if (violated != violated_ && events) {
-      events->Emit(t, violated ? EventKind::kSeparationViolated : EventKind::kSeparationRestored,
-                   violated ? Fmt("braking cannot keep the rule: rate cap %.3f, s_r_dot %.3f (D = %.3f m)", rate_cap,
-                                  s_r_dot_, bind_rule.distance)
-                            : std::string("the rule holds again"));
-    }
-    violated_ = violated;
-    if (!lost && std::abs(ds) <= params_.ds_return_tol && std::abs(ds_dot) <= params_.ds_return_tol &&
-        rate_cap >= s_n_dot) {
-      Transition(SafetyMode::kNominal, t,
-                 Fmt("Ds = %.2e s, Ds_dot = %.2e back to zero; the rule allows %.3f >= 1", ds, ds_dot, rate_cap), events);
-    }
+    s_r_ddot = ScalingStep(rule, lost, t, s_n, s_n_dot, dt, events);
   } else if (mode_ == SafetyMode::kAvoidance) {
-    // The path brakes at a_b to a standstill; the offset evades.
-    s_r_ddot = s_r_dot_ > 0.0 ? std::max(-sp.brake_accel, -s_r_dot_ / dt) : 0.0;
-    double worst = SafetyStatus::kUnknown;
-    const bool ok = !lost && ReleaseCheck(persons, t, &worst);
-    release_worst = worst;
-    if (ok) {
-      if (release_since_ < 0.0) release_since_ = t;
-      if (!released_ && t - release_since_ >= pp_.release_hold) {
-        released_ = true;
-        if (events) events->Emit(t, EventKind::kPathRelease, Fmt("resuming is safe by the rule (worst margin %+.3f m): returning to the path", worst));
-      }
-    } else {
-      if (released_ && events) events->Emit(t, EventKind::kPathReleaseWithdrawn, Fmt("the rule no longer allows resuming (%+.3f m)", worst));
-      released_ = false;
-      release_since_ = -1.0;
-    }
-    Vector2 v_des = Vector2::Zero();
-    if (!lost) {
-      for (const auto& op : persons) {
-        const PersonRule r = RuleFor(op, t, s_r_, dp_, 0.0);
-        const double shortfall = (r.required + pp_.release_margin) - r.distance;
-        if (shortfall > 0.0) v_des += pp_.evade_gain * shortfall * r.proximity.normal;
-      }
-      v_des = ClampNorm(v_des, pp_.evade_speed);
-      if (released_) v_des += ClampNorm(-pp_.return_gain * dp_, pp_.return_speed);
-    }
-    dp_ddot = ClampNorm((v_des - dp_dot_) / pp_.response_time, pp_.evade_accel);
-    // The barriers bound the evasion; the return retraces the offset to the
-    // path, which the cell's author laid out clear of the stations (and a
-    // base disc, widened for its lag behind the load, may overlap a station
-    // the formation is working at: its half-plane would freeze the return).
-    if (!released_) {
-      const Vector2 v_next = ProjectOnBarriers(dp_dot_ + dt * dp_ddot, dt);
-      dp_ddot = (v_next - dp_dot_) / dt;
-    }
-    if (released_ && dp_.norm() <= pp_.return_tol && dp_dot_.norm() <= pp_.return_tol) {
-      Transition(SafetyMode::kScaling, t,
-                 Fmt("released; |Dp| = %.2e m, |Dp'| = %.2e m/s: back on the path at s_r = %.3f s", dp_.norm(),
-                     dp_dot_.norm(), s_r_),
-                 events);
-      dp_.setZero();
-      dp_dot_.setZero();
-      dp_ddot.setZero();
-    }
+    s_r_ddot = AvoidanceStep(persons, lost, t, dt, &dp_ddot, &release_worst, events);
   }
 
   // The reference: the path at s_r, shifted by the plan offset.
@@ -314,27 +360,7 @@ void ProtectiveLayer::Step(double t, const std::vector<OperatorEstimate>& person
   sigma_r_.head<2>() += dp_;
   sigma_r_dot_.head<2>() += dp_dot_;
   sigma_r_ddot_.head<2>() += dp_ddot;
-
-  status_.SetOnPath(mode_, s_r_, s_r_dot_, s_r_ddot, s_n_dot);
-  status_.p_r = sigma_r_.head<3>();
-  status_.p_rs = p_rs_;
-  status_.f_r.head<2>() = dp_ddot;  // the offset's acceleration (no force in this method)
-  if (binding >= 0) {
-    status_.sep_distance = bind_rule.distance;
-    status_.sep_required = bind_rule.required;
-    status_.sep_margin = bind_rule.margin;
-    status_.sep_uncertainty = DiscOf(persons[static_cast<size_t>(binding)]).radius - pp_.body_radius;
-    status_.stop_margin = stop_margin;
-    status_.rate_cap = rate_cap;
-    status_.release_margin = release_worst;
-    status_.binding_person = index_of[static_cast<size_t>(binding)];  // the caller's index
-    // The paper's f on the centroid distance to the binding person, for comparison.
-    SetComparisonF(params_.f, sigma_r_, sigma_r_dot_, sigma_r_ddot_, persons[static_cast<size_t>(binding)], &status_);
-  } else {
-    status_.f = status_.d = status_.d_dot = status_.d_ddot = SafetyStatus::kUnknown;
-  }
-  status_.A1 = status_.A2 = status_.bound_lo = status_.bound_hi = SafetyStatus::kUnknown;
-  status_.believes_safe = !lost && margin >= 0.0;
+  WriteStatus(rule, persons, index_of, lost, s_n_dot, s_r_ddot, dp_ddot, release_worst);
 
   // Advance (semi-implicit Euler, as the constraints assume).
   s_r_dot_ += dt * s_r_ddot;

@@ -81,6 +81,25 @@ class ProtectiveLayer final : public SafetyGovernor {
   PersonRule RuleFor(const OperatorEstimate& op, double t, double s, const Vector2& dp, double s_dot) const;
 
  private:
+  // This tick's rule over every known person (Step's first part).
+  struct TickRule {
+    double margin = 0.0, rate_cap = 0.0;  // the least margin and rate cap at the current path rate
+    double stop_margin = 0.0;             // the least margin at the standstill braking reaches
+    int binding = -1;                     // the person (roster index) with the least margin, -1 none
+    PersonRule bind_rule;
+  };
+  TickRule EvaluateRule(const std::vector<OperatorEstimate>& persons, double t, double s_f) const;
+  // The mode for this tick from the rule (events at each transition).
+  void NextMode(const TickRule& rule, bool lost, double t, double s_n_dot, const std::vector<int>& index_of,
+                EventSink* events);
+  // On the path, scaling: the path acceleration the rule and the limits allow.
+  double ScalingStep(const TickRule& rule, bool lost, double t, double s_n, double s_n_dot, double dt,
+                     EventSink* events);
+  // Off the path: the path brakes, the offset evades or returns; writes its acceleration and the release check's worst margin.
+  double AvoidanceStep(const std::vector<OperatorEstimate>& persons, bool lost, double t, double dt, Vector2* dp_ddot,
+                       double* release_worst, EventSink* events);
+  void WriteStatus(const TickRule& rule, const std::vector<OperatorEstimate>& persons, const std::vector<int>& index_of,
+                   bool lost, double s_n_dot, double s_r_ddot, const Vector2& dp_ddot, double release_worst);
   void Transition(SafetyMode to, double t, const std::string& cause, EventSink* events);
   Vector2 ProjectOnBarriers(const Vector2& v_next, double dt);
   bool ReleaseCheck(const std::vector<OperatorEstimate>& persons, double t, double* worst) const;
