@@ -29,7 +29,7 @@ target_include_directories(safecell_runner PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/safecell>)
 target_link_libraries(safecell_runner
   PUBLIC safecell_sim safecell_scenario safecell_control safecell_twin safecell_perception
-  PRIVATE safecell_validation_report nlohmann_json::nlohmann_json OpenSSL::Crypto PNG::PNG ${CMAKE_DL_LIBS}
+  PRIVATE safecell_validation_report nlohmann_json::nlohmann_json PNG::PNG ${CMAKE_DL_LIBS}
           opencv_imgproc $<BUILD_INTERFACE:safecell_warnings>)
 # The watchers' videos: OpenCV's videoio in a plugin loaded only for
 # `render --video` (runner/video_writer.h), beside the program in the build

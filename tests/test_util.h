@@ -1,5 +1,7 @@
 #pragma once
-// Helpers shared by the tests: the paper scenario's text, CSV and events.csv reading.
+// Helpers shared by the tests: a fresh temporary folder, the paper scenario's text, CSV and events.csv reading.
+
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -10,6 +12,15 @@
 #include <vector>
 
 namespace safecell::testing {
+
+// A new, empty folder for one test: TMP/safecell_NAME_PID (an earlier one removed).
+inline std::filesystem::path FreshTempDir(const std::string& name) {
+  const std::filesystem::path d =
+      std::filesystem::temp_directory_path() / ("safecell_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
 
 inline std::string SourcePath(const std::string& rel) { return std::string(SAFECELL_SOURCE_DIR) + "/" + rel; }
 

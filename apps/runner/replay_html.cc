@@ -1,11 +1,10 @@
 // replay.html: a self-contained page that plays a replay's .glb: the file
-// embedded (base64, OpenSSL's encoder) and three.js inlined from Debian's
-// libjs-three, so that it opens from disk with no network. Play / pause,
+// embedded (base64, as the report embeds its images: validation/html.h) and
+// three.js inlined from Debian's libjs-three, so that it opens from disk
+// with no network. Play / pause,
 // speed, a time slider, the markers as buttons that jump to their moment,
 // and #t=SECONDS in the URL to open paused at a moment (the tests'
 // screenshots). Mouse: orbit, zoom, pan (OrbitControls).
-#include <openssl/evp.h>
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -13,17 +12,10 @@
 #include <sstream>
 
 #include "runner/replay.h"
+#include "validation/html.h"
 
 namespace safecell::runner {
 namespace {
-
-std::string Base64(const std::string& bytes) {
-  std::string out(4 * ((bytes.size() + 2) / 3) + 1, '\0');
-  const int n = EVP_EncodeBlock(reinterpret_cast<unsigned char*>(&out[0]),
-                                reinterpret_cast<const unsigned char*>(bytes.data()), static_cast<int>(bytes.size()));
-  out.resize(static_cast<size_t>(n));
-  return out;
-}
 
 std::string Script(const std::string& three_dir, const std::string& rel) {
   const std::filesystem::path p = std::filesystem::path(three_dir) / rel;
@@ -40,20 +32,6 @@ std::string Script(const std::string& three_dir, const std::string& rel) {
     text.replace(at, 2, "<\\/");
   }
   return "<script>/* " + rel + " (libjs-three) */\n" + text + "\n</script>\n";
-}
-
-std::string HtmlEscape(const std::string& s) {
-  std::string out;
-  for (const char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
 }
 
 std::string JsString(const std::string& s) {
@@ -184,7 +162,7 @@ std::string ReplayHtml(const std::string& glb, const std::string& title, const s
                        double duration, const std::string& three_dir) {
   std::ostringstream page;
   page << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>safecell replay: "
-       << HtmlEscape(title) << "</title>\n</head><body>\n"
+       << validation::Esc(title) << "</title>\n</head><body>\n"
        << Script(three_dir, "build/three.min.js") << Script(three_dir, "examples/js/loaders/GLTFLoader.js")
        << Script(three_dir, "examples/js/controls/OrbitControls.js");
   char dur[64];
@@ -196,7 +174,7 @@ std::string ReplayHtml(const std::string& glb, const std::string& title, const s
     std::snprintf(t, sizeof(t), "%.6f", markers[i].t);
     page << (i ? ", " : "") << "{name: " << JsString(markers[i].name) << ", t: " << t << "}";
   }
-  page << "],\n  glb: \"" << Base64(glb) << "\"\n};\n</script>\n" << kPage;
+  page << "],\n  glb: \"" << validation::Base64(glb) << "\"\n};\n</script>\n" << kPage;
   return page.str();
 }
 

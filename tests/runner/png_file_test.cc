@@ -11,6 +11,7 @@
 #include <random>
 
 #include "runner/png_file.h"
+#include "tests/test_util.h"
 
 namespace safecell::runner {
 namespace {
@@ -43,8 +44,7 @@ TEST(PngFile, OtherPixelTypesAreRefused) {
 }
 
 TEST(PngFile, AFileIsWrittenWholeAndAFailureLeavesNothing) {
-  const auto dir = std::filesystem::temp_directory_path() / ("safecell_png_" + std::to_string(getpid()));
-  std::filesystem::create_directories(dir);
+  const auto dir = testing::FreshTempDir("png");
   const cv::Mat img = Random(20, 30, CV_8UC3, 3);
   WritePng((dir / "a.png").string(), img);
   EXPECT_EQ(cv::norm(cv::imread((dir / "a.png").string(), cv::IMREAD_UNCHANGED), img, cv::NORM_INF), 0.0);

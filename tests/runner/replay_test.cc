@@ -24,11 +24,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path TempDir(const std::string& tag) {
-  const fs::path d = fs::temp_directory_path() / ("safecell_replay_" + tag + "_" + std::to_string(getpid()));
-  fs::remove_all(d);
-  return d;
-}
 
 scenario::ScenarioConfig Paper(double duration) {
   return scenario::LoadScenario(testing::SourcePath("scenarios/paper.yaml"),
@@ -61,7 +56,7 @@ long CsvRows(const fs::path& p) {
 class ReplayPaper : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new fs::path(TempDir("paper"));
+    dir_ = new fs::path(testing::FreshTempDir("replay_paper"));
     RunOptions opt;
     opt.out_dir = (*dir_ / "run").string();
     RunScenario(Paper(8.0), opt);  // she steps towards the load at about 6 s
@@ -191,7 +186,7 @@ TEST_F(ReplayPaper, BadRequestsAreRefusedWithTheFix) {
 // A formation without its safety layer drives into her: every critical
 // contact of events.csv is a marker, shown around its moment only.
 TEST(Replay, EachCriticalContactIsAMarkerShownAtItsMoment) {
-  const fs::path dir = TempDir("critical");
+  const fs::path dir = testing::FreshTempDir("replay_critical");
   RunOptions opt;
   opt.out_dir = (dir / "run").string();
   RunScenario(scenario::LoadScenario(testing::SourcePath("tests/scenarios/stands_on_path_layer_off.yaml"),

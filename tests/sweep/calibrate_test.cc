@@ -22,12 +22,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path Fresh(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("safecell_calibrate_test_" + name + "_" + std::to_string(getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
 
 CalibrateSpec Spec(const fs::path& out) {
   CalibrateSpec s;
@@ -44,7 +38,7 @@ CalibrateSpec Spec(const fs::path& out) {
 class Calibrate : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    root_ = new fs::path(Fresh("suite"));
+    root_ = new fs::path(testing::FreshTempDir("calibrate_test_suite"));
     int status = -1;
     figures_ = new CalibrationFigures(RunCalibration(Spec(*root_ / "cal"), &status));
     status_ = status;
@@ -172,7 +166,7 @@ TEST_F(Calibrate, TheSameCommandResumesWithoutRunningAWalkAgain) {
 }
 
 TEST(CalibrateRequest, AScenarioWithoutARandomWalkOrAFolderOfSomethingElseIsRefused) {
-  const fs::path d = Fresh("refused");
+  const fs::path d = testing::FreshTempDir("calibrate_test_refused");
   CalibrateSpec s = Spec(d / "a");
   s.scenario = testing::SourcePath("scenarios/paper.yaml");
   int status = -1;

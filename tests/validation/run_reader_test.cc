@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "tests/test_util.h"
 #include "validation/run_reader.h"
 
 namespace safecell::validation {
@@ -80,8 +81,7 @@ TEST(RunReader, AFieldOfTheWrongTypeIsUnknownAndNamed) {
 TEST(RunReader, NotAnObjectOrNoSummaryIsAnErrorNamingTheFile) {
   EXPECT_THROW(ParseSummary("[1, 2]", "x/summary.json"), ReportInputError);
   EXPECT_THROW(ParseSummary("{not json", "x/summary.json"), ReportInputError);
-  const fs::path dir = fs::temp_directory_path() / ("safecell_run_reader_" + std::to_string(getpid()));
-  fs::create_directories(dir);
+  const fs::path dir = testing::FreshTempDir("run_reader");
   try {
     ReadRunFolder(dir);
     ADD_FAILURE() << "a folder without summary.json was read";
