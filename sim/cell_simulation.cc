@@ -27,7 +27,8 @@ CellSimulation::CellSimulation(const scenario::ScenarioConfig& config, std::uint
   if (config.world_enabled) world_ = std::make_unique<WorldStage>(*model_);
   perception_ = std::make_unique<PerceptionStage>(*model_, world_ ? &world_->world() : nullptr, seed);
   perception_->set_events(events_);
-  scoring_ = std::make_unique<PerceptionScoring>(*model_, perception_->watchers(), world_ ? &world_->world() : nullptr);
+  scoring_ = std::make_unique<PerceptionScoring>(*model_, perception_->estimates(), perception_->watchers(),
+                                                 world_ ? &world_->world() : nullptr);
   plant_ = std::make_unique<PlantStage>(*model_);
   divergence_ = std::make_unique<DivergenceCheck>(*model_);
   if (world_ && config.validation.enabled) {
@@ -49,7 +50,7 @@ void CellSimulation::Evaluate() {
   loads_->Run(t, control_->load_command(), kinematics_->output().x, events_); // 3 loads: last tick's command
   if (world_ && (contacts_due || perception_->watchers() || validation_)) PoseWorld();  // 4 world poses
   perception_->Run(t, operator_->truths());                                  // 5 perception (watchers' belief)
-  scoring_->Run(t, perception_->estimates(), operator_->truths(), events_);  // 5b scoring (truth vs belief)
+  scoring_->Run(t, operator_->truths(), events_);                            // 5b scoring (truth vs belief)
   control_->Run(clock_, kinematics_->output().sensors, perception_->estimates(), events_);  // 6 control
   if (contacts_due) world_->DetectContacts(t, events_);                      // 7 contacts (truth)
   if (validation_) {                                                         // 8 validation (truth vs belief)

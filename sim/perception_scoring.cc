@@ -9,17 +9,15 @@
 
 namespace safecell::sim {
 
-PerceptionScoring::PerceptionScoring(const CellModel& model, const perception::WatcherObserver* watchers,
-                                     const twin::CellWorld* world)
-    : watchers_(watchers), world_(world) {
+PerceptionScoring::PerceptionScoring(const CellModel& model, const std::vector<control::OperatorEstimate>& estimates,
+                                     const perception::WatcherObserver* watchers, const twin::CellWorld* world)
+    : watchers_(watchers), world_(world), estimates_(&estimates) {
   for (const auto& p : model.config.persons) person_names_.push_back(p.name);
   track_of_person_.resize(model.config.persons.size());
   for (size_t p = 0; p < track_of_person_.size(); ++p) track_of_person_[p] = static_cast<int>(p);
 }
 
-void PerceptionScoring::Run(double t, const std::vector<control::OperatorEstimate>& estimates,
-                            const std::vector<twin::OperatorState>& truths, control::EventSink* events) {
-  estimates_ = &estimates;
+void PerceptionScoring::Run(double t, const std::vector<twin::OperatorState>& truths, control::EventSink* events) {
   if (!watchers_) return;
   if (!watchers_->look_alike_groups().empty()) CheckIdentities(t, truths, events);
   CheckOcclusions(t, truths, events);

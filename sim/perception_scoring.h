@@ -28,11 +28,12 @@ namespace safecell::sim {
 
 class PerceptionScoring {
  public:
-  // `watchers` null in ideal mode (each estimate is its own person's);
-  // `world` names the solids in the events (must outlive this).
-  PerceptionScoring(const CellModel& model, const perception::WatcherObserver* watchers, const twin::CellWorld* world);
-  void Run(double t, const std::vector<control::OperatorEstimate>& estimates,
-           const std::vector<twin::OperatorState>& truths, control::EventSink* events);
+  // `estimates`: stage 5's, one per person, read at each Run; `watchers`
+  // null in ideal mode (each estimate is its own person's); `world` names
+  // the solids in the events. All three must outlive this.
+  PerceptionScoring(const CellModel& model, const std::vector<control::OperatorEstimate>& estimates,
+                    const perception::WatcherObserver* watchers, const twin::CellWorld* world);
+  void Run(double t, const std::vector<twin::OperatorState>& truths, control::EventSink* events);
 
   // The estimate that follows person p (for the logs and the perception figures).
   const control::OperatorEstimate& estimate_of_person(int p) const {
@@ -60,7 +61,7 @@ class PerceptionScoring {
 
   const perception::WatcherObserver* watchers_;
   const twin::CellWorld* world_;
-  const std::vector<control::OperatorEstimate>* estimates_ = nullptr;  // the last Run's (stage 5's)
+  const std::vector<control::OperatorEstimate>* estimates_;  // stage 5's
   std::vector<std::string> person_names_;
   std::vector<char> matched_;         // per look-alike group: matched once
   std::vector<int> track_of_person_;  // per person: the estimate that follows her
