@@ -250,11 +250,7 @@ int Sweep(SweepArgs& a) {
   a.Overrides();  // each PATH=VALUE, else exit 2
   try {
     for (const std::string& v : a.varies) spec.vary.push_back(sweep::ParseVary(v));
-    // The scenario with every field set and each varied field at its low end
-    // must load: a wrong path or type is found before any run starts.
-    std::vector<scenario::FieldOverride> probe = a.Overrides();
-    for (const auto& v : spec.vary) probe.push_back({v.path, sweep::FormatValue(v, v.lo)});
-    scenario::LoadScenario(spec.scenario, probe);
+    sweep::CheckSweepLoads(spec);  // a wrong path or type before any run starts
 #ifdef SAFECELL_HAVE_MPI
     if (sweep::LaunchedByMpi()) return sweep::RunSweepMpi(spec);
 #endif

@@ -77,9 +77,7 @@ int Sweep(const std::string& scenario_path, const std::string& out_dir, int runs
     throw sweep::SweepError("design must be \"uniform\" or \"lhs\" (got \"" + design + "\")");
   }
   for (const std::string& v : vary) spec.vary.push_back(sweep::ParseVary(v));
-  std::vector<scenario::FieldOverride> probe = Overrides(sets);
-  for (const auto& v : spec.vary) probe.push_back({v.path, sweep::FormatValue(v, v.lo)});
-  scenario::LoadScenario(spec.scenario, probe);  // a wrong path or type before any run starts
+  sweep::CheckSweepLoads(spec);  // a wrong path or type before any run starts
   py::gil_scoped_release release;
   return sweep::RunSweep(spec);
 }

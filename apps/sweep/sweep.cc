@@ -216,6 +216,13 @@ VariedField ParseVary(const std::string& text) {
   return v;
 }
 
+void CheckSweepLoads(const SweepSpec& spec) {
+  std::vector<scenario::FieldOverride> probe;
+  for (const std::string& s : spec.sets) probe.push_back(scenario::ParseOverride(s));
+  for (const auto& v : spec.vary) probe.push_back({v.path, FormatValue(v, v.lo)});
+  scenario::LoadScenario(spec.scenario, probe);
+}
+
 std::vector<SweepRun> PlanSweep(const SweepSpec& spec) {
   const int k = spec.runs;
   std::vector<SweepRun> runs(static_cast<std::size_t>(k));

@@ -84,6 +84,10 @@ struct SweepRun {
   bool completed = false;
 };
 
+// The scenario with every --set and each varied field at its low end must
+// load: a wrong path or type is found before any run starts. Throws
+// scenario::ScenarioError (the loader's message).
+void CheckSweepLoads(const SweepSpec& spec);
 // The runs of `spec`, sampled (deterministic in spec.seed).
 std::vector<SweepRun> PlanSweep(const SweepSpec& spec);
 // Checks DIR (new, empty, or this very sweep) and writes DIR/sweep.json; throws SweepError.
