@@ -41,6 +41,8 @@ safecell_test(control_test
   control/separation_rule_test.cc
   control/format_test.cc
   control/shield_test.cc
+  control/worker_agent_test.cc
+  control/cell_controller_test.cc
   LIBS safecell_control)
 
 safecell_test(twin_test
@@ -89,6 +91,9 @@ safecell_test(sim_test
   sim/motion_blur_frames_test.cc
   sim/plant_stage_test.cc
   sim/kinematics_stage_test.cc
+  sim/load_stage_test.cc
+  sim/world_stage_test.cc
+  sim/cell_simulation_test.cc
   LIBS safecell_sim)
 
 safecell_test(runner_test
