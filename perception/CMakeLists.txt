@@ -14,6 +14,8 @@ safecell_module(safecell_perception
     vest_detector.cc
     watcher_association.cc
     watcher_observer.cc
+    watcher_render.cc
+    watcher_tracks.cc
     watcher_search.cc
     view_footprint.cc
     watcher_fusion.cc

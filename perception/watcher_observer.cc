@@ -1,3 +1,8 @@
+// WatcherObserver's tick: the cameras made from their configs (the
+// constructor), each camera's frame when due (faults, drops, exposure, the
+// search and detection), then the persons' tracks (watcher_tracks.cc). The
+// image formation is in watcher_render.cc, the search in watcher_search.cc,
+// the association in watcher_association.cc, the fusion in watcher_fusion.cc.
 #include "perception/watcher_observer.h"
 
 #include "perception/fusion.h"
@@ -10,9 +15,6 @@
 namespace safecell::perception {
 
 namespace {
-// The noise of camera i's frame number `frame` (each camera its own stream).
-long NoiseFrame(long frame, int i) { return frame * 16 + i; }
-
 std::uint64_t SplitMix(std::uint64_t x) {
   x += 0x9e3779b97f4a7c15ULL;
   x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
@@ -109,180 +111,6 @@ void WatcherObserver::BuildItems() {
     const bool fixed = bodies[b].kind == twin::BodyKind::kFloor || bodies[b].kind == twin::BodyKind::kStation;
     (fixed ? static_items_ : items_).push_back({&bodies[b].mesh, bodies[b].X_WB, bodies[b].rgb, static_cast<int>(b) + 1});
   }
-}
-
-const RenderedImage* WatcherObserver::BackgroundOf(int i) {
-  const size_t k = static_cast<size_t>(i);
-  if (!have_background_[k]) {
-    renderers_[k].Render(cameras_[k], static_items_, &backgrounds_[k]);
-    if (sample_cameras_[k]) renderers_[k].Render(*sample_cameras_[k], static_items_, &sample_backgrounds_[k]);
-    have_background_[k] = true;
-  }
-  return &backgrounds_[k];
-}
-
-void WatcherObserver::RecordPoses(double t) {
-  poses_now_.clear();
-  for (const twin::WorldBody& b : world_.bodies()) {
-    if (b.kind != twin::BodyKind::kFloor && b.kind != twin::BodyKind::kStation) poses_now_.push_back(b.X_WB);
-  }
-  history_.Record(t, poses_now_, keep_s_ + 1e-6);
-}
-
-void WatcherObserver::DrawColour(int i, const RenderRegion* region, bool with_mask, RenderedImage* out) {
-  const size_t k = static_cast<size_t>(i);
-  const RenderedImage* background = BackgroundOf(i);
-  // Blur only at the poses last recorded (RenderView may come after the world moved on).
-  bool blur = params_.sensor.motion_blur && !history_.empty() && history_.newest_poses().size() == items_.size();
-  for (size_t n = 0; blur && n < items_.size(); ++n) blur = items_[n].X_WB.matrix() == history_.newest_poses()[n].matrix();
-  std::vector<cv::Rect>* bounds = blur ? &item_bounds_[k] : nullptr;
-  const auto pose = [this](size_t n, double s) { return history_.At(n, s); };
-  const double exposure_s = 1e-3 * exposure_ms_[k];
-  blur_now_[k] = MotionBlurStats{};
-  if (!sample_cameras_[k]) {
-    renderers_[k].Render(cameras_[k], items_, out, background, with_mask, region, bounds);
-    if (blur) {
-      blur_now_[k] = blur_[k].Apply(cameras_[k], 1, items_, *bounds, pose, history_.newest(), exposure_s, *background,
-                                    region, &out->bgr);
-    }
-    return;
-  }
-  // S x S samples per pixel: the samples drawn (the region's own samples
-  // only, for a partial render), then each pixel their mean; depth and mask
-  // (when asked for) from one sample at each pixel's centre, the coarse render.
-  const int S = cameras_[k].config().pixel_samples;
-  const RenderRegion sampled = region ? region->Sampled(S) : RenderRegion{};
-  renderers_[k].Render(*sample_cameras_[k], items_, &samples_[k], &sample_backgrounds_[k], /*with_mask=*/false,
-                       region ? &sampled : nullptr, bounds);
-  if (with_mask) {
-    renderers_[k].Render(cameras_[k], items_, out, background, true, region);
-  } else if (!region || out->bgr.size() != background->bgr.size()) {
-    background->bgr.copyTo(out->bgr);
-    background->depth.copyTo(out->depth);
-    out->instance.release();
-  }  // else: a partial frame; the pixels outside the region are not read
-  AverageSamples(samples_[k].bgr, S, &out->bgr, region);
-  if (blur) {
-    blur_now_[k] = blur_[k].Apply(*sample_cameras_[k], S, items_, *bounds, pose, history_.newest(), exposure_s,
-                                  sample_backgrounds_[k], region, &out->bgr);
-  }
-}
-
-int WatcherObserver::StaticBlocker(int i, const Eigen::Vector3d& p_W) const {
-  const size_t k = static_cast<size_t>(i);
-  if (!have_background_[k]) return -1;
-  const CameraModel& cam = cameras_[k];
-  const double z = (cam.X_CW() * p_W).z();
-  if (z <= 0.0) return -1;
-  const Eigen::Vector2d uv = cam.ProjectWorld(p_W);
-  const int u = static_cast<int>(std::floor(uv.x())), v = static_cast<int>(std::floor(uv.y()));
-  const RenderedImage& bg = backgrounds_[k];
-  if (u < 0 || v < 0 || u >= bg.depth.cols || v >= bg.depth.rows) return -1;
-  // In front by more than 5 cm (the static depth's own rasterization error is far below).
-  if (!(static_cast<double>(bg.depth.at<float>(v, u)) < z - 0.05)) return -1;
-  const int body = static_cast<int>(bg.instance.at<uint16_t>(v, u)) - 1;
-  if (body < 0 || world_.bodies()[static_cast<size_t>(body)].kind != twin::BodyKind::kStation) return -1;
-  return body;
-}
-
-void WatcherObserver::RenderInto(int i, bool noisy, long frame, RenderedImage* out, const RenderRegion* region) {
-  DrawColour(i, region, /*with_mask=*/true, out);
-  if (noisy) {
-    cv::Mat formed;
-    noise_.Form(NoiseFrame(frame, i), params_.cameras[static_cast<size_t>(i)].psf_sigma_px,
-                exposure_ms_[static_cast<size_t>(i)], out->bgr, &formed);
-    out->bgr = formed;
-  }
-}
-
-void WatcherObserver::RenderView(int i, bool noisy, long frame, RenderedImage* out, const RenderRegion* region) {
-  BuildItems();
-  RenderInto(i, noisy, frame, out, region);
-}
-
-void WatcherObserver::UpdateTrack(double t, const std::vector<VestDetection>& det, int person) {
-  Track* track = &tracks_[static_cast<size_t>(person)];
-  const bool grouped = track->group >= 0;
-  if (grouped && track->tracker.initialized() && t - track->last_detection_time > params_.lost_after) {
-    // A look-alike group's track unseen for lost_after is deleted: another may be born in its place.
-    if (events_) events_->Emit(t, control::EventKind::kTrackDeleted, "track " + std::to_string(person + 1) + ": no detection for " +
-                                                      std::to_string(params_.lost_after) + " s");
-    track->tracker = ChestTracker(params_.tracker);
-    track->hits = 0;
-  }
-  Eigen::Vector3d p;
-  Eigen::Matrix3d R, B;
-  if (Fuse(t, det, &p, &R, person, &B)) {
-    const bool born = !track->tracker.initialized();
-    track->tracker.Update(t, p, R);
-    track->bias = B;
-    track->last_detection_time = t;
-    if (grouped) {
-      ++track->hits;
-      char where[96];
-      std::snprintf(where, sizeof(where), " at (%.2f, %.2f, %.2f)", p.x(), p.y(), p.z());
-      if (born) {
-        ++track_births_;
-        if (events_) events_->Emit(t, control::EventKind::kTrackBorn, "track " + std::to_string(person + 1) + where);
-      }
-      if (track->hits == params_.confirm_hits && events_) {
-        events_->Emit(t, control::EventKind::kTrackConfirmed, "track " + std::to_string(person + 1) + where);
-      }
-    }
-    int n = 0;
-    for (const auto& d : det) n += d.found;
-    (n >= 2 ? track->stats.fused_two : track->stats.fused_one) += 1;
-  }
-  if (!track->tracker.initialized()) return;
-  // The link to the leader: late by the latency and its jitter, or lost.
-  const long n_sent = link_sent_++;
-  if (params_.link_drop_probability > 0.0 && Uniform(2, person, n_sent) < params_.link_drop_probability) {
-    ++link_dropped_;
-    if (events_) events_->Emit(t, control::EventKind::kEstimateDropped, "person " + std::to_string(person + 1) + ": the link lost an estimate");
-    return;
-  }
-  Pending pend;
-  pend.arrival = t + params_.latency + params_.link_jitter * Uniform(3, person, n_sent);
-  pend.estimate.t_capture = t;
-  Eigen::Matrix<double, 9, 1> x;
-  Eigen::Matrix<double, 9, 9> P;
-  track->tracker.PredictTo(t, &x, &P);
-  pend.estimate.p_WO = x.head<3>();
-  pend.estimate.v_WO = x.segment<3>(3);
-  pend.estimate.a_WO = x.tail<3>();
-  // The filter averages the measurements' noise down; their bias stays.
-  pend.estimate.position_cov = P.block<3, 3>(0, 0) + track->bias;
-  pend.estimate.valid = t - track->last_detection_time <= params_.lost_after &&
-                        (!grouped || track->hits >= params_.confirm_hits);
-  track->queue.push_back(pend);
-}
-
-control::OperatorEstimate WatcherObserver::Deliver(double t, Track* track) {
-  // Deliver what has arrived (with jitter, not always in the order sent);
-  // the leader keeps the newest capture, extrapolated to t.
-  for (auto it = track->queue.begin(); it != track->queue.end();) {
-    if (it->arrival <= t + 1e-12) {
-      if (!track->have_delivered || it->estimate.t_capture > track->delivered.t_capture) {
-        track->delivered = it->estimate;
-        track->have_delivered = true;
-      }
-      it = track->queue.erase(it);
-    } else {
-      ++it;
-    }
-  }
-  const control::OperatorEstimate& d = track->delivered;
-  control::OperatorEstimate out = d;
-  if (!track->have_delivered) {
-    out.valid = false;
-    return out;
-  }
-  const double dt = t - d.t_capture;
-  out.p_WO = d.p_WO + d.v_WO * dt + 0.5 * d.a_WO * dt * dt;
-  out.v_WO = d.v_WO + d.a_WO * dt;
-  // What the leader can tell: the estimate it holds is valid and not older than the watchers' own limit allows.
-  out.valid = d.valid && (t - d.t_capture <= params_.lost_after + params_.latency + params_.link_jitter);
-  return out;
 }
 
 void WatcherObserver::Observe(double t, const std::vector<twin::OperatorState>& /*truths*/,

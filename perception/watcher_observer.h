@@ -278,6 +278,8 @@ class WatcherObserver final : public OperatorObserver {
   cv::Mat dark_;                     // a black frame (the auto-exposure meters it)
   long link_sent_ = 0, link_dropped_ = 0;
   control::EventSink* events_ = nullptr;
+  // The sensor noise's frame number of camera i's frame `frame` (each camera its own stream).
+  static long NoiseFrame(long frame, int i) { return frame * 16 + i; }
   // A uniform draw in [0, 1) from (seed, stream, a, b): the drops and the jitter.
   double Uniform(std::uint64_t stream, long a, long b) const;
   int FaultAt(int camera, double t) const;  // -1 or the kind in force at t

@@ -5,6 +5,7 @@ safecell_module(safecell_scenario
     scenario_loader.cc
     random_walk.cc
     safety_section.cc
+    validation_section.cc
     perception_section.cc
     yaml_document.cc
     scenario_base.cc

@@ -1,7 +1,8 @@
-// The scenario's `perception:` section: the mode, the latency, the
-// watchers' sensor (EMVA 1288 terms), the link to the leader, and Z_d from
-// a calibration file (`perception.z_d.calibration`). Every problem named by
-// its field path.
+// The scenario's `perception:` section (the mode, the latency, the
+// watchers' sensor: EMVA 1288 terms, the link to the leader, Z_d from a
+// calibration file: `perception.z_d.calibration`) and its `watchers:` list
+// (each camera: pose, optics, rate, faults). Every problem named by its
+// field path.
 
 #include <cmath>
 #include <filesystem>
@@ -282,4 +283,46 @@ void ApplyZdCalibration(const YAML::Node &root, ScenarioConfig *config,
   config->validation.ssm.z_d_source = what;
 }
 
-} // namespace safecell::scenario::internal
+void ReadWatchersSection(MapReader& top, ScenarioConfig* config, std::vector<std::string>* problems) {
+  ForEach(top, "watchers", false, [&](const YAML::Node& n, const std::string& path) {
+    MapReader w(n, path, problems);
+    WatcherConfig wc;
+    Eigen::VectorXd v;
+    w.String("name", &wc.name, true);
+    if (w.Vector("position", 3, &v, true)) wc.position = V3(v);
+    if (w.Vector("look_at", 3, &v, true)) wc.look_at = V3(v);
+    if (w.Vector("resolution", 2, &v, false)) {
+      wc.width = static_cast<int>(v(0));
+      wc.height = static_cast<int>(v(1));
+      if (wc.width < 16 || wc.height < 16 || wc.width > 4096 || wc.height > 4096)
+        w.Problem("resolution", "must be [width, height] in 16..4096 px");
+    }
+    if (w.Number("fov_y_deg", &wc.fov_y_deg, false) && !(wc.fov_y_deg > 5.0 && wc.fov_y_deg < 150.0))
+      w.Problem("fov_y_deg", "must be in (5, 150) degrees");
+    Positive(w, "fps", &wc.fps, false);
+    if (w.Vector("distortion", 5, &v, false)) wc.distortion = v;
+    w.Number("psf_sigma_px", &wc.psf_sigma_px, false);
+    long samples = 1;
+    if (w.Integer("pixel_samples", &samples, false)) wc.pixel_samples = static_cast<int>(samples);
+    if (w.Number("drop_probability", &wc.drop_probability, false) &&
+        !(wc.drop_probability >= 0.0 && wc.drop_probability <= 1.0)) {
+      w.Problem("drop_probability", "must be a probability in [0, 1]");
+    }
+    ForEach(w, "faults", false, [&](const YAML::Node& fn, const std::string& fpath) {
+      MapReader f(fn, fpath, problems);
+      WatcherConfig::Fault fault;
+      if (f.String("kind", &fault.kind, true) && fault.kind != "dark" && fault.kind != "freeze") {
+        f.Problem("kind", "must be 'dark' (black frames) or 'freeze' (the last image again), got '" + fault.kind + "'");
+      }
+      f.Number("from", &fault.from, true);
+      if (f.Number("to", &fault.to, true) && !(fault.to > fault.from)) {
+        f.Problem("to", "must be later than from (the fault's window is [from, to) s)");
+      }
+      wc.faults.push_back(fault);
+    });
+    if ((wc.look_at - wc.position).norm() < 1e-6) w.Problem("look_at", "must differ from position");
+    config->watchers.push_back(wc);
+  });
+}
+
+}  // namespace safecell::scenario::internal

@@ -2,12 +2,11 @@
 // and reported at once; nothing the user wrote wrong gets a silent default.
 // One Loader reads every section, one method a section, because later
 // sections resolve names the earlier ones defined (stations, workers,
-// loads); the safety and perception sections, which name nothing, are
-// files of their own (safety_section.cc, perception_section.cc), and so is
-// the drawing of a random walk (random_walk.cc); its reading stays here,
-// since it keeps clear of the stations and may name its exit by one. Over
-// 450 lines for that reason: the sections that resolve each other's names
-// stay in one Loader.
+// loads); the sections that name nothing are files of their own
+// (safety_section.cc; perception_section.cc with the watchers;
+// validation_section.cc with the world), and so is the drawing of a random
+// walk (random_walk.cc); its reading stays here, since it keeps clear of the
+// stations and may name its exit by one.
 
 #include <yaml-cpp/yaml.h>
 
@@ -58,47 +57,9 @@ struct Loader {
     Task(top.Child("task", true), top.PathOf("task"));
     Persons(top);
     ReadPerceptionSection(top.Child("perception", false), top.PathOf("perception"), &cfg, &problems);
-    World(top.Child("world", false), top.PathOf("world"));
-    Validation(top.Child("validation", false), top.PathOf("validation"));
-    ForEach(top, "watchers", false, [&](const YAML::Node& n, const std::string& path) {
-      MapReader w(n, path, &problems);
-      WatcherConfig wc;
-      Eigen::VectorXd v;
-      w.String("name", &wc.name, true);
-      if (w.Vector("position", 3, &v, true)) wc.position = V3(v);
-      if (w.Vector("look_at", 3, &v, true)) wc.look_at = V3(v);
-      if (w.Vector("resolution", 2, &v, false)) {
-        wc.width = static_cast<int>(v(0));
-        wc.height = static_cast<int>(v(1));
-        if (wc.width < 16 || wc.height < 16 || wc.width > 4096 || wc.height > 4096)
-          w.Problem("resolution", "must be [width, height] in 16..4096 px");
-      }
-      if (w.Number("fov_y_deg", &wc.fov_y_deg, false) && !(wc.fov_y_deg > 5.0 && wc.fov_y_deg < 150.0))
-        w.Problem("fov_y_deg", "must be in (5, 150) degrees");
-      Positive(w, "fps", &wc.fps, false);
-      if (w.Vector("distortion", 5, &v, false)) wc.distortion = v;
-      w.Number("psf_sigma_px", &wc.psf_sigma_px, false);
-      long samples = 1;
-      if (w.Integer("pixel_samples", &samples, false)) wc.pixel_samples = static_cast<int>(samples);
-      if (w.Number("drop_probability", &wc.drop_probability, false) &&
-          !(wc.drop_probability >= 0.0 && wc.drop_probability <= 1.0)) {
-        w.Problem("drop_probability", "must be a probability in [0, 1]");
-      }
-      ForEach(w, "faults", false, [&](const YAML::Node& fn, const std::string& fpath) {
-        MapReader f(fn, fpath, &problems);
-        WatcherConfig::Fault fault;
-        if (f.String("kind", &fault.kind, true) && fault.kind != "dark" && fault.kind != "freeze") {
-          f.Problem("kind", "must be 'dark' (black frames) or 'freeze' (the last image again), got '" + fault.kind + "'");
-        }
-        f.Number("from", &fault.from, true);
-        if (f.Number("to", &fault.to, true) && !(fault.to > fault.from)) {
-          f.Problem("to", "must be later than from (the fault's window is [from, to) s)");
-        }
-        wc.faults.push_back(fault);
-      });
-      if ((wc.look_at - wc.position).norm() < 1e-6) w.Problem("look_at", "must differ from position");
-      cfg.watchers.push_back(wc);
-    });
+    ReadWorldSection(top.Child("world", false), top.PathOf("world"), &cfg, &problems);
+    ReadValidationSection(top.Child("validation", false), top.PathOf("validation"), &cfg, &problems);
+    ReadWatchersSection(top, &cfg, &problems);
     cfg.perception_fingerprint = PerceptionFingerprint(cfg);
   }
 
@@ -489,48 +450,6 @@ struct Loader {
     for (const OccluderConfig& o : cfg.occluders) solids.push_back({o.position, 0.5 * o.size.head<2>(), o.yaw});
     std::string error;
     if (!DrawRandomWalk(w, start, solids, actions, &error)) r.Problem("", error);
-  }
-
-  void World(const YAML::Node& n, const std::string& path) {
-    if (!n) return;
-    MapReader m(n, path, &problems);
-    m.Bool("enabled", &cfg.world_enabled, false);
-    if (m.Number("margin", &cfg.world_margin, false) && !(cfg.world_margin > 0.0 && cfg.world_margin <= 0.01)) {
-      m.Problem("margin", "must be in (0, 0.01] m: Bullet inflates every hull by it");
-    }
-    Positive(m, "period", &cfg.world_period, false);
-  }
-
-  void Validation(const YAML::Node& n, const std::string& path) {
-    if (!n) return;
-    MapReader m(n, path, &problems);
-    auto& v = cfg.validation;
-    m.Bool("enabled", &v.enabled, false);
-    m.Bool("every_tick", &v.every_tick, false);
-    if (m.String("backend", &v.backend, false) && v.backend != "fcl" && v.backend != "bullet") {
-      m.Problem("backend", "must be 'fcl' (the reference) or 'bullet' (the cross-check), got '" + v.backend + "'");
-    }
-    if (m.Number("min_human_clearance", &v.min_human_clearance, false) && v.min_human_clearance < 0.0)
-      m.Problem("min_human_clearance", "must be >= 0 (m)");
-    YAML::Node ssm = m.Child("ssm", false);
-    if (ssm) {
-      MapReader r(ssm, m.PathOf("ssm"), &problems);
-      auto& p = v.ssm;
-      Positive(r, "human_speed", &p.human_speed, false);
-      // Her reachable occupancy (docs/HUMAN_REACH.md): ISO 13855's close-range speed, a limb's relative speed.
-      if (r.Number("human_speed_near", &p.human_speed_near, false) && !(p.human_speed_near >= p.human_speed))
-        r.Problem("human_speed_near", "must be >= human_speed (ISO 13855: 2.0 m/s within 0.5 m, 1.6 m/s beyond)");
-      Positive(r, "limb_speed", &p.limb_speed, false);
-      if (r.Number("reaction_time", &p.reaction_time, false) && p.reaction_time < 0.0)
-        r.Problem("reaction_time", "must be >= 0 (s)");
-      Positive(r, "robot_deceleration", &p.robot_deceleration, false);
-      if (r.Number("intrusion", &p.intrusion, false) && p.intrusion < 0.0) r.Problem("intrusion", "must be >= 0 (m)");
-      if (r.Number("position_uncertainty", &p.position_uncertainty, false) && p.position_uncertainty < 0.0)
-        r.Problem("position_uncertainty", "must be >= 0 (m)");
-      Positive(r, "uncertainty_sigmas", &p.uncertainty_sigmas, false);
-      if (r.Number("robot_uncertainty", &p.robot_uncertainty, false) && p.robot_uncertainty < 0.0)
-        r.Problem("robot_uncertainty", "must be >= 0 (m)");
-    }
   }
 };
 

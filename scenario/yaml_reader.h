@@ -259,6 +259,15 @@ std::string EmitScenario(const YAML::Node& root);
 void ReadPerceptionSection(const YAML::Node& n, const std::string& path, ScenarioConfig* config,
                            std::vector<std::string>* problems);
 
+// The `watchers:` list (perception_section.cc): each camera's config.
+void ReadWatchersSection(MapReader& top, ScenarioConfig* config, std::vector<std::string>* problems);
+
+// The `world:` and `validation:` sections (validation_section.cc).
+void ReadWorldSection(const YAML::Node& n, const std::string& path, ScenarioConfig* config,
+                      std::vector<std::string>* problems);
+void ReadValidationSection(const YAML::Node& n, const std::string& path, ScenarioConfig* config,
+                           std::vector<std::string>* problems);
+
 // The watchers' fingerprint (perception_section.cc): the SHA-256 of the
 // cameras, the perception settings (without mode and z_d) and the cell's
 // layout, as read (defaults filled in).

@@ -80,6 +80,7 @@ safecell_test(validation_test
   validation/verdict_test.cc
   validation/estimate_consistency_test.cc
   validation/error_calibration_test.cc
+  validation/run_statistics_test.cc
   LIBS safecell_validation)
 
 safecell_test(sim_test

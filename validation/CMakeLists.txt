@@ -9,6 +9,9 @@ safecell_module(safecell_validation_report
     html.cc
     report.cc
     report_figures.cc
+    report_measured.cc
+    report_page.cc
+    report_story.cc
     report_plot.cc
     report_topview.cc
     csv_table.cc
@@ -19,13 +22,16 @@ safecell_module(safecell_validation_report
 # safecell_validation: the figures the run's validation stage and the
 # report share: the ISO/TS 15066 separation distance (ssm), the verdict,
 # the scenario's content hash (sha256, OpenSSL's libcrypto), the
-# watchers' error in their own uncertainty (error_calibration: a calibrated Z_d).
+# watchers' error in their own uncertainty (error_calibration: a calibrated Z_d),
+# the run's statistics fed by the tick (run_statistics: phases, the method's
+# invariant, the perception error against the truth, the task's completion).
 safecell_module(safecell_validation
   SOURCES
     error_calibration.cc
     estimate_consistency.cc
+    run_statistics.cc
     sha256.cc
     ssm.cc
     verdict.cc
-  PUBLIC_DEPS Eigen3::Eigen
+  PUBLIC_DEPS safecell_control Eigen3::Eigen
   PRIVATE_DEPS OpenSSL::Crypto nlohmann_json::nlohmann_json)

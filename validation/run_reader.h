@@ -23,6 +23,8 @@
 #include <string>
 #include <vector>
 
+#include "validation/phase_record.h"
+
 namespace safecell::validation {
 
 // The run folder cannot be read: missing, or without a (readable) summary.json.
@@ -54,11 +56,6 @@ struct CsvTable {
 std::vector<std::string> SplitCsvLine(const std::string& line);
 // The file at `path` as a table; `present` false when it cannot be opened.
 CsvTable ReadCsv(const std::filesystem::path& path);
-
-struct PhaseRecord {
-  std::string state;       // "scaling" or "impedance"
-  double t_start = 0.0, t_end = 0.0;  // s
-};
 
 // The smallest distance over the run between two bodies and where it was.
 struct ClearanceMinimum {

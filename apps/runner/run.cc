@@ -1,6 +1,7 @@
-// `safecell run`: one scenario to completion, its tick loop collecting the
-// summary's figures (phases, extremes, perception errors, the method's
-// invariant), then summary.json and the verdict. The output folder is in
+// `safecell run`: one scenario to completion, each tick handed to the run's
+// statistics (validation/run_statistics.h) as a plain sample, then the
+// stages' totals gathered into summary.json and the verdict
+// (validation::Judge). The output folder is in
 // run_folder.cc, the rows in timeseries.cc, summary.json's fields in
 // summary_json.cc.
 #include "runner/run.h"
@@ -91,10 +92,7 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
   s.duration_s = config.duration;
   s.f_min = config.controller.safety.f_min;
   s.nominal_completion_time_s = sim.path().final_s();
-  s.gain_condition = control::CheckGainCondition(sim.graph(), config.controller.gains.observer.k_o,
-                                                 config.controller.gains.observer.k_sigma);
-  s.f_min_observed = s.f_min_observed_scaling = std::numeric_limits<double>::infinity();
-  s.min_operator_distance = std::numeric_limits<double>::infinity();
+  s.gain_condition = sim.model().gain_condition;
   if (config.controller.safety.enabled) s.safety_method = config.controller.method;
 
   const long n_ticks = std::lround(config.duration / config.time_step);
@@ -104,86 +102,40 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
   bool progress_shown = false;
   ts.out() << TimeseriesHeader(sim) << '\n';
 
-  control::SafetyMode prev_mode = control::SafetyMode::kNominal;
-  validation::EstimateConsistency consistency;
   std::optional<validation::ErrorRatioHistogram> ratios;
   if (options.error_ratios && sim.watchers()) {
     ratios.emplace(validation::FloorGrid::Centred(config.floor_size, kRatioCell),
                    config.validation.ssm.position_uncertainty);
   }
+  validation::RunStatistics stats(s.f_min, config.time_step, std::move(ratios));
+  validation::TickSample tick;
+  tick.path_end_s = sim.path().final_s();
+  tick.persons.resize(static_cast<size_t>(sim.num_persons()));
   for (long k = 0; k <= n_ticks; ++k) {
     sim.Evaluate();
     const auto& st = sim.controller().safety().status();
     const double t = sim.time();
-    // Phases, extremes and completion, from every tick.
-    if (st.mode != prev_mode) {
-      if (st.mode == control::SafetyMode::kFailsafe) ++s.shield.failsafes;
-      if (prev_mode != control::SafetyMode::kNominal) s.phases.back().t_end = t;
-      if (st.mode != control::SafetyMode::kNominal) s.phases.push_back({control::ToString(st.mode), t, t});
-      prev_mode = st.mode;
-    }
-    s.f_min_observed = std::min(s.f_min_observed, st.f);
-    // Scaling ticks with an operator estimate (without one the leader brakes
-    // to a stop on the path and f says nothing). There, a non-finite f is an
-    // unbounded undershoot, never a pass.
-    bool any_estimate = false;
-    for (const auto& e : sim.person_estimates()) any_estimate = any_estimate || e.valid;
-    if (st.mode == control::SafetyMode::kScaling && any_estimate) {
-      s.f_min_observed_scaling = std::min(s.f_min_observed_scaling, st.f);
-      const double under = std::isfinite(st.f) ? s.f_min - st.f : std::numeric_limits<double>::infinity();
-      s.worst_scaling_undershoot = std::max(s.worst_scaling_undershoot, under);
-      s.had_scaling = true;
-    }
-    s.min_operator_distance = std::min(s.min_operator_distance, st.d);
-    // The shield's standstill, measured from the plant: every joint of every robot at rest.
-    if (st.mode == control::SafetyMode::kFailsafe) s.shield.failsafe_s += config.time_step;
-    if (st.mode == control::SafetyMode::kStandstill) {
-      s.shield.standstill_s += config.time_step;
-      double fastest = 0.0;
-      for (const auto& r : sim.robots()) fastest = std::max(fastest, r.q_dot.cwiseAbs().maxCoeff());
-      s.shield.standstill_max_joint_speed = std::max(s.shield.standstill_max_joint_speed, fastest);
-      if (fastest > validation::kStandstillJointSpeed) s.shield.standstill_moving_s += config.time_step;
-    }
-    if (!std::isnan(st.sep_margin)) {
-      s.sep_margin_min = std::isnan(s.sep_margin_min) ? st.sep_margin : std::min(s.sep_margin_min, st.sep_margin);
-      // Short beyond what the estimate's own uncertainty (Z_d, which her disc
-      // is inflated by) and the one-tick-ahead cap (1 mm) can account for: an
-      // estimate that jumps between camera frames moves D by a few sigma.
-      if (st.sep_margin < -(validation::kRuleTolerance + st.sep_uncertainty)) {
-        s.sep_short_s += config.time_step;
-        if (!control::IsOffPath(st.mode) && st.s_r_dot > 1e-9) s.sep_short_moving_s += config.time_step;
-      }
-    }
-    for (int person = 0; person < sim.num_persons(); ++person) {  // over every person's estimate
-      const auto& est = sim.scoring().estimate_of_person(person);
+    // The tick as the statistics read it: plain numbers, the truth beside the belief.
+    tick.t = t;
+    tick.status = &st;
+    tick.task_error = sim.TaskError();
+    tick.observer_error = sim.ObserverError();
+    tick.fastest_joint_speed = 0.0;
+    for (const auto& r : sim.robots()) tick.fastest_joint_speed = std::max(tick.fastest_joint_speed, r.q_dot.cwiseAbs().maxCoeff());
+    tick.any_estimate = false;
+    for (const auto& e : sim.person_estimates()) tick.any_estimate = tick.any_estimate || e.valid;
+    for (int person = 0; person < sim.num_persons(); ++person) {
+      validation::PersonSample& p = tick.persons[static_cast<size_t>(person)];
       const auto& tru = sim.operator_truth(person);
-      if (est.valid) {
-        const double ep = (est.p_WO - tru.p_WC).squaredNorm();
-        s.perception.position_sq += ep;
-        s.perception.velocity_sq += (est.v_WO - tru.v_WC).squaredNorm();
-        s.perception.acceleration_sq += (est.a_WO - tru.a_WC).squaredNorm();
-        s.perception.max_position_error = std::max(s.perception.max_position_error, std::sqrt(ep));
-        s.perception.age_sum += t - est.t_capture;
-        ++s.perception.valid_ticks;
-        if (ratios) ratios->Add(std::sqrt(ep), std::sqrt(est.position_cov.trace()), tru.p_WC.head<2>());
-        consistency.Add((est.p_WO - tru.p_WC).head<2>(), est.position_cov.topLeftCorner<2, 2>());
-      } else {
-        s.perception.lost_s += config.time_step;
-      }
+      p.estimate = &sim.scoring().estimate_of_person(person);
+      p.p_true = tru.p_WC;
+      p.v_true = tru.v_WC;
+      p.a_true = tru.a_WC;
     }
-    const double task_error = sim.TaskError();
-    if (k == 0) s.observer_error_initial = sim.ObserverError();
-    s.task_error_max = std::max(s.task_error_max, task_error);
-    if (s.completion_time_s < 0.0 && !control::IsOffPath(st.mode) &&
-        st.s_r >= sim.path().final_s() - 1e-9) {
-      s.completion_time_s = t;
-    }
+    stats.Add(tick);
+    const double task_error = tick.task_error;
     if (k % log_every == 0) WriteTimeseriesRow(ts.out(), sim, task_error);
-    if (k == n_ticks) {
-      s.task_error_final = task_error;
-      s.observer_error_final = sim.ObserverError();
-      break;
-    }
+    if (k == n_ticks) break;
     sim.Advance();
 
     if (tty && (k & 255) == 0) {
@@ -197,13 +149,10 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
       }
     }
   }
-  if (!s.phases.empty() && prev_mode != control::SafetyMode::kNominal) s.phases.back().t_end = sim.time();
   if (progress_shown) std::fprintf(stderr, "\r%80s\r", "");
-
-  // The task is done when the reference reached the end of the path and the
-  // cell tracks it (task error under 1 cm / 0.01 rad, as a norm).
-  s.task_completed = s.completion_time_s >= 0.0 && s.task_error_final < 1e-2;
-  s.perception.consistency = consistency.Figures();
+  stats.Finish(sim.time(), sim.TaskError(), sim.ObserverError());
+  static_cast<validation::RunFigures&>(s) = stats.figures();
+  static_cast<validation::EstimateErrors&>(s.perception) = stats.errors();
   {
     const control::StartGate& gate = sim.controller().start_gate();
     s.task_start_s = gate.open() ? gate.opened_at() : -1.0;
@@ -348,17 +297,8 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
   vin.min_human_clearance_threshold = config.validation.min_human_clearance;
   vin.protective = s.safety_method == control::SafetyMethod::kProtective;
   vin.shield = s.safety_method == control::SafetyMethod::kShield;
-  vin.standstill_s = s.shield.standstill_s;
-  vin.standstill_moving_s = s.shield.standstill_moving_s;
-  vin.standstill_max_joint_speed = s.shield.standstill_max_joint_speed;
   vin.safety_layer_on = s.safety_method.has_value();
-  vin.rule_short_moving_s = s.sep_short_moving_s;
-  vin.rule_min_margin = std::isnan(s.sep_margin_min) ? 0.0 : s.sep_margin_min;
-  vin.had_scaling = s.had_scaling;
-  vin.worst_scaling_undershoot = s.worst_scaling_undershoot;
-  vin.task_completed = s.task_completed;
-  vin.perception_max_error = s.perception.max_position_error;
-  vin.perception_ticks = s.perception.valid_ticks;
+  stats.FillVerdictInputs(&vin);
   s.verdict = validation::Judge(vin);
   s.scenario_file = config.source;
   {
@@ -382,9 +322,9 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
       if (ec) throw std::runtime_error("cannot rename '" + part.string() + "': " + ec.message());
     }
   }
-  if (ratios) {
+  if (stats.ratios()) {
     StagedFile file(dir, "error_over_sigma.json");
-    file.out() << ratios->ToJson() << '\n';
+    file.out() << stats.ratios()->ToJson() << '\n';
     file.Commit();
   }
   ts.Commit();

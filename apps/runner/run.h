@@ -23,7 +23,7 @@
 
 #include "control/graph.h"
 #include "control/safety_governor.h"
-#include "validation/estimate_consistency.h"
+#include "validation/run_statistics.h"
 #include "validation/ssm.h"
 #include "validation/verdict.h"
 #include "scenario/scenario.h"
@@ -44,46 +44,24 @@ struct RunOptions {
   bool error_ratios = false;
 };
 
-struct PhaseRecord {
-  std::string state;  // control::ToString(SafetyMode): "scaling", "impedance", "avoidance", "failsafe", "standstill"
-  double t_start = 0.0, t_end = 0.0;
-};
+using validation::PhaseRecord;
 
-struct RunSummary {
+// The run's figures: the statistics of the tick (validation::RunFigures:
+// phases, f, the method's invariant, the shield's standstill, the task's
+// completion) and the rest below.
+struct RunSummary : validation::RunFigures {
   std::string scenario;
   std::uint64_t seed = 0;
   double duration_s = 0.0;
-  std::vector<PhaseRecord> phases;
   double f_min = 0.0;
-  double f_min_observed = 0.0;             // over the whole run
-  double f_min_observed_scaling = 0.0;     // over scaling ticks
-  double worst_scaling_undershoot = 0.0;   // max(f_min - f) over scaling ticks, >= 0 (+inf for a non-finite f)
-  bool had_scaling = false;                // any scaling tick
-  bool task_completed = false;
-  double completion_time_s = -1.0;         // first t with s_r at the path's end; -1 if never
   double nominal_completion_time_s = 0.0;
   double task_start_s = 0.0;               // the start gate's opening (control/start_gate.h); -1 if it never opened
-  double task_error_final = 0.0, task_error_max = 0.0;
-  double observer_error_initial = 0.0, observer_error_final = 0.0;
   control::GainCondition gain_condition;
   long limit_hits = 0, damping_events = 0, messages_dropped = 0, messages_delivered = 0;
   std::map<std::string, long> event_counts;  // events.csv's rows by kind (every kind listed, 0 too)
-  double min_operator_distance = 0.0;      // min ||p_r - p_o|| over the run (the paper's d, not a clearance), m
   std::optional<control::SafetyMethod> safety_method;  // nullopt: off (safety.enabled: false)
   // summary.json's safety_method: the method's name, or "off".
   std::string safety_method_name() const { return safety_method ? control::ToString(*safety_method) : "off"; }
-  // The protective layer's own rule (NaN in the paper's mode / never known).
-  double sep_margin_min = std::numeric_limits<double>::quiet_NaN();  // m, min of D - S_p over the run
-  double sep_short_s = 0.0;                // s with D - S_p < -1 mm (the leader knows it is short)
-  double sep_short_moving_s = 0.0;         // ... while moving on its path
-  // The shield's interventions (safety.method: shield; unused otherwise).
-  struct Shield {
-    long failsafes = 0;               // failsafes committed (no step verified)
-    double failsafe_s = 0.0;          // s in FAILSAFE (the ramps)
-    double standstill_s = 0.0;        // s in STANDSTILL (held)
-    double standstill_max_joint_speed = 0.0;  // the largest |q_dot| of any robot joint on a standstill tick (rad/s, m/s)
-    double standstill_moving_s = 0.0;  // s in STANDSTILL with a joint faster than kStandstillJointSpeed
-  } shield;
   // The world's contacts by kind (twin::ToString(ContactKind): every kind
   // listed), with their classes (sim/world_stage.h, docs/CONTACTS.md).
   struct Contacts {
@@ -101,10 +79,11 @@ struct RunSummary {
     return it == contacts.end() ? 0 : it->second.count;
   }
   bool world_enabled = false;
-  struct Perception {
+  // The estimates' error against the truth (validation::EstimateErrors:
+  // position_sq ..., consistency, position_rmse()), and the watchers' figures.
+  struct Perception : validation::EstimateErrors {
     scenario::PerceptionMode mode = scenario::PerceptionMode::kIdeal;
-    double position_sq = 0, velocity_sq = 0, acceleration_sq = 0, max_position_error = 0, age_sum = 0, lost_s = 0;
-    long valid_ticks = 0, fused_two = 0, fused_one = 0;
+    long fused_two = 0, fused_one = 0;
     long partial_views = 0, dropped_views = 0;  // blobs smaller than the vest's predicted footprint: widened, or not used
     std::map<std::string, double> detection_rate;  // per watcher: frames with a detection / frames (over every person's vest)
     std::map<std::string, long> frames;            // per watcher: frames taken
@@ -121,14 +100,6 @@ struct RunSummary {
     std::map<std::string, Camera> cameras;
     long link_sent = 0, link_dropped = 0;  // estimates to the leader, and those the link lost
     long track_births = 0, id_swaps = 0;   // persons in look-alike vests: tracks born, identity swaps
-    // The estimate's plan error in its own covariance (validation/estimate_consistency.h).
-    validation::ConsistencyFigures consistency;
-    // Over the ticks with a valid estimate.
-    double Mean(double sum) const { return sum / static_cast<double>(std::max<long>(valid_ticks, 1)); }
-    double position_rmse() const { return std::sqrt(Mean(position_sq)); }
-    double velocity_rmse() const { return std::sqrt(Mean(velocity_sq)); }
-    double acceleration_rmse() const { return std::sqrt(Mean(acceleration_sq)); }
-    double mean_latency() const { return Mean(age_sum); }
   } perception;
   // The validation (stage 8): true clearances and the SSM margin. Unknown
   // values are empty optionals (null in summary.json).
