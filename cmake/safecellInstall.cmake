@@ -9,7 +9,8 @@
 #   P/share/bash-completion/completions/safecell
 include(CMakePackageConfigHelpers)
 
-set(SAFECELL_LIBRARIES safecell_control safecell_twin safecell_perception safecell_scenario safecell_validation
+set(SAFECELL_LIBRARIES safecell_control safecell_twin safecell_clearance_fcl safecell_clearance_bullet safecell_clearance
+    safecell_perception safecell_scenario safecell_validation
     safecell_validation_report safecell_sim safecell_runner safecell_sweep)
 install(TARGETS ${SAFECELL_LIBRARIES} EXPORT safecellTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev

@@ -15,4 +15,4 @@ safecell_module(safecell_sim
     plant_stage.cc
     validation_stage.cc
     world_stage.cc
-  PUBLIC_DEPS safecell_scenario safecell_control safecell_twin safecell_perception safecell_validation Eigen3::Eigen)
+  PUBLIC_DEPS safecell_scenario safecell_control safecell_twin safecell_clearance safecell_perception safecell_validation Eigen3::Eigen)

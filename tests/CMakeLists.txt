@@ -55,7 +55,7 @@ safecell_test(twin_test
   twin/robot_geometry_test.cc
   twin/robot_model_test.cc
   twin/operator_script_test.cc
-  LIBS safecell_twin)
+  LIBS safecell_clearance)
 target_compile_definitions(twin_test PRIVATE SAFECELL_GENERATOR="$<TARGET_FILE:generate_meshes>")
 add_dependencies(twin_test generate_meshes)
 
@@ -158,3 +158,11 @@ set_tests_properties(package.deb_clean_root PROPERTIES TIMEOUT 1200 SKIP_RETURN_
 add_test(NAME replay.validator_and_page
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/replay/replay_page_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(replay.validator_and_page PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 COST 100)
+
+# No OpenCV, FCL or Bullet header reachable from the simulation's and the
+# clearance's client headers (the compiler's -H list of every file opened).
+add_test(NAME house.heavy_headers
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/house/heavy_headers.sh ${CMAKE_CXX_COMPILER} ${PROJECT_SOURCE_DIR}
+                 "$<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>"
+                 "$<TARGET_PROPERTY:opencv_core,INTERFACE_INCLUDE_DIRECTORIES>"
+                 "$<TARGET_PROPERTY:Bullet::Collision,INTERFACE_INCLUDE_DIRECTORIES>")

@@ -113,15 +113,4 @@ std::string ClearanceFailureRecord::Describe(const std::string& name_a, const st
   return out;
 }
 
-std::unique_ptr<ClearanceQuery> MakeClearanceQuery(ClearanceBackend backend) {
-  switch (backend) {
-    case ClearanceBackend::kFcl:
-      return internal::MakeFclClearanceQuery();
-    case ClearanceBackend::kBullet:
-      return internal::MakeBulletClearanceQuery();
-  }
-  throw std::invalid_argument("MakeClearanceQuery: unknown backend " + std::to_string(static_cast<int>(backend)) +
-                              " (expected ClearanceBackend::kFcl or kBullet)");
-}
-
 }  // namespace safecell::twin

@@ -190,6 +190,8 @@ class ClearanceQuery {
   virtual void ClearFailureLog() = 0;
 };
 
+// The backend's query (twin/clearance_factory.cc: link safecell_clearance,
+// which brings both backends' targets).
 std::unique_ptr<ClearanceQuery> MakeClearanceQuery(ClearanceBackend backend);
 
 }  // namespace safecell::twin
