@@ -331,13 +331,9 @@ void ProtectiveLayer::Step(double t, const std::vector<OperatorEstimate>& person
 
   dt_ = dt;
   const double s_f = path_.final_s();
-  const NominalTiming nominal = Nominal(t, s_f);
+  const NominalTiming nominal = BeginTick(t, path_, &sample_, &status_);
   const double s_n = nominal.s;
   const double s_n_dot = nominal.s_dot;
-  status_ = SafetyStatus{};
-  status_.s_n = s_n;
-  path_.SampleAt(s_n, &sample_);
-  status_.p_n = sample_.sigma.head<3>();
   if (mode_ == SafetyMode::kNominal) {
     s_r_ = s_n;
     s_r_dot_ = s_n_dot;

@@ -11,6 +11,7 @@
 
 #include "control/event_sink.h"
 #include "control/operator_estimate.h"
+#include "control/reference_path.h"
 #include "control/safe_stop.h"
 #include "control/safety_status.h"
 #include "control/types.h"
@@ -62,6 +63,17 @@ class SafetyGovernor {
     if (!started_) return NominalTiming{};
     const double tau = t - t0_;
     return NominalTiming{std::clamp(tau, 0.0, s_f), tau < s_f ? 1.0 : 0.0};
+  }
+  // The start of every method's tick: the nominal timing at t on `path`,
+  // and the tick's status reset to it (s_n; p_n from the path sampled at
+  // s_n into *sample).
+  NominalTiming BeginTick(double t, const ReferencePath& path, PathSample* sample, SafetyStatus* status) const {
+    const NominalTiming nominal = Nominal(t, path.final_s());
+    *status = SafetyStatus{};
+    status->s_n = nominal.s;
+    path.SampleAt(nominal.s, sample);
+    status->p_n = sample->sigma.head<3>();
+    return nominal;
   }
 
  private:

@@ -139,16 +139,11 @@ void SafetyLayer::Step(double t, const OperatorEstimate& op_in, double dt, Event
   OperatorEstimate op = lost ? last_valid_ : op_in;
   if (lost) op.v_WO = op.a_WO = Eigen::Vector3d::Zero();
   const double s_f = path_.final_s();
-  const NominalTiming nominal = Nominal(t, s_f);
+  const NominalTiming nominal = BeginTick(t, path_, &sample_, &status_);
   const double s_n = nominal.s;
   const double s_n_dot = nominal.s_dot;
   const double s_n_ddot = 0.0;
   const SafetyFunctionParams& fp = params_.f;
-
-  status_ = SafetyStatus{};
-  status_.s_n = s_n;
-  path_.SampleAt(s_n, &sample_);
-  status_.p_n = sample_.sigma.head<3>();
   status_.p_rs = imp_.p_rs;
 
   // IMPEDANCE: follow the impedance model until the return conditions hold.

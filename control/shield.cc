@@ -161,13 +161,9 @@ void Shield::Step(double t, const std::vector<OperatorEstimate>& persons_in, dou
 
   const LoadTransportPath& path = motion_.path();
   const double s_f = path.final_s();
-  const NominalTiming nominal = Nominal(t, s_f);
+  const NominalTiming nominal = BeginTick(t, path, &sample_, &status_);
   const double s_n = nominal.s;
   const double s_n_dot = nominal.s_dot;
-  status_ = SafetyStatus{};
-  status_.s_n = s_n;
-  path.SampleAt(s_n, &sample_);
-  status_.p_n = sample_.sigma.head<3>();
   if (mode_ == SafetyMode::kNominal) {
     s_r_ = s_n;
     s_r_dot_ = s_n_dot;
