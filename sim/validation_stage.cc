@@ -6,6 +6,7 @@
 
 #include "control/human_reach.h"
 #include "control/format.h"
+#include "sim/motion_bound.h"
 #include "twin/human_body.h"
 
 namespace safecell::sim {
@@ -86,17 +87,13 @@ bool ValidationStage::NeedsQuery(const Clock& clock, int attached_load, double z
   const auto& bodies = world_.bodies();
   const int n = model_.num_workers;
   // This tick's displacement bound of every group: for a rigid body, no
-  // point moves farther than its origin's displacement plus the rotation
-  // angle times its distance from the origin.
+  // point moves farther than its origin's displacement plus the chord its
+  // farthest vertex sweeps (sim/motion_bound.h).
   std::fill(step_.begin(), step_.end(), 0.0);
   const bool first = X_W_tick_.size() != bodies.size();
   for (size_t b = 0; b < bodies.size() && !first; ++b) {
     if (group_of_[b] < 0) continue;
-    const Eigen::Isometry3d& X0 = X_W_tick_[b];
-    const Eigen::Isometry3d& X1 = bodies[b].X_WB;
-    const double angle = Eigen::AngleAxisd(X0.linear().transpose() * X1.linear()).angle();
-    double delta = (X1.translation() - X0.translation()).norm() + std::abs(angle) * rho_[b];
-    if (!std::isfinite(delta)) delta = std::numeric_limits<double>::infinity();
+    const double delta = RigidDisplacementBound(X_W_tick_[b], bodies[b].X_WB, rho_[b]);
     double& g = step_[static_cast<size_t>(group_of_[b])];
     g = std::max(g, delta);
   }

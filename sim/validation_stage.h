@@ -16,8 +16,8 @@
 // (NaN in the output, counted, an event at onset), never a large distance.
 //
 // When the queries run (the minimum stays exact): every tick, each body's
-// displacement is bounded (|d origin| + rotation angle x its farthest
-// vertex: exact for a rigid body), and summed since the last query per
+// displacement is bounded (|d origin| + the chord its farthest vertex
+// sweeps: sim/motion_bound.h), and summed since the last query per
 // group (each robot, the loads, the person). The clearance of a pair can
 // have dropped by at most its two groups' sums, so it is still at least
 // last - sums. The query runs when that lower bound could reach what

@@ -92,6 +92,7 @@ safecell_test(sim_test
   sim/motion_blur_frames_test.cc
   sim/plant_stage_test.cc
   sim/kinematics_stage_test.cc
+  sim/motion_bound_test.cc
   sim/load_stage_test.cc
   sim/world_stage_test.cc
   sim/cell_simulation_test.cc
