@@ -117,9 +117,17 @@ bool ValidationStage::NeedsQuery(const Clock& clock, int attached_load, double z
   const twin::CellClearance& c = out_.clearance;
   // True when the pair could now be below its minimum so far (each minimum
   // the summary reports stays exact), the threshold, or S_p.
-  auto could_matter = [&](const twin::SignedDistancePair& last, double travel_mover, double v_r_bound,
-                          double min_so_far) {
+  auto could_matter = [&](const twin::SignedDistancePair& last, const std::vector<twin::SignedDistancePair>& per_person,
+                          double travel_mover, double v_r_bound, double min_so_far) {
     if (!last.valid) return true;
+    // Each person's own minimum (summary.json's per_person) stays exact too:
+    // her pair can have closed by the mover's travel and her own. (With one
+    // person this is the check below: her minimum is the run's.)
+    for (size_t p = 0; p < per_person.size() && p < totals_.person_human.size(); ++p) {
+      const twin::SignedDistancePair& pp = per_person[p];
+      const double travel_p = travel_[static_cast<size_t>(n + 1) + p];
+      if (!pp.valid || !(pp.distance - travel_mover - travel_p > totals_.person_human[p].value)) return true;
+    }
     const double lower = last.distance - travel_mover - d_person;
     // Her approach bounded from above: her body at the larger of the ISO
     // 13855 speeds and any part's speed, a limb at the larger of its own
@@ -136,7 +144,8 @@ bool ValidationStage::NeedsQuery(const Clock& clock, int attached_load, double z
   };
   for (int i = 0; i < n && i < static_cast<int>(c.robot_human.size()); ++i) {
     const auto k = static_cast<size_t>(i);
-    if (could_matter(c.robot_human[k], travel_[k], step_[k] / dt, totals_.robot_human[k].value)) return true;
+    if (could_matter(c.robot_human[k], c.robot_person[k], travel_[k], step_[k] / dt, totals_.robot_human[k].value))
+      return true;
     // The station minimum stays exact too (stations do not move).
     if (k < c.robot_station.size()) {
       const auto& st = c.robot_station[k];
@@ -146,7 +155,8 @@ bool ValidationStage::NeedsQuery(const Clock& clock, int attached_load, double z
   if (attached_load >= 0 && static_cast<size_t>(attached_load) < c.load_human.size()) {
     const auto l = static_cast<size_t>(n);
     const auto a = static_cast<size_t>(attached_load);
-    if (could_matter(c.load_human[a], travel_[l], step_[l] / dt, totals_.load_human[a].value)) return true;
+    if (could_matter(c.load_human[a], c.load_person[a], travel_[l], step_[l] / dt, totals_.load_human[a].value))
+      return true;
     if (static_cast<size_t>(attached_load) < c.load_station.size()) {
       const auto& st = c.load_station[static_cast<size_t>(attached_load)];
       if (!st.valid || !(st.distance - travel_[l] > totals_.load_station.value)) return true;

@@ -102,6 +102,28 @@ TEST(ValidationRun, TheMotionBoundKeepsEveryMinimumExact) {
   EXPECT_EQ(a.s.verdict.pass, b.s.verdict.pass);
 }
 
+// With two persons, each one's own minimum (summary.json's per_person) is
+// exact too: the bound skips a tick only when every person's pair with the
+// mover stays above her own minimum so far, not just the run's.
+TEST(ValidationRun, TheMotionBoundKeepsEachPersonsMinimumExact) {
+  scenario::ScenarioConfig c = Load("two_operators.yaml");
+  scenario::ScenarioConfig every = c;
+  every.validation.every_tick = true;
+  const Ran a = RunIt(c, "bound2", 40.0), b = RunIt(every, "every2", 40.0);
+  EXPECT_LT(a.s.clearance.ticks_checked, b.s.clearance.ticks_checked);
+  ASSERT_EQ(a.s.clearance.per_person.size(), 2u);
+  ASSERT_EQ(b.s.clearance.per_person.size(), 2u);
+  for (size_t p = 0; p < 2; ++p) {
+    const auto& [name, e] = b.s.clearance.per_person[p];
+    ASSERT_TRUE(e.value && a.s.clearance.per_person[p].second.value) << name;
+    EXPECT_DOUBLE_EQ(*a.s.clearance.per_person[p].second.value, *e.value) << name;
+    EXPECT_DOUBLE_EQ(*a.s.clearance.per_person[p].second.t, *e.t) << name;
+  }
+  ASSERT_TRUE(a.s.clearance.human.value && b.s.clearance.human.value);
+  EXPECT_DOUBLE_EQ(*a.s.clearance.human.value, *b.s.clearance.human.value);
+  EXPECT_EQ(a.s.ssm.violations, b.s.ssm.violations);
+}
+
 // A person on the path of the first carry, under the paper's law: its
 // centroid distance lets a base come within S_p; the report says so. (The
 // protective layer, the scenario's own method, keeps her safe: the scenario
