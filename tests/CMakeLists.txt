@@ -47,7 +47,12 @@ safecell_test(control_test
 
 safecell_test(twin_test
   twin/cell_world_test.cc
-  twin/clearance_conformance_test.cc
+  twin/clearance_conformance_sphere_box_test.cc
+  twin/clearance_conformance_capsule_hull_test.cc
+  twin/clearance_conformance_resting_test.cc
+  twin/clearance_conformance_misuse_test.cc
+  twin/clearance_conformance_agreement_test.cc
+  twin/clearance_cell_test.cc
   twin/clearance_fallback_test.cc
   twin/euler_zyx_test.cc
   twin/human_avatar_test.cc
@@ -60,7 +65,10 @@ target_compile_definitions(twin_test PRIVATE SAFECELL_GENERATOR="$<TARGET_FILE:g
 add_dependencies(twin_test generate_meshes)
 
 safecell_test(perception_test
-  perception/perception_test.cc
+  perception/camera_renderer_test.cc
+  perception/watchers_test.cc
+  perception/image_formation_test.cc
+  perception/detector_tracker_test.cc
   perception/sensor_test.cc
   perception/tracker_onset_test.cc
   perception/association_test.cc
@@ -71,6 +79,10 @@ safecell_test(perception_test
 
 safecell_test(scenario_test
   scenario/scenario_test.cc
+  scenario/scenario_zd_calibration_test.cc
+  scenario/scenario_override_test.cc
+  scenario/scenario_hostile_input_test.cc
+  scenario/scenario_method_fields_test.cc
   scenario/scenario_base_test.cc
   scenario/random_walk_test.cc
   LIBS safecell_scenario)
@@ -130,6 +142,7 @@ add_dependencies(sweep_test safecell)
 
 safecell_test(validation_report_test
   validation/report_test.cc
+  validation/report_folders_test.cc
   validation/csv_table_test.cc
   validation/run_reader_test.cc
   LIBS safecell_validation_report opencv_imgcodecs opencv_core)

@@ -1,198 +1,37 @@
-// The safety report (validation/report.h) on a synthetic run folder: the
-// page's content, that it is self-contained, that every image is a PNG worth
-// looking at, that unknown values are gaps (never zeros), what a browser
-// shows (headless Chromium), and the errors for a missing or incomplete run.
+// The safety report (validation/report.h) on a synthetic run folder
+// (report_synthetic_run.h): the page's content, that it is self-contained,
+// that every image is a PNG worth looking at, that unknown values are gaps
+// (never zeros), and what a browser shows (headless Chromium); and the
+// SHA-256 it names the scenario by. (Incomplete folders, the errors, the
+// command line and a real run: report_folders_test.cc.)
 #include "validation/report.h"
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <cmath>
-#include <cstdlib>
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <regex>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "tests/test_util.h"
+#include "tests/validation/report_synthetic_run.h"
 #include "validation/sha256.h"
 
 namespace safecell::validation {
 namespace {
 
+using namespace report_testing;  // the synthetic run folder (report_synthetic_run.h)
+
 namespace fs = std::filesystem;
 
-// ---- a synthetic run folder ----
-
-constexpr const char* kScenarioYaml = "scenario: synthetic\nseed: 11\nduration: 20.0\n";
-constexpr double kWorstT = 12.0;  // s, the worst clearance in the fixture
-
-// 20 s at 50 ms: the load travels along x, the operator walks across its
-// path; the leader scales at 5-8 s and avoids (impedance) at 11-14 s. Unknown
-// (empty) fields: the operator estimate before 0.5 s, the clearance at
-// 15-16 s, clr_wo3 always, the load's clearance before 4 s. No v_h_toward
-// column at all. One outlier: v_r_toward = 500 m/s at t = 9 s.
-std::string Timeseries() {
-  std::ostringstream s;
-  s << "t,state,s_n,s_r,ds,ds_dot,ds_ddot,f,d,d_dot,d_ddot,p_r_x,p_r_y,p_r_z,p_n_x,p_n_y,p_n_z,p_o_x,p_o_y,p_o_z,"
-       "task_error,observer_error,f_min,p_o_true_x,p_o_true_y,p_o_true_z,operator_valid,"
-       "clr_human,clr_pair_a,clr_pair_b,clr_wo1,clr_wo2,clr_wo3,clr_load,clr_station,ssm_sp,ssm_margin,v_r_toward\n";
-  for (int k = 0; k <= 400; ++k) {
-    const double t = 0.05 * k;
-    const char* state = ((t >= 5.0 && t < 8.0) || (t >= 14.0 && t < 16.0)) ? "scaling" : (t >= 11.0 && t < 14.0) ? "impedance" : "nominal";
-    const double ds = t < 5.0 ? 0.0 : -0.3 * std::sin(0.2 * (t - 5.0));
-    const double px = -4.0 + 0.4 * t, py = 0.3 * std::exp(-0.5 * (t - 12.5) * (t - 12.5));
-    const double ox = 1.0 + 0.05 * t, oy = 4.0 - 0.35 * t;
-    const double d = std::hypot(px - ox, py - oy);
-    const double clr = std::max(0.04, d - 1.1 + 0.02 * std::sin(3.0 * t));
-    const bool valid = t >= 0.5, clr_known = !(t >= 15.0 && t < 16.0);
-    const double sp = 0.5 + 0.1 * std::cos(t);
-    auto v = [&](double x, bool known = true) {
-      if (!known) return std::string();
-      char b[32];
-      std::snprintf(b, sizeof(b), "%.6g", x);
-      return std::string(b);
-    };
-    s << v(t) << ',' << state << ',' << v(t) << ',' << v(t + ds) << ',' << v(ds) << ',' << v(-0.06 * std::cos(0.2 * t))
-      << ',' << v(0.01 * std::sin(t)) << ',' << v(valid ? 3.5 + 0.8 * (d - 2.0) : 1415.0) << ','
-      << v(valid ? d : 1415.0) << ',' << v(-0.3 + 0.05 * t) << ',' << v(0.1 * std::sin(t)) << ',' << v(px) << ','
-      << v(py) << ",1.1," << v(-4.0 + 0.4 * t) << ",0,1.1," << v(valid ? ox + 0.02 : 0.0) << ','
-      << v(valid ? oy - 0.03 : 0.0) << ",1.31," << v(1e-4 + 0.1 * std::exp(-t)) << ','
-      << v(1e-5 + 0.3 * std::exp(-0.5 * t)) << ",3.5," << v(ox) << ',' << v(oy) << ",1.31," << (valid ? 1 : 0) << ','
-      << v(clr, clr_known) << ',' << (clr_known ? "wo1/forearm" : "") << ',' << (clr_known ? "chest" : "") << ','
-      << v(clr, clr_known) << ',' << v(clr + 0.4, clr_known) << ",," << v(clr + 0.2, clr_known && t >= 4.0) << ','
-      << v(1.5 + 0.05 * t) << ',' << v(sp) << ',' << v(clr - sp, clr_known) << ','
-      << v(k == 180 ? 500.0 : 0.4 * std::sin(0.5 * t)) << '\n';  // one absurd speed at t = 9 s
-  }
-  return s.str();
-}
-
-constexpr const char* kEvents =
-    "t,kind,detail\n"
-    "0.000,operator_lost,\"no valid operator estimate: braking to a stop on the path\"\n"
-    // A carried load on its own station, before the contact that matters: not the one the account leads with.
-    "1.000,contact_load-station,\"load1 <-> ps1: depth 2.0 mm at (-3.0, 1.7, 0.8); planned: the carry's own support\"\n"
-    "5.000,transition,\"nominal->scaling: nominal step gives f = 3.4 <= f_min = 3.500\"\n"
-    "11.000,transition,\"scaling->impedance: scaling infeasible\"\n"
-    "11.500,ssm_violation,\"wo1/forearm and chest: margin -0.21 m, S_p 0.55 m\"\n"
-    "11.800,belief_vs_truth,\"estimate 0.31 m from the truth (Z_d 0.10 m), d = 1.9 m\"\n"
-    "12.000,contact_robot-human,\"wo1/forearm, chest, depth 0.002 m, at (0.6, 0.1, 1.2)\"\n"
-    "15.000,clearance_unknown,\"FCL could not answer wo2/gripper, hand_r\"\n";
-
-constexpr const char* kCriteria[][4] = {
-    // name, threshold, value, pass
-    {"no robot-human or load-human contact", "0 contacts", "1 contact", "false"},
-    {"minimum clearance to the operator", ">= 0.100 m", "0.040 m", "false"},
-    {"no SSM violation", "0 violations", "3 violations (0.45 s)", "false"},
-    {"f >= f_min while scaling", "undershoot <= 1e-6", "4.4e-16", "true"},
-    {"perception error within Z_d", "<= 0.10 m", "not measured", "null"},
-};
-
-std::string SummaryJson(const std::string& scenario_sha) {
-  std::ostringstream c;
-  for (size_t i = 0; i < std::size(kCriteria); ++i) {
-    c << (i ? ",\n" : "") << "    {\"name\": \"" << kCriteria[i][0] << "\", \"threshold\": \"" << kCriteria[i][1]
-      << "\", \"value\": \"" << kCriteria[i][2] << "\", \"pass\": " << kCriteria[i][3] << "}";
-  }
-  return R"({
-  "scenario": "synthetic", "seed": 11, "duration_s": 20.0,
-  "program": {"name": "safecell", "version": "0.1.0", "git": null},
-  "scenario_file": "/scenarios/synthetic.yaml", "scenario_sha256": ")" + scenario_sha + R"(",
-  "phases": [{"state": "scaling", "t_start": 5.0, "t_end": 8.0}, {"state": "impedance", "t_start": 11.0, "t_end": 14.0},
-             {"state": "scaling", "t_start": 14.0, "t_end": 16.0}],
-  "f_min": 3.5, "f_min_observed_scaling": 3.5, "worst_scaling_undershoot": 4.4e-16,
-  "task_completed": false, "completion_time_s": -1, "nominal_completion_time_s": 18.0,
-  "task_error_final": 1.2e-4, "observer_error_final": 3e-5,
-  "contacts": {"robot-human": {"count": 1, "ticks": 14}, "load-human": {"count": 0, "ticks": 0}},
-  "perception": {"mode": "watchers", "position_rmse_m": 0.025, "max_position_error_m": 0.31,
-                 "watchers": {"wa1": {"time_blind_s": 2.3, "time_frozen_s": 0.0, "frames_dropped": 9,
-                                          "frames_motion_blurred": 42, "subframes_per_blurred_frame": 2.5,
-                                          "max_image_motion_px": 1.25}},
-                 "link": {"sent": 400, "dropped": 12}, "id_swaps": 1},
-  "cell": {"floor_size": [12.0, 10.0],
-           "stations": [{"name": "ps1", "kind": "picking", "x": -4.0, "y": 0.0, "size": 0.7},
-                        {"name": "ds", "kind": "depositing", "x": 4.0, "y": 0.0, "size": 0.7},
-                        {"name": "bs1", "kind": "operator_base", "x": 1.0, "y": 4.0, "size": null},
-                        {"name": "w1", "kind": "waypoint", "x": 0.0, "y": -1.0, "size": null}],
-           "watchers": [{"name": "wa1", "x": -5.5, "y": 4.5, "z": 3.5}, {"name": "wa2", "x": 5.5, "y": -4.5, "z": 3.5}],
-           "workers": ["wo1", "wo2", "wo3"]},
-  "clearance": {"backend": "fcl", "min_human_m": 0.04, "min_human_t_s": 12.0, "min_human_pair": ["wo1/forearm", "chest"],
-                "min_human_witness_robot": [0.75, 0.12, 1.2], "min_human_witness_human": [0.78, 0.16, 1.25],
-                "per_robot": {"wo1": {"min_m": 0.04, "t_s": 12.0, "pair": ["wo1/forearm", "chest"]},
-                              "wo2": {"min_m": 0.44, "t_s": 12.0, "pair": ["wo2/gripper", "hand_r"]}, "wo3": null},
-                "load": null, "min_station_m": 0.21, "min_station_t_s": 4.0, "min_station_pair": ["wo2/agv_base", "ps1"],
-                "unknown_ticks": 1000, "ticks_checked": 20001},
-  "ssm": {"worst_margin_m": -0.46, "worst_t_s": 12.0, "worst_sp_m": 0.5, "violations": 3, "violation_time_s": 0.45,
-          "params": {"human_speed_m_s": 1.6, "reaction_time_s": 0.1, "robot_deceleration_m_s2": 1.0,
-                     "intrusion_c_m": 0.1, "z_d": "3 x the tracker's position std", "z_r_m": 0.001}},
-  "belief_vs_truth": {"events": 1, "time_s": 0.2},
-  "verdict": {"result": "FAIL", "criteria": [
-)" + c.str() + R"(]},
-  "ticks": 20001, "wall_time_s": 2.5, "real_time_factor": 8.0
-}
-)";
-}
-
-// A 640 x 480 stand-in for the renderer's worst-clearance image.
-std::string WorstClearancePng() {
-  cv::Mat img(480, 640, CV_8UC3, cv::Scalar(235, 235, 235));
-  for (int y = 0; y < img.rows; ++y) {
-    for (int x = 0; x < img.cols; ++x) {
-      if ((x / 40 + y / 40) % 2) img.at<cv::Vec3b>(y, x) = cv::Vec3b(180, 180, 180);
-      if (std::hypot(x - 320, y - 240) < 60) img.at<cv::Vec3b>(y, x) = cv::Vec3b(0, 0, 220);
-    }
-  }
-  std::vector<uchar> png;
-  cv::imencode(".png", img, png);
-  return std::string(png.begin(), png.end());
-}
-
-// A fresh folder under this process's scratch folder, which is removed when
-// the process exits.
-fs::path FreshDir(const std::string& name) {
-  struct RemovedAtExit {
-    fs::path path;
-    ~RemovedAtExit() {
-      std::error_code ec;
-      fs::remove_all(path, ec);
-    }
-  };
-  static const RemovedAtExit root{fs::temp_directory_path() / ("safecell_report_test_" + std::to_string(getpid()))};
-  const fs::path dir = root.path / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-fs::path SyntheticRun(const std::string& name) {
-  const fs::path dir = FreshDir(name);
-  std::ofstream(dir / "scenario.resolved.yaml", std::ios::binary) << kScenarioYaml;
-  std::ofstream(dir / "summary.json") << SummaryJson(Sha256Hex(kScenarioYaml));
-  std::ofstream(dir / "timeseries.csv") << Timeseries();
-  std::ofstream(dir / "events.csv") << kEvents;
-  std::ofstream(dir / "worst_clearance.png", std::ios::binary) << WorstClearancePng();
-  return dir;
-}
-
 // ---- reading the page back ----
-
-// The src of every <img> (std::regex overflows its stack on megabytes of base64).
-std::vector<std::string> ImageSources(const std::string& html) {
-  std::vector<std::string> out;
-  for (size_t at = html.find("<img"); at != std::string::npos; at = html.find("<img", at + 1)) {
-    const size_t end = html.find('>', at);
-    const size_t src = html.find("src=\"", at);
-    if (src == std::string::npos || src > end) {
-      out.emplace_back();
-      continue;
-    }
-    out.push_back(html.substr(src + 5, html.find('"', src + 5) - (src + 5)));
-  }
-  return out;
-}
 
 size_t Occurrences(const std::string& text, const std::string& what) {
   size_t n = 0;
@@ -250,11 +89,6 @@ double ColourFraction(const cv::Mat& img) {
     }
   }
   return static_cast<double>(n) / static_cast<double>(img.total());
-}
-
-int Sh(const std::string& cmd) {
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
 // ---- the pieces ----
@@ -467,147 +301,6 @@ TEST_F(ReportTest, ChromiumRendersThePageAndEveryImage) {
   EXPECT_NE(d2.find("data-images=\"" + std::to_string(kExpectedImages) + "\" data-broken=\"1\""), std::string::npos);
   EXPECT_EQ(Occurrences(d2, "data-rendered=\"no\""), 1u);
   fs::remove_all(work);
-}
-
-// ---- incomplete folders and errors ----
-
-TEST(Report, AnEmptySummaryStillGivesAPageThatSaysNotRecorded) {
-  const fs::path dir = FreshDir("empty_summary");
-  std::ofstream(dir / "summary.json") << "{}\n";
-  const ReportInfo info = WriteReport(dir);
-  const std::string h = testing::ReadFile((dir / "report.html").string());
-  EXPECT_EQ(info.verdict, "not recorded");
-  EXPECT_NE(h.find("NO VERDICT RECORDED"), std::string::npos);
-  EXPECT_EQ(h.find("VERDICT: PASS"), std::string::npos);
-  EXPECT_NE(h.find("Not recorded: the run folder has no worst_clearance.png."), std::string::npos);
-  EXPECT_NE(h.find("timeseries.csv (no plots over time)"), std::string::npos);
-  EXPECT_EQ(info.images, 0);
-}
-
-TEST(Report, TimeseriesWithoutTheValidationColumnsDrawsThePapersFigures) {
-  // A run made before the validation stage: no clr_*, ssm_* columns, no cell.
-  const fs::path dir = SyntheticRun("old_run");
-  std::ofstream(dir / "summary.json") << R"({"scenario": "old", "phases": [], "f_min": 3.5})";
-  std::string ts = testing::ReadFile((dir / "timeseries.csv").string());
-  std::ostringstream cut;
-  std::istringstream in(ts);
-  for (std::string line; std::getline(in, line);) {
-    const auto fields = SplitCsvLine(line);
-    for (size_t i = 0; i < 27; ++i) cut << (i ? "," : "") << fields[i];  // up to operator_valid
-    cut << '\n';
-  }
-  std::ofstream(dir / "timeseries.csv") << cut.str();
-  fs::remove(dir / "worst_clearance.png");
-  const ReportInfo info = WriteReport(dir);
-  const std::string h = testing::ReadFile((dir / "report.html").string());
-  // Figs. 6-10, the operator and the top view (paths only); no clearance, no SSM.
-  EXPECT_EQ(info.images, 7);
-  EXPECT_NE(h.find("clr_human (no such column in timeseries.csv)"), std::string::npos);
-  EXPECT_NE(h.find("Not drawn: nothing it needs is recorded."), std::string::npos);
-}
-
-TEST(Report, AMissingRunFolderIsAClearError) {
-  const fs::path dir = fs::temp_directory_path() / "safecell_report_test_no_such_folder";
-  fs::remove_all(dir);
-  try {
-    WriteReport(dir);
-    FAIL() << "no error";
-  } catch (const ReportInputError& e) {
-    EXPECT_NE(std::string(e.what()).find(dir.string()), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("safecell run"), std::string::npos) << e.what();
-  }
-}
-
-TEST(Report, AFolderWithoutSummaryIsAClearError) {
-  const fs::path dir = FreshDir("no_summary");
-  std::ofstream(dir / "timeseries.csv.part") << "t\n";
-  try {
-    WriteReport(dir);
-    FAIL() << "no error";
-  } catch (const ReportInputError& e) {
-    const std::string m = e.what();
-    EXPECT_NE(m.find((dir / "summary.json").string() + " is missing"), std::string::npos) << m;
-    EXPECT_NE(m.find("interrupted"), std::string::npos) << m;
-    EXPECT_NE(m.find("(re)run the scenario"), std::string::npos) << m;
-  }
-  EXPECT_FALSE(fs::exists(dir / "report.html"));
-  std::ofstream(dir / "summary.json") << "{\"scenario\": ";  // cut short
-  EXPECT_THROW(WriteReport(dir), ReportInputError);
-}
-
-TEST(Report, MissingGnuplotNamesThePackage) {
-  const fs::path dir = SyntheticRun("no_gnuplot");
-  ReportOptions o;
-  o.gnuplot = "/nonexistent/gnuplot";
-  try {
-    WriteReport(dir, o);
-    FAIL() << "no error";
-  } catch (const GnuplotError& e) {
-    EXPECT_NE(std::string(e.what()).find("gnuplot-nox"), std::string::npos) << e.what();
-  }
-  EXPECT_FALSE(fs::exists(dir / "report.html"));
-  EXPECT_FALSE(fs::exists(dir / "report.html.part"));
-}
-
-TEST(Report, CommandLine) {
-  const fs::path dir = SyntheticRun("cli");
-  const fs::path log = dir.parent_path() / "cli.log";
-  const std::string bin = SAFECELL_BINARY;
-  EXPECT_EQ(Sh(bin + " report " + dir.string() + " > " + log.string() + " 2>&1"), 0) << testing::ReadFile(log.string());
-  EXPECT_NE(testing::ReadFile(log.string()).find("verdict FAIL"), std::string::npos);
-  EXPECT_TRUE(fs::exists(dir / "report.html"));
-
-  const fs::path none = dir.parent_path() / "cli_none";
-  fs::create_directories(none);
-  EXPECT_EQ(Sh(bin + " report " + none.string() + " > " + log.string() + " 2>&1"), 2);
-  const std::string out = testing::ReadFile(log.string());
-  EXPECT_NE(out.find((none / "summary.json").string()), std::string::npos) << out;
-  EXPECT_EQ(Sh(bin + " report > " + log.string() + " 2>&1"), 2);
-  EXPECT_EQ(Sh(bin + " report /no/such/run > " + log.string() + " 2>&1"), 2);
-  EXPECT_NE(testing::ReadFile(log.string()).find("/no/such/run"), std::string::npos);
-}
-
-// The real thing: a short run of the paper scenario with --report, read
-// back without a field of the wrong type (the contract with the runner).
-TEST(Report, RunWithReportWritesTheReportOfARealRun) {
-  const fs::path dir = FreshDir("real_run");
-  const fs::path log = dir.parent_path() / "real_run.log";
-  ASSERT_EQ(Sh(std::string(SAFECELL_BINARY) + " run " + testing::SourcePath("scenarios/paper.yaml") + " --out " +
-               dir.string() + " --duration 1.5 --perception ideal --report > " + log.string() + " 2>&1"),
-            0)
-      << testing::ReadFile(log.string());
-  EXPECT_NE(testing::ReadFile(log.string()).find("wrote " + (dir / "report.html").string()), std::string::npos);
-  const std::string h = testing::ReadFile((dir / "report.html").string());
-  EXPECT_NE(h.find("VERDICT: "), std::string::npos);
-  EXPECT_EQ(h.find("(shown as not recorded)"), std::string::npos) << "summary.json has a field of an unexpected type";
-  const SummaryRecord s = ParseSummary(testing::ReadFile((dir / "summary.json").string()), "summary.json");
-  EXPECT_TRUE(s.problems.empty()) << s.problems.front();
-  EXPECT_GE(ImageSources(h).size(), 9u);
-  // Every field the report reads is found under the name the runner writes
-  // (a renamed key would be "not recorded" here, not a wrong type).
-  EXPECT_TRUE(s.scenario && s.scenario_sha256 && s.program_version && s.seed && s.duration_s && s.ticks);
-  EXPECT_TRUE(s.f_min && s.task_completed && s.completion_time_s && s.nominal_completion_time_s);
-  ASSERT_TRUE(s.contacts.has_value());
-  for (const char* kind : {"robot-human", "load-human", "robot-station", "human-station", "load-station"}) {
-    ASSERT_TRUE(s.contacts->count(kind)) << kind;
-    EXPECT_TRUE(s.contacts->at(kind).count && s.contacts->at(kind).ticks) << kind;
-  }
-  EXPECT_TRUE(s.contacts->at("robot-human").critical && s.contacts->at("robot-human").standing);
-  EXPECT_TRUE(s.contacts->at("robot-station").unplanned);
-  EXPECT_TRUE(s.perception.mode);
-  EXPECT_TRUE(s.clearance.recorded && s.clearance.backend && s.clearance.human.min_m && s.clearance.unknown_ticks &&
-              s.clearance.ticks_checked);
-  EXPECT_FALSE(s.clearance.per_robot.empty());
-  EXPECT_TRUE(s.ssm.recorded && s.ssm.violations && s.ssm.violation_time_s);
-  EXPECT_FALSE(s.ssm.params.empty());
-  EXPECT_TRUE(s.belief_vs_truth.recorded && s.belief_vs_truth.events);
-  EXPECT_TRUE(s.verdict.recorded && s.verdict.result);
-  EXPECT_GE(s.verdict.criteria.size(), 10u);
-  bool reported_row = false;
-  for (const auto& c : s.verdict.criteria) reported_row = reported_row || !c.judged;
-  EXPECT_TRUE(reported_row) << "\"judged\": false rows are read";
-  EXPECT_TRUE(s.cell.recorded);
-  EXPECT_NE(h.find("td class=\"result reported\""), std::string::npos) << "a reported row is shown as such";
 }
 
 }  // namespace
