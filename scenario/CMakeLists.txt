@@ -3,6 +3,7 @@
 safecell_module(safecell_scenario
   SOURCES
     scenario_loader.cc
+    person_section.cc
     random_walk.cc
     safety_section.cc
     validation_section.cc

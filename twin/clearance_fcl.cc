@@ -1,7 +1,7 @@
 // The FCL 0.7 backend of ClearanceQuery (the reference).
 //
 // Solver choice, from throwaway probes (each batch in a child process), the
-// conformance suite (tests/twin/clearance_conformance_test.cc) and the paper
+// conformance suite (tests/twin/clearance_conformance*_test.cc) and the paper
 // run, on Debian 12's FCL 0.7.0 / libccd 2.1. FCL's asserts are compiled
 // into libfcl.so (our NDEBUG does not remove them): a solver that can reach
 // one would abort the whole process, so none of those is ever called.

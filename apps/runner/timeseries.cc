@@ -1,6 +1,7 @@
 #include "runner/timeseries.h"
 #include "perception/watcher_observer.h"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -27,9 +28,11 @@ void Field(std::ostream& out, double v) {
     out << (v > 0 ? "inf" : "-inf");
     return;
   }
+  // std::to_chars is printf's %.9g to the byte (the standard defines it so,
+  // in the "C" locale), without printf's format parsing and locale.
   char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.9g", v);
-  out << buf;
+  const auto r = std::to_chars(buf, buf + sizeof(buf), v, std::chars_format::general, 9);
+  out.write(buf, r.ptr - buf);
 }
 
 void WriteValidation(std::ostream& out, const sim::CellSimulation& sim) {
@@ -110,8 +113,9 @@ void WriteTimeseriesRow(std::ostream& out, const sim::CellSimulation& sim, doubl
     for (int k = 0; k < 3; ++k) Field(out, known ? v(k) : kUnknownField);
   };
   char t[32];
-  std::snprintf(t, sizeof(t), "%.3f", sim.time());
-  out << t << ',' << control::ToString(st.mode);
+  const auto t_end = std::to_chars(t, t + sizeof(t), sim.time(), std::chars_format::fixed, 3);  // %.3f
+  out.write(t, t_end.ptr - t);
+  out << ',' << control::ToString(st.mode);
   for (double v : {st.s_n, st.s_r, st.ds, st.ds_dot, st.ds_ddot, st.f, st.d, st.d_dot, st.d_ddot}) Field(out, v);
   vec(st.p_r, true);
   vec(st.p_n, true);
