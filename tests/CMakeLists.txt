@@ -123,6 +123,9 @@ safecell_test(runner_test
   runner/shield_family_test.cc
   runner/replay_test.cc
   runner/png_file_test.cc
+  validation/summary_keys_test.cc
+  validation/summary_fixture.cc
+  validation/summary_read_back.cc
   LIBS safecell_runner nlohmann_json::nlohmann_json opencv_imgcodecs assimp::assimp)
 add_dependencies(runner_test safecell)
 

@@ -3,6 +3,7 @@
 # safecell_validation_report: `safecell report RUN_DIR`, the run's safety
 # report (report.html) from the files a run wrote; reads files only (no
 # simulation), runs gnuplot (gnuplot-nox) as a subprocess for the figures.
+# summary.json's keys (summary_keys.h, a header only) are the runner's too.
 safecell_module(safecell_validation_report
   SOURCES
     gnuplot.cc
@@ -15,7 +16,9 @@ safecell_module(safecell_validation_report
     report_plot.cc
     report_topview.cc
     csv_table.cc
+    json_fields.cc
     run_reader.cc
+    summary_reader.cc
   PUBLIC_DEPS safecell_validation
   PRIVATE_DEPS nlohmann_json::nlohmann_json)
 
