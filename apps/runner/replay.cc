@@ -19,6 +19,7 @@
 #include "twin/mesh_io.h"
 #include "twin/shape_builder.h"
 #include "validation/run_reader.h"
+#include "validation/summary_keys.h"
 
 #ifndef SAFECELL_THREE_JS_DIR
 #define SAFECELL_THREE_JS_DIR "/usr/share/javascript/three"
@@ -162,12 +163,13 @@ ReplayInfo WriteReplay(const ReplayRequest& req) {
     }
     return j.get<double>();
   };
-  const double duration = number(summary.value("duration_s", json()), "duration_s");
-  if (!summary.value("seed", json()).is_number_unsigned()) {
+  namespace k = validation::summary_keys;
+  const double duration = number(summary.value(k::kDurationS, json()), k::kDurationS);
+  if (!summary.value(k::kSeed, json()).is_number_unsigned()) {
     throw ReplayError("replay: summary.json has no seed; run the scenario again");
   }
-  const auto seed = summary["seed"].get<std::uint64_t>();
-  const std::string mode = summary.value("perception", json::object()).value("mode", std::string());
+  const auto seed = summary[k::kSeed].get<std::uint64_t>();
+  const std::string mode = summary.value(k::kPerception, json::object()).value(k::perception::kMode, std::string());
 
   const fs::path resolved = dir / "scenario.resolved.yaml";
   scenario::ScenarioConfig config =
@@ -206,7 +208,7 @@ ReplayInfo WriteReplay(const ReplayRequest& req) {
       std::string replayed = line.str();
       while (!replayed.empty() && (replayed.back() == '\n' || replayed.back() == '\r')) replayed.pop_back();
       if (row >= recorded.size() || recorded[row] != replayed) {
-        const std::string program = summary.value("program", json::object()).dump();
+        const std::string program = summary.value(validation::summary_keys::kProgram, json::object()).dump();
         throw ReplayError("replay: the run replays differently from its timeseries.csv at t = " +
                           Fixed(sim.time(), 3) + " s (" +
                           (row >= recorded.size() ? std::string("the recorded log ends there")
@@ -281,9 +283,10 @@ ReplayInfo WriteReplay(const ReplayRequest& req) {
   }
 
   // Markers: the minimum human clearance, and each critical contact.
-  const json clearance = summary.value("clearance", json::object());
-  if (clearance.value("min_human_m", json()).is_number() && clearance.value("min_human_t_s", json()).is_number()) {
-    const double t_min = clearance["min_human_t_s"].get<double>();
+  namespace ck = validation::summary_keys::clearance;
+  const json clearance = summary.value(validation::summary_keys::kClearance, json::object());
+  if (clearance.value(ck::kMinHumanM, json()).is_number() && clearance.value(ck::kMinHumanTS, json()).is_number()) {
+    const double t_min = clearance[ck::kMinHumanTS].get<double>();
     std::vector<Eigen::Vector3d> witnesses;
     for (const char* key : {"min_human_witness_robot", "min_human_witness_human"}) {
       const json w = clearance.value(key, json());
@@ -292,12 +295,12 @@ ReplayInfo WriteReplay(const ReplayRequest& req) {
       }
     }
     std::string pair;
-    const json pj = clearance.value("min_human_pair", json());
+    const json pj = clearance.value(ck::kMinHumanPair, json());
     if (pj.is_array() && pj.size() == 2 && pj[0].is_string() && pj[1].is_string()) {
       pair = " (" + pj[0].get<std::string>() + " - " + pj[1].get<std::string>() + ")";
     }
     if (!witnesses.empty()) {
-      const std::string name = "marker: minimum human clearance " + Fixed(clearance["min_human_m"].get<double>(), 3) +
+      const std::string name = "marker: minimum human clearance " + Fixed(clearance[ck::kMinHumanM].get<double>(), 3) +
                                " m" + pair + " at t = " + Fixed(t_min, 2) + " s";
       bodies.push_back(MarkerBody(name, witnesses, frames.t, t_min));
       info.markers.push_back({name, t_min});
@@ -347,7 +350,7 @@ ReplayInfo WriteReplay(const ReplayRequest& req) {
   if (glb.size() < 12 || glb.compare(0, 4, "glTF") != 0) {
     throw std::runtime_error("writing '" + req.out + "' failed: the file is not a binary glTF (disk full?)");
   }
-  std::string title = summary.value("scenario", std::string("run"));
+  std::string title = summary.value(validation::summary_keys::kScenario, std::string("run"));
   title += " (" + mode + " perception, seed " + std::to_string(seed) + ", " + Fixed(info.duration, 1) + " s)";
   std::string html;
   if (req.html) html = ReplayHtml(glb, title, info.markers, info.duration, SAFECELL_THREE_JS_DIR);

@@ -11,7 +11,9 @@
 
 #include "runner/run.h"
 #include "scenario/scenario.h"
+#include "twin/cell_world.h"
 #include "validation/sha256.h"
+#include "validation/summary_keys.h"
 
 namespace safecell::sweep {
 
@@ -144,55 +146,63 @@ std::optional<nlohmann::json> ReadJson(const fs::path& p) {
 double Real(const nlohmann::json& j) { return j.is_number() ? j.get<double>() : kNaN; }
 
 void ReadFigures(const nlohmann::json& s, SweepRun* run) {
+  namespace k = validation::summary_keys;  // summary.json's keys, the writer's own spelling
   const auto at = [&](std::initializer_list<const char*> path) -> nlohmann::json {
     const nlohmann::json* j = &s;
-    for (const char* k : path) {
-      if (!j->is_object() || !j->contains(k)) return nullptr;
-      j = &(*j)[k];
+    for (const char* key : path) {
+      if (!j->is_object() || !j->contains(key)) return nullptr;
+      j = &(*j)[key];
     }
     return *j;
   };
-  run->verdict = at({"verdict", "result"}).is_string() ? at({"verdict", "result"}).get<std::string>() : "";
+  const nlohmann::json result = at({k::kVerdict, k::verdict::kResult});
+  run->verdict = result.is_string() ? result.get<std::string>() : "";
   run->failed_criteria.clear();
-  const nlohmann::json criteria = at({"verdict", "criteria"});
+  const nlohmann::json criteria = at({k::kVerdict, k::verdict::kCriteria});
   if (criteria.is_array()) {
+    namespace c_k = k::verdict::criteria;
     for (const nlohmann::json& c : criteria) {
-      // summary.json: {"name", "threshold", "value", "pass": true | false | null (not evaluated)}
-      if (c.contains("pass") && c["pass"].is_boolean() && !c["pass"].get<bool>() && c.contains("name") &&
-          c["name"].is_string()) {
-        run->failed_criteria += (run->failed_criteria.empty() ? "" : "; ") + c["name"].get<std::string>();
+      // {"name", "threshold", "value", "pass": true | false | null (not evaluated), "judged"}
+      if (c.contains(c_k::kPass) && c[c_k::kPass].is_boolean() && !c[c_k::kPass].get<bool>() &&
+          c.contains(c_k::kName) && c[c_k::kName].is_string()) {
+        run->failed_criteria += (run->failed_criteria.empty() ? "" : "; ") + c[c_k::kName].get<std::string>();
       }
     }
   }
-  run->min_clearance = Real(at({"clearance", "min_human_m"}));
-  run->ssm_margin = Real(at({"ssm", "worst_margin_m"}));
-  run->ssm_violations = at({"ssm", "violations"}).is_number() ? at({"ssm", "violations"}).get<long>() : 0;
-  auto count = [&](const char* kind, const char* cls) {
-    const nlohmann::json c = at({"contacts", kind, cls});
+  run->min_clearance = Real(at({k::kClearance, k::clearance::kMinHumanM}));
+  run->ssm_margin = Real(at({k::kSsm, k::ssm::kWorstMarginM}));
+  const nlohmann::json violations = at({k::kSsm, k::ssm::kViolations});
+  run->ssm_violations = violations.is_number() ? violations.get<long>() : 0;
+  auto count = [&](twin::ContactKind kind, const char* cls) {
+    const nlohmann::json c = at({k::kContacts, twin::ToString(kind), cls});
     return c.is_number() ? c.get<long>() : 0L;
   };
-  run->critical_contacts = count("robot-human", "critical") + count("load-human", "critical");
-  run->standing_contacts = count("robot-human", "standing") + count("load-human", "standing");
-  run->furniture_contacts = count("robot-station", "unplanned") + count("robot-load", "unplanned") +
-                            count("load-station", "unplanned") + count("load-load", "unplanned");
-  const nlohmann::json unknown = at({"clearance", "unknown_ticks"});
+  using K = twin::ContactKind;
+  namespace ck = k::contacts;
+  run->critical_contacts = count(K::kRobotHuman, ck::kCritical) + count(K::kLoadHuman, ck::kCritical);
+  run->standing_contacts = count(K::kRobotHuman, ck::kStanding) + count(K::kLoadHuman, ck::kStanding);
+  run->furniture_contacts = count(K::kRobotStation, ck::kUnplanned) + count(K::kRobotLoad, ck::kUnplanned) +
+                            count(K::kLoadStation, ck::kUnplanned) + count(K::kLoadLoad, ck::kUnplanned);
+  const nlohmann::json unknown = at({k::kClearance, k::clearance::kUnknownTicks});
   run->unknown_clearance_ticks = unknown.is_number() ? unknown.get<long>() : 0;
-  run->completed = at({"task_completed"}).is_boolean() && at({"task_completed"}).get<bool>();
-  run->completion_time = run->completed ? Real(at({"completion_time_s"})) : kNaN;
-  run->completion_delay = run->completed ? run->completion_time - Real(at({"nominal_completion_time_s"})) : kNaN;
-  run->f_min_observed = Real(at({"f_min_observed"}));
-  const nlohmann::json mode = at({"perception", "mode"});
+  const nlohmann::json completed = at({k::kTaskCompleted});
+  run->completed = completed.is_boolean() && completed.get<bool>();
+  run->completion_time = run->completed ? Real(at({k::kCompletionTimeS})) : kNaN;
+  run->completion_delay = run->completed ? run->completion_time - Real(at({k::kNominalCompletionTimeS})) : kNaN;
+  run->f_min_observed = Real(at({k::kFMinObserved}));
+  const nlohmann::json mode = at({k::kPerception, k::perception::kMode});
   run->perception_rmse = mode.is_string() && mode.get<std::string>() == scenario::ToString(scenario::PerceptionMode::kWatchers)
-                             ? Real(at({"perception", "position_rmse_m"}))
+                             ? Real(at({k::kPerception, k::perception::kPositionRmseM}))
                              : kNaN;
   const auto whole = [&](std::initializer_list<const char*> path) {
     const nlohmann::json v = at(path);
     return v.is_number_integer() ? v.get<long>() : -1L;
   };
-  run->tracked_ticks = whole({"perception", "over_z_d", "tracked_ticks"});
-  run->over_z_d = whole({"perception", "over_z_d", "ticks"});
-  run->over_z_d_uncovered = whole({"perception", "over_z_d", "uncovered"});
-  run->wall_time = Real(at({"wall_time_s"}));
+  namespace oz = k::perception::over_z_d;
+  run->tracked_ticks = whole({k::kPerception, k::perception::kOverZD, oz::kTrackedTicks});
+  run->over_z_d = whole({k::kPerception, k::perception::kOverZD, oz::kTicks});
+  run->over_z_d_uncovered = whole({k::kPerception, k::perception::kOverZD, oz::kUncovered});
+  run->wall_time = Real(at({k::kWallTimeS}));
 }
 
 }  // namespace
