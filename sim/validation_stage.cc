@@ -81,9 +81,11 @@ ValidationStage::ValidationStage(const CellModel& model, const twin::CellWorld& 
   const int groups = n + 1 + std::max(1, world.num_persons());
   travel_.assign(static_cast<size_t>(groups), 0.0);
   step_.assign(static_cast<size_t>(groups), 0.0);
+  person_travel_.assign(static_cast<size_t>(n + 1), std::vector<double>(static_cast<size_t>(groups - n - 1), 0.0));
+  wanted_robots_.assign(static_cast<size_t>(n), 0);
 }
 
-bool ValidationStage::NeedsQuery(const Clock& clock, int attached_load, double z_d, bool force) {
+ValidationStage::Need ValidationStage::NeedsQuery(const Clock& clock, int attached_load, double z_d, bool force) {
   const auto& bodies = world_.bodies();
   const int n = model_.num_workers;
   // This tick's displacement bound of every group: for a rigid body, no
@@ -98,34 +100,41 @@ bool ValidationStage::NeedsQuery(const Clock& clock, int attached_load, double z
     g = std::max(g, delta);
   }
   for (size_t g = 0; g < travel_.size(); ++g) travel_[g] += step_[g];
+  for (auto& per_person : person_travel_) {
+    for (size_t p = 0; p < per_person.size(); ++p) per_person[p] += step_[static_cast<size_t>(n + 1) + p];
+  }
   X_W_prev_.swap(X_W_tick_);  // one tick ago: the speeds of this tick's query (no copy)
   X_W_tick_.resize(bodies.size());
   for (size_t b = 0; b < bodies.size(); ++b) X_W_tick_[b] = bodies[b].X_WB;
-  if (first || must_query_ || force || clock.Due(check_every_)) return true;
+  if (first || must_query_ || force || clock.Due(check_every_) || attached_load != queried_load_) return Need::kAll;
 
   // What a pair must stay above for this tick not to matter.
   const validation::SsmParams& sp = model_.config.validation.ssm;
   const double dt = clock.dt;
-  // The persons' bounds: the fastest of them (each pair's minimum is over
-  // every person, so it falls by at most the farthest any of them went).
-  double v_h_bound = 0.0, d_person = 0.0;
-  for (size_t g = static_cast<size_t>(n + 1); g < step_.size(); ++g) {
-    v_h_bound = std::max(v_h_bound, step_[g] / dt);
-    d_person = std::max(d_person, travel_[g]);
-  }
+  // The persons' speed bound: the fastest of them this tick.
+  double v_h_bound = 0.0;
+  for (size_t g = static_cast<size_t>(n + 1); g < step_.size(); ++g) v_h_bound = std::max(v_h_bound, step_[g] / dt);
   const double threshold = model_.config.validation.min_human_clearance;
   const twin::CellClearance& c = out_.clearance;
   // True when the pair could now be below its minimum so far (each minimum
   // the summary reports stays exact), the threshold, or S_p.
-  auto could_matter = [&](const twin::SignedDistancePair& last, const std::vector<twin::SignedDistancePair>& per_person,
-                          double travel_mover, double v_r_bound, double min_so_far) {
+  // Mover group m's pair (`last`, over every person; `per_person`) can have
+  // closed by at most m's travel and the farthest any person went since m's
+  // last query.
+  auto could_matter = [&](size_t m, const twin::SignedDistancePair& last,
+                          const std::vector<twin::SignedDistancePair>& per_person, double v_r_bound,
+                          double min_so_far) {
     if (!last.valid) return true;
+    const double travel_mover = travel_[m];
+    const std::vector<double>& travel_person = person_travel_[m];
+    double d_person = 0.0;
+    for (const double d : travel_person) d_person = std::max(d_person, d);
     // Each person's own minimum (summary.json's per_person) stays exact too:
     // her pair can have closed by the mover's travel and her own. (With one
     // person this is the check below: her minimum is the run's.)
     for (size_t p = 0; p < per_person.size() && p < totals_.person_human.size(); ++p) {
       const twin::SignedDistancePair& pp = per_person[p];
-      const double travel_p = travel_[static_cast<size_t>(n + 1) + p];
+      const double travel_p = p < travel_person.size() ? travel_person[p] : d_person;
       if (!pp.valid || !(pp.distance - travel_mover - travel_p > totals_.person_human[p].value)) return true;
     }
     const double lower = last.distance - travel_mover - d_person;
@@ -142,27 +151,32 @@ bool ValidationStage::NeedsQuery(const Clock& clock, int attached_load, double z
     return !(lower > std::max({threshold, min_so_far, totals_.human_moving.value, sp_upper})) ||
            !(lower - sp_upper > totals_.ssm_margin.value);
   };
+  bool any = false;
+  std::fill(wanted_robots_.begin(), wanted_robots_.end(), 0);
+  wanted_load_ = false;
   for (int i = 0; i < n && i < static_cast<int>(c.robot_human.size()); ++i) {
     const auto k = static_cast<size_t>(i);
-    if (could_matter(c.robot_human[k], c.robot_person[k], travel_[k], step_[k] / dt, totals_.robot_human[k].value))
-      return true;
+    bool want = could_matter(k, c.robot_human[k], c.robot_person[k], step_[k] / dt, totals_.robot_human[k].value);
     // The station minimum stays exact too (stations do not move).
-    if (k < c.robot_station.size()) {
+    if (!want && k < c.robot_station.size()) {
       const auto& st = c.robot_station[k];
-      if (!st.valid || !(st.distance - travel_[k] > totals_.robot_station.value)) return true;
+      want = !st.valid || !(st.distance - travel_[k] > totals_.robot_station.value);
     }
+    wanted_robots_[k] = want ? 1 : 0;
+    any = any || want;
   }
   if (attached_load >= 0 && static_cast<size_t>(attached_load) < c.load_human.size()) {
     const auto l = static_cast<size_t>(n);
     const auto a = static_cast<size_t>(attached_load);
-    if (could_matter(c.load_human[a], c.load_person[a], travel_[l], step_[l] / dt, totals_.load_human[a].value))
-      return true;
-    if (static_cast<size_t>(attached_load) < c.load_station.size()) {
+    bool want = could_matter(l, c.load_human[a], c.load_person[a], step_[l] / dt, totals_.load_human[a].value);
+    if (!want && static_cast<size_t>(attached_load) < c.load_station.size()) {
       const auto& st = c.load_station[static_cast<size_t>(attached_load)];
-      if (!st.valid || !(st.distance - travel_[l] > totals_.load_station.value)) return true;
+      want = !st.valid || !(st.distance - travel_[l] > totals_.load_station.value);
     }
+    wanted_load_ = want;
+    any = any || want;
   }
-  return false;
+  return any ? Need::kSome : Need::kNone;
 }
 
 Eigen::Vector3d ValidationStage::PointVelocity(int body, const Eigen::Vector3d& p_W, double dt) const {
@@ -200,7 +214,8 @@ void ValidationStage::Run(const Clock& clock, int attached_load, const std::vect
     if (e > z_d) over_error_.push_back(e);
   }
   const int over = static_cast<int>(over_error_.size());
-  if (!NeedsQuery(clock, attached_load, z_d, over > 0)) {
+  const Need need = NeedsQuery(clock, attached_load, z_d, over > 0);
+  if (need == Need::kNone) {
     // The bound proved no violation this tick; the next one is a new onset.
     out_.checked = false;
     out_.z_d = z_d;
@@ -210,7 +225,7 @@ void ValidationStage::Run(const Clock& clock, int attached_load, const std::vect
     ++totals_.ticks_bounded;
     return;
   }
-  Query(clock, attached_load, z_d, leader, f_min, events);
+  Query(clock, attached_load, z_d, leader, f_min, need == Need::kAll, events);
   out_.over_z_d = over;
   if (over > 0) {
     // The least margin of the movers that move (a robot at standstill is no
@@ -234,20 +249,43 @@ void ValidationStage::Run(const Clock& clock, int attached_load, const std::vect
 }
 
 void ValidationStage::Query(const Clock& clock, int attached_load, double z_d, const control::SafetyStatus& leader,
-                            double f_min, control::EventSink* events) {
+                            double f_min, bool all, control::EventSink* events) {
   const double t = clock.time();
   const double dt = X_W_prev_.empty() ? 0.0 : clock.dt;  // speeds over the last tick (none on the first)
   const validation::SsmParams& sp = model_.config.validation.ssm;
   ++totals_.ticks_checked;
-  std::fill(travel_.begin(), travel_.end(), 0.0);
+  const auto load_group = static_cast<size_t>(model_.num_workers);
+  if (all) {
+    std::fill(wanted_robots_.begin(), wanted_robots_.end(), 1);
+    wanted_load_ = true;
+  }
+  // The queried groups' bounds start again (a person's travel per group).
+  auto restart = [&](size_t g) {
+    travel_[g] = 0.0;
+    std::fill(person_travel_[g].begin(), person_travel_[g].end(), 0.0);
+  };
+  for (size_t k = 0; k < wanted_robots_.size(); ++k) {
+    if (wanted_robots_[k]) restart(k);
+  }
+  if (wanted_load_) restart(load_group);
+  if (all) std::fill(travel_.begin(), travel_.end(), 0.0);
 
-  // The clearances at the posed scene.
+  // The clearances at the posed scene: every group, or the wanted ones
+  // with the others' last answers kept (the bound proved they cannot matter).
   clearance_.Update();
+  twin::CellClearance kept;
+  if (!all) kept = std::move(out_.clearance);
   out_ = ValidationOutput{};
   out_.checked = true;
   // The robots and the carried load (a load resting on a station is part of
   // the cell, not a hazard; the world still reports a contact with it).
-  out_.clearance = clearance_.Compute(attached_load);
+  if (all) {
+    out_.clearance = clearance_.Compute(attached_load);
+    queried_load_ = attached_load;
+  } else {
+    clearance_.Recompute(wanted_robots_, wanted_load_, &kept);
+    out_.clearance = std::move(kept);
+  }
   const twin::CellClearance& c = out_.clearance;
   const bool carrying = attached_load >= 0 && static_cast<size_t>(attached_load) < c.load_human.size();
   const auto load = static_cast<size_t>(std::max(attached_load, 0));
@@ -329,8 +367,12 @@ void ValidationStage::Query(const Clock& clock, int attached_load, double z_d, c
     }
     out_.movers.push_back(worst);
   };
-  for (size_t i = 0; i < c.robot_person.size(); ++i) add_mover(model_.config.workers[i].name, c.robot_person[i]);
-  if (carrying) add_mover(model_.config.loads[load].name, c.load_person[load]);
+  // The movers queried this tick (all on a whole query; a group left out
+  // is proven clear of S_p by the bound).
+  for (size_t i = 0; i < c.robot_person.size(); ++i) {
+    if (i < wanted_robots_.size() && wanted_robots_[i]) add_mover(model_.config.workers[i].name, c.robot_person[i]);
+  }
+  if (carrying && wanted_load_) add_mover(model_.config.loads[load].name, c.load_person[load]);
   bool margins_known = true;
   int worst_known = -1;  // the smallest margin among the known ones (for the events)
   for (size_t k = 0; k < out_.movers.size(); ++k) {

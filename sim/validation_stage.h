@@ -25,7 +25,11 @@
 // verdict's threshold, or an upper bound of S_p at this tick (speeds from
 // the same displacement bounds, so no SSM violation can be missed); and at
 // least every `check_every` ticks (the log's period), on the first tick, and
-// every tick after an unknown answer.
+// every tick after an unknown answer. Each mover group (a robot, the carried
+// load) is judged on its own bound, with each person's travel since that
+// group's own last query: a tick queries only the groups that could matter,
+// the others keep their last answers (which the bound says are still
+// lower bounds away from mattering); the log's ticks query every group.
 
 #include <limits>
 #include <string>
@@ -59,7 +63,7 @@ struct MoverSsm {
 };
 
 struct ValidationOutput {
-  bool checked = false;                 // the clearances were queried this tick (else: bounded, see above)
+  bool checked = false;                 // the clearances were queried this tick, every group or some (else: bounded, see above)
   bool known = false;                   // every clearance of this tick is known
   twin::CellClearance clearance;        // this tick's clearances (loads: the carried one only)
   double human_clearance = kUnknown;    // m, clearance.human's distance (robots and the carried load); NaN unknown
@@ -134,10 +138,15 @@ class ValidationStage {
  private:
   // The velocity of the point p_W fixed in world body b, from its pose a validation tick ago.
   Eigen::Vector3d PointVelocity(int body, const Eigen::Vector3d& p_W, double dt) const;
-  // Accumulates this tick's displacement bounds; true when a query is needed now.
-  bool NeedsQuery(const Clock& clock, int attached_load, double z_d, bool force);
+  // What this tick must query: nothing (the bound proves no pair matters),
+  // some mover groups (wanted_robots_, wanted_load_: each group on its own
+  // bound), or every group (the first tick, after an unknown answer, the
+  // log's tick, a person over Z_d, a load grasped or released since).
+  enum class Need { kNone, kSome, kAll };
+  // Accumulates this tick's displacement bounds and decides.
+  Need NeedsQuery(const Clock& clock, int attached_load, double z_d, bool force);
   void Query(const Clock& clock, int attached_load, double z_d, const control::SafetyStatus& leader, double f_min,
-             control::EventSink* events);
+             bool all, control::EventSink* events);
 
   const CellModel& model_;
   const twin::CellWorld& world_;
@@ -155,7 +164,14 @@ class ValidationStage {
   std::vector<double> reach_of_;  // m, the limb's reach from its root joint (0 torso)
   double max_reach_ = 0.0;        // m, the longest limb's
   std::vector<Eigen::Isometry3d> X_W_tick_;  // every world body's pose at the last tick
-  std::vector<double> travel_;              // per group: the displacement bound summed since the last query, m
+  std::vector<double> travel_;              // per group: the displacement bound summed since its last query, m
+  // Per mover group (robot, the loads) and person: her displacement bound
+  // summed since that group's last query, m (a group queried alone keeps
+  // the others' records).
+  std::vector<std::vector<double>> person_travel_;
+  std::vector<char> wanted_robots_;         // this tick's robots to query (Need::kSome)
+  bool wanted_load_ = false;                // ... and the carried load
+  int queried_load_ = -2;                   // the carried load at the last whole query (-1 none)
   std::vector<double> step_;                // per group: this tick's displacement bound, m
   bool must_query_ = true;                  // first tick, or the last answer was unknown
   bool unknown_before_ = false, violation_before_ = false, belief_before_ = false;

@@ -85,70 +85,102 @@ std::string CellClearanceQuery::Describe(const ClearanceFailureRecord& r) const 
   return r.Describe(name(r.body_a), name(r.body_b));
 }
 
-CellClearance CellClearanceQuery::Compute(int only_load) {
-  query_->ClearFailureLog();
-  CellClearance c;
-  c.human.valid = false;
+// A group against every person: per person, and the least of them (unknown
+// when one is: that one might have been the least).
+SignedDistancePair CellClearanceQuery::AgainstPersons(const std::vector<int>& group,
+                                                      std::vector<SignedDistancePair>* per_person) {
+  SignedDistancePair least;
+  least.valid = false;
+  bool known = true;
+  per_person->clear();
+  for (const auto& parts : persons_) {
+    per_person->push_back(Minimum(group, parts));
+    const SignedDistancePair& r = per_person->back();
+    if (!r.valid) known = false;
+    else if (!least.valid || r.distance < least.distance) least = r;
+  }
+  if (per_person->size() == 1) return per_person->front();  // an unknown answer keeps its ids
+  return known ? least : SignedDistancePair{};
+}
+
+void CellClearanceQuery::ComputeRobot(size_t r, CellClearance* c) {
+  const auto& links = robot_links_[r];
+  c->robot_human[r] = AgainstPersons(links, &c->robot_person[r]);
+  if (!stations_.empty()) c->robot_station[r] = Minimum(links, stations_);
+}
+
+void CellClearanceQuery::ComputeLoad(size_t l, CellClearance* c) {
+  const auto& load = loads_[l];
+  c->load_computed[l] = 1;
+  c->load_human[l] = AgainstPersons(load, &c->load_person[l]);
+  // A load resting on a station touches it (coplanar faces, within the
+  // meshes' float rounding): the backends answer that as about 0, valid
+  // (FCL through its overlap path; see clearance_fcl.cc), never by a
+  // solver that can abort.
+  if (!stations_.empty()) c->load_station[l] = Minimum(load, stations_);
+}
+
+void CellClearanceQuery::Summarize(CellClearance* c) const {
+  // The overall minimum is the least of the groups' minima (the robots in
+  // order, then the computed loads; the first of equals), and unknown if any
+  // of them is (that one might have been the least).
+  c->human = SignedDistancePair{};
+  c->human.valid = false;
   bool human_known = true;
   auto keep_nearest = [&](const SignedDistancePair& r) {
     if (!r.valid) {
       human_known = false;
-    } else if (!c.human.valid || r.distance < c.human.distance) {
-      c.human = r;
+    } else if (!c->human.valid || r.distance < c->human.distance) {
+      c->human = r;
     }
   };
-  // A group against every person: per person, and the least of them
-  // (unknown when one is: that one might have been the least).
-  auto against_persons = [&](const std::vector<int>& group, std::vector<SignedDistancePair>* per_person) {
-    SignedDistancePair least;
-    least.valid = false;
-    bool known = true;
-    per_person->clear();
-    for (const auto& parts : persons_) {
-      per_person->push_back(Minimum(group, parts));
-      const SignedDistancePair& r = per_person->back();
-      if (!r.valid) known = false;
-      else if (!least.valid || r.distance < least.distance) least = r;
-    }
-    if (per_person->size() == 1) return per_person->front();  // an unknown answer keeps its ids
-    return known ? least : SignedDistancePair{};
-  };
-  c.robot_person.resize(robot_links_.size());
-  for (size_t r = 0; r < robot_links_.size(); ++r) {
-    const auto& links = robot_links_[r];
-    c.robot_human.push_back(against_persons(links, &c.robot_person[r]));
-    keep_nearest(c.robot_human.back());
-    if (!stations_.empty()) c.robot_station.push_back(Minimum(links, stations_));
+  for (const auto& r : c->robot_human) keep_nearest(r);
+  for (size_t l = 0; l < c->load_human.size(); ++l) {
+    if (c->load_computed[l]) keep_nearest(c->load_human[l]);
   }
+  if (!human_known) c->human = SignedDistancePair{};
+  c->unknown = 0;
+  for (const auto* v : {&c->robot_human, &c->robot_station}) {
+    for (const auto& r : *v) c->unknown += r.valid ? 0 : 1;
+  }
+  for (size_t l = 0; l < c->load_human.size(); ++l) {
+    if (!c->load_computed[l]) continue;
+    c->unknown += c->load_human[l].valid ? 0 : 1;
+    if (l < c->load_station.size()) c->unknown += c->load_station[l].valid ? 0 : 1;
+  }
+  c->unknown += c->human.valid ? 0 : 1;
+}
+
+CellClearance CellClearanceQuery::Compute(int only_load) {
+  query_->ClearFailureLog();
+  CellClearance c;
+  c.robot_human.resize(robot_links_.size());
+  c.robot_person.resize(robot_links_.size());
+  if (!stations_.empty()) c.robot_station.resize(robot_links_.size());
+  for (size_t r = 0; r < robot_links_.size(); ++r) ComputeRobot(r, &c);
   c.load_human.resize(loads_.size());
   c.load_person.resize(loads_.size());
   if (!stations_.empty()) c.load_station.resize(loads_.size());
   c.load_computed.assign(loads_.size(), 0);
   for (size_t l = 0; l < loads_.size(); ++l) {
     if (only_load != kAllLoads && static_cast<int>(l) != only_load) continue;
-    const auto& load = loads_[l];
-    c.load_computed[l] = 1;
-    c.load_human[l] = against_persons(load, &c.load_person[l]);
-    keep_nearest(c.load_human[l]);
-    // A load resting on a station touches it (coplanar faces, within the
-    // meshes' float rounding): the backends answer that as about 0, valid
-    // (FCL through its overlap path; see clearance_fcl.cc), never by a
-    // solver that can abort.
-    if (!stations_.empty()) c.load_station[l] = Minimum(load, stations_);
+    ComputeLoad(l, &c);
   }
-  // The overall minimum is the least of the groups' minima, and unknown if
-  // any of them is (that one might have been the least).
-  if (!human_known) c.human = SignedDistancePair{};
-  for (const auto* v : {&c.robot_human, &c.robot_station}) {
-    for (const auto& r : *v) c.unknown += r.valid ? 0 : 1;
-  }
-  for (size_t l = 0; l < loads_.size(); ++l) {
-    if (!c.load_computed[l]) continue;
-    c.unknown += c.load_human[l].valid ? 0 : 1;
-    if (l < c.load_station.size()) c.unknown += c.load_station[l].valid ? 0 : 1;
-  }
-  c.unknown += c.human.valid ? 0 : 1;
+  Summarize(&c);
   return c;
+}
+
+void CellClearanceQuery::Recompute(const std::vector<char>& robots, bool loads, CellClearance* c) {
+  query_->ClearFailureLog();
+  for (size_t r = 0; r < robot_links_.size() && r < robots.size() && r < c->robot_human.size(); ++r) {
+    if (robots[r]) ComputeRobot(r, c);
+  }
+  if (loads) {
+    for (size_t l = 0; l < loads_.size() && l < c->load_computed.size(); ++l) {
+      if (c->load_computed[l]) ComputeLoad(l, c);
+    }
+  }
+  Summarize(c);
 }
 
 }  // namespace safecell::twin

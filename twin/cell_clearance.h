@@ -65,6 +65,12 @@ class CellClearanceQuery {
   // loads: all of them (kAllLoads), only load `only_load`, or none (-1; a
   // load resting on a station is part of the cell, not a hazard).
   CellClearance Compute(int only_load = kAllLoads);
+  // `*c` from an earlier Compute of these loads, brought up to the poses of
+  // the last Update() for the robots with robots[r] set and, with `loads`,
+  // the loads it computed; the other entries stay as they were (the
+  // caller's motion bound proves they cannot matter). `human` and `unknown`
+  // are then of every entry, recomputed or kept.
+  void Recompute(const std::vector<char>& robots, bool loads, CellClearance* c);
 
   int num_robots() const { return static_cast<int>(robot_links_.size()); }
   int num_loads() const { return static_cast<int>(loads_.size()); }
@@ -81,6 +87,10 @@ class CellClearanceQuery {
 
  private:
   SignedDistancePair Minimum(const std::vector<int>& group_a, const std::vector<int>& group_b);
+  SignedDistancePair AgainstPersons(const std::vector<int>& group, std::vector<SignedDistancePair>* per_person);
+  void ComputeRobot(size_t r, CellClearance* c);
+  void ComputeLoad(size_t l, CellClearance* c);
+  void Summarize(CellClearance* c) const;
 
   const CellWorld& world_;
   std::unique_ptr<ClearanceQuery> query_;

@@ -23,7 +23,7 @@ struct Ran {
   RunSummary s;
   nlohmann::json summary;
   testing::Csv csv;
-  std::string events;
+  std::string events, timeseries;
 };
 
 Ran RunIt(scenario::ScenarioConfig c, const std::string& tag, std::optional<double> duration = std::nullopt) {
@@ -35,6 +35,7 @@ Ran RunIt(scenario::ScenarioConfig c, const std::string& tag, std::optional<doub
   r.summary = nlohmann::json::parse(testing::ReadFile(opt.out_dir + "/summary.json"));
   r.csv = testing::ReadCsv(opt.out_dir + "/timeseries.csv", {"state", "clr_pair_a", "clr_pair_b"});
   r.events = testing::ReadFile(opt.out_dir + "/events.csv");
+  r.timeseries = testing::ReadFile(opt.out_dir + "/timeseries.csv");
   EXPECT_TRUE(fs::exists(opt.out_dir + "/worst_clearance.png"));
   EXPECT_TRUE(fs::exists(opt.out_dir + "/scenario.resolved.yaml"));
   fs::remove_all(opt.out_dir);
@@ -123,6 +124,59 @@ TEST(ValidationRun, TheMotionBoundKeepsEachPersonsMinimumExact) {
   EXPECT_DOUBLE_EQ(*a.s.clearance.human.value, *b.s.clearance.human.value);
   EXPECT_EQ(a.s.ssm.violations, b.s.ssm.violations);
 }
+
+// Each mover group on its own bound (a tick queries only the robots and the
+// load that could matter, the others keep their answers): every extreme the
+// summary reports equals an every-tick run's, over cells of 3 and 5 robots
+// with a walk, a standing person and a ring.
+class MotionBoundPerGroup : public ::testing::TestWithParam<std::pair<const char*, double>> {};
+
+TEST_P(MotionBoundPerGroup, EveryExtremeEqualsAnEveryTickRun) {
+  const auto [file, duration] = GetParam();
+  scenario::ScenarioConfig c = Load(file);
+  // A log row each second: the log's whole queries are then rare, and the
+  // bound alone must keep the extremes exact between them.
+  c.log_period = 1.0;
+  scenario::ScenarioConfig every = c;
+  every.validation.every_tick = true;
+  const std::string tag = std::string("group_") + std::to_string(static_cast<int>(duration));
+  const Ran a = RunIt(c, tag + "_bound", duration), b = RunIt(every, tag + "_every", duration);
+  EXPECT_LT(a.s.clearance.ticks_checked, b.s.clearance.ticks_checked);
+  auto same = [&](const RunSummary::Extreme& x, const RunSummary::Extreme& y, const std::string& what) {
+    ASSERT_EQ(x.value.has_value(), y.value.has_value()) << what;
+    if (!x.value) return;
+    EXPECT_DOUBLE_EQ(*x.value, *y.value) << what;
+    EXPECT_DOUBLE_EQ(*x.t, *y.t) << what;
+    EXPECT_EQ(x.body_a, y.body_a) << what;
+    EXPECT_EQ(x.body_b, y.body_b) << what;
+  };
+  same(a.s.clearance.human, b.s.clearance.human, "human");
+  same(a.s.clearance.human_moving, b.s.clearance.human_moving, "human_moving");
+  same(a.s.clearance.load, b.s.clearance.load, "load");
+  same(a.s.clearance.station, b.s.clearance.station, "station");
+  same(a.s.clearance.load_station, b.s.clearance.load_station, "load_station");
+  for (const auto& [name, e] : b.s.clearance.per_robot) same(a.s.clearance.per_robot.at(name), e, name);
+  ASSERT_EQ(a.s.clearance.per_person.size(), b.s.clearance.per_person.size());
+  for (size_t p = 0; p < b.s.clearance.per_person.size(); ++p) {
+    same(a.s.clearance.per_person[p].second, b.s.clearance.per_person[p].second, b.s.clearance.per_person[p].first);
+  }
+  ASSERT_EQ(a.s.ssm.worst_margin.has_value(), b.s.ssm.worst_margin.has_value());
+  if (b.s.ssm.worst_margin) {
+    EXPECT_DOUBLE_EQ(*a.s.ssm.worst_margin, *b.s.ssm.worst_margin);
+  }
+  EXPECT_EQ(a.s.ssm.violations, b.s.ssm.violations);
+  EXPECT_DOUBLE_EQ(a.s.ssm.violation_time_s, b.s.ssm.violation_time_s);
+  EXPECT_EQ(a.s.belief_events, b.s.belief_events);
+  EXPECT_EQ(a.s.verdict.pass, b.s.verdict.pass);
+  // The log's rows are whole queries: the same numbers in both.
+  EXPECT_EQ(a.timeseries, b.timeseries);
+  EXPECT_EQ(a.events, b.events);
+}
+
+INSTANTIATE_TEST_SUITE_P(Cells, MotionBoundPerGroup,
+                         ::testing::Values(std::make_pair("random_walk.yaml", 60.0),
+                                           std::make_pair("five_ring.yaml", 40.0),
+                                           std::make_pair("waits_near_path.yaml", 50.0)));
 
 // A person on the path of the first carry, under the paper's law: its
 // centroid distance lets a base come within S_p; the report says so. (The
