@@ -237,8 +237,10 @@ int ClearanceQueryBase::FindBody(const std::string& name) const {
 void ClearanceQueryBase::SetPose(int id, const Eigen::Isometry3d& X_WB) {
   CheckId("ClearanceQuery::SetPose", id);
   Body& b = bodies_[static_cast<size_t>(id)];
+  // Unchanged (a static body, a robot at rest): the stored pose was rigid,
+  // so this one is; no rigidity check, no bounds posed again.
+  if (b.pose_ok && X_WB.matrix() == b.X_WB.matrix()) return;
   const bool ok = IsRigid(X_WB);
-  if (ok && b.pose_ok && X_WB.matrix() == b.X_WB.matrix()) return;  // unchanged (a static body)
   b.X_WB = X_WB;
   b.pose_ok = ok;
   if (!ok) return;  // remembered; queries with this body are refused until it is posed again
