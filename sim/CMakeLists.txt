@@ -14,5 +14,6 @@ safecell_module(safecell_sim
     perception_stage.cc
     plant_stage.cc
     validation_stage.cc
+    validation_schedule.cc
     world_stage.cc
   PUBLIC_DEPS safecell_scenario safecell_control safecell_twin safecell_clearance safecell_perception safecell_validation Eigen3::Eigen)
