@@ -334,10 +334,7 @@ void ProtectiveLayer::Step(double t, const std::vector<OperatorEstimate>& person
   const NominalTiming nominal = BeginTick(t, path_, &sample_, &status_);
   const double s_n = nominal.s;
   const double s_n_dot = nominal.s_dot;
-  if (mode_ == SafetyMode::kNominal) {
-    s_r_ = s_n;
-    s_r_dot_ = s_n_dot;
-  }
+  FollowNominal(mode_, nominal, &s_r_, &s_r_dot_);
 
   const TickRule rule = EvaluateRule(persons, t, s_f);
   NextMode(rule, lost, t, s_n_dot, index_of, events);

@@ -75,6 +75,13 @@ class SafetyGovernor {
     status->p_n = sample->sigma.head<3>();
     return nominal;
   }
+  // In nominal mode the reference runs on the nominal timing (the methods
+  // that keep their own s_r: the shield and the protective layer).
+  static void FollowNominal(SafetyMode mode, const NominalTiming& nominal, double* s_r, double* s_r_dot) {
+    if (mode != SafetyMode::kNominal) return;
+    *s_r = nominal.s;
+    *s_r_dot = nominal.s_dot;
+  }
 
  private:
   bool started_ = true;

@@ -164,10 +164,7 @@ void Shield::Step(double t, const std::vector<OperatorEstimate>& persons_in, dou
   const NominalTiming nominal = BeginTick(t, path, &sample_, &status_);
   const double s_n = nominal.s;
   const double s_n_dot = nominal.s_dot;
-  if (mode_ == SafetyMode::kNominal) {
-    s_r_ = s_n;
-    s_r_dot_ = s_n_dot;
-  }
+  FollowNominal(mode_, nominal, &s_r_, &s_r_dot_);
   // A committed failsafe ends at its standstill.
   if (mode_ == SafetyMode::kFailsafe && t - stop_.t0 >= stop_.duration - 1e-9) {
     s_r_dot_ = 0.0;
