@@ -4,7 +4,6 @@ safecell_module(safecell_control
     cell_controller.cc
     distributed_observer.cc
     formation_envelope.cc
-    evasion_room.cc
     formation_motion.cc
     graph.cc
     impedance_avoidance.cc

@@ -34,7 +34,6 @@
 #include <string>
 #include <vector>
 
-#include "control/cell_obstacles.h"
 #include "control/formation_envelope.h"
 #include "control/formation_motion.h"
 #include "control/load_transport_path.h"
@@ -45,6 +44,13 @@
 #include "control/trajectory_scaling.h"
 
 namespace safecell::control {
+
+// The cell's static obstacles as the leader knows them (stations, the floor
+// outside its edge).
+struct CellObstacles {
+  std::vector<PlanBox> boxes;
+  std::vector<std::string> names;
+};
 
 class ProtectiveLayer final : public SafetyGovernor {
  public:

@@ -28,20 +28,11 @@
 // the step from rest verifies with resume_margin for resume_hold seconds;
 // then it resumes (SCALING, catching up the delay). A lost person: her last
 // estimate stands in, its age growing, so her disc grows until no step
-// verifies.
-// Verified evasion (AVOIDANCE): the step may also move a plan offset of the
-// whole formation, e = w(s) dp (control/evasion_room.h: never towards a
-// station, zero wherever the load rests or is lifted), away from the person
-// whose slack is least; the failsafe then brakes the offset's rate to zero
-// too (at evade_decel) over the same T, and the step is taken only when it
-// and that failsafe verify. Once nobody is near, the offset returns to the
-// path, verified in the same way. Guarantee and assumptions: docs/SHIELD.md.
+// verifies. Guarantee and assumptions: docs/SHIELD.md.
 
 #include <limits>
 #include <vector>
 
-#include "control/cell_obstacles.h"
-#include "control/evasion_room.h"
 #include "control/formation_motion.h"
 #include "control/person_roster.h"
 #include "control/safe_stop.h"
@@ -53,8 +44,7 @@ namespace safecell::control {
 
 class Shield final : public SafetyGovernor {
  public:
-  Shield(const LoadTransportPath& path, const SafetyLayerParams& params, FormationEnvelope envelope,
-         const CellObstacles& obstacles = {});
+  Shield(const LoadTransportPath& path, const SafetyLayerParams& params, FormationEnvelope envelope);
 
   void Step(double t, const std::vector<OperatorEstimate>& persons, double dt, EventSink* events) override;
   const Vector& sigma_r() const override { return sigma_r_; }
@@ -66,22 +56,10 @@ class Shield final : public SafetyGovernor {
 
   const FormationMotion& motion() const { return motion_; }
   const ShieldParams& params() const { return sp_; }
-  const EvasionRoom& room() const { return room_; }
-  // The evasion's offset dp (the formation is at w(s_r) dp off its path) and its rate.
-  const Vector2& offset() const { return dp_; }
-  const Vector2& offset_rate() const { return u_; }
-  // T: the failsafe's duration from path rate s_dot and offset speed u (its
-  // ramp at `decel`, 1/s^2: stop_decel for the failsafe itself; the offset
-  // brakes at evade_decel scaled alike).
-  double StopTime(double s_dot, double u = 0.0) const { return StopTime(s_dot, u, sp_.stop_decel); }
-  double StopTime(double s_dot, double u, double decel) const;
-
-  // The offset's part of a step: its state before the step and the
-  // acceleration the step gives its rate.
-  struct Offset {
-    Vector2 dp = Vector2::Zero(), u = Vector2::Zero(), b = Vector2::Zero();
-    double obstacle_tolerance = 0.0;  // m (see OffObstacles)
-  };
+  // T: the failsafe's duration from path rate s_dot (its ramp at
+  // `decel`, 1/s^2: stop_decel for the failsafe itself).
+  double StopTime(double s_dot) const { return StopTime(s_dot, sp_.stop_decel); }
+  double StopTime(double s_dot, double decel) const;
 
   // One person as the shield sees her this tick: her disc's centre and
   // radius at the estimate's time, how long ago that was plus t_reaction,
@@ -102,26 +80,14 @@ class Shield final : public SafetyGovernor {
   // the smallest slack.
   // `decel` is the failsafe's ramp (stop_decel; brake_accel for the gentle
   // braking the shield prefers to keep in reserve).
-  // `offset`: the evasion's part (none by default: the formation on its path).
   double Verify(const std::vector<Reach>& reach, double s, double s_dot, double a, double dt, int* binding) const {
-    return Verify(reach, s, s_dot, a, dt, sp_.stop_decel, Offset{}, binding);
+    return Verify(reach, s, s_dot, a, dt, sp_.stop_decel, binding);
   }
   double Verify(const std::vector<Reach>& reach, double s, double s_dot, double a, double dt, double decel,
-                const Offset& offset, int* binding) const;
+                int* binding) const;
 
  private:
-  // The slack of one interval: the envelope over path parameters [sa, sb]
-  // and offsets on the segment [dpa, dpb], her disc at tau_end.
-  double SlackAt(const std::vector<Reach>& reach, double sa, double sb, const Vector2& dpa, const Vector2& dpb,
-                 double tau_end, double obstacle_tolerance, int* binding) const;
-  // Whether the formation offset from e_a to e_b at path parameter s keeps
-  // off the obstacles (see shield.cc).
-  bool OffObstacles(double s, const Vector2& e_a, const Vector2& e_b, double w_change, double path_half,
-                    double tolerance) const;
-  // The offset's acceleration back towards the path.
-  Vector2 ReturnAccel() const;
-  // The offset's acceleration the evasion wants this tick.
-  Vector2 WantedOffsetAccel() const;
+  double SlackAt(const std::vector<Reach>& reach, double sa, double sb, double tau_end, int* binding) const;
   // The path acceleration the shield takes on the path this tick: the one
   // it wants (towards the nominal timing) when it verifies with its gentle
   // braking in reserve; else the largest down to `lo` that does; else `lo`
@@ -132,22 +98,17 @@ class Shield final : public SafetyGovernor {
     int binding = -1;
     double slack_lo = -std::numeric_limits<double>::infinity();  // m, braking at lo (for the event)
   };
-  Choice ChooseStep(double wanted, double lo, double dt, const Vector2& b, double obstacle_tolerance = 0.0) const;
+  Choice ChooseStep(double wanted, double lo, double dt) const;
   void Transition(SafetyMode to, double t, const std::string& cause, EventSink* events);
 
   SafetyLayerParams params_;
   ShieldParams sp_;
   FormationMotion motion_;
-  CellObstacles obstacles_;
-  EvasionRoom room_;
 
   SafetyMode mode_ = SafetyMode::kNominal;
   bool lost_ = false;
   double s_r_ = 0.0, s_r_dot_ = 0.0;
   double stop_decel_now_ = 0.0;  // 1/s^2 of the failsafe in progress
-  Vector2 offset_decel_now_ = Vector2::Zero();  // m/s^2, the offset's in the failsafe in progress
-  Vector2 dp_ = Vector2::Zero(), u_ = Vector2::Zero();  // the evasion's offset and its rate
-  double last_slack_ = std::numeric_limits<double>::infinity();  // m, the step taken on the last tick
   double resume_since_ = -1.0;
   StopCommand stop_;
   PersonRoster roster_;
@@ -155,7 +116,7 @@ class Shield final : public SafetyGovernor {
   PathSample sample_;
   Vector sigma_r_, sigma_r_dot_, sigma_r_ddot_;
   SafetyStatus status_;
-  mutable std::vector<PlanCapsule> posed_, posed_path_, posed_offset_;
+  mutable std::vector<PlanCapsule> posed_;
 };
 
 }  // namespace safecell::control

@@ -27,25 +27,6 @@ struct ShieldParams {
   double interval = 0.05;          // s: the failsafe's horizon is verified in time intervals this long (at most)
   double resume_margin = 0.1;      // m: a stop ends once the resume step verifies with this much to spare ...
   double resume_hold = 0.5;        // s: ... for this long (hysteresis: no stop-and-go under noisy estimates)
-
-  // Verified evasion: the formation may leave its path by a plan offset
-  // (control/evasion_room.h), each evasion step verified with its failsafe
-  // like a path step (the failsafe brakes the offset too), never nearer a
-  // station than its path goes. Off by default: in the paper's cell the
-  // stations leave the formation too little room for it to pay
-  // (docs/SHIELD.md, measured).
-  bool evade = false;
-  double evade_zone = 0.5;         // m: it evades when the last step's slack is below this (full speed at 0)
-  double evade_speed = 0.3;        // m/s: the largest offset speed
-  double evade_accel = 0.5;        // m/s^2: the largest offset acceleration it asks for
-  double evade_decel = 1.0;        // m/s^2: the failsafe's offset braking (the verdict's robot deceleration)
-  double response_time = 0.25;     // s: how fast the offset's speed follows what it wants
-  double return_speed = 0.2;       // m/s: the largest speed back to the path, once nobody is near
-  double return_gain = 1.0;        // 1/s: return speed per metre of offset
-  double return_tol = 2e-3;        // m, m/s: |dp|, |dp'| below which the offset is back on the path
-  double max_offset = 0.8;         // m: the largest offset from the path
-  double obstacle_clearance = 0.1; // m: kept from the stations, occluders and the floor's edge while off the path
-  double room_slope = 0.2;         // m per unit s: how fast the room for the offset may shrink along the path
 };
 
 }  // namespace safecell::control

@@ -76,18 +76,6 @@ void ReadSafetySection(const YAML::Node& n, const std::string& path, ScenarioCon
     NonNegative(r, "crawl_rate", &p.crawl_rate);
     NonNegative(r, "resume_margin", &p.resume_margin);
     NonNegative(r, "resume_hold", &p.resume_hold);
-    r.Bool("evade", &p.evade, false);
-    Positive(r, "evade_zone", &p.evade_zone, false);
-    Positive(r, "evade_speed", &p.evade_speed, false);
-    Positive(r, "evade_accel", &p.evade_accel, false);
-    Positive(r, "evade_decel", &p.evade_decel, false);
-    Positive(r, "response_time", &p.response_time, false);
-    Positive(r, "return_speed", &p.return_speed, false);
-    Positive(r, "return_gain", &p.return_gain, false);
-    Positive(r, "return_tol", &p.return_tol, false);
-    NonNegative(r, "max_offset", &p.max_offset);
-    NonNegative(r, "obstacle_clearance", &p.obstacle_clearance);
-    NonNegative(r, "room_slope", &p.room_slope);
     NonNegative(r, "envelope_margin", &cfg.envelope_margin);
     NonNegative(r, "base_drift_margin", &cfg.base_drift_margin);
     if (p.brake_accel > p.stop_decel)
