@@ -9,6 +9,8 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <mutex>
+#include <tuple>
 #include <sstream>
 
 namespace safecell::twin {
@@ -20,12 +22,11 @@ std::string Who(const std::string& path, const std::string& owner) {
 
 }  // namespace
 
-MeshSet LoadMeshSet(const std::string& path, const std::string& owner, const MeshRequirements& req) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    throw MeshError(Who(path, owner) + " does not exist; check the <mesh filename=...> (relative paths are "
-                                       "relative to the URDF, package://NAME/... to a folder named NAME above it)");
-  }
+namespace {
+
+// The file's parts as assimp reads them (vertices finite, at least one
+// triangle); throws MeshError.
+MeshSet ReadMeshFile(const std::string& path, const std::string& owner) {
   Assimp::Importer importer;
   // Normals dropped before joining: vertices join by position alone (the
   // geometry needs no normals; a file's flat normals would keep every
@@ -70,6 +71,47 @@ MeshSet LoadMeshSet(const std::string& path, const std::string& owner, const Mes
   if (set.parts.empty() || set.num_triangles() == 0) {
     throw MeshError(Who(path, owner) + " has no triangles; a link's mesh must be a surface");
   }
+  return set;
+}
+
+// What a file read as: a cell loads the same meshes several times (each
+// robot's links, every station, the world, the clearance backends, the
+// formation's envelope), and assimp's OBJ reader alone costs a 16 MB
+// buffer cleared per file. Keyed by the path with the file's size and
+// modification time, so a file changed on disk is read again.
+struct MeshKey {
+  std::string path;
+  std::uintmax_t size = 0;
+  std::filesystem::file_time_type mtime;
+  bool operator<(const MeshKey& o) const { return std::tie(path, size, mtime) < std::tie(o.path, o.size, o.mtime); }
+};
+
+MeshSet CachedMeshFile(const std::string& path, const std::string& owner) {
+  std::error_code ec;
+  MeshKey key{path, std::filesystem::file_size(path, ec), std::filesystem::last_write_time(path, ec)};
+  if (ec) return ReadMeshFile(path, owner);
+  static std::mutex mutex;
+  static std::map<MeshKey, MeshSet> cache;
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    const auto it = cache.find(key);
+    if (it != cache.end()) return it->second;
+  }
+  MeshSet set = ReadMeshFile(path, owner);  // throws: nothing cached
+  const std::lock_guard<std::mutex> lock(mutex);
+  cache.emplace(std::move(key), set);
+  return set;
+}
+
+}  // namespace
+
+MeshSet LoadMeshSet(const std::string& path, const std::string& owner, const MeshRequirements& req) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw MeshError(Who(path, owner) + " does not exist; check the <mesh filename=...> (relative paths are "
+                                       "relative to the URDF, package://NAME/... to a folder named NAME above it)");
+  }
+  MeshSet set = CachedMeshFile(path, owner);
   if (req.solid) {
     for (const auto& p : set.parts) {
       const double v = SignedVolume(p);

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <unistd.h>
 
 #include "twin/mesh_io.h"
@@ -103,6 +104,38 @@ TEST(BadMesh, NonFiniteVertex) {
 
 TEST(BadMesh, ZeroVolume) {
   EXPECT_NE(LoadError("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "flat.obj").find("no volume"), std::string::npos);
+}
+
+// ---- The process's cache of files read ----
+
+std::string Tetrahedron(double a) {
+  std::ostringstream os;
+  os << "v 0 0 0\nv " << a << " 0 0\nv 0 " << a << " 0\nv 0 0 " << a << "\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+  return os.str();
+}
+
+TEST(MeshCache, AFileChangedOnDiskIsReadAgainAndAFailureIsNotKept) {
+  const std::string path = (TempDir() / "cached_tet.obj").string();
+  std::ofstream(path) << Tetrahedron(1.0);
+  const MeshSet first = LoadMeshSet(path, "a test");
+  const MeshSet again = LoadMeshSet(path, "another owner");
+  EXPECT_NEAR(first.Volume(), 1.0 / 6.0, 1e-9);
+  EXPECT_EQ(again.num_triangles(), first.num_triangles());
+  EXPECT_EQ(again.Volume(), first.Volume());
+  // Rewritten (another size): the new content, not the cached one.
+  std::ofstream(path) << Tetrahedron(2.25);
+  EXPECT_NEAR(LoadMeshSet(path, "a test").Volume(), 2.25 * 2.25 * 2.25 / 6.0, 1e-9);
+  // A file that fails, then is fixed under the same name, loads.
+  const std::string bad = (TempDir() / "fixed_later.obj").string();
+  std::ofstream(bad) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  EXPECT_THROW(LoadMeshSet(bad, "a test"), MeshError);  // no volume
+  std::ofstream(bad) << Tetrahedron(1.5);
+  EXPECT_NEAR(LoadMeshSet(bad, "a test").Volume(), 1.5 * 1.5 * 1.5 / 6.0, 1e-9);
+  // The solid check is the caller's: the same flat file read as a surface loads.
+  const std::string flat = (TempDir() / "flat_surface.obj").string();
+  std::ofstream(flat) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  EXPECT_THROW(LoadMeshSet(flat, "a test"), MeshError);
+  EXPECT_EQ(LoadMeshSet(flat, "a test", MeshRequirements{false}).num_triangles(), 1);
 }
 
 }  // namespace
