@@ -84,6 +84,58 @@ bool PairKind(const WorldBody& a, const WorldBody& b, ContactKind* kind, bool* s
 
 }  // namespace
 
+// Bullet's collision world with its broadphase boxes kept fat: each body's
+// box is its exact one (Bullet's contact threshold included) grown by
+// kAabbSlack, and is posed again only once the body may have moved more than
+// that since (its origin's travel plus its rotation's change times its
+// radius). The broadphase then offers a superset of the pairs exact boxes
+// would; the narrow phase, which alone makes contact points (and only
+// within the contact threshold, inside the exact boxes), sees every pair it
+// would have seen, so the contacts are the same while most ticks pose no box.
+class LazyAabbWorld final : public btCollisionWorld {
+ public:
+  using btCollisionWorld::btCollisionWorld;
+  static constexpr btScalar kAabbSlack = 0.02;  // m
+
+  void updateAabbs() override {
+    const int n = m_collisionObjects.size();
+    if (static_cast<int>(posed_.size()) != n) posed_.assign(static_cast<size_t>(n), Posed{});
+    for (int i = 0; i < n; ++i) {
+      btCollisionObject* o = m_collisionObjects[i];
+      Posed& p = posed_[static_cast<size_t>(i)];
+      const btTransform& X = o->getWorldTransform();
+      if (p.radius < 0.0) {
+        btVector3 lo, hi;
+        o->getCollisionShape()->getAabb(btTransform::getIdentity(), lo, hi);
+        p.radius = std::max(lo.length(), hi.length());
+        for (int c = 0; c < 8; ++c) {
+          const btVector3 corner((c & 1) ? hi.x() : lo.x(), (c & 2) ? hi.y() : lo.y(), (c & 4) ? hi.z() : lo.z());
+          p.radius = std::max(p.radius, corner.length());
+        }
+      } else {
+        // How far any point of the body can have moved since its box was posed.
+        btScalar rot = 0.0;
+        for (int r = 0; r < 3; ++r) rot += (X.getBasis()[r] - p.X.getBasis()[r]).length2();
+        const btScalar travel = (X.getOrigin() - p.X.getOrigin()).length() + std::sqrt(rot) * p.radius;
+        if (travel <= kAabbSlack) continue;
+      }
+      btVector3 lo, hi;
+      o->getCollisionShape()->getAabb(X, lo, hi);
+      const btVector3 grow(gContactBreakingThreshold + kAabbSlack, gContactBreakingThreshold + kAabbSlack,
+                           gContactBreakingThreshold + kAabbSlack);
+      getBroadphase()->setAabb(o->getBroadphaseHandle(), lo - grow, hi + grow, m_dispatcher1);
+      p.X = X;
+    }
+  }
+
+ private:
+  struct Posed {
+    btTransform X = btTransform::getIdentity();  // the pose its box was posed at
+    btScalar radius = -1.0;                     // m, of the shape about its origin (< 0: not posed yet)
+  };
+  std::vector<Posed> posed_;
+};
+
 struct CellWorld::Impl {
   // Only the collision half of Bullet: no dynamics, every body kinematic.
   btDefaultCollisionConfiguration config;
@@ -95,7 +147,7 @@ struct CellWorld::Impl {
   };
   Dispatcher dispatcher{&config};
   btDbvtBroadphase broadphase;
-  btCollisionWorld world{&dispatcher, &broadphase, &config};
+  LazyAabbWorld world{&dispatcher, &broadphase, &config};
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::vector<std::unique_ptr<btCollisionObject>> objects;
 

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "twin/shape_builder.h"
 #include "tests/twin/two_robot_cell.h"
 
@@ -39,6 +41,39 @@ TEST_F(CellWorldTest, AHandDrivenIntoTheBaseIsReportedAGapOfOneCentimetreIsNot) 
   EXPECT_NE(pair.find("wo1/base_link"), std::string::npos) << pair;
   EXPECT_NE(pair.find("hand_r"), std::string::npos) << pair;
   EXPECT_NEAR(c[0].depth, 0.01 + 2 * spec.margin, 2e-3);  // the overlap of the margin-inflated hulls
+}
+
+// The world keeps its broadphase boxes fat and poses them again only once a
+// body may have moved further than their slack: a hand creeping up on the
+// base in 1 mm steps (the box re-posed every few centimetres, not every
+// step), then backing away, is in contact on exactly the steps its gap says,
+// with the depth the gap says; and one that jumps from far away straight in
+// is found on that step.
+TEST_F(CellWorldTest, AHandCreepingUpOnTheBaseIsInContactOnExactlyTheStepsItsGapSays) {
+  auto hand_at = [&](double gap) {
+    return Only(HumanPart::kHandR, Translation(0.45 + 0.045 + gap, 0.0, 0.31 + 0.0945));
+  };
+  const double touch = 2 * spec.margin;  // the margin-inflated hulls meet below this gap
+  int in_contact = 0;
+  auto check = [&](double gap) {
+    world->SetHumanPose(hand_at(gap));
+    const auto& c = world->DetectContacts();
+    if (std::abs(gap - touch) < 2e-3) return;  // too near the boundary to say
+    if (gap < touch) {
+      ASSERT_EQ(c.size(), 1u) << "gap " << gap;
+      EXPECT_NEAR(c[0].depth, touch - gap, 2e-3) << "gap " << gap;
+      ++in_contact;
+    } else {
+      ASSERT_TRUE(c.empty()) << "gap " << gap;
+    }
+  };
+  for (int k = 500; k >= -20; --k) check(1e-3 * k);   // in (from beyond both boxes' slack)
+  for (int k = -20; k <= 500; ++k) check(1e-3 * k);   // and out
+  EXPECT_GT(in_contact, 40);
+  world->SetHumanPose(far);
+  EXPECT_TRUE(world->DetectContacts().empty());
+  world->SetHumanPose(hand_at(-0.01));  // straight in from far away
+  EXPECT_EQ(world->DetectContacts().size(), 1u);
 }
 
 // The load plate's top face is its frame's z = 0.
