@@ -1,7 +1,6 @@
 #include "control/shield.h"
 #include "control/format.h"
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -40,11 +39,11 @@ double Shield::StopTime(double s_dot, double decel) const { return std::max(s_do
 Shield::Reach Shield::ReachOf(const OperatorEstimate& op, double t) const {
   Reach h;
   h.p = op.p_WO.head<2>();
-  const Eigen::Matrix2d cov = op.position_cov.topLeftCorner<2, 2>();
-  const double var = cov.allFinite() ? std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(
-                                                         cov, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff())
-                                     : kInf;
-  h.radius = sp_.reach_radius + std::max(sp_.z_d_min, sp_.sigma_k * std::sqrt(var)) + sp_.intrusion;
+  // Z_d as the verdict takes it: sigma_k times the root of the position
+  // covariance's trace (its RMS error in 3-D), at least z_d_min.
+  const double trace = op.position_cov.trace();
+  const double rms = std::isfinite(trace) ? std::sqrt(std::max(0.0, trace)) : kInf;
+  h.radius = sp_.reach_radius + std::max(sp_.z_d_min, sp_.sigma_k * rms) + sp_.intrusion;
   h.age = std::max(0.0, t - op.t_capture) + sp_.t_reaction;
   h.speed = op.v_WO.head<2>().norm();
   if (!op.v_WO.allFinite()) h.speed = kInf;

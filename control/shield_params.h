@@ -15,8 +15,11 @@ struct ShieldParams {
   // which the verdict's leg reach allows): the watchers see her vest, not
   // where her hands and feet are.
   double reach_radius = 0.825;
-  double sigma_k = 3.0;            // her disc grows by sigma_k times the estimate's largest plan std ...
-  double z_d_min = 0.1;            // m: ... and by at least this (Z_d; the verdict's, ideal perception)
+  // Her disc grows by Z_d = max(z_d_min, sigma_k sqrt(trace of the estimate's
+  // position covariance)), the verdict's Z_d; unwritten in a scenario, both
+  // follow validation.ssm (a calibration's k), and may not be written lower.
+  double sigma_k = 3.0;
+  double z_d_min = 0.1;            // m (the verdict's Z_d with ideal perception)
   double t_reaction = 0.1;         // s: from her estimate to the robots acting on it, besides its age (T_r)
   double intrusion = 0.1;          // m: C, kept between her reachable set and the formation's swept envelope
   double stop_decel = 2.0;         // 1/s^2: the failsafe's path-rate deceleration (the robots' velocities ramp with it)

@@ -64,6 +64,8 @@ void ReadSafetySection(const YAML::Node& n, const std::string& path, ScenarioCon
     if (r.Number("limb_speed", &p.reach.limb_speed, false) && !(p.reach.limb_speed >= 1.6))
       r.Problem("limb_speed", "must be >= 1.6 m/s (ISO/TS 15066's least hand speed)");
     NonNegative(r, "reach_radius", &p.reach_radius);
+    cfg.shield_sigma_k_declared = r.Has("sigma_k");
+    cfg.shield_z_d_min_declared = r.Has("z_d_min");
     NonNegative(r, "sigma_k", &p.sigma_k);
     NonNegative(r, "z_d_min", &p.z_d_min);
     NonNegative(r, "t_reaction", &p.t_reaction);

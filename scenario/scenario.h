@@ -179,6 +179,11 @@ struct ScenarioConfig {
   int leader = 0;
 
   control::CellControllerConfig controller;  // incl. safety.method (default shield)
+  // Whether safety.shield.sigma_k / z_d_min were written: when not, they
+  // follow the verdict's Z_d (validation.ssm.uncertainty_sigmas, a
+  // calibration's k, and position_uncertainty); when written, they may not
+  // be below it (the shield verifies against at least what it is judged by).
+  bool shield_sigma_k_declared = false, shield_z_d_min_declared = false;
   double envelope_margin = 0.1;  // m: added to every part of the formation's declared envelope (tracking error)
   double base_drift_margin = 0.35;  // m: added to each base disc: a base lags its grasp by up to 0.33 m at
                                     // 1.25x nominal speed in the paper cell (tests/sim/formation_geometry_test.cc)

@@ -232,6 +232,37 @@ void Loader::Control(const YAML::Node& n, const std::string& path) {
 
 }  // namespace internal
 
+namespace {
+
+// The shield's uncertainty term is never below the verdict's Z_d (its
+// ShieldParams promise): unwritten, safety.shield.sigma_k and z_d_min take
+// validation.ssm's uncertainty_sigmas (a calibration's k) and
+// position_uncertainty; written lower, the scenario is refused.
+void ShieldFollowsTheVerdictsZd(ScenarioConfig* cfg, std::vector<std::string>* problems) {
+  auto& sh = cfg->controller.safety.shield;
+  const validation::SsmParams& v = cfg->validation.ssm;
+  if (!cfg->shield_sigma_k_declared) {
+    sh.sigma_k = v.uncertainty_sigmas;
+  } else if (sh.sigma_k < v.uncertainty_sigmas - 1e-12) {
+    problems->push_back("safety.shield.sigma_k: " + std::to_string(sh.sigma_k) +
+                        " is below the verdict's validation.ssm.uncertainty_sigmas (" +
+                        std::to_string(v.uncertainty_sigmas) +
+                        "): the shield would verify against a smaller Z_d than the run is judged by; raise it, "
+                        "or leave it out to take the verdict's");
+  }
+  if (!cfg->shield_z_d_min_declared) {
+    sh.z_d_min = v.position_uncertainty;
+  } else if (sh.z_d_min < v.position_uncertainty - 1e-12) {
+    problems->push_back("safety.shield.z_d_min: " + std::to_string(sh.z_d_min) +
+                        " m is below the verdict's validation.ssm.position_uncertainty (" +
+                        std::to_string(v.position_uncertainty) +
+                        " m): the shield would verify against a smaller Z_d than the run is judged by; raise it, "
+                        "or leave it out to take the verdict's");
+  }
+}
+
+}  // namespace
+
 ScenarioConfig LoadScenarioFromString(const std::string& yaml, const std::string& source, const std::string& base_dir,
                                       const std::vector<FieldOverride>& overrides) {
   YAML::Node root = ResolveBase(ParseScenarioDocument(yaml, source), source, base_dir);
@@ -252,6 +283,7 @@ ScenarioConfig LoadScenarioFromString(const std::string& yaml, const std::string
   // A Z_d calibration's fit is judged on a sound scenario only (a wrong value
   // elsewhere would also move the fingerprint: one problem, not two).
   if (loader.problems.empty()) ApplyZdCalibration(root, &loader.cfg, &loader.problems);
+  if (loader.problems.empty()) ShieldFollowsTheVerdictsZd(&loader.cfg, &loader.problems);
   if (!loader.problems.empty()) throw ScenarioError(source, loader.problems);
   return loader.cfg;
 }

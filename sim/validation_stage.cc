@@ -119,6 +119,16 @@ void ValidationStage::Run(const Clock& clock, int attached_load, const std::vect
     if (e > z_d) over_error_.push_back(e);
   }
   const int over = static_cast<int>(over_error_.size());
+  // A committed stop (the shield's failsafe: every robot braking to rest on
+  // the safety channel) is judged by the sensing it was committed with: a
+  // Z_d that grows while the robots brake (a track re-initialised from one
+  // view, her error unchanged) is no motion of hers they could have stopped
+  // for. Her motion and theirs are judged as they are; the error against
+  // Z_d (above) keeps the current one.
+  const bool stopping = leader.mode == control::SafetyMode::kFailsafe;
+  if (stopping && !stopping_before_) z_d_at_stop_ = z_d;
+  stopping_before_ = stopping;
+  if (stopping) z_d = std::min(z_d, z_d_at_stop_);
   const Need need = NeedsQuery(clock, attached_load, z_d, over > 0);
   if (need == Need::kNone) {
     // The bound proved no violation this tick; the next one is a new onset.

@@ -18,6 +18,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <tuple>
 
@@ -118,6 +119,43 @@ TEST_P(ShieldOnRandomWalks, KeepsEveryMovingRobotOutOfHerReachAndFinishesTheTask
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, ShieldOnRandomWalks, ::testing::Values(3, 101, 2024, 77777));
+
+}  // namespace
+}  // namespace safecell::runner
+
+namespace safecell::runner {
+namespace {
+
+// Two persons walking at random, seen by the watchers (a sweep's find,
+// tests/scenarios/two_walkers_track_reborn.yaml): the shield commits its
+// failsafe for ben at 22.38 s, and while the robots brake his track is
+// born again from one view (his covariance's trace 9e-4 -> 0.19 m^2, his
+// error 2 cm). The verdict judges the committed stop by the Z_d it was
+// committed with: no SSM violation, no belief against the truth; judged by
+// the grown Z_d a wheel braking at 0.04 m/s, 1.64 m from his hand, was one.
+namespace fs = std::filesystem;
+
+TEST(CommittedStop, IsJudgedByTheSensingItWasCommittedWith) {
+  scenario::ScenarioConfig c =
+      scenario::LoadScenario(testing::SourcePath("tests/scenarios/two_walkers_track_reborn.yaml"));
+  c.duration = 23.0;
+  ASSERT_EQ(c.perception.mode, scenario::PerceptionMode::kWatchers);
+  RunOptions opt;
+  opt.out_dir = (fs::temp_directory_path() / ("safecell_committed_stop_" + std::to_string(getpid()))).string();
+  const RunSummary s = RunScenario(c, opt);
+  const auto events = testing::ReadEvents(opt.out_dir + "/events.csv");
+  fs::remove_all(opt.out_dir);
+  bool committed = false;
+  for (const auto& e : events) {
+    committed = committed || (e.kind == "transition" && e.detail.find("->failsafe") != std::string::npos &&
+                              e.t > 22.3 && e.t < 22.45);
+  }
+  EXPECT_TRUE(committed) << "the failsafe this case is about";
+  EXPECT_EQ(s.ssm.violations, 0);
+  EXPECT_EQ(s.belief_events, 0);
+  EXPECT_EQ(s.contacts.at(twin::ContactKind::kRobotHuman).critical, 0);
+  EXPECT_EQ(s.z_d_check.uncovered, 0) << "no error over Z_d where a margin was smaller";
+}
 
 }  // namespace
 }  // namespace safecell::runner

@@ -73,6 +73,40 @@ TEST(ZdCalibration, AFileThatIsMissingMalformedOrOfAnotherCellIsAProblemNamingTh
 // bounded field of the cameras, the perception settings and the cell's
 // layout (a field left out of it would let a calibration of other cameras
 // pass), and not with a written-out default, the mode or z_d.
+// The shield verifies against at least the Z_d the run is judged by: its
+// sigma_k and z_d_min follow validation.ssm (and a calibration's k) unless
+// written, and written lower they are refused, naming the field.
+TEST(ZdCalibration, TheShieldsUncertaintyFollowsTheVerdictsAndIsNeverWrittenBelowIt) {
+  const std::string walk = testing::ReadFile(testing::SourcePath("scenarios/random_walk.yaml"));  // paper_cell.json
+  auto load = [&](const std::vector<FieldOverride>& sets) {
+    return LoadScenarioFromString(walk, "test.yaml", testing::SourcePath("scenarios"), sets);
+  };
+  const ScenarioConfig calibrated = load({});
+  EXPECT_GT(calibrated.validation.ssm.uncertainty_sigmas, 3.0);  // the calibration's k (3.32)
+  EXPECT_EQ(calibrated.controller.safety.shield.sigma_k, calibrated.validation.ssm.uncertainty_sigmas);
+  EXPECT_EQ(calibrated.controller.safety.shield.z_d_min, calibrated.validation.ssm.position_uncertainty);
+  const ScenarioConfig declared =
+      load({{"perception.z_d", "~"}, {"validation.ssm.uncertainty_sigmas", "4.0"},
+            {"validation.ssm.position_uncertainty", "0.15"}});
+  EXPECT_EQ(declared.controller.safety.shield.sigma_k, 4.0);
+  EXPECT_EQ(declared.controller.safety.shield.z_d_min, 0.15);
+  EXPECT_EQ(load({{"safety.shield.sigma_k", "5.0"}}).controller.safety.shield.sigma_k, 5.0);  // more: kept
+  auto problem = [&](const std::vector<FieldOverride>& sets) -> std::string {
+    try {
+      load(sets);
+    } catch (const ScenarioError& e) {
+      return e.problems().size() == 1 ? e.problems()[0] : "";
+    }
+    return "";
+  };
+  const std::string low_k = problem({{"safety.shield.sigma_k", "3.0"}});
+  EXPECT_EQ(low_k.rfind("safety.shield.sigma_k:", 0), 0u) << low_k;
+  EXPECT_NE(low_k.find("uncertainty_sigmas"), std::string::npos) << low_k;
+  const std::string low_floor = problem({{"safety.shield.z_d_min", "0.05"}});
+  EXPECT_EQ(low_floor.rfind("safety.shield.z_d_min:", 0), 0u) << low_floor;
+  EXPECT_NE(low_floor.find("position_uncertainty"), std::string::npos) << low_floor;
+}
+
 TEST(ZdCalibration, TheFingerprintMovesWithEveryFieldOfTheWatchersThePerceptionAndTheCell) {
   // The paper cell with an occluder and a camera fault, so that every list has an item.
   std::string text = Replace(Paper(), "  stations:\n",
