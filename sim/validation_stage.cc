@@ -94,29 +94,36 @@ Eigen::Vector3d ValidationStage::PointVelocity(int body, const Eigen::Vector3d& 
 void ValidationStage::Run(const Clock& clock, int attached_load, const std::vector<control::OperatorEstimate>& estimates,
                           const std::vector<PersonBelief>& persons, const control::SafetyStatus& leader, double f_min,
                           control::EventSink* events) {
-  // Z_d: the tracker's 3 sigma with the watchers, a stated constant with ideal perception.
+  // Z_d, each person's own (estimates[k] is the leader's estimate of person
+  // k): the tracker's k sigma with the watchers (the root of her
+  // covariance's trace), a stated constant with ideal perception; never
+  // below the constant, and while she is not tracked (no estimate, or a
+  // covariance that is not finite), what she can walk in the time the
+  // watchers take to declare her lost is added. Her pairs are judged with
+  // hers: another person's uncertainty (one leaving the cell at its edge,
+  // say) is none about her. The bound's schedule takes the largest.
   const validation::SsmParams& sp = model_.config.validation.ssm;
-  // Never below the stated constant; while the person is not tracked (no
-  // estimate, or a covariance that is not finite), what she can walk in
-  // the time the watchers take to declare her lost is added.
-  // With several persons, the largest of theirs (one Z_d for every pair).
   const bool watchers = model_.config.perception.mode == scenario::PerceptionMode::kWatchers;
-  double z_d = sp.position_uncertainty;
-  for (const control::OperatorEstimate& estimate : estimates) {
-    if (!watchers) break;
+  auto own_z_d = [&](const control::OperatorEstimate& estimate) {
+    if (!watchers) return sp.position_uncertainty;
     const double trace = estimate.position_cov.trace();
     if (estimate.valid && std::isfinite(trace)) {
-      z_d = std::max(z_d, sp.uncertainty_sigmas * std::sqrt(std::max(0.0, trace)));
-    } else {
-      z_d = std::max(z_d, sp.position_uncertainty + sp.human_speed * model_.config.perception.lost_after);
+      return std::max(sp.position_uncertainty, sp.uncertainty_sigmas * std::sqrt(std::max(0.0, trace)));
     }
-  }
-  // Each person's error against the Z_d just set (the truth: validation's to read).
+    return sp.position_uncertainty + sp.human_speed * model_.config.perception.lost_after;
+  };
+  double z_d_all = sp.position_uncertainty;
+  for (const control::OperatorEstimate& estimate : estimates) z_d_all = std::max(z_d_all, own_z_d(estimate));
+  const bool per_person = estimates.size() == persons.size();
+  z_d_person_.resize(persons.size());
+  for (size_t k = 0; k < persons.size(); ++k) z_d_person_[k] = per_person ? own_z_d(estimates[k]) : z_d_all;
+  // Each person's error against her Z_d (the truth: validation's to read).
   over_error_.clear();
-  for (const PersonBelief& pb : persons) {
+  for (size_t k = 0; k < persons.size(); ++k) {
+    const PersonBelief& pb = persons[k];
     if (!watchers || !pb.estimate || !pb.truth || !pb.estimate->valid) continue;
     const double e = (pb.estimate->p_WO - pb.truth->p_WC).norm();
-    if (e > z_d) over_error_.push_back(e);
+    if (e > z_d_person_[k]) over_error_.push_back(e);
   }
   const int over = static_cast<int>(over_error_.size());
   // A committed stop (the shield's failsafe: every robot braking to rest on
@@ -126,9 +133,13 @@ void ValidationStage::Run(const Clock& clock, int attached_load, const std::vect
   // for. Her motion and theirs are judged as they are; the error against
   // Z_d (above) keeps the current one.
   const bool stopping = leader.mode == control::SafetyMode::kFailsafe;
-  if (stopping && !stopping_before_) z_d_at_stop_ = z_d;
+  if (stopping && (!stopping_before_ || z_d_at_stop_.size() != z_d_person_.size())) z_d_at_stop_ = z_d_person_;
   stopping_before_ = stopping;
-  if (stopping) z_d = std::min(z_d, z_d_at_stop_);
+  double z_d = sp.position_uncertainty;
+  for (size_t k = 0; k < z_d_person_.size(); ++k) {
+    if (stopping) z_d_person_[k] = std::min(z_d_person_[k], z_d_at_stop_[k]);
+    z_d = std::max(z_d, z_d_person_[k]);
+  }
   const Need need = NeedsQuery(clock, attached_load, z_d, over > 0);
   if (need == Need::kNone) {
     // The bound proved no violation this tick; the next one is a new onset.
@@ -222,7 +233,7 @@ void ValidationStage::Query(const Clock& clock, int attached_load, double z_d, c
   // SSM for each mover against each person; the mover's entry is the
   // person with its smallest margin (a violation first: a moving pair with a
   // negative margin), unknown if any person's pair is.
-  auto ssm_of = [&](const std::string& name, const twin::SignedDistancePair& p) {
+  auto ssm_of = [&](const std::string& name, const twin::SignedDistancePair& p, size_t person) {
     MoverSsm m;
     m.name = name;
     m.pair = p;
@@ -262,22 +273,23 @@ void ValidationStage::Query(const Clock& clock, int attached_load, double z_d, c
         h.v_limb = std::max(sp.limb_speed, m.v_limb_toward);
         h.limb_room = m.limb_room;
       }
-      m.terms = validation::ProtectiveSeparation(sp, h, m.v_r_toward, z_d);
+      m.terms = validation::ProtectiveSeparation(
+          sp, h, m.v_r_toward, person < z_d_person_.size() ? z_d_person_[person] : z_d);
       m.margin = p.distance - m.terms.S_p;
     }
     return m;
   };
   auto add_mover = [&](const std::string& name, const std::vector<twin::SignedDistancePair>& per_person) {
-    for (const twin::SignedDistancePair& p : per_person) {
-      if (!p.valid) {  // unknown: the failed pair (its ids), no margin
-        out_.movers.push_back(ssm_of(name, p));
+    for (size_t k = 0; k < per_person.size(); ++k) {
+      if (!per_person[k].valid) {  // unknown: the failed pair (its ids), no margin
+        out_.movers.push_back(ssm_of(name, per_person[k], k));
         return;
       }
     }
     auto violates = [](const MoverSsm& m) { return m.moving && m.margin < 0.0; };
-    MoverSsm worst = ssm_of(name, per_person.front());
+    MoverSsm worst = ssm_of(name, per_person.front(), 0);
     for (size_t k = 1; k < per_person.size(); ++k) {
-      MoverSsm m = ssm_of(name, per_person[k]);
+      MoverSsm m = ssm_of(name, per_person[k], k);
       if (violates(m) != violates(worst) ? violates(m) : m.margin < worst.margin) worst = m;
     }
     out_.movers.push_back(worst);

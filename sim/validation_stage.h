@@ -175,8 +175,9 @@ class ValidationStage {
   std::vector<double> step_;                // per group: this tick's displacement bound, m
   bool must_query_ = true;                  // first tick, or the last answer was unknown
   bool unknown_before_ = false, violation_before_ = false, belief_before_ = false;
-  bool stopping_before_ = false;  // the leader in a committed failsafe on the last tick
-  double z_d_at_stop_ = 0.0;      // m, Z_d on the tick that failsafe was committed
+  bool stopping_before_ = false;    // the leader in a committed failsafe on the last tick
+  std::vector<double> z_d_person_;  // m, this tick's Z_d of each person (her pairs' S_p)
+  std::vector<double> z_d_at_stop_; // m, each person's Z_d on the tick that failsafe was committed
   std::vector<double> over_error_;          // this tick: the errors of the persons over Z_d
   static constexpr int kMaxFallbackEvents = 20;
   int fallback_events_ = 0;

@@ -159,3 +159,29 @@ TEST(CommittedStop, IsJudgedByTheSensingItWasCommittedWith) {
 
 }  // namespace
 }  // namespace safecell::runner
+
+namespace safecell::runner {
+namespace {
+
+// Two persons walking at random with the watchers (a sweep's find,
+// tests/scenarios/two_walkers_one_leaving.yaml): one leaves by the floor's
+// edge with a wide covariance while the other walks beside a moving base,
+// tracked to 2 cm. Each person's pairs are judged with her own Z_d: no SSM
+// violation; with the largest Z_d for every pair, one (margin -0.024 m).
+TEST(PerPersonZd, AnotherPersonsUncertaintyIsNoneAboutHer) {
+  scenario::ScenarioConfig c =
+      scenario::LoadScenario(testing::SourcePath("tests/scenarios/two_walkers_one_leaving.yaml"));
+  c.duration = 55.0;
+  ASSERT_EQ(c.perception.mode, scenario::PerceptionMode::kWatchers);
+  RunOptions opt;
+  opt.out_dir =
+      (std::filesystem::temp_directory_path() / ("safecell_per_person_zd_" + std::to_string(getpid()))).string();
+  const RunSummary s = RunScenario(c, opt);
+  std::filesystem::remove_all(opt.out_dir);
+  EXPECT_EQ(s.ssm.violations, 0);
+  EXPECT_EQ(s.belief_events, 0);
+  EXPECT_EQ(s.z_d_check.uncovered, 0);
+}
+
+}  // namespace
+}  // namespace safecell::runner
