@@ -39,11 +39,8 @@ double Shield::StopTime(double s_dot, double decel) const { return std::max(s_do
 Shield::Reach Shield::ReachOf(const OperatorEstimate& op, double t) const {
   Reach h;
   h.p = op.p_WO.head<2>();
-  // Z_d as the verdict takes it: sigma_k times the root of the position
-  // covariance's trace (its RMS error in 3-D), at least z_d_min.
-  const double trace = op.position_cov.trace();
-  const double rms = std::isfinite(trace) ? std::sqrt(std::max(0.0, trace)) : kInf;
-  h.radius = sp_.reach_radius + std::max(sp_.z_d_min, sp_.sigma_k * rms) + sp_.intrusion;
+  // Z_d as the verdict takes it (control/operator_estimate.h).
+  h.radius = sp_.reach_radius + SensingUncertainty(op, sp_.sigma_k, sp_.z_d_min) + sp_.intrusion;
   h.age = std::max(0.0, t - op.t_capture) + sp_.t_reaction;
   h.speed = op.v_WO.head<2>().norm();
   if (!op.v_WO.allFinite()) h.speed = kInf;

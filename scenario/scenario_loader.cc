@@ -239,26 +239,21 @@ namespace {
 // validation.ssm's uncertainty_sigmas (a calibration's k) and
 // position_uncertainty; written lower, the scenario is refused.
 void ShieldFollowsTheVerdictsZd(ScenarioConfig* cfg, std::vector<std::string>* problems) {
+  auto follow = [&](bool declared, double* shield, double verdict, const char* field, const char* verdict_field,
+                    const char* unit) {
+    if (!declared) {
+      *shield = verdict;
+    } else if (*shield < verdict - 1e-12) {
+      problems->push_back(std::string("safety.shield.") + field + ": " + std::to_string(*shield) + unit +
+                          " is below the verdict's validation.ssm." + verdict_field + " (" + std::to_string(verdict) +
+                          unit + "): the shield would verify against a smaller Z_d than the run is judged by; "
+                          "raise it, or leave it out to take the verdict's");
+    }
+  };
   auto& sh = cfg->controller.safety.shield;
   const validation::SsmParams& v = cfg->validation.ssm;
-  if (!cfg->shield_sigma_k_declared) {
-    sh.sigma_k = v.uncertainty_sigmas;
-  } else if (sh.sigma_k < v.uncertainty_sigmas - 1e-12) {
-    problems->push_back("safety.shield.sigma_k: " + std::to_string(sh.sigma_k) +
-                        " is below the verdict's validation.ssm.uncertainty_sigmas (" +
-                        std::to_string(v.uncertainty_sigmas) +
-                        "): the shield would verify against a smaller Z_d than the run is judged by; raise it, "
-                        "or leave it out to take the verdict's");
-  }
-  if (!cfg->shield_z_d_min_declared) {
-    sh.z_d_min = v.position_uncertainty;
-  } else if (sh.z_d_min < v.position_uncertainty - 1e-12) {
-    problems->push_back("safety.shield.z_d_min: " + std::to_string(sh.z_d_min) +
-                        " m is below the verdict's validation.ssm.position_uncertainty (" +
-                        std::to_string(v.position_uncertainty) +
-                        " m): the shield would verify against a smaller Z_d than the run is judged by; raise it, "
-                        "or leave it out to take the verdict's");
-  }
+  follow(cfg->shield_sigma_k_declared, &sh.sigma_k, v.uncertainty_sigmas, "sigma_k", "uncertainty_sigmas", "");
+  follow(cfg->shield_z_d_min_declared, &sh.z_d_min, v.position_uncertainty, "z_d_min", "position_uncertainty", " m");
 }
 
 }  // namespace

@@ -106,15 +106,13 @@ void ValidationStage::Run(const Clock& clock, int attached_load, const std::vect
   const bool watchers = model_.config.perception.mode == scenario::PerceptionMode::kWatchers;
   auto own_z_d = [&](const control::OperatorEstimate& estimate) {
     if (!watchers) return sp.position_uncertainty;
-    const double trace = estimate.position_cov.trace();
-    if (estimate.valid && std::isfinite(trace)) {
-      return std::max(sp.position_uncertainty, sp.uncertainty_sigmas * std::sqrt(std::max(0.0, trace)));
-    }
+    const double z = control::SensingUncertainty(estimate, sp.uncertainty_sigmas, sp.position_uncertainty);
+    if (estimate.valid && std::isfinite(z)) return z;
     return sp.position_uncertainty + sp.human_speed * model_.config.perception.lost_after;
   };
-  double z_d_all = sp.position_uncertainty;
-  for (const control::OperatorEstimate& estimate : estimates) z_d_all = std::max(z_d_all, own_z_d(estimate));
   const bool per_person = estimates.size() == persons.size();
+  double z_d_all = sp.position_uncertainty;  // without one estimate per person: the largest for every pair
+  for (size_t k = 0; k < estimates.size() && !per_person; ++k) z_d_all = std::max(z_d_all, own_z_d(estimates[k]));
   z_d_person_.resize(persons.size());
   for (size_t k = 0; k < persons.size(); ++k) z_d_person_[k] = per_person ? own_z_d(estimates[k]) : z_d_all;
   // Each person's error against her Z_d (the truth: validation's to read).

@@ -107,7 +107,7 @@ class LazyAabbWorld final : public btCollisionWorld {
       if (p.radius < 0.0) {
         btVector3 lo, hi;
         o->getCollisionShape()->getAabb(btTransform::getIdentity(), lo, hi);
-        p.radius = std::max(lo.length(), hi.length());
+        p.radius = 0.0;
         for (int c = 0; c < 8; ++c) {
           const btVector3 corner((c & 1) ? hi.x() : lo.x(), (c & 2) ? hi.y() : lo.y(), (c & 4) ? hi.z() : lo.z());
           p.radius = std::max(p.radius, corner.length());

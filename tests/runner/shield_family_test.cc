@@ -126,6 +126,25 @@ INSTANTIATE_TEST_SUITE_P(Seeds, ShieldOnRandomWalks, ::testing::Values(3, 101, 2
 namespace safecell::runner {
 namespace {
 
+// A test scenario of two persons with the watchers, run for `duration`
+// seconds; its events with it.
+struct WatchedRun {
+  RunSummary s;
+  std::vector<testing::Event> events;
+};
+WatchedRun RunWithTheWatchers(const std::string& name, double duration) {
+  scenario::ScenarioConfig c = scenario::LoadScenario(testing::SourcePath("tests/scenarios/" + name + ".yaml"));
+  c.duration = duration;
+  EXPECT_EQ(c.perception.mode, scenario::PerceptionMode::kWatchers);
+  RunOptions opt;
+  opt.out_dir =
+      (std::filesystem::temp_directory_path() / ("safecell_" + name + "_" + std::to_string(getpid()))).string();
+  WatchedRun r{RunScenario(c, opt), {}};
+  r.events = testing::ReadEvents(opt.out_dir + "/events.csv");
+  std::filesystem::remove_all(opt.out_dir);
+  return r;
+}
+
 // Two persons walking at random, seen by the watchers (a sweep's find,
 // tests/scenarios/two_walkers_track_reborn.yaml): the shield commits its
 // failsafe for ben at 22.38 s, and while the robots brake his track is
@@ -133,35 +152,19 @@ namespace {
 // error 2 cm). The verdict judges the committed stop by the Z_d it was
 // committed with: no SSM violation, no belief against the truth; judged by
 // the grown Z_d a wheel braking at 0.04 m/s, 1.64 m from his hand, was one.
-namespace fs = std::filesystem;
-
 TEST(CommittedStop, IsJudgedByTheSensingItWasCommittedWith) {
-  scenario::ScenarioConfig c =
-      scenario::LoadScenario(testing::SourcePath("tests/scenarios/two_walkers_track_reborn.yaml"));
-  c.duration = 23.0;
-  ASSERT_EQ(c.perception.mode, scenario::PerceptionMode::kWatchers);
-  RunOptions opt;
-  opt.out_dir = (fs::temp_directory_path() / ("safecell_committed_stop_" + std::to_string(getpid()))).string();
-  const RunSummary s = RunScenario(c, opt);
-  const auto events = testing::ReadEvents(opt.out_dir + "/events.csv");
-  fs::remove_all(opt.out_dir);
+  const WatchedRun r = RunWithTheWatchers("two_walkers_track_reborn", 23.0);
   bool committed = false;
-  for (const auto& e : events) {
+  for (const auto& e : r.events) {
     committed = committed || (e.kind == "transition" && e.detail.find("->failsafe") != std::string::npos &&
                               e.t > 22.3 && e.t < 22.45);
   }
   EXPECT_TRUE(committed) << "the failsafe this case is about";
-  EXPECT_EQ(s.ssm.violations, 0);
-  EXPECT_EQ(s.belief_events, 0);
-  EXPECT_EQ(s.contacts.at(twin::ContactKind::kRobotHuman).critical, 0);
-  EXPECT_EQ(s.z_d_check.uncovered, 0) << "no error over Z_d where a margin was smaller";
+  EXPECT_EQ(r.s.ssm.violations, 0);
+  EXPECT_EQ(r.s.belief_events, 0);
+  EXPECT_EQ(r.s.contacts.at(twin::ContactKind::kRobotHuman).critical, 0);
+  EXPECT_EQ(r.s.z_d_check.uncovered, 0) << "no error over Z_d where a margin was smaller";
 }
-
-}  // namespace
-}  // namespace safecell::runner
-
-namespace safecell::runner {
-namespace {
 
 // Two persons walking at random with the watchers (a sweep's find,
 // tests/scenarios/two_walkers_one_leaving.yaml): one leaves by the floor's
@@ -169,18 +172,10 @@ namespace {
 // tracked to 2 cm. Each person's pairs are judged with her own Z_d: no SSM
 // violation; with the largest Z_d for every pair, one (margin -0.024 m).
 TEST(PerPersonZd, AnotherPersonsUncertaintyIsNoneAboutHer) {
-  scenario::ScenarioConfig c =
-      scenario::LoadScenario(testing::SourcePath("tests/scenarios/two_walkers_one_leaving.yaml"));
-  c.duration = 55.0;
-  ASSERT_EQ(c.perception.mode, scenario::PerceptionMode::kWatchers);
-  RunOptions opt;
-  opt.out_dir =
-      (std::filesystem::temp_directory_path() / ("safecell_per_person_zd_" + std::to_string(getpid()))).string();
-  const RunSummary s = RunScenario(c, opt);
-  std::filesystem::remove_all(opt.out_dir);
-  EXPECT_EQ(s.ssm.violations, 0);
-  EXPECT_EQ(s.belief_events, 0);
-  EXPECT_EQ(s.z_d_check.uncovered, 0);
+  const WatchedRun r = RunWithTheWatchers("two_walkers_one_leaving", 55.0);
+  EXPECT_EQ(r.s.ssm.violations, 0);
+  EXPECT_EQ(r.s.belief_events, 0);
+  EXPECT_EQ(r.s.z_d_check.uncovered, 0);
 }
 
 }  // namespace
