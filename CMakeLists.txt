@@ -49,13 +49,24 @@ target_compile_options(safecell_warnings INTERFACE
   -Woverloaded-virtual -Wdouble-promotion
   $<$<BOOL:${SAFECELL_WERROR}>:-Werror>)
 
-# Precompiled headers: the standard library and Eigen, parsed once per target
-# instead of once per file (a clean build on 2 cores: docs/TESTING.md).
+# Precompiled headers: the standard library and Eigen, parsed once per group
+# of targets compiled with the same flags instead of once per file (a clean
+# build on 2 cores: docs/TESTING.md). safecell_pch(TARGET GROUP [HEADERS...]):
+# the group's first target builds the header, the others reuse it (REUSE_FROM;
+# a target whose definitions differ from its group's needs a group of its
+# own, or the compiler refuses the header).
 option(SAFECELL_PCH "Precompile the common standard and Eigen headers" ON)
-function(safecell_pch target)
-  if(SAFECELL_PCH)
+function(safecell_pch target group)
+  if(NOT SAFECELL_PCH)
+    return()
+  endif()
+  get_property(owner GLOBAL PROPERTY SAFECELL_PCH_OWNER_${group})
+  if(owner)
+    target_precompile_headers(${target} REUSE_FROM ${owner})
+  else()
     target_precompile_headers(${target} PRIVATE <algorithm> <cmath> <limits> <map> <memory> <sstream>
                               <stdexcept> <string> <vector> <Eigen/Core> <Eigen/Geometry> ${ARGN})
+    set_property(GLOBAL PROPERTY SAFECELL_PCH_OWNER_${group} ${target})
   endif()
 endfunction()
 
@@ -70,7 +81,12 @@ function(safecell_module name)
   target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/safecell>)
   target_link_libraries(${name} PUBLIC ${M_PUBLIC_DEPS} PRIVATE ${M_PRIVATE_DEPS} $<BUILD_INTERFACE:safecell_warnings>)
-  safecell_pch(${name})
+  # Bullet's headers come with BT_USE_DOUBLE_PRECISION: those modules share a header of their own.
+  set(pch_group module)
+  if("Bullet::Collision" IN_LIST M_PUBLIC_DEPS OR "Bullet::Collision" IN_LIST M_PRIVATE_DEPS)
+    set(pch_group module_bullet)
+  endif()
+  safecell_pch(${name} ${pch_group})
 endfunction()
 
 add_subdirectory(control)

@@ -6,7 +6,8 @@
 namespace safecell::perception {
 
 ViewFootprint PredictFootprint(const CameraModel& camera, const Eigen::Vector3d& p_chest_W,
-                               const Eigen::Vector3d& semi_axes, const VestDetection& blob) {
+                               const Eigen::Vector3d& semi_axes, const VestDetection& blob,
+                               const CentroidBias& bias) {
   ViewFootprint out;
   const Eigen::Vector3d p_C = camera.X_CW() * p_chest_W;
   if (!(p_C.z() > 0.0)) return out;
@@ -27,11 +28,11 @@ ViewFootprint PredictFootprint(const CameraModel& camera, const Eigen::Vector3d&
                       out.uv.y() + half_h > cfg.height;
   out.fill = out.expected_area_px > 0.0 ? std::clamp(blob.area_px / out.expected_area_px, 0.0, 1.0) : 0.0;
   // A whole vest passes the colour test on kWholeFill of its ellipse or
-  // more (its shaded rim falls below the detector's r_min). Below that,
-  // losing a share 1 - fill / kWholeFill of a disc moves the centroid of
-  // what is left by at most that share of its radius (a half disc:
-  // 0.42 R <= 0.5 R; a sliver: up to R).
-  out.bias_px = out.radius_px * std::max(0.0, 1.0 - out.fill / kWholeFill);
+  // more (its shaded rim falls below the detector's r_min); less is a vest
+  // hidden in part. The centroid's offset grows with the share lost
+  // (CentroidBias, measured).
+  out.partial = out.fill < kWholeFill || out.cut_by_border;
+  out.bias_px = bias.Std(out.radius_px, out.fill);
   // Cut by the border, the lost part is known: the footprint's overflow c
   // beyond the edge. The rest's centroid moves by at most 0.6 c (a half
   // disc, c = R: 0.42 R), and never by more than R.

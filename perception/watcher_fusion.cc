@@ -18,7 +18,7 @@ bool WatcherObserver::Fuse(double t, const std::vector<VestDetection>& det, Eige
   Track& track = tracks_[static_cast<size_t>(person)];
   const bool geometric = params_.covariance == WatcherParams::Covariance::kGeometric;
   // Each view's pixel noise: a whole blob's, widened by its centroid's bias
-  // bound against the footprint the track predicts (none before it is born).
+  // against the footprint the track predicts (a whole vest's before it is born).
   Eigen::Vector3d p_pred = Eigen::Vector3d::Zero();
   const bool predicted = geometric && track.tracker.initialized();
   if (predicted) {
@@ -31,25 +31,22 @@ bool WatcherObserver::Fuse(double t, const std::vector<VestDetection>& det, Eige
   std::vector<double> sigma_px, bias_px;  // per used view: the whole noise, and its bias part
   for (size_t i = 0; i < det.size(); ++i) {
     if (!det[i].found) continue;
-    // Before the track is born, the blob's own size stands in for the footprint's.
-    double radius = std::sqrt(det[i].area_px / M_PI), partial = 0.0;
+    // Before the track is born, a whole vest's bias at the blob's own size.
+    // (a floor keeps the bias information finite when the model's terms are 0)
+    double b = std::max(1e-3, params_.bias.Std(std::sqrt(det[i].area_px / M_PI), 1.0));
     if (predicted) {
-      const ViewFootprint fp = PredictFootprint(cameras_[i], p_pred, params_.persons[static_cast<size_t>(person)].vest_semi_axes,
-                                                det[i]);
+      const ViewFootprint fp = PredictFootprint(cameras_[i], p_pred,
+                                                params_.persons[static_cast<size_t>(person)].vest_semi_axes, det[i],
+                                                params_.bias);
       if (fp.in_front && fp.fill < params_.min_fill) {
         ++track.stats.dropped_views;
         continue;
       }
       if (fp.in_front) {
-        radius = fp.radius_px;
-        if (fp.bias_px > 0.0) {
-          ++track.stats.partial_views;
-          partial = fp.bias_px;
-        }
+        track.stats.partial_views += fp.partial;
+        b = std::max(1e-3, fp.bias_px);
       }
     }
-    // (a floor keeps the bias information finite when bias_fraction is 0)
-    const double b = std::max({1e-3, params_.bias_floor_px, params_.bias_fraction * radius}) + partial;
     seen.push_back(static_cast<int>(i));
     bias_px.push_back(b);
     sigma_px.push_back(std::hypot(params_.detection_sigma_px, b));

@@ -28,6 +28,7 @@
 #include "perception/motion_blur.h"
 #include "perception/operator_observer.h"
 #include "perception/renderer.h"
+#include "perception/view_footprint.h"
 #include "perception/vest_detector.h"
 #include "perception/worker_pool.h"
 #include "twin/cell_world.h"
@@ -82,13 +83,15 @@ struct WatcherParams {
   double detection_sigma_px = 0.25;  // px: a whole vest's centroid noise
   double height_std = 0.02;         // m: the chest-height prior's (her walk's bob, her stance)
   double min_fill = 0.2;            // a blob with less of the predicted footprint is not used
-  // The visible vest's centroid lies within bias_fraction of the
-  // footprint's radius of the chest's image (shading, an arm in front, her
-  // posture): a bias that stays while she does, which the tracker cannot
-  // average out; the fused measurement's bias covariance is added to the
-  // estimate's (kGeometric).
-  double bias_fraction = 0.045;
-  double bias_floor_px = 0.0;  // ... and at least this many pixels (the blob's edge: shading, the lens's blur)
+  // The visible vest's centroid is off the chest's image by a bias (shading,
+  // an arm in front, her posture) that stays while she does, which the
+  // tracker cannot average out; the fused measurement's bias covariance is
+  // added to the estimate's (kGeometric). Its std, per image axis, grows
+  // with the share of the predicted footprint the blob lacks
+  // (perception/view_footprint.h's CentroidBias): `fraction` of the
+  // footprint's radius for a whole vest, `per_loss` more per share lost, at
+  // least `floor_px` (the blob's edge: shading, the lens's blur).
+  CentroidBias bias;
   double two_view_std = 0.02;       // m, measurement std with two views (kConstant)
   double one_view_std = 0.08;       // m, with one view (the height prior; kConstant)
   double link_jitter = 0.0;            // s: each estimate is late by latency + U[0, link_jitter] ...

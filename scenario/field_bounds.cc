@@ -162,6 +162,7 @@ const std::vector<FieldBound> kBounds = {
     {"perception.measurement.height_std", 0, 1, "m", kReal, "the chest-height prior's std"},
     {"perception.measurement.min_fill", 0, 1, "", kReal, "a share of the predicted footprint"},
     {"perception.measurement.bias_fraction", 0, 1, "", kReal, "a share of the vest's image radius"},
+    {"perception.measurement.bias_per_loss", 0, 1, "", kReal, "the radius's share per share of footprint lost"},
     {"perception.measurement.bias_floor_px", 0, 100, "px", kReal, "the vest centroid's least bias"},
     {"perception.lost_after", 0, 60, "s", kReal, "a time (> 0)"},
     {"perception.sensor.quantum_efficiency", 0, 1, "e-/photon", kReal, "EMVA 1288's eta"},

@@ -1,18 +1,22 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# safecell_test(NAME source.cc LIBS... [COST C]): one GoogleTest executable,
+# safecell_test(NAME source.cc LIBS... [COST C] [PCH_GROUP G]): one GoogleTest executable,
 # its tests registered with CTest one by one. COST: CTest starts tests of a
 # higher cost first (a fresh clone has no timings of its own), so the
-# whole-run tests do not end the suite alone on one core.
+# whole-run tests do not end the suite alone on one core. PCH_GROUP: a suite
+# with compile definitions of its own (the others share one header).
 function(safecell_test name)
-  cmake_parse_arguments(T "" "COST" "LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "COST;PCH_GROUP" "LIBS" ${ARGN})
+  if(NOT T_PCH_GROUP)
+    set(T_PCH_GROUP test)
+  endif()
   if(NOT T_COST)
     set(T_COST 0)
   endif()
   add_executable(${name} ${T_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main safecell_warnings)
-  safecell_pch(${name} <gtest/gtest.h>)
+  safecell_pch(${name} ${T_PCH_GROUP} <gtest/gtest.h>)
   target_compile_definitions(${name} PRIVATE
     SAFECELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SAFECELL_BINARY="$<TARGET_FILE:safecell>")
@@ -60,7 +64,8 @@ safecell_test(twin_test
   twin/robot_geometry_test.cc
   twin/robot_model_test.cc
   twin/operator_script_test.cc
-  LIBS safecell_clearance)
+  LIBS safecell_clearance
+  PCH_GROUP test_twin)
 target_compile_definitions(twin_test PRIVATE SAFECELL_GENERATOR="$<TARGET_FILE:generate_meshes>")
 add_dependencies(twin_test generate_meshes)
 
@@ -121,6 +126,7 @@ safecell_test(runner_test
   runner/occluder_test.cc
   runner/contact_classes_test.cc
   runner/shield_family_test.cc
+  runner/standing_estimate_test.cc
   runner/replay_test.cc
   runner/png_file_test.cc
   validation/summary_keys_test.cc
@@ -140,7 +146,8 @@ safecell_test(golden_test
 safecell_test(sweep_test
   sweep/sweep_test.cc
   sweep/calibrate_test.cc
-  LIBS safecell_sweep safecell_validation nlohmann_json::nlohmann_json opencv_imgcodecs opencv_core)
+  LIBS safecell_sweep safecell_validation nlohmann_json::nlohmann_json opencv_imgcodecs opencv_core
+  PCH_GROUP test_mpi)
 add_dependencies(sweep_test safecell)
 
 safecell_test(validation_report_test

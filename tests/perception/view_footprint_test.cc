@@ -3,8 +3,8 @@
 // at least kWholeFill of it; a vest cut by the image's edge or hidden in
 // part behind a station's corner is flagged, and on every such view the
 // blob's centroid lies within three of the widened sigmas the fusion then
-// uses (perception/watcher_observer.h's defaults) of the chest's true
-// pixel, where the unwidened sigma would not cover it.
+// uses (perception/watcher_observer.h's defaults, CentroidBias) of the
+// chest's true pixel, where a whole vest's sigma would not cover it.
 #include "perception/view_footprint.h"
 
 #include <gtest/gtest.h>
@@ -49,7 +49,9 @@ Case Look(const CameraModel& cam, const OperatorScene& scene, const twin::MeshSe
   Case c;
   c.blob = VestDetector().Detect(img.bgr);
   if (!c.blob.found) return c;
-  c.fp = PredictFootprint(cam, scene.chest(), twin::ChestSemiAxes(twin::HumanBodyDims::FromStature(1.75)), c.blob);
+  const WatcherParams p;
+  c.fp = PredictFootprint(cam, scene.chest(), twin::ChestSemiAxes(twin::HumanBodyDims::FromStature(1.75)), c.blob,
+                          p.bias);
   c.error_px = (c.blob.uv - cam.ProjectWorld(scene.chest())).norm();
   return c;
 }
@@ -57,7 +59,7 @@ Case Look(const CameraModel& cam, const OperatorScene& scene, const twin::MeshSe
 // The pixel sigma the fusion gives the view, as WatcherObserver::Fuse does.
 double WidenedSigma(const ViewFootprint& fp) {
   const WatcherParams p;
-  return std::hypot(p.detection_sigma_px, p.bias_fraction * fp.radius_px + fp.bias_px);
+  return std::hypot(p.detection_sigma_px, fp.bias_px);
 }
 
 TEST(ViewFootprint, AWholeVestFillsItsFootprintAndIsNotWidened) {
@@ -72,7 +74,10 @@ TEST(ViewFootprint, AWholeVestFillsItsFootprintAndIsNotWidened) {
                   c.blob.area_px, c.fp.expected_area_px, c.fp.fill, c.error_px, 3 * WidenedSigma(c.fp));
       EXPECT_FALSE(c.fp.cut_by_border);
       EXPECT_GE(c.fp.fill, kWholeFill) << x << ", " << y;
-      EXPECT_EQ(c.fp.bias_px, 0.0);
+      EXPECT_FALSE(c.fp.partial);
+      // Widened by no more than the model's whole-vest term and the fill's shortfall.
+      const WatcherParams p;
+      EXPECT_LE(c.fp.bias_px, p.bias.Std(c.fp.radius_px, kWholeFill) + 1e-12);
       EXPECT_LE(c.error_px, 3 * WidenedSigma(c.fp)) << x << ", " << y;
       ++n;
     }
@@ -96,9 +101,10 @@ TEST(ViewFootprint, AVestAtTheImagesEdgeIsFlaggedAndItsBiasCovered) {
     if (!c.blob.found || !c.fp.cut_by_border) continue;
     ++cut;
     const WatcherParams wp;
-    const double plain = std::hypot(wp.detection_sigma_px, wp.bias_fraction * c.fp.radius_px);
+    const double plain = std::hypot(wp.detection_sigma_px, wp.bias.fraction * c.fp.radius_px);
     uncovered_without_widening += c.error_px > 3 * plain;
-    EXPECT_GT(c.fp.bias_px, 0.0);
+    EXPECT_TRUE(c.fp.partial);
+    EXPECT_GT(c.fp.bias_px, wp.bias.fraction * c.fp.radius_px);
     EXPECT_LE(c.error_px, 3 * WidenedSigma(c.fp)) << "s = " << s << ": fill " << c.fp.fill;
   }
   std::printf("  %d views cut by the edge; %d of them beyond 3 sigma without the widening\n", cut, uncovered_without_widening);
@@ -123,11 +129,49 @@ TEST(ViewFootprint, AVestBehindAStationsCornerIsFlaggedAndItsBiasCovered) {
     const Case c = Look(cam, scene, &box);
     if (!c.blob.found || c.fp.fill >= kWholeFill) continue;
     ++partial;
-    EXPECT_GT(c.fp.bias_px, 0.0);
+    EXPECT_TRUE(c.fp.partial);
+    const WatcherParams wp;
+    EXPECT_GT(c.fp.bias_px, wp.bias.fraction * c.fp.radius_px);
     EXPECT_LE(c.error_px, 3 * WidenedSigma(c.fp)) << "y = " << y << ": fill " << c.fp.fill;
   }
   std::printf("  %d partial views behind the column\n", partial);
   EXPECT_GE(partial, 3);
+}
+
+
+// She stands, arms hanging, turned to every heading in steps of 10 degrees
+// before a camera that sees her from 7-9 m: from oblique headings an arm
+// hides a side of the vest, the blob keeps 40-90 % of its footprint (no
+// border or station flags it) and its centroid is up to 0.4 of the
+// footprint's radius off the chest's pixel, for as long as she stands so. The bias that grows with the share lost (CentroidBias) covers
+// every heading within 3 sigma; a whole vest's bias alone does not.
+TEST(ViewFootprint, AnArmInFrontOfTheVestIsCoveredAtEveryHeading) {
+  const CameraModel cam = Camera();
+  const WatcherParams wp;
+  int views = 0, hidden_in_part = 0, uncovered_by_a_whole_vests = 0;
+  for (const Eigen::Vector2d& at : {Eigen::Vector2d(0.0, -1.0), Eigen::Vector2d(1.5, 0.5)}) {
+    for (int deg = 0; deg < 360; deg += 10) {
+      OperatorScene scene(at);
+      const Eigen::Vector3d c = scene.chest();
+      const Eigen::Isometry3d X_turn = Eigen::Translation3d(c) * Eigen::AngleAxisd(deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()) *
+                                       Eigen::Translation3d(-c);
+      for (auto& X : scene.pose) X = X_turn * X;
+      const Case v = Look(cam, scene);
+      if (!v.blob.found || v.fp.fill < wp.min_fill) continue;
+      ++views;
+      const double whole = std::hypot(wp.detection_sigma_px, wp.bias.fraction * v.fp.radius_px);
+      hidden_in_part += v.fp.fill < 0.95;
+      uncovered_by_a_whole_vests += v.error_px > 3 * whole;
+      EXPECT_LE(v.error_px, 3 * WidenedSigma(v.fp)) << "at (" << at.x() << ", " << at.y() << "), heading " << deg
+                                                    << ": fill " << v.fp.fill << ", radius " << v.fp.radius_px;
+    }
+  }
+  std::printf("  %d views; %d with under 95 %% of the footprint; %d beyond a whole vest's 3 sigma\n", views, hidden_in_part,
+              uncovered_by_a_whole_vests);
+  // Where the arm hides the vest's middle, the blob splits or vanishes (2 of 36 headings at each spot).
+  EXPECT_GE(views, 64);
+  EXPECT_GE(hidden_in_part, 16);
+  EXPECT_GE(uncovered_by_a_whole_vests, 1);
 }
 
 }  // namespace

@@ -82,7 +82,15 @@ TEST(ZdCalibration, TheShieldsUncertaintyFollowsTheVerdictsAndIsNeverWrittenBelo
     return LoadScenarioFromString(walk, "test.yaml", testing::SourcePath("scenarios"), sets);
   };
   const ScenarioConfig calibrated = load({});
-  EXPECT_GT(calibrated.validation.ssm.uncertainty_sigmas, 3.0);  // the calibration's k (3.32)
+  auto text = [](double v) {
+    std::ostringstream o;
+    o << v;
+    return o.str();
+  };
+  const double k = calibrated.validation.ssm.uncertainty_sigmas;  // the calibration's k, not the declared default 3
+  EXPECT_NE(k, 3.0);
+  EXPECT_NE(testing::ReadFile(testing::SourcePath("scenarios/calibration/paper_cell.json")).find("\"k\": " + text(k)),
+            std::string::npos);
   EXPECT_EQ(calibrated.controller.safety.shield.sigma_k, calibrated.validation.ssm.uncertainty_sigmas);
   EXPECT_EQ(calibrated.controller.safety.shield.z_d_min, calibrated.validation.ssm.position_uncertainty);
   const ScenarioConfig declared =
@@ -99,7 +107,7 @@ TEST(ZdCalibration, TheShieldsUncertaintyFollowsTheVerdictsAndIsNeverWrittenBelo
     }
     return "";
   };
-  const std::string low_k = problem({{"safety.shield.sigma_k", "3.0"}});
+  const std::string low_k = problem({{"safety.shield.sigma_k", text(0.9 * k)}});
   EXPECT_EQ(low_k.rfind("safety.shield.sigma_k:", 0), 0u) << low_k;
   EXPECT_NE(low_k.find("uncertainty_sigmas"), std::string::npos) << low_k;
   const std::string low_floor = problem({{"safety.shield.z_d_min", "0.05"}});
