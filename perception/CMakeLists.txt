@@ -19,6 +19,7 @@ safecell_module(safecell_perception
     watcher_search.cc
     view_footprint.cc
     watcher_fusion.cc
+    bias_consider.cc
     worker_pool.cc
   PUBLIC_DEPS safecell_control safecell_twin opencv_core
   PRIVATE_DEPS opencv_imgproc opencv_calib3d Threads::Threads)

@@ -110,6 +110,9 @@ void ChestTracker::Update(double t, const Eigen::Vector3d& p, const Eigen::Matri
     }
     mu_[0] = mu_[1] = 0.5;
     Combine();
+    gain_.setZero();
+    gain_.topRows<3>().setIdentity();
+    transition_.setIdentity();
     t_ = t;
     initialized_ = true;
     return;
@@ -119,13 +122,19 @@ void ChestTracker::Update(double t, const Eigen::Vector3d& p, const Eigen::Matri
   double c[2];
   MixAndPredict(std::max(0.0, t - t_), xs, Ps, c);
   double log_l[2] = {0.0, 0.0};
+  Eigen::Matrix<double, 9, 3> K_model[2] = {Eigen::Matrix<double, 9, 3>::Zero(), Eigen::Matrix<double, 9, 3>::Zero()};
+  transition_.setZero();
   for (int j = 0; j < 2; ++j) {
+    Matrix9 F, Q;
+    Transition(interacting() ? j : 1, std::max(0.0, t - t_), &F, &Q);
+    transition_ += c[j] * F;
     if (c[j] <= 0.0) continue;
     // H = [I 0 0].
     const Eigen::Matrix3d S = Ps[j].block<3, 3>(0, 0) + R;
     const Eigen::LLT<Eigen::Matrix3d> llt(S);
     const Eigen::Vector3d y = p - xs[j].head<3>();
     const Eigen::Matrix<double, 9, 3> K = Ps[j].block<9, 3>(0, 0) * llt.solve(Eigen::Matrix3d::Identity());
+    K_model[j] = K;
     xm_[j] = xs[j] + K * y;
     Pm_[j] = Ps[j] - K * Ps[j].block<3, 9>(0, 0);
     Pm_[j] = 0.5 * (Pm_[j] + Pm_[j].transpose());
@@ -139,8 +148,23 @@ void ChestTracker::Update(double t, const Eigen::Vector3d& p, const Eigen::Matri
     mu_[0] = w[0] / (w[0] + w[1]);
     mu_[1] = 1.0 - mu_[0];
   }
+  gain_ = interacting() ? Eigen::Matrix<double, 9, 3>(mu_[0] * K_model[0] + mu_[1] * K_model[1]) : K_model[1];
   Combine();
   t_ = t;
+}
+
+ChestTracker::Matrix9 ChestTracker::MeanTransition(double dt) const {
+  Matrix9 F, Q;
+  if (!interacting()) {
+    Transition(1, std::max(0.0, dt), &F, &Q);
+    return F;
+  }
+  Matrix9 out = Matrix9::Zero();
+  for (int j = 0; j < 2; ++j) {
+    Transition(j, std::max(0.0, dt), &F, &Q);
+    out += mu_[j] * F;
+  }
+  return out;
 }
 
 }  // namespace safecell::perception

@@ -43,6 +43,14 @@ class ChestTracker {
   void PredictTo(double t, Vector9* x, Matrix9* P) const;
   const Vector9& x() const { return x_; }
   const Matrix9& P() const { return P_; }
+  // The last update as a linear map (perception/bias_consider.h): its gain
+  // on the measured position (the models' gains weighted by their updated
+  // probabilities; the first measurement's: the position itself) and the
+  // transition it predicted over (the models' weighted by their predicted ones).
+  const Eigen::Matrix<double, 9, 3>& gain() const { return gain_; }
+  const Matrix9& transition() const { return transition_; }
+  // The transition over dt from the filter's time, weighted by the models' probabilities.
+  Matrix9 MeanTransition(double dt) const;
   // The IMM's probability of the constant-velocity model (0 with the constant-acceleration filter alone).
   double constant_velocity_probability() const { return interacting() ? mu_[0] : 0.0; }
 
@@ -61,6 +69,8 @@ class ChestTracker {
   double mu_[2] = {0.5, 0.5};
   Vector9 x_ = Vector9::Zero();  // the mixture
   Matrix9 P_ = Matrix9::Identity();
+  Eigen::Matrix<double, 9, 3> gain_ = Eigen::Matrix<double, 9, 3>::Zero();
+  Matrix9 transition_ = Matrix9::Identity();
 };
 
 }  // namespace safecell::perception

@@ -51,6 +51,18 @@ Eigen::Matrix3d RayInformation(const CameraModel& c, const Eigen::Vector2d& uv, 
   return AcrossRay(c, c.PixelRay_W(uv), (p_W - c.X_WC().translation()).norm(), sigma_px);
 }
 
+Eigen::Matrix3d RayInformation(const CameraModel& c, const Eigen::Vector2d& uv, const Eigen::Vector3d& p_W,
+                               const Eigen::Vector2d& sigma_px) {
+  const Eigen::Vector3d r = c.PixelRay_W(uv).normalized();
+  const double range = (p_W - c.X_WC().translation()).norm();
+  // The image's u axis square to the ray, and the direction square to both.
+  const Eigen::Vector3d x_W = c.X_WC().linear().col(0);
+  const Eigen::Vector3d e_u = (x_W - x_W.dot(r) * r).normalized();
+  const Eigen::Vector3d e_v = r.cross(e_u);
+  const double s_u = range * sigma_px.x() / c.fx(), s_v = range * sigma_px.y() / c.fy();  // m across the ray
+  return e_u * e_u.transpose() / (s_u * s_u) + e_v * e_v.transpose() / (s_v * s_v);
+}
+
 Eigen::Matrix3d FusedCovariance(const Eigen::Matrix3d& information, int views, double height_std) {
   Eigen::Matrix3d J = information;
   if (views == 1) J(2, 2) += 1.0 / (height_std * height_std);

@@ -25,6 +25,11 @@ Eigen::Matrix3d ViewInformation(const CameraModel& c, const Eigen::Vector3d& p_W
 // ray, so sum_i J_i p = sum_i J_i o_i gives the point closest to all rays.
 Eigen::Matrix3d RayInformation(const CameraModel& c, const Eigen::Vector2d& uv, const Eigen::Vector3d& p_W,
                                double sigma_px);
+// The same with a std per image axis (sigma_px = (along u, along v)): the
+// camera's x and y axes, each made square to the ray, constrained by
+// distance x sigma / fx and distance x sigma / fy.
+Eigen::Matrix3d RayInformation(const CameraModel& c, const Eigen::Vector2d& uv, const Eigen::Vector3d& p_W,
+                               const Eigen::Vector2d& sigma_px);
 // The covariance of the fused point from its views' summed information;
 // one view adds the chest-height prior's 1 / height_std^2 along z (the ray
 // meets that plane), so a shallow ray's error stretches along the floor.

@@ -34,12 +34,13 @@ ViewFootprint PredictFootprint(const CameraModel& camera, const Eigen::Vector3d&
   out.partial = out.fill < kWholeFill || out.cut_by_border;
   out.bias_px = bias.Std(out.radius_px, out.fill);
   // Cut by the border, the lost part is known: the footprint's overflow c
-  // beyond the edge. The rest's centroid moves by at most 0.6 c (a half
-  // disc, c = R: 0.42 R), and never by more than R.
+  // beyond the edge. The rest's centroid moves by at most 0.6 c along the
+  // cut axis (a half disc, c = R: 0.42 R), and never by more than R.
   if (out.cut_by_border) {
     const double over_x = std::max({0.0, half_w - out.uv.x(), out.uv.x() + half_w - cfg.width});
     const double over_y = std::max({0.0, half_h - out.uv.y(), out.uv.y() + half_h - cfg.height});
-    out.bias_px = std::max(out.bias_px, std::min(out.radius_px, 0.6 * std::max(over_x, over_y)));
+    out.bias_px.x() = std::max(out.bias_px.x(), std::min(out.radius_px, 0.6 * over_x));
+    out.bias_px.y() = std::max(out.bias_px.y(), std::min(out.radius_px, 0.6 * over_y));
   }
   return out;
 }

@@ -5,7 +5,7 @@
 // window, a station's corner or an arm in front is smaller than the
 // footprint, and its centroid is not the chest's image: a sliver of vest at
 // the image's edge sits up to the footprint's radius from it. The offset's
-// std, bias_px, grows with the share of the footprint lost (CentroidBias)
+// std per image axis, bias_px, grows with the share of the footprint lost (CentroidBias)
 // and widens the view's measurement noise (the fusion's covariance then
 // covers it); a view with too little of the vest left is not used at all.
 //
@@ -30,22 +30,34 @@ namespace safecell::perception {
 inline constexpr double kWholeFill = 0.7;
 
 // The blob centroid's offset from the chest pixel, as a std per image axis
-// (px): R (fraction + per_loss (1 - fill)) with R the footprint's radius, at
-// least floor_px; a vest cut by the image's border at least 0.6 of its
-// overflow (below). Measured on the paper cell's views (four random walks of
-// 160 s with the watchers, 17,000 views; the offset's RMS per axis against
-// the true chest pixel, binned by fill): 0.030 R whole (the detector's noise
-// included), 0.057 R at fill 0.9, 0.10 at 0.8, 0.14 at 0.7, 0.20 at 0.6,
-// 0.21 at 0.5, 0.31 at 0.3, 0.35 at 0.2. An arm hanging in front of one side
-// of the vest, seen obliquely, takes a quarter of it and moves the centroid
-// by a fifth of R, for as long as she stands so.
+// (px): R (fraction + per_loss (1 - fill)) along u (the image's rows: across
+// her body) and R (fraction_v + per_loss_v (1 - fill)) along v (up her body),
+// with R the footprint's radius, at least floor_px; a vest cut by the image's
+// border at least 0.6 of its overflow on that axis (below). An arm hanging
+// in front of one side of the vest, seen obliquely, takes a quarter of it and
+// moves the centroid across her body by a fifth to a third of R, for as long
+// as she stands so. Fitted (maximum likelihood) on 34,700 views of seven
+// random walks through the paper cell against the true chest pixel: u
+// 0.036 + 0.54 (1 - fill), v 0.030 + 0.13 (1 - fill); the detector's own
+// centroid noise, frame to frame while she stands, is 0.008-0.022 px
+// (WatcherParams::detection_sigma_px). Held out, the shipped scenarios'
+// views: RMS error over std 0.76-1.24 across her body. Up her body the
+// walks' arms move the centroid little, but a horizontal occluder (a link,
+// the carried load passing in front of a camera) cuts the vest from below
+// or above and moves it up her body as far as an arm does across: 4.1 px
+// (0.6 R) at fill 0.37 in a walk whose estimate that left 16 cm off at 6.7
+// sigma under the fitted 0.13. So v grows with the share lost as u does.
 struct CentroidBias {
-  double fraction = 0.045;  // of R, a whole vest
-  double per_loss = 0.42;   // of R, per share of the footprint lost
+  double fraction = 0.036;    // of R, a whole vest, along u
+  double per_loss = 0.54;     // of R, per share of the footprint lost, along u
   double floor_px = 0.0;
-  // The std for a footprint of radius R px of which the blob covers `fill`.
-  double Std(double radius_px, double fill) const {
-    return std::max(floor_px, radius_px * (fraction + per_loss * (1.0 - fill)));
+  double fraction_v = 0.030;  // the same along v
+  double per_loss_v = 0.54;
+  // The std (u, v) for a footprint of radius R px of which the blob covers `fill`.
+  Eigen::Vector2d Std(double radius_px, double fill) const {
+    const double loss = 1.0 - fill;
+    return {std::max(floor_px, radius_px * (fraction + per_loss * loss)),
+            std::max(floor_px, radius_px * (fraction_v + per_loss_v * loss))};
   }
 };
 
@@ -57,7 +69,7 @@ struct ViewFootprint {
   double fill = 0.0;              // blob area / expected area, in [0, 1]
   bool cut_by_border = false;     // the largest footprint reaches beyond the image
   bool partial = false;           // less than a whole vest's fill, or cut by the border
-  double bias_px = 0.0;           // the blob centroid's offset from the chest pixel: its std per axis (CentroidBias)
+  Eigen::Vector2d bias_px = Eigen::Vector2d::Zero();  // the blob centroid's offset from the chest pixel: its std along u, v (CentroidBias)
 };
 
 // `semi_axes`: the vest's ellipsoid (forward, sideways, up), m.

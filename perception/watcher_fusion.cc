@@ -28,12 +28,14 @@ bool WatcherObserver::Fuse(double t, const std::vector<VestDetection>& det, Eige
     p_pred = x.head<3>();
   }
   std::vector<int> seen;
-  std::vector<double> sigma_px, bias_px;  // per used view: the whole noise, and its bias part
+  std::vector<Eigen::Vector2d> sigma_px, bias_px;  // per used view, along u and v: the whole noise, and its bias part
   for (size_t i = 0; i < det.size(); ++i) {
     if (!det[i].found) continue;
-    // Before the track is born, a whole vest's bias at the blob's own size.
-    // (a floor keeps the bias information finite when the model's terms are 0)
-    double b = std::max(1e-3, params_.bias.Std(std::sqrt(det[i].area_px / M_PI), 1.0));
+    // Before the track is born there is no footprint to check the blob
+    // against: its completeness is unknown, so it gets the bias of the least
+    // complete blob a view may use (min_fill), at the blob's own size. (A
+    // floor keeps the bias information finite when the model's terms are 0.)
+    Eigen::Vector2d b = params_.bias.Std(std::sqrt(det[i].area_px / M_PI), params_.min_fill).cwiseMax(1e-3);
     if (predicted) {
       const ViewFootprint fp = PredictFootprint(cameras_[i], p_pred,
                                                 params_.persons[static_cast<size_t>(person)].vest_semi_axes, det[i],
@@ -44,12 +46,12 @@ bool WatcherObserver::Fuse(double t, const std::vector<VestDetection>& det, Eige
       }
       if (fp.in_front) {
         track.stats.partial_views += fp.partial;
-        b = std::max(1e-3, fp.bias_px);
+        b = fp.bias_px.cwiseMax(1e-3);
       }
     }
     seen.push_back(static_cast<int>(i));
     bias_px.push_back(b);
-    sigma_px.push_back(std::hypot(params_.detection_sigma_px, b));
+    sigma_px.push_back({std::hypot(params_.detection_sigma_px, b.x()), std::hypot(params_.detection_sigma_px, b.y())});
   }
   if (seen.empty()) return false;
   const CameraModel& c0 = cameras_[static_cast<size_t>(seen[0])];

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "control/event_sink.h"
+#include "perception/bias_consider.h"
 #include "perception/camera_model.h"
 #include "perception/chest_tracker.h"
 #include "perception/image_noise.h"
@@ -80,18 +81,20 @@ struct WatcherParams {
   // one_view_std in every direction, every blob used as it is.
   enum class Covariance { kGeometric, kConstant };
   Covariance covariance = Covariance::kGeometric;
-  double detection_sigma_px = 0.25;  // px: a whole vest's centroid noise
-  double height_std = 0.02;         // m: the chest-height prior's (her walk's bob, her stance)
+  double detection_sigma_px = 0.03;  // px: the detector's centroid noise (measured 0.008-0.022: view_footprint.h)
+  double height_std = 0.01;         // m: the chest-height prior's (her walk's bob: 0.46-0.70 cm measured)
   double min_fill = 0.2;            // a blob with less of the predicted footprint is not used
   // The visible vest's centroid is off the chest's image by a bias (shading,
   // an arm in front, her posture) that stays while she does, which the
-  // tracker cannot average out; the fused measurement's bias covariance is
-  // added to the estimate's (kGeometric). Its std, per image axis, grows
+  // tracker cannot average out; what it leaves in the estimate is added to
+  // the estimate's covariance (kGeometric; perception/bias_consider.h, with
+  // the bias's measured persistence bias_correlation). Its std, per image axis, grows
   // with the share of the predicted footprint the blob lacks
   // (perception/view_footprint.h's CentroidBias): `fraction` of the
   // footprint's radius for a whole vest, `per_loss` more per share lost, at
   // least `floor_px` (the blob's edge: shading, the lens's blur).
   CentroidBias bias;
+  BiasCorrelation bias_correlation;
   double two_view_std = 0.02;       // m, measurement std with two views (kConstant)
   double one_view_std = 0.08;       // m, with one view (the height prior; kConstant)
   double link_jitter = 0.0;            // s: each estimate is late by latency + U[0, link_jitter] ...
@@ -127,6 +130,7 @@ struct WatcherStats {
   long fused_two = 0, fused_one = 0;
   long partial_views = 0;  // views whose blob had less than the whole predicted footprint (widened)
   long dropped_views = 0;  // views with less than min_fill of it (not used)
+  long bias_excess_dropped = 0;  // estimates sent with the filter's own covariance: the bias analysis's was not positive
 };
 
 class WatcherObserver final : public OperatorObserver {
@@ -258,7 +262,7 @@ class WatcherObserver final : public OperatorObserver {
     WatcherStats stats;
     int group = -1;  // its look-alike group (several persons in one vest colour), -1 when its vest is its own
     int hits = 0;    // fused frames since the track was born (a look-alike group's)
-    Eigen::Matrix3d bias = Eigen::Matrix3d::Zero();  // the last fused measurement's bias covariance
+    BiasConsider consider;  // what the measurements' correlated bias leaves in the filter's estimate
   };
   std::unique_ptr<WorkerPool> pool_;  // the cameras' threads beyond the caller's (parallel_cameras), made at the first shared tick
   std::vector<Track> tracks_;

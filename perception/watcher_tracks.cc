@@ -6,6 +6,8 @@
 
 #include "perception/fusion.h"
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 
@@ -19,14 +21,18 @@ void WatcherObserver::UpdateTrack(double t, const std::vector<VestDetection>& de
     if (events_) events_->Emit(t, control::EventKind::kTrackDeleted, "track " + std::to_string(person + 1) + ": no detection for " +
                                                       std::to_string(params_.lost_after) + " s");
     track->tracker = ChestTracker(params_.tracker);
+    track->consider.Reset();
     track->hits = 0;
   }
   Eigen::Vector3d p;
   Eigen::Matrix3d R, B;
   if (Fuse(t, det, &p, &R, person, &B)) {
     const bool born = !track->tracker.initialized();
+    const double dt = born ? 0.0 : t - track->tracker.time();
     track->tracker.Update(t, p, R);
-    track->bias = B;
+    if (born) track->consider.Reset();
+    const double speed = track->tracker.x().segment<2>(3).norm();
+    track->consider.Update(track->tracker.transition(), track->tracker.gain(), B, track->consider.Travel(speed, dt));
     track->last_detection_time = t;
     if (grouped) {
       ++track->hits;
@@ -61,8 +67,19 @@ void WatcherObserver::UpdateTrack(double t, const std::vector<VestDetection>& de
   pend.estimate.p_WO = x.head<3>();
   pend.estimate.v_WO = x.segment<3>(3);
   pend.estimate.a_WO = x.tail<3>();
-  // The filter averages the measurements' noise down; their bias stays.
-  pend.estimate.position_cov = P.block<3, 3>(0, 0) + track->bias;
+  // The filter averages the measurements' noise down, and their bias only
+  // as far as it is white: the rest stays (perception/bias_consider.h).
+  Eigen::Matrix3d cov = P.block<3, 3>(0, 0) +
+                        track->consider.PositionExcess(track->tracker.MeanTransition(t - track->tracker.time()));
+  // The analysis mixes the models' gains into one (an approximation): should
+  // its excess make the covariance not positive, the filter's own is kept
+  // (counted in the stats).
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov, Eigen::EigenvaluesOnly);
+  if (!(eig.eigenvalues().minCoeff() > 0.0)) {
+    ++track->stats.bias_excess_dropped;
+    cov = P.block<3, 3>(0, 0);
+  }
+  pend.estimate.position_cov = cov;
   pend.estimate.valid = t - track->last_detection_time <= params_.lost_after &&
                         (!grouped || track->hits >= params_.confirm_hits);
   track->queue.push_back(pend);

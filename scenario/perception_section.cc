@@ -76,6 +76,11 @@ void ReadPerceptionSection(const YAML::Node &n, const std::string &path,
     if (r.Number("bias_per_loss", &p.bias_per_loss, false) && !(p.bias_per_loss >= 0.0 && p.bias_per_loss <= 1.0))
       r.Problem("bias_per_loss", "must be in [0, 1] (the centroid bias's growth, a share of the vest's image radius per "
                                  "share of its footprint lost)");
+    if (r.Number("bias_fraction_v", &p.bias_fraction_v, false) && !(p.bias_fraction_v >= 0.0 && p.bias_fraction_v <= 1.0))
+      r.Problem("bias_fraction_v", "must be in [0, 1] (the vest centroid's bias up her body, a share of its image radius)");
+    if (r.Number("bias_per_loss_v", &p.bias_per_loss_v, false) && !(p.bias_per_loss_v >= 0.0 && p.bias_per_loss_v <= 1.0))
+      r.Problem("bias_per_loss_v", "must be in [0, 1] (the centroid bias's growth up her body, a share of the vest's image "
+                                   "radius per share of the footprint lost)");
     if (r.Number("bias_floor_px", &p.bias_floor_px, false) && p.bias_floor_px < 0.0)
       r.Problem("bias_floor_px", "must be >= 0 (px)");
   }
@@ -185,7 +190,8 @@ std::string PerceptionFingerprint(const ScenarioConfig &c) {
   const PerceptionConfig &p = c.perception;
   o << "perception " << p.latency << ' ' << p.lost_after << ' ' << p.link_jitter << ' '
     << p.link_drop_probability << ' ' << p.covariance << ' ' << p.detection_sigma_px << ' '
-    << p.height_std << ' ' << p.min_fill << ' ' << p.bias_fraction << ' ' << p.bias_per_loss << ' ' << p.bias_floor_px << '\n';
+    << p.height_std << ' ' << p.min_fill << ' ' << p.bias_fraction << ' ' << p.bias_per_loss << ' ' << p.bias_fraction_v << ' ' << p.bias_per_loss_v << ' '
+    << p.bias_floor_px << '\n';
   const auto &q = p.sensor;
   o << "sensor " << q.quantum_efficiency << ' ' << q.dark_noise_e << ' ' << q.saturation_e << ' '
     << q.bit_depth << ' ' << q.gain_db << ' ' << q.black_level_dn << ' ' << q.photons_white_per_ms

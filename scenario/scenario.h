@@ -125,13 +125,17 @@ struct PerceptionConfig {
   double link_drop_probability = 0.0;
   // The measurement model (perception/watcher_observer.h's WatcherParams):
   // `perception.measurement: {covariance: geometric | constant,
-  // detection_sigma_px, height_std, min_fill, bias_fraction, bias_per_loss, bias_floor_px}`.
+  // detection_sigma_px, height_std, min_fill, bias_fraction, bias_per_loss,
+  // bias_fraction_v, bias_per_loss_v, bias_floor_px}` (the centroid bias
+  // along the image's u and v: perception/view_footprint.h's CentroidBias).
   std::string covariance = "geometric";
-  double detection_sigma_px = 0.25;
-  double height_std = 0.02;
+  double detection_sigma_px = 0.03;
+  double height_std = 0.01;
   double min_fill = 0.2;
-  double bias_fraction = 0.045;
-  double bias_per_loss = 0.42;
+  double bias_fraction = 0.036;
+  double bias_per_loss = 0.54;
+  double bias_fraction_v = 0.030;
+  double bias_per_loss_v = 0.54;
   double bias_floor_px = 0.0;
   // `perception.z_d: {calibration: FILE}` (absolute): Z_d's sigmas from
   // `safecell calibrate`'s calibration.json, for this cell's watchers only

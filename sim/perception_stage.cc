@@ -59,7 +59,8 @@ PerceptionStage::PerceptionStage(const CellModel& model, const twin::CellWorld* 
   wp.detection_sigma_px = config.perception.detection_sigma_px;
   wp.height_std = config.perception.height_std;
   wp.min_fill = config.perception.min_fill;
-  wp.bias = {config.perception.bias_fraction, config.perception.bias_per_loss, config.perception.bias_floor_px};
+  wp.bias = {config.perception.bias_fraction, config.perception.bias_per_loss, config.perception.bias_floor_px,
+             config.perception.bias_fraction_v, config.perception.bias_per_loss_v};
   wp.persons.clear();
   for (const auto& p : config.persons) {
     const auto dims = twin::HumanBodyDims::FromStature(p.stature);

@@ -80,6 +80,7 @@ safecell_test(perception_test
   perception/worker_pool_test.cc
   perception/motion_blur_test.cc
   perception/view_footprint_test.cc
+  perception/bias_consider_test.cc
   LIBS safecell_perception safecell_scenario opencv_imgproc opencv_calib3d)
 
 safecell_test(scenario_test
@@ -126,7 +127,7 @@ safecell_test(runner_test
   runner/occluder_test.cc
   runner/contact_classes_test.cc
   runner/shield_family_test.cc
-  runner/standing_estimate_test.cc
+  runner/person_estimate_test.cc
   runner/replay_test.cc
   runner/png_file_test.cc
   validation/summary_keys_test.cc

@@ -152,11 +152,14 @@ inline constexpr char kFusedOneView[] = "fused_one_view";    // ... from one
 // footprint, widened / with too little of it, not used.
 inline constexpr char kPartialViews[] = "partial_views";
 inline constexpr char kDroppedViews[] = "dropped_views";
+// Watchers only: estimates whose covariance the bias analysis would have
+// made not positive, sent with the filter's own (perception/bias_consider.h).
+inline constexpr char kBiasExcessDropped[] = "bias_excess_dropped";
 inline constexpr char kOverZD[] = "over_z_d";  // over_z_d::; null unless watchers with the validation
 inline constexpr const char* kKeys[] = {
     kMode, kPositionRmseM, kVelocityRmseMS, kAccelerationRmseMS2, kMaxPositionErrorM, kMeanLatencyS, kTimeLostS,
     kDetectionRate, kFrames, kWatchers, kLink, kTrackBirths, kIdSwaps, kConsistency, kFusedTwoViews,
-    kFusedOneView, kPartialViews, kDroppedViews, kOverZD
+    kFusedOneView, kPartialViews, kDroppedViews, kBiasExcessDropped, kOverZD
 };
 
 namespace watchers {  // perception.watchers.NAME: what it failed to deliver

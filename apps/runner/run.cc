@@ -202,6 +202,7 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
       s.perception.fused_one += w.stats(person).fused_one;
       s.perception.partial_views += w.stats(person).partial_views;
       s.perception.dropped_views += w.stats(person).dropped_views;
+      s.perception.bias_excess_dropped += w.stats(person).bias_excess_dropped;
     }
   }
   s.damping_events = events.count(control::EventKind::kDampingOn);

@@ -85,6 +85,7 @@ struct RunSummary : validation::RunFigures {
     scenario::PerceptionMode mode = scenario::PerceptionMode::kIdeal;
     long fused_two = 0, fused_one = 0;
     long partial_views = 0, dropped_views = 0;  // blobs smaller than the vest's predicted footprint: widened, or not used
+    long bias_excess_dropped = 0;  // estimates sent with the filter's own covariance (the bias analysis's would not be positive)
     std::map<std::string, double> detection_rate;  // per watcher: frames with a detection / frames (over every person's vest)
     std::map<std::string, long> frames;            // per watcher: frames taken
     // Per watcher: what it failed to deliver (perception/watcher_observer.h's

@@ -117,6 +117,7 @@ nlohmann::json PerceptionJson(const RunSummary& s) {
   if (watchers) {
     per[k::kPartialViews] = p.partial_views;
     per[k::kDroppedViews] = p.dropped_views;
+    per[k::kBiasExcessDropped] = p.bias_excess_dropped;
   }
   // Per person and tick: her estimate farther from her chest than Z_d; of
   // those, with the true SSM margin below the error (the verdict's criterion).

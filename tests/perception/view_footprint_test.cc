@@ -36,7 +36,7 @@ CameraModel Camera() {
 struct Case {
   VestDetection blob;
   ViewFootprint fp;
-  double error_px = 0.0;  // blob centroid to the chest's true pixel
+  Eigen::Vector2d error_uv = Eigen::Vector2d::Zero();  // blob centroid to the chest's true pixel, along u and v
 };
 
 Case Look(const CameraModel& cam, const OperatorScene& scene, const twin::MeshSet* occluder = nullptr) {
@@ -52,14 +52,24 @@ Case Look(const CameraModel& cam, const OperatorScene& scene, const twin::MeshSe
   const WatcherParams p;
   c.fp = PredictFootprint(cam, scene.chest(), twin::ChestSemiAxes(twin::HumanBodyDims::FromStature(1.75)), c.blob,
                           p.bias);
-  c.error_px = (c.blob.uv - cam.ProjectWorld(scene.chest())).norm();
+  c.error_uv = c.blob.uv - cam.ProjectWorld(scene.chest());
   return c;
 }
 
-// The pixel sigma the fusion gives the view, as WatcherObserver::Fuse does.
-double WidenedSigma(const ViewFootprint& fp) {
+// The pixel sigma along u and v the fusion gives the view, as WatcherObserver::Fuse does.
+Eigen::Vector2d WidenedSigma(const ViewFootprint& fp) {
   const WatcherParams p;
-  return std::hypot(p.detection_sigma_px, fp.bias_px);
+  return {std::hypot(p.detection_sigma_px, fp.bias_px.x()), std::hypot(p.detection_sigma_px, fp.bias_px.y())};
+}
+// A whole vest's, for the footprint's radius.
+Eigen::Vector2d WholeSigma(const ViewFootprint& fp) {
+  const WatcherParams p;
+  const Eigen::Vector2d b = p.bias.Std(fp.radius_px, 1.0);
+  return {std::hypot(p.detection_sigma_px, b.x()), std::hypot(p.detection_sigma_px, b.y())};
+}
+// The centroid within k sigma on both axes.
+bool Within(const Case& c, const Eigen::Vector2d& sigma, double k) {
+  return std::abs(c.error_uv.x()) <= k * sigma.x() && std::abs(c.error_uv.y()) <= k * sigma.y();
 }
 
 TEST(ViewFootprint, AWholeVestFillsItsFootprintAndIsNotWidened) {
@@ -70,15 +80,17 @@ TEST(ViewFootprint, AWholeVestFillsItsFootprintAndIsNotWidened) {
       const OperatorScene scene(Eigen::Vector2d(x, y));
       const Case c = Look(cam, scene);
       ASSERT_TRUE(c.blob.found) << x << ", " << y;
-      std::printf("  whole at (%.1f, %.1f): area %d of %.0f px^2 (fill %.2f), error %.2f px, 3 sigma %.2f px\n", x, y,
-                  c.blob.area_px, c.fp.expected_area_px, c.fp.fill, c.error_px, 3 * WidenedSigma(c.fp));
+      std::printf("  whole at (%.1f, %.1f): area %d of %.0f px^2 (fill %.2f), error (%.2f, %.2f) px, 3 sigma (%.2f, %.2f) px\n",
+                  x, y, c.blob.area_px, c.fp.expected_area_px, c.fp.fill, c.error_uv.x(), c.error_uv.y(),
+                  3 * WidenedSigma(c.fp).x(), 3 * WidenedSigma(c.fp).y());
       EXPECT_FALSE(c.fp.cut_by_border);
       EXPECT_GE(c.fp.fill, kWholeFill) << x << ", " << y;
       EXPECT_FALSE(c.fp.partial);
       // Widened by no more than the model's whole-vest term and the fill's shortfall.
       const WatcherParams p;
-      EXPECT_LE(c.fp.bias_px, p.bias.Std(c.fp.radius_px, kWholeFill) + 1e-12);
-      EXPECT_LE(c.error_px, 3 * WidenedSigma(c.fp)) << x << ", " << y;
+      EXPECT_LE(c.fp.bias_px.x(), p.bias.Std(c.fp.radius_px, kWholeFill).x() + 1e-12);
+      EXPECT_LE(c.fp.bias_px.y(), p.bias.Std(c.fp.radius_px, kWholeFill).y() + 1e-12);
+      EXPECT_TRUE(Within(c, WidenedSigma(c.fp), 3)) << x << ", " << y;
       ++n;
     }
   }
@@ -100,12 +112,10 @@ TEST(ViewFootprint, AVestAtTheImagesEdgeIsFlaggedAndItsBiasCovered) {
     const Case c = Look(cam, scene);
     if (!c.blob.found || !c.fp.cut_by_border) continue;
     ++cut;
-    const WatcherParams wp;
-    const double plain = std::hypot(wp.detection_sigma_px, wp.bias.fraction * c.fp.radius_px);
-    uncovered_without_widening += c.error_px > 3 * plain;
+    uncovered_without_widening += !Within(c, WholeSigma(c.fp), 3);
     EXPECT_TRUE(c.fp.partial);
-    EXPECT_GT(c.fp.bias_px, wp.bias.fraction * c.fp.radius_px);
-    EXPECT_LE(c.error_px, 3 * WidenedSigma(c.fp)) << "s = " << s << ": fill " << c.fp.fill;
+    EXPECT_GT(c.fp.bias_px.x(), WholeSigma(c.fp).x());  // cut across u: its bias grows there
+    EXPECT_TRUE(Within(c, WidenedSigma(c.fp), 3)) << "s = " << s << ": fill " << c.fp.fill;
   }
   std::printf("  %d views cut by the edge; %d of them beyond 3 sigma without the widening\n", cut, uncovered_without_widening);
   EXPECT_GE(cut, 3);
@@ -130,9 +140,8 @@ TEST(ViewFootprint, AVestBehindAStationsCornerIsFlaggedAndItsBiasCovered) {
     if (!c.blob.found || c.fp.fill >= kWholeFill) continue;
     ++partial;
     EXPECT_TRUE(c.fp.partial);
-    const WatcherParams wp;
-    EXPECT_GT(c.fp.bias_px, wp.bias.fraction * c.fp.radius_px);
-    EXPECT_LE(c.error_px, 3 * WidenedSigma(c.fp)) << "y = " << y << ": fill " << c.fp.fill;
+    EXPECT_GT(c.fp.bias_px.x(), WholeSigma(c.fp).x());
+    EXPECT_TRUE(Within(c, WidenedSigma(c.fp), 3)) << "y = " << y << ": fill " << c.fp.fill;
   }
   std::printf("  %d partial views behind the column\n", partial);
   EXPECT_GE(partial, 3);
@@ -159,10 +168,9 @@ TEST(ViewFootprint, AnArmInFrontOfTheVestIsCoveredAtEveryHeading) {
       const Case v = Look(cam, scene);
       if (!v.blob.found || v.fp.fill < wp.min_fill) continue;
       ++views;
-      const double whole = std::hypot(wp.detection_sigma_px, wp.bias.fraction * v.fp.radius_px);
       hidden_in_part += v.fp.fill < 0.95;
-      uncovered_by_a_whole_vests += v.error_px > 3 * whole;
-      EXPECT_LE(v.error_px, 3 * WidenedSigma(v.fp)) << "at (" << at.x() << ", " << at.y() << "), heading " << deg
+      uncovered_by_a_whole_vests += !Within(v, WholeSigma(v.fp), 3);
+      EXPECT_TRUE(Within(v, WidenedSigma(v.fp), 3)) << "at (" << at.x() << ", " << at.y() << "), heading " << deg
                                                     << ": fill " << v.fp.fill << ", radius " << v.fp.radius_px;
     }
   }

@@ -167,3 +167,43 @@ TEST(Watchers, NoiseInPiecesEqualsNoiseInOnePass) {
 
 }  // namespace
 }  // namespace safecell::perception
+
+namespace safecell::perception {
+namespace {
+
+// One view's information with a std per image axis: equal stds give the
+// isotropic information; unequal ones constrain the camera's x and y
+// directions across the ray by distance x sigma / f each, nothing along it;
+// and a pixel step of one sigma along u (v) moves the ray's point at that
+// range by one std: Mahalanobis distance 1 to within 3 %, the pinhole's
+// off-axis obliquity that distance x sigma / f leaves out (cos^2 of the
+// angle off the optical axis, under 10 degrees here: 3 %) and the lens's
+// distortion.
+TEST(Watchers, RayInformationPerImageAxisMatchesTheCamerasGeometry) {
+  const CameraModel cam(testing::PaperCamera(Eigen::Vector3d(-7.5, 5.5, 3.5), Eigen::Vector3d(0, 0, 0.8)));
+  for (const Eigen::Vector3d& p_W : {Eigen::Vector3d(0, 0, 1.3), Eigen::Vector3d(2.5, -1.0, 1.2), Eigen::Vector3d(-3, 2, 1.4)}) {
+    const Eigen::Vector2d uv = cam.ProjectWorld(p_W);
+    const Eigen::Matrix3d iso = RayInformation(cam, uv, p_W, 0.4);
+    const Eigen::Matrix3d same = RayInformation(cam, uv, p_W, Eigen::Vector2d(0.4, 0.4));
+    EXPECT_LT((iso - same).norm(), 1e-9 * iso.norm());
+    const Eigen::Vector2d sigma(0.9, 0.2);
+    const Eigen::Matrix3d J = RayInformation(cam, uv, p_W, sigma);
+    const Eigen::Vector3d o = cam.X_WC().translation();
+    const Eigen::Vector3d r = cam.PixelRay_W(uv).normalized();
+    const double range = (p_W - o).norm();
+    EXPECT_LT((J * r).norm(), 1e-9 * J.norm());
+    for (int axis = 0; axis < 2; ++axis) {
+      Eigen::Vector2d step = Eigen::Vector2d::Zero();
+      step(axis) = sigma(axis);
+      const Eigen::Vector3d q = o + range * cam.PixelRay_W(uv + step).normalized();
+      const Eigen::Vector3d d = q - (o + range * r);
+      EXPECT_NEAR(d.dot(J * d), 1.0, 0.03) << "axis " << axis << " at " << p_W.transpose();
+      // The step is along one of the information's principal directions.
+      const Eigen::Vector3d e = (J * d).normalized();
+      EXPECT_NEAR(std::abs(e.dot(d.normalized())), 1.0, 1e-3);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace safecell::perception

@@ -102,11 +102,11 @@ TEST(HostileInput, EveryNumericFieldHasABoundAndEveryBoundIsUsed) {
       "obstacle_clearance: 0.05, obstacle_rate: 2, envelope_margin: 0.1, base_drift_margin: 0.35}\n");
   ASSERT_NE(protective.find("base_drift_margin: 0.35"), std::string::npos);
   LoadScenarioFromString(protective, "protective.yaml", testing::SourcePath("scenarios"));
-  // The shield's section, read only under method: shield (random_walk's).
+  // The shield's section, read only under method: shield (random_walk's; sigma_k above the cell's calibrated k).
   const std::string shield = testing::Replace(
       testing::ReadFile(testing::SourcePath("scenarios/random_walk.yaml")), "\nsafety:\n  method: shield\n",
       "\nsafety:\n  method: shield\n  shield: {human_speed: 1.6, human_speed_near: 2.0, limb_speed: 1.6, "
-      "reach_radius: 0.825, sigma_k: 3.5, z_d_min: 0.1, t_reaction: 0.1, intrusion: 0.1, stop_decel: 2, "
+      "reach_radius: 0.825, sigma_k: 5, z_d_min: 0.1, t_reaction: 0.1, intrusion: 0.1, stop_decel: 2, "
       "stop_time_min: 0.1, brake_accel: 1, interval: 0.05, reserve_margin: 0.05, crawl_rate: 0.05, "
       "resume_margin: 0.1, resume_hold: 0.5, envelope_margin: 0.1, base_drift_margin: 0.35}\n");
   ASSERT_NE(shield.find("crawl_rate: 0.05"), std::string::npos);

@@ -96,6 +96,7 @@ runner::RunSummary FullSummary() {
   p.fused_one = n.L();
   p.partial_views = n.L();
   p.dropped_views = n.L();
+  p.bias_excess_dropped = n.L();
   for (const char* w : {"wa1", "wa2"}) {
     p.detection_rate[w] = n.D();
     p.frames[w] = n.L();

@@ -256,6 +256,7 @@ TEST(SummaryKeys, TheKeysOnlyTheWriterUsesHoldTheirOwnValues) {
   EXPECT_EQ(per.at(pk::kFusedOneView), p.fused_one);
   EXPECT_EQ(per.at(pk::kPartialViews), p.partial_views);
   EXPECT_EQ(per.at(pk::kDroppedViews), p.dropped_views);
+  EXPECT_EQ(per.at(pk::kBiasExcessDropped), p.bias_excess_dropped);
   const json& oz = per.at(pk::kOverZD);
   EXPECT_EQ(oz.at(pk::over_z_d::kTicks), s.z_d_check.over);
   EXPECT_EQ(oz.at(pk::over_z_d::kTrackedTicks), p.valid_ticks);
