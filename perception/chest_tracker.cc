@@ -123,11 +123,8 @@ void ChestTracker::Update(double t, const Eigen::Vector3d& p, const Eigen::Matri
   MixAndPredict(std::max(0.0, t - t_), xs, Ps, c);
   double log_l[2] = {0.0, 0.0};
   Eigen::Matrix<double, 9, 3> K_model[2] = {Eigen::Matrix<double, 9, 3>::Zero(), Eigen::Matrix<double, 9, 3>::Zero()};
-  transition_.setZero();
+  transition_ = WeightedTransition(t - t_, c);
   for (int j = 0; j < 2; ++j) {
-    Matrix9 F, Q;
-    Transition(interacting() ? j : 1, std::max(0.0, t - t_), &F, &Q);
-    transition_ += c[j] * F;
     if (c[j] <= 0.0) continue;
     // H = [I 0 0].
     const Eigen::Matrix3d S = Ps[j].block<3, 3>(0, 0) + R;
@@ -153,7 +150,7 @@ void ChestTracker::Update(double t, const Eigen::Vector3d& p, const Eigen::Matri
   t_ = t;
 }
 
-ChestTracker::Matrix9 ChestTracker::MeanTransition(double dt) const {
+ChestTracker::Matrix9 ChestTracker::WeightedTransition(double dt, const double w[2]) const {
   Matrix9 F, Q;
   if (!interacting()) {
     Transition(1, std::max(0.0, dt), &F, &Q);
@@ -162,9 +159,11 @@ ChestTracker::Matrix9 ChestTracker::MeanTransition(double dt) const {
   Matrix9 out = Matrix9::Zero();
   for (int j = 0; j < 2; ++j) {
     Transition(j, std::max(0.0, dt), &F, &Q);
-    out += mu_[j] * F;
+    out += w[j] * F;
   }
   return out;
 }
+
+ChestTracker::Matrix9 ChestTracker::MeanTransition(double dt) const { return WeightedTransition(dt, mu_); }
 
 }  // namespace safecell::perception

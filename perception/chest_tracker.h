@@ -58,6 +58,8 @@ class ChestTracker {
   bool interacting() const { return params_.motion == TrackerParams::Motion::kInteracting; }
   // Model m's transition over dt: 0 constant velocity, 1 constant acceleration.
   void Transition(int m, double dt, Matrix9* F, Matrix9* Q) const;
+  // The models' transitions over dt weighted by w (model 1's alone without the IMM).
+  Matrix9 WeightedTransition(double dt, const double w[2]) const;
   // The models' states mixed for the step (IMM), predicted over dt.
   void MixAndPredict(double dt, Vector9 xs[2], Matrix9 Ps[2], double c[2]) const;
   void Combine();

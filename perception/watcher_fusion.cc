@@ -18,7 +18,7 @@ bool WatcherObserver::Fuse(double t, const std::vector<VestDetection>& det, Eige
   Track& track = tracks_[static_cast<size_t>(person)];
   const bool geometric = params_.covariance == WatcherParams::Covariance::kGeometric;
   // Each view's pixel noise: a whole blob's, widened by its centroid's bias
-  // against the footprint the track predicts (a whole vest's before it is born).
+  // against the footprint the track predicts (the least complete blob's before it is born).
   Eigen::Vector3d p_pred = Eigen::Vector3d::Zero();
   const bool predicted = geometric && track.tracker.initialized();
   if (predicted) {

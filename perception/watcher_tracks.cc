@@ -21,7 +21,6 @@ void WatcherObserver::UpdateTrack(double t, const std::vector<VestDetection>& de
     if (events_) events_->Emit(t, control::EventKind::kTrackDeleted, "track " + std::to_string(person + 1) + ": no detection for " +
                                                       std::to_string(params_.lost_after) + " s");
     track->tracker = ChestTracker(params_.tracker);
-    track->consider.Reset();
     track->hits = 0;
   }
   Eigen::Vector3d p;
@@ -30,7 +29,7 @@ void WatcherObserver::UpdateTrack(double t, const std::vector<VestDetection>& de
     const bool born = !track->tracker.initialized();
     const double dt = born ? 0.0 : t - track->tracker.time();
     track->tracker.Update(t, p, R);
-    if (born) track->consider.Reset();
+    if (born) track->consider.Reset();  // a new track, or one born again after a deletion
     const double speed = track->tracker.x().segment<2>(3).norm();
     track->consider.Update(track->tracker.transition(), track->tracker.gain(), B, track->consider.Travel(speed, dt));
     track->last_detection_time = t;

@@ -71,16 +71,16 @@ void ReadPerceptionSection(const YAML::Node &n, const std::string &path,
     Positive(r, "height_std", &p.height_std, false);
     if (r.Number("min_fill", &p.min_fill, false) && !(p.min_fill >= 0.0 && p.min_fill < 1.0))
       r.Problem("min_fill", "must be in [0, 1) (the share of the vest's predicted footprint a blob needs)");
-    if (r.Number("bias_fraction", &p.bias_fraction, false) && !(p.bias_fraction >= 0.0 && p.bias_fraction <= 1.0))
-      r.Problem("bias_fraction", "must be in [0, 1] (the vest centroid's bias, a share of its image radius)");
-    if (r.Number("bias_per_loss", &p.bias_per_loss, false) && !(p.bias_per_loss >= 0.0 && p.bias_per_loss <= 1.0))
-      r.Problem("bias_per_loss", "must be in [0, 1] (the centroid bias's growth, a share of the vest's image radius per "
-                                 "share of its footprint lost)");
-    if (r.Number("bias_fraction_v", &p.bias_fraction_v, false) && !(p.bias_fraction_v >= 0.0 && p.bias_fraction_v <= 1.0))
-      r.Problem("bias_fraction_v", "must be in [0, 1] (the vest centroid's bias up her body, a share of its image radius)");
-    if (r.Number("bias_per_loss_v", &p.bias_per_loss_v, false) && !(p.bias_per_loss_v >= 0.0 && p.bias_per_loss_v <= 1.0))
-      r.Problem("bias_per_loss_v", "must be in [0, 1] (the centroid bias's growth up her body, a share of the vest's image "
-                                   "radius per share of the footprint lost)");
+    // The centroid bias's terms: shares of the vest's image radius, in [0, 1].
+    auto share = [&r](const char* key, double* v, const std::string& what) {
+      if (r.Number(key, v, false) && !(*v >= 0.0 && *v <= 1.0)) r.Problem(key, "must be in [0, 1] (" + what + ")");
+    };
+    share("bias_fraction", &p.bias_fraction, "the vest centroid's bias, a share of its image radius");
+    share("bias_per_loss", &p.bias_per_loss,
+          "the centroid bias's growth, a share of the vest's image radius per share of its footprint lost");
+    share("bias_fraction_v", &p.bias_fraction_v, "the vest centroid's bias up her body, a share of its image radius");
+    share("bias_per_loss_v", &p.bias_per_loss_v,
+          "the centroid bias's growth up her body, a share of the vest's image radius per share of the footprint lost");
     if (r.Number("bias_floor_px", &p.bias_floor_px, false) && p.bias_floor_px < 0.0)
       r.Problem("bias_floor_px", "must be >= 0 (px)");
   }

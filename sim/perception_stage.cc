@@ -59,8 +59,11 @@ PerceptionStage::PerceptionStage(const CellModel& model, const twin::CellWorld* 
   wp.detection_sigma_px = config.perception.detection_sigma_px;
   wp.height_std = config.perception.height_std;
   wp.min_fill = config.perception.min_fill;
-  wp.bias = {config.perception.bias_fraction, config.perception.bias_per_loss, config.perception.bias_floor_px,
-             config.perception.bias_fraction_v, config.perception.bias_per_loss_v};
+  wp.bias.fraction = config.perception.bias_fraction;
+  wp.bias.per_loss = config.perception.bias_per_loss;
+  wp.bias.fraction_v = config.perception.bias_fraction_v;
+  wp.bias.per_loss_v = config.perception.bias_per_loss_v;
+  wp.bias.floor_px = config.perception.bias_floor_px;
   wp.persons.clear();
   for (const auto& p : config.persons) {
     const auto dims = twin::HumanBodyDims::FromStature(p.stature);
