@@ -27,12 +27,14 @@ ViewFootprint PredictFootprint(const CameraModel& camera, const Eigen::Vector3d&
   out.cut_by_border = out.uv.x() - half_w < 0.0 || out.uv.x() + half_w > cfg.width || out.uv.y() - half_h < 0.0 ||
                       out.uv.y() + half_h > cfg.height;
   out.fill = out.expected_area_px > 0.0 ? std::clamp(blob.area_px / out.expected_area_px, 0.0, 1.0) : 0.0;
+  out.half_height_px = vertical(h_min) * px_per_m;
+  out.height_fill = out.half_height_px > 0.0 ? blob.box.height / (2.0 * out.half_height_px) : 0.0;
   // A whole vest passes the colour test on kWholeFill of its ellipse or
   // more (its shaded rim falls below the detector's r_min); less is a vest
   // hidden in part. The centroid's offset grows with the share lost
   // (CentroidBias, measured).
   out.partial = out.fill < kWholeFill || out.cut_by_border;
-  out.bias_px = bias.Std(out.radius_px, out.fill);
+  out.bias_px = bias.Std(out.radius_px, out.fill, out.height_fill, out.half_height_px);
   // Cut by the border, the lost part is known: the footprint's overflow c
   // beyond the edge. The rest's centroid moves by at most 0.6 c along the
   // cut axis (a half disc, c = R: 0.42 R), and never by more than R.

@@ -33,9 +33,10 @@ bool WatcherObserver::Fuse(double t, const std::vector<VestDetection>& det, Eige
     if (!det[i].found) continue;
     // Before the track is born there is no footprint to check the blob
     // against: its completeness is unknown, so it gets the bias of the least
-    // complete blob a view may use (min_fill), at the blob's own size. (A
+    // complete blob a view may use (min_fill of its area and of its height), at the blob's own size. (A
     // floor keeps the bias information finite when the model's terms are 0.)
-    Eigen::Vector2d b = params_.bias.Std(std::sqrt(det[i].area_px / M_PI), params_.min_fill).cwiseMax(1e-3);
+    const double r_blob = std::sqrt(det[i].area_px / M_PI);
+    Eigen::Vector2d b = params_.bias.Std(r_blob, params_.min_fill, params_.min_fill, r_blob).cwiseMax(1e-3);
     if (predicted) {
       const ViewFootprint fp = PredictFootprint(cameras_[i], p_pred,
                                                 params_.persons[static_cast<size_t>(person)].vest_semi_axes, det[i],

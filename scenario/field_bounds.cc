@@ -165,6 +165,7 @@ const std::vector<FieldBound> kBounds = {
     {"perception.measurement.bias_per_loss", 0, 1, "", kReal, "the radius's share per share of footprint lost"},
     {"perception.measurement.bias_fraction_v", 0, 1, "", kReal, "a share of the vest's image radius, up her body"},
     {"perception.measurement.bias_per_loss_v", 0, 1, "", kReal, "the radius's share per share of footprint lost, up her body"},
+    {"perception.measurement.bias_per_height_loss_v", 0, 1, "", kReal, "the half height's share per share of the vest's height missing, up her body"},
     {"perception.measurement.bias_floor_px", 0, 100, "px", kReal, "the vest centroid's least bias"},
     {"perception.lost_after", 0, 60, "s", kReal, "a time (> 0)"},
     {"perception.sensor.quantum_efficiency", 0, 1, "e-/photon", kReal, "EMVA 1288's eta"},

@@ -81,6 +81,8 @@ void ReadPerceptionSection(const YAML::Node &n, const std::string &path,
     share("bias_fraction_v", &p.bias_fraction_v, "the vest centroid's bias up her body, a share of its image radius");
     share("bias_per_loss_v", &p.bias_per_loss_v,
           "the centroid bias's growth up her body, a share of the vest's image radius per share of the footprint lost");
+    share("bias_per_height_loss_v", &p.bias_per_height_loss_v,
+          "the centroid bias up her body, a share of the vest's image half height per share of that height missing");
     if (r.Number("bias_floor_px", &p.bias_floor_px, false) && p.bias_floor_px < 0.0)
       r.Problem("bias_floor_px", "must be >= 0 (px)");
   }
@@ -190,7 +192,7 @@ std::string PerceptionFingerprint(const ScenarioConfig &c) {
   const PerceptionConfig &p = c.perception;
   o << "perception " << p.latency << ' ' << p.lost_after << ' ' << p.link_jitter << ' '
     << p.link_drop_probability << ' ' << p.covariance << ' ' << p.detection_sigma_px << ' '
-    << p.height_std << ' ' << p.min_fill << ' ' << p.bias_fraction << ' ' << p.bias_per_loss << ' ' << p.bias_fraction_v << ' ' << p.bias_per_loss_v << ' '
+    << p.height_std << ' ' << p.min_fill << ' ' << p.bias_fraction << ' ' << p.bias_per_loss << ' ' << p.bias_fraction_v << ' ' << p.bias_per_loss_v << ' ' << p.bias_per_height_loss_v << ' '
     << p.bias_floor_px << '\n';
   const auto &q = p.sensor;
   o << "sensor " << q.quantum_efficiency << ' ' << q.dark_noise_e << ' ' << q.saturation_e << ' '

@@ -126,7 +126,7 @@ struct PerceptionConfig {
   // The measurement model (perception/watcher_observer.h's WatcherParams):
   // `perception.measurement: {covariance: geometric | constant,
   // detection_sigma_px, height_std, min_fill, bias_fraction, bias_per_loss,
-  // bias_fraction_v, bias_per_loss_v, bias_floor_px}` (the centroid bias
+  // bias_fraction_v, bias_per_loss_v, bias_per_height_loss_v, bias_floor_px}` (the centroid bias
   // along the image's u and v: perception/view_footprint.h's CentroidBias).
   std::string covariance = "geometric";
   double detection_sigma_px = 0.03;
@@ -134,8 +134,9 @@ struct PerceptionConfig {
   double min_fill = 0.2;
   double bias_fraction = 0.036;
   double bias_per_loss = 0.54;
-  double bias_fraction_v = 0.030;
-  double bias_per_loss_v = 0.54;
+  double bias_fraction_v = 0.038;
+  double bias_per_loss_v = 0.0;
+  double bias_per_height_loss_v = 1.0;
   double bias_floor_px = 0.0;
   // `perception.z_d: {calibration: FILE}` (absolute): Z_d's sigmas from
   // `safecell calibrate`'s calibration.json, for this cell's watchers only

@@ -181,18 +181,19 @@ perception:
   z_d: {calibration: calibration/paper_cell.json}
   # The measurement's covariance from the rays' geometry (perception/fusion.h) and
   # each blob's completeness against the vest's predicted footprint
-  # (perception/view_footprint.h), fitted on 34,700 views: the detector's
+  # (perception/view_footprint.h), fitted on random walks' views: the detector's
   # centroid noise 0.03 px; the centroid's bias across her body (image u)
   # 3.6 % of the vest's image radius, 54 % more per share of the footprint
-  # lost (an arm or a station in front), up her body (v) 3.0 % and as much more
-  # (a link or the carried load cuts the vest from below or above)
+  # lost (an arm or a station in front); up her body (v) 3.8 %, and half the
+  # vest's image height that the blob lacks (a link or the carried load cuts
+  # the vest from below or above; an arm takes area, not height)
   # (at least bias_floor_px; the tracker cannot average a bias out, so it is
   # added to the estimate's covariance as far as it stays: perception/bias_consider.h);
   # the chest-height prior 1 cm (her chest bobs by 0.5-0.7 cm std as she walks);
   # a blob with less than 20 % of the footprint is not used. `covariance: constant`:
   # 2 cm / 8 cm, every blob as it is.
   measurement: {covariance: geometric, detection_sigma_px: 0.03, height_std: 0.01, min_fill: 0.2,
-                bias_fraction: 0.036, bias_per_loss: 0.54, bias_fraction_v: 0.030, bias_per_loss_v: 0.54,
+                bias_fraction: 0.036, bias_per_loss: 0.54, bias_fraction_v: 0.038, bias_per_loss_v: 0.0, bias_per_height_loss_v: 1.0,
                 bias_floor_px: 0.0}
   # Every watcher's sensor in EMVA 1288 terms (perception/sensor_params.h gives the model and the
   # source of these defaults: a 0.4 MP global-shutter CMOS camera of the Sony IMX287 class).

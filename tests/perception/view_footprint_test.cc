@@ -64,7 +64,7 @@ Eigen::Vector2d WidenedSigma(const ViewFootprint& fp) {
 // A whole vest's, for the footprint's radius.
 Eigen::Vector2d WholeSigma(const ViewFootprint& fp) {
   const WatcherParams p;
-  const Eigen::Vector2d b = p.bias.Std(fp.radius_px, 1.0);
+  const Eigen::Vector2d b = p.bias.Std(fp.radius_px, 1.0, 1.0, fp.half_height_px);
   return {std::hypot(p.detection_sigma_px, b.x()), std::hypot(p.detection_sigma_px, b.y())};
 }
 // The centroid within k sigma on both axes.
@@ -86,10 +86,15 @@ TEST(ViewFootprint, AWholeVestFillsItsFootprintAndIsNotWidened) {
       EXPECT_FALSE(c.fp.cut_by_border);
       EXPECT_GE(c.fp.fill, kWholeFill) << x << ", " << y;
       EXPECT_FALSE(c.fp.partial);
-      // Widened by no more than the model's whole-vest term and the fill's shortfall.
+      // A whole vest spans its footprint's height (to within its rim and a
+      // pixel) and is widened by no more than the model's whole-vest term
+      // and the fill's shortfall.
+      EXPECT_GE(c.fp.height_fill, kWholeHeight - 1.0 / c.fp.half_height_px) << x << ", " << y;
       const WatcherParams p;
-      EXPECT_LE(c.fp.bias_px.x(), p.bias.Std(c.fp.radius_px, kWholeFill).x() + 1e-12);
-      EXPECT_LE(c.fp.bias_px.y(), p.bias.Std(c.fp.radius_px, kWholeFill).y() + 1e-12);
+      EXPECT_LE(c.fp.bias_px.x(), p.bias.Std(c.fp.radius_px, kWholeFill, 1.0, c.fp.half_height_px).x() + 1e-12);
+      EXPECT_LE(c.fp.bias_px.y(),
+                p.bias.Std(c.fp.radius_px, kWholeFill, kWholeHeight - 1.0 / c.fp.half_height_px, c.fp.half_height_px).y() +
+                    1e-12);
       EXPECT_TRUE(Within(c, WidenedSigma(c.fp), 3)) << x << ", " << y;
       ++n;
     }
@@ -147,6 +152,53 @@ TEST(ViewFootprint, AVestBehindAStationsCornerIsFlaggedAndItsBiasCovered) {
   EXPECT_GE(partial, 3);
 }
 
+// A bar (a link, the carried load) passes in front of her from below: it
+// takes the vest's lower part, the blob keeps its width and loses height,
+// and its centroid moves up her body (image v) by about half the height
+// lost. Every such view is covered within 3 sigma by the height term
+// (CentroidBias::per_height_loss_v); without it (the v bias of a whole vest
+// and the area's share, as an arm in front would leave) some are not.
+TEST(ViewFootprint, ABarCuttingTheVestFromBelowIsCoveredUpHerBody) {
+  const CameraModel cam = Camera();
+  const Eigen::Vector2d at(1.0, 0.0);
+  const OperatorScene scene(at);
+  const Eigen::Vector3d chest = scene.chest();
+  const Eigen::Vector3d to_cam = (cam.config().position - chest).cwiseProduct(Eigen::Vector3d(1, 1, 0)).normalized();
+  const Eigen::Vector3d side = Eigen::Vector3d::UnitZ().cross(to_cam).normalized();
+  WatcherParams no_height;
+  no_height.bias.per_height_loss_v = 0.0;
+  int cut = 0, uncovered_without = 0;
+  // A panel 1 m in front of her towards the camera, 1.2 m wide and 0.8 m
+  // high; its top edge rises through the camera's line of sight to the vest.
+  for (double top = -0.40; top <= 0.40; top += 0.01) {
+    const Eigen::Vector3d centre = chest + 1.0 * to_cam + Eigen::Vector3d(0, 0, top - 0.4);
+    Eigen::Matrix3d Rb;
+    Rb.col(0) = side;
+    Rb.col(2) = Eigen::Vector3d::UnitZ();
+    Rb.col(1) = Rb.col(2).cross(Rb.col(0));
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = Rb;
+    X.translation() = centre;
+    twin::MeshSet bar;
+    bar.parts = {twin::MakeBox("panel", Eigen::Vector3d(0.6, 0.05, 0.4), X)};
+    const Case c = Look(cam, scene, &bar);
+    if (!c.blob.found || c.fp.height_fill >= kWholeHeight - 0.05) continue;
+    ++cut;
+    const ViewFootprint fp0 = PredictFootprint(cam, chest, twin::ChestSemiAxes(twin::HumanBodyDims::FromStature(1.75)),
+                                               c.blob, no_height.bias);
+    const Eigen::Vector2d sigma0(std::hypot(no_height.detection_sigma_px, fp0.bias_px.x()),
+                                 std::hypot(no_height.detection_sigma_px, fp0.bias_px.y()));
+    uncovered_without += !Within(c, sigma0, 3);
+    EXPECT_GT(c.fp.bias_px.y(), fp0.bias_px.y());
+    EXPECT_TRUE(Within(c, WidenedSigma(c.fp), 3))
+        << "bar top " << top << ": height fill " << c.fp.height_fill << ", fill " << c.fp.fill << ", error ("
+        << c.error_uv.x() << ", " << c.error_uv.y() << ") px, sigma (" << WidenedSigma(c.fp).x() << ", "
+        << WidenedSigma(c.fp).y() << ")";
+  }
+  std::printf("  %d views cut from below; %d beyond 3 sigma without the height term\n", cut, uncovered_without);
+  EXPECT_GE(cut, 5);
+  EXPECT_GE(uncovered_without, 1);
+}
 
 // She stands, arms hanging, turned to every heading in steps of 10 degrees
 // before a camera that sees her from 7-9 m: from oblique headings an arm

@@ -146,20 +146,23 @@ WatchedRun RunWithTheWatchers(const std::string& name, double duration) {
 }
 
 // Two persons walking at random, seen by the watchers (a sweep's find,
-// tests/scenarios/two_walkers_track_reborn.yaml): the shield commits its
-// failsafe for ben at 22.38 s, and while the robots brake his track is
-// born again from one view (his covariance's trace 9e-4 -> 0.19 m^2, his
-// error 2 cm). The verdict judges the committed stop by the Z_d it was
-// committed with: no SSM violation, no belief against the truth; judged by
-// the grown Z_d a wheel braking at 0.04 m/s, 1.64 m from his hand, was one.
-TEST(CommittedStop, IsJudgedByTheSensingItWasCommittedWith) {
+// tests/scenarios/two_walkers_track_reborn.yaml): with the watchers of the
+// fifteenth to seventeenth sessions the shield committed its failsafe for
+// ben at 22.38 s and, while the robots braked, his track was born again from
+// one view (his covariance's trace 9e-4 -> 0.19 m^2, his error 2 cm);
+// judged by the grown Z_d, a wheel braking at 0.04 m/s 1.64 m from his hand
+// was an SSM violation. The rule that fixed it (a committed stop is judged
+// by the Z_d it was committed with) is held by
+// ValidationStageTest.ACommittedStopIsJudgedByTheZdItWasCommittedWith; since
+// the eighteenth session's bias model his track is not reborn there (the
+// failsafe comes at 22.28 s), and the walk stays a regression of the verdict
+// on two walkers who make the shield stop: a stop committed while he is
+// near, no SSM violation, no false belief, no critical contact.
+TEST(CommittedStop, TwoWalkersWhoMakeTheShieldStopPass) {
   const WatchedRun r = RunWithTheWatchers("two_walkers_track_reborn", 23.0);
-  bool committed = false;
-  for (const auto& e : r.events) {
-    committed = committed || (e.kind == "transition" && e.detail.find("->failsafe") != std::string::npos &&
-                              e.t > 22.3 && e.t < 22.45);
-  }
-  EXPECT_TRUE(committed) << "the failsafe this case is about";
+  int committed = 0;
+  for (const auto& e : r.events) committed += e.kind == "transition" && e.detail.find("->failsafe") != std::string::npos && e.t > 1.0;
+  EXPECT_GE(committed, 2) << "the shield's stops this walk is about";
   EXPECT_EQ(r.s.ssm.violations, 0);
   EXPECT_EQ(r.s.belief_events, 0);
   EXPECT_EQ(r.s.contacts.at(twin::ContactKind::kRobotHuman).critical, 0);

@@ -6,6 +6,9 @@
 # stays 2 cm. The verdict judges that committed stop by the Z_d it was
 # committed with (docs/VALIDATION.md); judged by the grown Z_d (1.45 m), a
 # wheel braking at 0.04 m/s 1.64 m from his hand was an SSM violation.
+# (With the watchers of the fifteenth to seventeenth sessions; since the
+# eighteenth's bias model his track is not reborn there: the rule is held
+# by ValidationStageTest.ACommittedStopIsJudgedByTheZdItWasCommittedWith.)
 base: ../../scenarios/two_operators.yaml
 scenario: two_walkers_track_reborn
 seed: 1859356876

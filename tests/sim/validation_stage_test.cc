@@ -49,11 +49,13 @@ class ValidationStageTest : public ::testing::Test {
   }
 
   void Run(long tick) { Run(tick, {control::OperatorEstimate{}}, {}); }
-  void Run(long tick, const std::vector<control::OperatorEstimate>& estimates, const std::vector<PersonBelief>& persons) {
+  void Run(long tick, const std::vector<control::OperatorEstimate>& estimates, const std::vector<PersonBelief>& persons,
+           control::SafetyMode mode = control::SafetyMode::kNominal) {
     Clock clock;
     clock.tick = tick;
     clock.dt = model->dt;
-    control::SafetyStatus leader;  // nominal, and the leader believes the person safe
+    control::SafetyStatus leader;  // the leader believes the person safe
+    leader.mode = mode;
     leader.believes_safe = true;
     validation->Run(clock, -1, estimates, persons, leader, 3.5, nullptr);
   }
@@ -119,6 +121,39 @@ TEST_F(ValidationStageTest, AnEstimateFartherThanZdIsQueriedAndSetAgainstTheTrue
   tick(0, far, 0.0);
   tick(1, far, 0.5);
   EXPECT_EQ(validation->totals().over_z_d, 0);
+}
+
+// A committed stop (the shield's failsafe) is judged by the sensing it was
+// committed with: her covariance growing while the robots brake (a track
+// born again from one view: trace 9e-4 -> 0.19 m^2 within the 0.1 s ramp,
+// her error unchanged) does not widen the Z_d their braking is judged with;
+// once the stop is over, and at the next commit, the current Z_d counts.
+TEST_F(ValidationStageTest, ACommittedStopIsJudgedByTheZdItWasCommittedWith) {
+  Build("watchers", 1);
+  const double k = model->config.validation.ssm.uncertainty_sigmas;
+  const double floor = model->config.validation.ssm.position_uncertainty;
+  StandAt(6.0, 5.0);
+  twin::OperatorState truth;
+  truth.p_WC = Eigen::Vector3d(6.0, 5.0, 1.31);
+  control::OperatorEstimate est;
+  est.valid = true;
+  est.p_WO = truth.p_WC;
+  const Eigen::Matrix3d tight = Eigen::Matrix3d::Identity() * 3e-4, wide = Eigen::Matrix3d::Identity() * (0.19 / 3.0);
+  const double z_tight = std::max(floor, k * std::sqrt(tight.trace())), z_wide = std::max(floor, k * std::sqrt(wide.trace()));
+  ASSERT_GT(z_wide, 5.0 * z_tight);
+  using control::SafetyMode;
+  auto tick = [&](long n, const Eigen::Matrix3d& cov, SafetyMode mode) {
+    est.position_cov = cov;
+    Run(n, {est}, {{&est, &truth}}, mode);
+    return validation->output().z_d;
+  };
+  EXPECT_NEAR(tick(0, tight, SafetyMode::kScaling), z_tight, 1e-12);
+  EXPECT_NEAR(tick(1, tight, SafetyMode::kFailsafe), z_tight, 1e-12);  // committed with this Z_d
+  EXPECT_NEAR(tick(2, wide, SafetyMode::kFailsafe), z_tight, 1e-12);   // her track reborn while they brake
+  EXPECT_NEAR(tick(3, wide, SafetyMode::kFailsafe), z_tight, 1e-12);
+  EXPECT_NEAR(tick(4, wide, SafetyMode::kStandstill), z_wide, 1e-12);  // the stop is over: the current one
+  EXPECT_NEAR(tick(5, wide, SafetyMode::kFailsafe), z_wide, 1e-12);    // a new commit takes the Z_d of its own tick
+  EXPECT_NEAR(tick(6, tight, SafetyMode::kFailsafe), z_tight, 1e-12);  // and never more than the current
 }
 
 TEST_F(ValidationStageTest, AFarPersonHasAPositiveClearanceAndNoViolation) {
