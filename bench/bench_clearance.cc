@@ -46,13 +46,13 @@ constexpr int kFrames = 64;
 struct PaperCell {
   explicit PaperCell(int scene) : model(twin::RobotModel::FromUrdfFile(Source("assets/worker/smart5six_worker.urdf"))) {
     twin::WorldSpec spec;
-    spec.floor_mesh = Source("assets/meshes/cell/floor.obj");
+    spec.floor_mesh = Source("assets/meshes/cell/floor.glb");
     spec.human_mesh_dir = Source("assets/meshes/human");
     for (const auto& [name, x, y] : {std::tuple{"ps1", -3.0, 1.8}, {"ps2", -3.0, -1.8}, {"ds", 3.0, 0.0}}) {
-      spec.stations.push_back({name, Source("assets/meshes/cell/station.obj"), twin::Translation(x, y, 0.0)});
+      spec.stations.push_back({name, Source("assets/meshes/cell/station.glb"), twin::Translation(x, y, 0.0)});
     }
-    spec.loads = {{"load1", Source("assets/meshes/cell/load.obj"), twin::Translation(-3.0, 1.8, 0.85)},
-                  {"load2", Source("assets/meshes/cell/load.obj"), twin::Translation(-3.0, -1.8, 0.85)}};
+    spec.loads = {{"load1", Source("assets/meshes/cell/load.glb"), twin::Translation(-3.0, 1.8, 0.85)},
+                  {"load2", Source("assets/meshes/cell/load.glb"), twin::Translation(-3.0, -1.8, 0.85)}};
     world = std::make_unique<twin::CellWorld>(model, std::vector<std::string>{"wo1", "wo2", "wo3"}, spec);
 
     // The workers on their start bases, arms about their seeds (deg).

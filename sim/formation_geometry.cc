@@ -112,7 +112,7 @@ control::FormationEnvelope BuildFormationEnvelope(const CellModel& model, const 
   load.z_relative = true;
   load.z_lo = kInf;
   load.z_hi = -kInf;
-  const twin::MeshSet mesh = twin::LoadMeshSet(model.config.mesh_dir + "/cell/load.obj", "the load");
+  const twin::MeshSet mesh = twin::LoadMeshSet(model.config.mesh_dir + "/cell/load.glb", "the load");
   for (const auto& part : mesh.parts) {
     for (const auto& v : part.vertices) {
       load.radius = std::max(load.radius, v.head<2>().norm());
@@ -131,7 +131,7 @@ control::CellObstacles BuildCellObstacles(const CellModel& model) {
   const scenario::ScenarioConfig& config = model.config;
   control::CellObstacles out;
   Bounds station;
-  const twin::MeshSet mesh = twin::LoadMeshSet(config.mesh_dir + "/cell/station.obj", "station");
+  const twin::MeshSet mesh = twin::LoadMeshSet(config.mesh_dir + "/cell/station.glb", "station");
   for (const auto& part : mesh.parts)
     for (const auto& v : part.vertices) station.Add(v);
   for (const auto& st : config.stations) {

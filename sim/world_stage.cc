@@ -14,20 +14,20 @@ twin::WorldSpec MakeWorldSpec(const CellModel& model) {
   twin::WorldSpec spec;
   spec.margin = config.world_margin;
   spec.floor_size = config.floor_size;
-  spec.floor_mesh = config.mesh_dir + "/cell/floor.obj";
+  spec.floor_mesh = config.mesh_dir + "/cell/floor.glb";
   for (const auto& st : config.stations) {
     using Kind = scenario::StationConfig::Kind;
     if (st.kind == Kind::kOperatorBase || st.kind == Kind::kWaypoint) continue;  // no solid
     twin::StationSpec s;
     s.name = st.name;
-    s.mesh = config.mesh_dir + "/cell/station.obj";
+    s.mesh = config.mesh_dir + "/cell/station.glb";
     s.X_WS.translation() = st.position;
     spec.stations.push_back(s);
   }
   for (const auto& oc : config.occluders) {
     twin::StationSpec s;
     s.name = oc.name;
-    s.mesh = config.mesh_dir + "/cell/box.obj";
+    s.mesh = config.mesh_dir + "/cell/box.glb";
     s.X_WS.translation() = Eigen::Vector3d(oc.position.x(), oc.position.y(), 0.0);
     s.X_WS.linear() = Eigen::AngleAxisd(oc.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     s.scale = oc.size;
@@ -35,7 +35,7 @@ twin::WorldSpec MakeWorldSpec(const CellModel& model) {
     spec.stations.push_back(s);
   }
   for (size_t i = 0; i < config.loads.size(); ++i) {
-    spec.loads.push_back({config.loads[i].name, config.mesh_dir + "/cell/load.obj", model.X_W_loads0[i]});
+    spec.loads.push_back({config.loads[i].name, config.mesh_dir + "/cell/load.glb", model.X_W_loads0[i]});
   }
   spec.human_mesh_dir = config.mesh_dir + "/human";
   spec.persons.clear();

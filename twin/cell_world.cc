@@ -138,7 +138,16 @@ class LazyAabbWorld final : public btCollisionWorld {
 
 struct CellWorld::Impl {
   // Only the collision half of Bullet: no dynamics, every body kinematic.
-  btDefaultCollisionConfiguration config;
+  // Its pools sized for a cell (a few hundred pairs near contact at once;
+  // beyond a pool Bullet allocates from the heap): the default 4096 each
+  // are 4 MB written through at every world's construction.
+  static btDefaultCollisionConstructionInfo PoolSizes() {
+    btDefaultCollisionConstructionInfo info;
+    info.m_defaultMaxPersistentManifoldPoolSize = 512;
+    info.m_defaultMaxCollisionAlgorithmPoolSize = 512;
+    return info;
+  }
+  btDefaultCollisionConfiguration config{PoolSizes()};
   // The dispatcher knows its world, for the near callback (no global: runs
   // on several threads each have their own world).
   struct Dispatcher : btCollisionDispatcher {
@@ -261,7 +270,7 @@ CellWorld::CellWorld(const RobotModel& model, const std::vector<std::string>& ro
       b.name = several ? person.name + "/" + ToString(part) : std::string(ToString(part));
       b.robot = static_cast<int>(p);
       b.index = i;
-      b.mesh = LoadMeshSet(spec.human_mesh_dir + "/" + ToString(part) + ".obj",
+      b.mesh = LoadMeshSet(spec.human_mesh_dir + "/" + ToString(part) + ".glb",
                            std::string("body part '") + b.name + "'");
       b.rgb = HumanPartColor(part, person.vest);
       human_bodies_.back().push_back(AddBody(b, Eigen::Isometry3d::Identity(), Eigen::Vector3d::Constant(k)));

@@ -93,7 +93,7 @@ struct WorldSpec {
   std::string floor_mesh;  // a 1 x 1 m tile, scaled to floor_size
   std::vector<StationSpec> stations;
   std::vector<LoadSpec> loads;
-  std::string human_mesh_dir;  // <part>.obj for each HumanPart, authored at 1.75 m
+  std::string human_mesh_dir;  // <part>.glb for each HumanPart, authored at 1.75 m
   // The persons; their parts are named "chest", ... with one person and
   // "<name>/chest", ... with several.
   std::vector<PersonSpec> persons = {PersonSpec{}};

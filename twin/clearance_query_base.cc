@@ -81,7 +81,7 @@ std::string HullProblem(const TriangleMesh& m) {
            " m^3: the triangles must be counter-clockwise seen from outside and enclose a volume";
   }
   // Convex: every vertex on or behind every triangle's plane. 1e-6 m: the
-  // meshes come from OBJ files with float coordinates, so coplanar faces are
+  // meshes come from files with float coordinates, so coplanar faces are
   // coplanar to ~1e-7 m; a non-convexity under 1 µm changes no distance by
   // more than the witness tolerance.
   for (size_t t = 0; t < m.triangles.size(); ++t) {

@@ -77,7 +77,7 @@ MeshSet ReadMeshFile(const std::string& path, const std::string& owner) {
 // What a file read as: a cell loads the same meshes several times (each
 // robot's links, every station, the world, the clearance backends, the
 // formation's envelope), and assimp's OBJ reader alone costs a 16 MB
-// buffer cleared per file. Keyed by the path with the file's size and
+// buffer cleared per file (the shipped meshes are glTF for that). Keyed by the path with the file's size and
 // modification time, so a file changed on disk is read again.
 struct MeshKey {
   std::string path;

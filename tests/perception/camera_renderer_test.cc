@@ -162,7 +162,7 @@ TEST(Renderer, SamplesPerPixelGiveEachPixelTheAreaItsSurfaceCovers) {
 TEST(Renderer, APartialRenderDrawsItsPixelsAsTheWholeRenderDoes) {
   const CameraModel cam(PaperCamera(Eigen::Vector3d(-7.5, 5.5, 3.5), Eigen::Vector3d(0, 0, 0.8)));
   const OperatorScene scene(Eigen::Vector2d(1, 1));
-  const twin::MeshSet chassis = twin::LoadMeshSet(kMeshes + "worker/base_link.obj", "base_link");
+  const twin::MeshSet chassis = twin::LoadMeshSet(kMeshes + "worker/base_link.glb", "base_link");
   auto items = scene.Items();
   for (int k = 0; k < 6; ++k) {  // robots' chassis over the floor, some near the window, some far
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();

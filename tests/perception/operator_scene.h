@@ -37,9 +37,9 @@ struct OperatorScene {
     pose = avatar->Pose(1.0);
     for (int i = 0; i < twin::kNumHumanParts; ++i) {
       const auto part = static_cast<twin::HumanPart>(i);
-      meshes.push_back(twin::LoadMeshSet(kMeshes + "human/" + twin::ToString(part) + ".obj", twin::ToString(part)));
+      meshes.push_back(twin::LoadMeshSet(kMeshes + "human/" + twin::ToString(part) + ".glb", twin::ToString(part)));
     }
-    floor = twin::LoadMeshSet(kMeshes + "cell/floor.obj", "floor");
+    floor = twin::LoadMeshSet(kMeshes + "cell/floor.glb", "floor");
     for (auto& p : floor.parts)
       for (auto& v : p.vertices) v = v.cwiseProduct(Eigen::Vector3d(16, 12, 1));
   }

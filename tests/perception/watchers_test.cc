@@ -122,7 +122,7 @@ TEST(Watchers, ALinkBetweenCameraAndOperatorRemovesTheDetection) {
   c.look_at = Eigen::Vector3d(0, 0, 1.1);
   const CameraModel cam(c);
   const OperatorScene scene(Eigen::Vector2d(0, 0));
-  const twin::MeshSet chassis = twin::LoadMeshSet(kMeshes + "worker/base_link.obj", "base_link");
+  const twin::MeshSet chassis = twin::LoadMeshSet(kMeshes + "worker/base_link.glb", "base_link");
   Renderer r;
   VestDetector det;
   RenderedImage img;

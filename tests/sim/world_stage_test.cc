@@ -107,14 +107,14 @@ TEST(WorldSpec, HasTheModelsSolidStationsOccludersLoadsFloorAndPersons) {
   const twin::WorldSpec spec = MakeWorldSpec(*model);
   EXPECT_EQ(spec.margin, c.world_margin);
   EXPECT_EQ(spec.floor_size, Eigen::Vector2d(16.0, 12.0));
-  EXPECT_EQ(spec.floor_mesh, c.mesh_dir + "/cell/floor.obj");
+  EXPECT_EQ(spec.floor_mesh, c.mesh_dir + "/cell/floor.glb");
   EXPECT_EQ(spec.human_mesh_dir, c.mesh_dir + "/human");
   // The operator bases and the waypoints have no solid; ps1, ps2, ds do, then the occluder.
   ASSERT_EQ(spec.stations.size(), 4u);
   const char* names[3] = {"ps1", "ps2", "ds"};
   for (size_t i = 0; i < 3; ++i) {
     EXPECT_EQ(spec.stations[i].name, names[i]);
-    EXPECT_EQ(spec.stations[i].mesh, c.mesh_dir + "/cell/station.obj");
+    EXPECT_EQ(spec.stations[i].mesh, c.mesh_dir + "/cell/station.glb");
     EXPECT_TRUE(spec.stations[i].X_WS.linear().isIdentity(0.0));
     EXPECT_EQ(spec.stations[i].scale, Eigen::Vector3d::Ones());
   }
@@ -122,7 +122,7 @@ TEST(WorldSpec, HasTheModelsSolidStationsOccludersLoadsFloorAndPersons) {
   EXPECT_EQ(spec.stations[2].X_WS.translation(), Eigen::Vector3d(3.0, 0.0, 0.0));
   const twin::StationSpec& o = spec.stations[3];
   EXPECT_EQ(o.name, "pillar");
-  EXPECT_EQ(o.mesh, c.mesh_dir + "/cell/box.obj");
+  EXPECT_EQ(o.mesh, c.mesh_dir + "/cell/box.glb");
   EXPECT_EQ(o.X_WS.translation(), Eigen::Vector3d(1.0, 2.0, 0.0));  // standing on the floor
   EXPECT_NEAR(std::atan2(o.X_WS.linear()(1, 0), o.X_WS.linear()(0, 0)), 0.3, 1e-15);
   EXPECT_EQ(o.scale, pillar.size);
@@ -130,7 +130,7 @@ TEST(WorldSpec, HasTheModelsSolidStationsOccludersLoadsFloorAndPersons) {
   ASSERT_EQ(spec.loads.size(), 2u);
   for (size_t l = 0; l < 2; ++l) {
     EXPECT_EQ(spec.loads[l].name, c.loads[l].name);
-    EXPECT_EQ(spec.loads[l].mesh, c.mesh_dir + "/cell/load.obj");
+    EXPECT_EQ(spec.loads[l].mesh, c.mesh_dir + "/cell/load.glb");
     EXPECT_TRUE(spec.loads[l].X_WL.isApprox(model->X_W_loads0[l], 0.0));
   }
   EXPECT_EQ(spec.loads[0].X_WL.translation(), Eigen::Vector3d(-3.0, 1.8, 0.85));

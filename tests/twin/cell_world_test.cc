@@ -115,7 +115,7 @@ TEST_F(CellWorldTest, AMissingLinkMeshNamesTheFileAndTheLink) {
     CellWorld w(model, {"wo1"}, bad);
     FAIL();
   } catch (const MeshError& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/human/pelvis.obj"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/human/pelvis.glb"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("body part 'pelvis'"), std::string::npos) << e.what();
   }
 }

@@ -160,8 +160,8 @@ TEST_F(CellClearanceTest, ALoadRestingOnItsStationIsValidAndNeverAborts) {
       -3.1328272385285618e-07, 0.99999999999992928, 2.0889441078901169e-07, -1.8000000103233202,
       -3.3604961303302679e-07, -2.0889451606750319e-07, 0.99999999999992173, 0.85000006493406066, 0, 0, 0, 1;
   const Isometry3d poses[] = {Translation(10, 0, 0.85), Translation(10, 0, 0) * Translation(3.0, 1.8, 0) * X_paper};
-  const MeshSet load = LoadMeshSet(kRoot + "/assets/meshes/cell/load.obj", "load");
-  const MeshSet station = LoadMeshSet(kRoot + "/assets/meshes/cell/station.obj", "station");
+  const MeshSet load = LoadMeshSet(kRoot + "/assets/meshes/cell/load.glb", "load");
+  const MeshSet station = LoadMeshSet(kRoot + "/assets/meshes/cell/station.glb", "station");
   for (ClearanceBackend backend : {ClearanceBackend::kFcl, ClearanceBackend::kBullet}) {
     for (const Isometry3d& X_WL : poses) {
       double expected = kInf;

@@ -189,8 +189,8 @@ TEST_P(Conformance, BoxesRestingFaceOnFaceNeverAbortAndAreExact) {
               overlap_path);
 }
 
-// The cell's meshes: load.obj (a triangular plate, its frame on its top
-// face, 5 cm thick) on station.obj (pedestal and a 0.7 x 0.7 m top plate,
+// The cell's meshes: load.glb (a triangular plate, its frame on its top
+// face, 5 cm thick) on station.glb (pedestal and a 0.7 x 0.7 m top plate,
 // top face at z = 0.8), as scenarios/paper.yaml poses them: ps2 at
 // (-3, -1.8, 0), load2 at height 0.85, yaw 0. In float coordinates the
 // load's bottom is 1.27e-8 m below the station's top. Then three poses of
@@ -199,8 +199,8 @@ TEST_P(Conformance, BoxesRestingFaceOnFaceNeverAbortAndAreExact) {
 // separating-axis gap (exact when they touch or overlap); apart and tilted,
 // it bounds the distance from below by less than tilt x size (1e-6 m).
 TEST_P(Conformance, TheLoadRestingOnItsStationNeverAbortsAndIsExact) {
-  const MeshSet load = LoadMeshSet(kRoot + "/assets/meshes/cell/load.obj", "load");
-  const MeshSet station = LoadMeshSet(kRoot + "/assets/meshes/cell/station.obj", "station");
+  const MeshSet load = LoadMeshSet(kRoot + "/assets/meshes/cell/load.glb", "load");
+  const MeshSet station = LoadMeshSet(kRoot + "/assets/meshes/cell/station.glb", "station");
   const Isometry3d X_WS = Translation(-3.0, -1.8, 0.0);
   auto make = [&](const std::string& what, const Isometry3d& X_WL) {
     RestingCase c;

@@ -24,7 +24,7 @@ OperatorScriptConfig Walks() {
 TEST(HumanAvatar, FeetNeverGoBelowTheFloor) {
   const HumanAvatar avatar(Walks(), 1.75);
   const std::string dir = std::string(SAFECELL_SOURCE_DIR) + "/assets/meshes/human/";
-  const MeshSet foot_l = LoadMeshSet(dir + "foot_l.obj", "foot_l"), foot_r = LoadMeshSet(dir + "foot_r.obj", "foot_r");
+  const MeshSet foot_l = LoadMeshSet(dir + "foot_l.glb", "foot_l"), foot_r = LoadMeshSet(dir + "foot_r.glb", "foot_r");
   double lowest = 1.0;
   for (double t = 0.0; t < avatar.script().end_time() + 1.0; t += 0.01) {
     const HumanPose pose = avatar.Pose(t);

@@ -135,7 +135,7 @@ TEST(RobotGeometry, EveryCommittedFacesNormalAgreesWithItsWinding) {
   const fs::path committed = fs::path(SAFECELL_SOURCE_DIR) / "assets" / "meshes";
   long faces = 0, files = 0;
   for (const auto& e : fs::recursive_directory_iterator(committed)) {
-    if (!e.is_regular_file() || e.path().extension() != ".obj") continue;
+    if (!e.is_regular_file() || e.path().extension() != ".glb") continue;
     const FaceNormalCheck c = CheckFaceNormals(e.path().string());
     EXPECT_EQ(c.without_normals, 0) << e.path();
     EXPECT_EQ(c.disagreeing, 0) << e.path() << ": " << c.disagreeing << " of " << c.faces << " faces";
@@ -153,9 +153,9 @@ TEST(RobotGeometry, AMissingLinkMeshNamesTheFileAndTheLink) {
   std::stringstream ss;
   ss << in.rdbuf();
   std::string text = ss.str();
-  const std::string from = "../meshes/worker/forearm.obj";
+  const std::string from = "../meshes/worker/forearm.glb";
   for (size_t p = text.find(from); p != std::string::npos; p = text.find(from, p + 1)) {
-    text.replace(p, from.size(), "../meshes/worker/no_forearm.obj");
+    text.replace(p, from.size(), "../meshes/worker/no_forearm.glb");
   }
   const fs::path urdf = fs::path(SAFECELL_SOURCE_DIR) / "assets" / "worker" /
                         ("missing_mesh_" + std::to_string(::getpid()) + ".urdf");
@@ -163,7 +163,7 @@ TEST(RobotGeometry, AMissingLinkMeshNamesTheFileAndTheLink) {
   const RobotModel model = RobotModel::FromUrdfFile(urdf.string());
   WorldSpec spec;
   const std::string root = SAFECELL_SOURCE_DIR;
-  spec.floor_mesh = root + "/assets/meshes/cell/floor.obj";
+  spec.floor_mesh = root + "/assets/meshes/cell/floor.glb";
   spec.human_mesh_dir = root + "/assets/meshes/human";
   std::string msg;
   try {
@@ -173,19 +173,19 @@ TEST(RobotGeometry, AMissingLinkMeshNamesTheFileAndTheLink) {
   }
   fs::remove(urdf);
   EXPECT_NE(msg.find(urdf.string()), std::string::npos) << msg;
-  EXPECT_NE(msg.find("no_forearm.obj"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("no_forearm.glb"), std::string::npos) << msg;
   EXPECT_NE(msg.find("link 'forearm'"), std::string::npos) << msg;
   EXPECT_NE(msg.find("does not exist"), std::string::npos) << msg;
 }
 
 TEST(RobotGeometry, PackageUrlsResolveAgainstAnAncestorFolder) {
   const std::string urdf = std::string(SAFECELL_SOURCE_DIR) + "/assets/worker/x.urdf";
-  EXPECT_EQ(ResolveMeshPath("package://assets/meshes/worker/forearm.obj", urdf, "forearm"),
-            std::string(SAFECELL_SOURCE_DIR) + "/assets/meshes/worker/forearm.obj");
-  EXPECT_EQ(ResolveMeshPath("../meshes/worker/forearm.obj", urdf, "forearm"),
-            std::string(SAFECELL_SOURCE_DIR) + "/assets/meshes/worker/forearm.obj");
+  EXPECT_EQ(ResolveMeshPath("package://assets/meshes/worker/forearm.glb", urdf, "forearm"),
+            std::string(SAFECELL_SOURCE_DIR) + "/assets/meshes/worker/forearm.glb");
+  EXPECT_EQ(ResolveMeshPath("../meshes/worker/forearm.glb", urdf, "forearm"),
+            std::string(SAFECELL_SOURCE_DIR) + "/assets/meshes/worker/forearm.glb");
   try {
-    ResolveMeshPath("package://no_such_package/m.obj", urdf, "forearm");
+    ResolveMeshPath("package://no_such_package/m.glb", urdf, "forearm");
     FAIL();
   } catch (const ModelError& e) {
     EXPECT_NE(std::string(e.what()).find("forearm"), std::string::npos);

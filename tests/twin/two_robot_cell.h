@@ -15,14 +15,14 @@ namespace safecell::twin::testing {
 
 struct TwoRobotCell {
   TwoRobotCell() : model(RobotModel::FromUrdfFile(Root() + "/assets/worker/smart5six_worker.urdf")) {
-    spec.floor_mesh = Root() + "/assets/meshes/cell/floor.obj";
+    spec.floor_mesh = Root() + "/assets/meshes/cell/floor.glb";
     spec.human_mesh_dir = Root() + "/assets/meshes/human";
     StationSpec ps;
     ps.name = "ps1";
-    ps.mesh = Root() + "/assets/meshes/cell/station.obj";
+    ps.mesh = Root() + "/assets/meshes/cell/station.glb";
     ps.X_WS = Translation(10, 0, 0);
     spec.stations = {ps};
-    spec.loads = {{"load1", Root() + "/assets/meshes/cell/load.obj", Translation(0, 10, 0.85)}};
+    spec.loads = {{"load1", Root() + "/assets/meshes/cell/load.glb", Translation(0, 10, 0.85)}};
     world = std::make_unique<CellWorld>(model, std::vector<std::string>{"wo1", "wo2"}, spec);
     PoseRobot(0, Eigen::VectorXd::Zero(8));
     Eigen::VectorXd q2 = Eigen::VectorXd::Zero(8);

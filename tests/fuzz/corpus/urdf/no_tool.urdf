@@ -58,11 +58,11 @@
   <!-- The mobile base: its frame is on the floor under the arm's axis 1. -->
   <link name="base_link">
     <visual>
-      <geometry><mesh filename="../meshes/worker/base_link.obj"/></geometry>
+      <geometry><mesh filename="../meshes/worker/base_link.glb"/></geometry>
       <material name="agv_grey"/>
     </visual>
     <collision>
-      <geometry><mesh filename="../meshes/worker/base_link.obj"/></geometry>
+      <geometry><mesh filename="../meshes/worker/base_link.glb"/></geometry>
     </collision>
   </link>
 
@@ -74,11 +74,11 @@
   <!-- DH frame 0 of the arm: base/column. -->
   <link name="arm_base">
     <visual>
-      <geometry><mesh filename="../meshes/worker/arm_base.obj"/></geometry>
+      <geometry><mesh filename="../meshes/worker/arm_base.glb"/></geometry>
       <material name="comau_white"/>
     </visual>
     <collision>
-      <geometry><mesh filename="../meshes/worker/arm_base.obj"/></geometry>
+      <geometry><mesh filename="../meshes/worker/arm_base.glb"/></geometry>
     </collision>
   </link>
 
@@ -91,11 +91,11 @@
   </joint>
   <link name="shoulder">
     <visual>
-      <geometry><mesh filename="../meshes/worker/shoulder.obj"/></geometry>
+      <geometry><mesh filename="../meshes/worker/shoulder.glb"/></geometry>
       <material name="comau_white"/>
     </visual>
     <collision>
-      <geometry><mesh filename="../meshes/worker/shoulder.obj"/></geometry>
+      <geometry><mesh filename="../meshes/worker/shoulder.glb"/></geometry>
     </collision>
   </link>
 
@@ -108,11 +108,11 @@
   </joint>
   <link name="upper_arm">
     <visual>
-      <geometry><mesh filename="../meshes/worker/upper_arm.obj"/></geometry>
+      <geometry><mesh filename="../meshes/worker/upper_arm.glb"/></geometry>
       <material name="comau_white"/>
     </visual>
     <collision>
-      <geometry><mesh filename="../meshes/worker/upper_arm.obj"/></geometry>
+      <geometry><mesh filename="../meshes/worker/upper_arm.glb"/></geometry>
     </collision>
   </link>
 
@@ -126,11 +126,11 @@
   <!-- Elbow housing. -->
   <link name="elbow">
     <visual>
-      <geometry><mesh filename="../meshes/worker/elbow.obj"/></geometry>
+      <geometry><mesh filename="../meshes/worker/elbow.glb"/></geometry>
       <material name="comau_white"/>
     </visual>
     <collision>
-      <geometry><mesh filename="../meshes/worker/elbow.obj"/></geometry>
+      <geometry><mesh filename="../meshes/worker/elbow.glb"/></geometry>
     </collision>
   </link>
 
@@ -143,11 +143,11 @@
   </joint>
   <link name="forearm">
     <visual>
-      <geometry><mesh filename="../meshes/worker/forearm.obj"/></geometry>
+      <geometry><mesh filename="../meshes/worker/forearm.glb"/></geometry>
       <material name="comau_white"/>
     </visual>
     <collision>
-      <geometry><mesh filename="../meshes/worker/forearm.obj"/></geometry>
+      <geometry><mesh filename="../meshes/worker/forearm.glb"/></geometry>
     </collision>
   </link>
 
@@ -160,11 +160,11 @@
   </joint>
   <link name="wrist">
     <visual>
-      <geometry><mesh filename="../meshes/worker/wrist.obj"/></geometry>
+      <geometry><mesh filename="../meshes/worker/wrist.glb"/></geometry>
       <material name="comau_white"/>
     </visual>
     <collision>
-      <geometry><mesh filename="../meshes/worker/wrist.obj"/></geometry>
+      <geometry><mesh filename="../meshes/worker/wrist.glb"/></geometry>
     </collision>
   </link>
 
@@ -177,11 +177,11 @@
   </joint>
   <link name="flange_link">
     <visual>
-      <geometry><mesh filename="../meshes/worker/flange_link.obj"/></geometry>
+      <geometry><mesh filename="../meshes/worker/flange_link.glb"/></geometry>
       <material name="steel"/>
     </visual>
     <collision>
-      <geometry><mesh filename="../meshes/worker/flange_link.obj"/></geometry>
+      <geometry><mesh filename="../meshes/worker/flange_link.glb"/></geometry>
     </collision>
   </link>
 
@@ -201,11 +201,11 @@
   <!-- Tool centre point of the gripper: the end-effector frame E. -->
   <link name="tool_x">
     <visual>
-      <geometry><mesh filename="../meshes/worker/gripper.obj"/></geometry>
+      <geometry><mesh filename="../meshes/worker/gripper.glb"/></geometry>
       <material name="gripper_black"/>
     </visual>
     <collision>
-      <geometry><mesh filename="../meshes/worker/gripper.obj"/></geometry>
+      <geometry><mesh filename="../meshes/worker/gripper.glb"/></geometry>
     </collision>
   </link>
 </robot>

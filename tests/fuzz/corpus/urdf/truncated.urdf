@@ -58,11 +58,11 @@
   <!-- The mobile base: its frame is on the floor under the arm's axis 1. -->
   <link name="base_link">
     <visual>
-      <geometry><mesh filename="../meshes/worker/base_link.obj"/></geometry>
+      <geometry><mesh filename="../meshes/worker/base_link.glb"/></geometry>
       <material name="agv_grey"/>
     </visual>
     <collision>
-      <geometry><mesh filename="../meshes/worker/base_link.obj"/></geometry>
+      <geometry><mesh filename="../meshes/worker/base_link.glb"/></geometry>
     </collision>
   </link>
 
@@ -74,11 +74,11 @@
   <!-- DH frame 0 of the arm: base/column. -->
   <link name="arm_base">
     <visual>
-      <geometry><mesh filename="../meshes/worker/arm_base.obj"/></geometry>
+      <geometry><mesh filename="../meshes/worker/arm_base.glb"/></geometry>
       <material name="comau_white"/>
     </visual>
     <collision>
-      <geometry><mesh filename="../meshes/worker/arm_base.obj"/></geometry>
+      <geometry><mesh filename="../meshes/worker/arm_base.glb"/></geometry>
     </collision>
   </link>
 
