@@ -5,8 +5,9 @@
 // window, a station's corner or an arm in front is smaller than the
 // footprint, and its centroid is not the chest's image: a sliver of vest at
 // the image's edge sits up to the footprint's radius from it. The offset's
-// std per image axis, bias_px, grows with the share of the footprint lost (CentroidBias)
-// and widens the view's measurement noise (the fusion's covariance then
+// std per image axis, bias_px, grows across her body with the share of the
+// footprint's area lost and up it with the share of its height lost
+// (CentroidBias), and widens the view's measurement noise (the fusion's covariance then
 // covers it); a view with too little of the vest left is not used at all.
 //
 // The footprint: the vest's ellipsoid (semi-axes a forward, b sideways, c

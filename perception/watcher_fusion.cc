@@ -32,9 +32,12 @@ bool WatcherObserver::Fuse(double t, const std::vector<VestDetection>& det, Eige
   for (size_t i = 0; i < det.size(); ++i) {
     if (!det[i].found) continue;
     // Before the track is born there is no footprint to check the blob
-    // against: its completeness is unknown, so it gets the bias of the least
-    // complete blob a view may use (min_fill of its area and of its height), at the blob's own size. (A
-    // floor keeps the bias information finite when the model's terms are 0.)
+    // against: its completeness is unknown, so it gets the bias the model
+    // gives a blob with min_fill of its area and of its height, the blob's
+    // own radius standing in for the footprint's radius and half height (a
+    // wide bias for the first view, not a bound: the first estimate's
+    // covariance is the measurement's). (A floor keeps the bias
+    // information finite when the model's terms are 0.)
     const double r_blob = std::sqrt(det[i].area_px / M_PI);
     Eigen::Vector2d b = params_.bias.Std(r_blob, params_.min_fill, params_.min_fill, r_blob).cwiseMax(1e-3);
     if (predicted) {

@@ -88,11 +88,12 @@ struct WatcherParams {
   // an arm in front, her posture) that stays while she does, which the
   // tracker cannot average out; what it leaves in the estimate is added to
   // the estimate's covariance (kGeometric; perception/bias_consider.h, with
-  // the bias's measured persistence bias_correlation). Its std, per image axis, grows
-  // with the share of the predicted footprint the blob lacks
-  // (perception/view_footprint.h's CentroidBias): `fraction` of the
-  // footprint's radius for a whole vest, `per_loss` more per share lost, at
-  // least `floor_px` (the blob's edge: shading, the lens's blur).
+  // the bias's measured persistence bias_correlation). Its std, per image
+  // axis (perception/view_footprint.h's CentroidBias): across her body
+  // `fraction` of the footprint's radius for a whole vest and `per_loss`
+  // more per share of its area the blob lacks; up her body `fraction_v`,
+  // `per_loss_v` per share of area and `per_height_loss_v` of the half
+  // height per share of the height it lacks; at least `floor_px`.
   CentroidBias bias;
   BiasCorrelation bias_correlation;
   double two_view_std = 0.02;       // m, measurement std with two views (kConstant)
@@ -141,6 +142,7 @@ class WatcherObserver final : public OperatorObserver {
   void Observe(double t, const std::vector<twin::OperatorState>& truths,
                std::vector<control::OperatorEstimate>* estimates) override;
   const char* name() const override { return "watchers"; }
+  const WatcherParams& params() const { return params_; }
 
   int num_cameras() const { return static_cast<int>(cameras_.size()); }
   int num_persons() const { return static_cast<int>(tracks_.size()); }

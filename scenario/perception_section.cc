@@ -71,7 +71,8 @@ void ReadPerceptionSection(const YAML::Node &n, const std::string &path,
     Positive(r, "height_std", &p.height_std, false);
     if (r.Number("min_fill", &p.min_fill, false) && !(p.min_fill >= 0.0 && p.min_fill < 1.0))
       r.Problem("min_fill", "must be in [0, 1) (the share of the vest's predicted footprint a blob needs)");
-    // The centroid bias's terms: shares of the vest's image radius, in [0, 1].
+    // The centroid bias's terms, in [0, 1]: shares of the vest's image radius
+    // (bias_per_height_loss_v: of its image half height).
     auto share = [&r](const char* key, double* v, const std::string& what) {
       if (r.Number(key, v, false) && !(*v >= 0.0 && *v <= 1.0)) r.Problem(key, "must be in [0, 1] (" + what + ")");
     };

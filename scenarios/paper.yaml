@@ -53,7 +53,7 @@ log_period: 0.01      # s, one timeseries row every 10 ms
 
 cell:
   floor_size: [16.0, 12.0]
-  meshes: ../assets/meshes  # cell/ (station, load, floor) and human/ (body parts), from tools/generate_meshes
+  meshes: ../assets/meshes  # cell/ (station, load, floor, box) and human/ (body parts) as .glb, from tools/generate_meshes
   stations:
     - {name: ps1, kind: picking, position: [-3.0, 1.8]}
     - {name: ps2, kind: picking, position: [-3.0, -1.8]}

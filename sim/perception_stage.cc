@@ -63,6 +63,7 @@ PerceptionStage::PerceptionStage(const CellModel& model, const twin::CellWorld* 
   wp.bias.per_loss = config.perception.bias_per_loss;
   wp.bias.fraction_v = config.perception.bias_fraction_v;
   wp.bias.per_loss_v = config.perception.bias_per_loss_v;
+  wp.bias.per_height_loss_v = config.perception.bias_per_height_loss_v;
   wp.bias.floor_px = config.perception.bias_floor_px;
   wp.persons.clear();
   for (const auto& p : config.persons) {

@@ -113,6 +113,7 @@ safecell_test(sim_test
   sim/motion_bound_test.cc
   sim/load_stage_test.cc
   sim/world_stage_test.cc
+  sim/perception_stage_test.cc
   sim/cell_simulation_test.cc
   LIBS safecell_sim)
 

@@ -27,7 +27,7 @@
   singularity at pitch = +-pi/2.
 
   Visual and collision geometry: the project's meshes (tools/generate_meshes.cc
-  writes assets/meshes/), one OBJ per link in the link's own frame, made of
+  writes assets/meshes/), one binary glTF (.glb) per link in the link's own frame, made of
   closed convex parts (the collision world builds one hull per part). Mesh
   paths are relative to this file; package://NAME/... is also accepted and
   resolves against the nearest folder named NAME above this file.

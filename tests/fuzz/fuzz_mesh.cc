@@ -1,5 +1,6 @@
 // libFuzzer harness: a mesh file of arbitrary bytes (the first byte picks
-// the extension assimp is told: .obj, .stl, .dae) through twin::LoadMeshSet.
+// the extension assimp is told: .obj, .stl, .dae, .glb, the shipped meshes'
+// format) through twin::LoadMeshSet.
 // Its contract: a MeshError naming the file, or closed meshes; never a crash
 // or undefined behaviour.
 #include <unistd.h>
@@ -13,9 +14,9 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return 0;
-  static const char* const kExt[] = {".obj", ".stl", ".dae"};
+  static const char* const kExt[] = {".obj", ".stl", ".dae", ".glb"};
   const std::string path =
-      "/tmp/safecell_fuzz_mesh_" + std::to_string(getpid()) + kExt[data[0] % 3];
+      "/tmp/safecell_fuzz_mesh_" + std::to_string(getpid()) + kExt[data[0] % 4];
   if (std::FILE* f = std::fopen(path.c_str(), "wb")) {
     std::fwrite(data + 1, 1, size - 1, f);
     std::fclose(f);

@@ -156,8 +156,8 @@ TEST(ViewFootprint, AVestBehindAStationsCornerIsFlaggedAndItsBiasCovered) {
 // takes the vest's lower part, the blob keeps its width and loses height,
 // and its centroid moves up her body (image v) by about half the height
 // lost. Every such view is covered within 3 sigma by the height term
-// (CentroidBias::per_height_loss_v); without it (the v bias of a whole vest
-// and the area's share, as an arm in front would leave) some are not.
+// (CentroidBias::per_height_loss_v); without it (a whole vest's v bias: the
+// area lost says nothing up her body) some are not.
 TEST(ViewFootprint, ABarCuttingTheVestFromBelowIsCoveredUpHerBody) {
   const CameraModel cam = Camera();
   const Eigen::Vector2d at(1.0, 0.0);

@@ -1,9 +1,9 @@
 # Two persons walk at random through the paper's cell, seen by the watchers
 # (a walk of two persons found by a sweep: `safecell sweep` of 6 such walks,
-# sampling seed 42). At 22.38 s the shield commits its failsafe for ben;
-# while the robots brake (0.1 s), his track is born again from one view: its
-# covariance's trace grows from 9e-4 to 0.19 m^2 in 65 ms while his error
-# stays 2 cm. The verdict judges that committed stop by the Z_d it was
+# sampling seed 42). At 22.38 s the shield committed its failsafe for ben;
+# while the robots braked (0.1 s), his track was born again from one view: its
+# covariance's trace grew from 9e-4 to 0.19 m^2 in 65 ms while his error
+# stayed 2 cm. The verdict judges that committed stop by the Z_d it was
 # committed with (docs/VALIDATION.md); judged by the grown Z_d (1.45 m), a
 # wheel braking at 0.04 m/s 1.64 m from his hand was an SSM violation.
 # (With the watchers of the fifteenth to seventeenth sessions; since the
