@@ -6,7 +6,10 @@
 #include <assimp/scene.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <map>
 #include <mutex>
@@ -24,9 +27,47 @@ std::string Who(const std::string& path, const std::string& owner) {
 
 namespace {
 
+// A binary glTF's framing (its 12-byte header and each chunk's 8): assimp
+// 5.2's reader allocates and clears what a chunk header declares before
+// checking it against the file (one flipped byte of a 2 kB .glb asked for
+// 4 GB: the mesh fuzzer's find). A file that does not start with the glTF
+// magic is left to assimp.
+void CheckBinaryGltfFraming(const std::string& path, const std::string& owner) {
+  std::ifstream in(path, std::ios::binary);
+  unsigned char h[12];
+  if (!in.read(reinterpret_cast<char*>(h), sizeof(h)) || std::memcmp(h, "glTF", 4) != 0) return;
+  auto u32 = [](const unsigned char* p) {
+    return static_cast<std::uint64_t>(p[0]) | static_cast<std::uint64_t>(p[1]) << 8 |
+           static_cast<std::uint64_t>(p[2]) << 16 | static_cast<std::uint64_t>(p[3]) << 24;
+  };
+  std::error_code ec;
+  const std::uint64_t size = std::filesystem::file_size(path, ec);
+  const std::uint64_t declared = u32(h + 8);
+  if (ec || declared != size) {
+    throw MeshError(Who(path, owner) + ": its binary glTF header declares " + std::to_string(declared) +
+                    " bytes, the file has " + std::to_string(size) + " (truncated or damaged); export it again");
+  }
+  for (std::uint64_t at = sizeof(h); at < size;) {
+    unsigned char c[8];
+    in.seekg(static_cast<std::streamoff>(at));
+    if (size - at < sizeof(c) || !in.read(reinterpret_cast<char*>(c), sizeof(c))) {
+      throw MeshError(Who(path, owner) + ": its binary glTF chunk at byte " + std::to_string(at) +
+                      " has no whole 8-byte header (truncated or damaged); export it again");
+    }
+    const std::uint64_t length = u32(c);
+    if (length > size - at - sizeof(c)) {
+      throw MeshError(Who(path, owner) + ": its binary glTF chunk at byte " + std::to_string(at) + " declares " +
+                      std::to_string(length) + " bytes, beyond the file's end (" + std::to_string(size) +
+                      " bytes; damaged); export it again");
+    }
+    at += sizeof(c) + length;
+  }
+}
+
 // The file's parts as assimp reads them (vertices finite, at least one
 // triangle); throws MeshError.
 MeshSet ReadMeshFile(const std::string& path, const std::string& owner) {
+  CheckBinaryGltfFraming(path, owner);
   Assimp::Importer importer;
   // Normals dropped before joining: vertices join by position alone (the
   // geometry needs no normals; a file's flat normals would keep every

@@ -86,6 +86,21 @@ std::string LoadError(const std::string& text, const std::string& name) {
 
 TEST(BadMesh, MissingFile) { EXPECT_NE(LoadError("", "missing.obj").find("does not exist"), std::string::npos); }
 
+// A shipped .glb with one byte of a chunk's length flipped (the mesh
+// fuzzer's find: assimp 5.2 asked for 4 GB) or cut short is an error naming
+// the file and the chunk, not an allocation of what the header claims.
+TEST(BadMesh, ABinaryGltfWhoseFramingLiesIsAnError) {
+  std::ifstream in(std::string(SAFECELL_SOURCE_DIR) + "/assets/meshes/cell/box.glb", std::ios::binary);
+  const std::string good((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(good.size(), 20u);
+  std::string flipped = good;
+  flipped[15] = static_cast<char>(0xfa);  // the JSON chunk's length, its high byte
+  EXPECT_NE(LoadError(flipped, "flipped.glb").find("chunk at byte 12 declares"), std::string::npos);
+  EXPECT_NE(LoadError(good.substr(0, good.size() - 7), "cut.glb").find("header declares"), std::string::npos);
+  // The same bytes under another extension: checked by their magic.
+  EXPECT_NE(LoadError(flipped, "flipped.obj").find("chunk at byte 12 declares"), std::string::npos);
+}
+
 TEST(BadMesh, UnreadableFile) {
   EXPECT_NE(LoadError("this is not a mesh\x01\x02", "garbage.stl").find("could not be read"), std::string::npos);
 }
