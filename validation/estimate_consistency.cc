@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace safecell::validation {
 namespace {
@@ -59,6 +60,11 @@ double ChiSquareQuantile(double q, double dof) {
 }
 
 void EstimateConsistency::Add(const Eigen::Vector2d& e, const Eigen::Matrix2d& cov) {
+  Add(e, cov, Eigen::Vector2d::Zero(), std::numeric_limits<double>::infinity());
+}
+
+void EstimateConsistency::Add(const Eigen::Vector2d& e, const Eigen::Matrix2d& cov, const Eigen::Vector2d& p_W,
+                              double speed) {
   const Eigen::Matrix2d P = 0.5 * (cov + cov.transpose());
   if (!e.allFinite() || !P.allFinite()) {
     ++singular_;
@@ -78,8 +84,14 @@ void EstimateConsistency::Add(const Eigen::Vector2d& e, const Eigen::Matrix2d& c
     over_radius_[static_cast<size_t>(k - 1)] += r2 > k * k;
   }
   sum_ += eps;
-  if (count_ % decimation_ == 0) series_.push_back(eps);
   ++count_;
+  if (speed < kStandingSpeed && p_W.allFinite()) {
+    ++spots_[{std::lround(std::floor(p_W.x() / kSpotCell)), std::lround(std::floor(p_W.y() / kSpotCell))}];
+    return;
+  }
+  if (moving_ % decimation_ == 0) series_.push_back(eps);
+  ++moving_;
+  sum_moving_ += eps;
 }
 
 ConsistencyFigures EstimateConsistency::Figures() const {
@@ -118,7 +130,47 @@ ConsistencyFigures EstimateConsistency::Figures() const {
   // Back in ticks (the sum over lags of d ticks, times d, is the sum over
   // every lag to within the Riemann sum's error); white noise keeps 1/2.
   const double tau_ticks = 0.5 + (tau - 0.5) * static_cast<double>(decimation_);
-  out.n_eff = std::max(1.0, n / (2.0 * tau_ticks));
+  out.standing = count_ - moving_;
+  out.standing_spots = static_cast<long>(spots_.size());
+  if (out.standing > 0) out.nees_mean_standing = (sum_ - sum_moving_) / static_cast<double>(out.standing);
+  if (moving_ > 0) {
+    const double nm = static_cast<double>(moving_);
+    out.nees_mean_moving = sum_moving_ / nm;
+    out.n_eff_moving = std::max(1.0, nm / (2.0 * tau_ticks));
+    out.band_moving_lo = ChiSquareQuantile(0.025, 2.0 * out.n_eff_moving) / out.n_eff_moving;
+    out.band_moving_hi = ChiSquareQuantile(0.975, 2.0 * out.n_eff_moving) / out.n_eff_moving;
+  }
+  if (spots_.empty()) {
+    out.n_eff = std::max(1.0, n / (2.0 * tau_ticks));
+  } else {
+    double clustered = 0.0;  // sum over spots of n_spot^2
+    for (const auto& [spot, count] : spots_) clustered += static_cast<double>(count) * static_cast<double>(count);
+    out.n_eff = std::max(1.0, n * n / (clustered + static_cast<double>(moving_) * 2.0 * tau_ticks));
+  }
+  out.band_lo = ChiSquareQuantile(0.025, 2.0 * out.n_eff) / out.n_eff;
+  out.band_hi = ChiSquareQuantile(0.975, 2.0 * out.n_eff) / out.n_eff;
+  return out;
+}
+
+PooledNees PoolNees(const std::vector<RunNees>& runs) {
+  PooledNees out;
+  double sum = 0.0;
+  for (const RunNees& r : runs) {
+    if (r.samples <= 0 || !std::isfinite(r.nees_mean) || !(r.n_eff >= 1.0)) continue;
+    ++out.runs;
+    out.samples += r.samples;
+    sum += static_cast<double>(r.samples) * r.nees_mean;
+  }
+  if (out.samples == 0) return out;
+  const double n = static_cast<double>(out.samples);
+  out.nees_mean = sum / n;
+  double inverse = 0.0;  // sum w_i^2 / n_eff_i
+  for (const RunNees& r : runs) {
+    if (r.samples <= 0 || !std::isfinite(r.nees_mean) || !(r.n_eff >= 1.0)) continue;
+    const double w = static_cast<double>(r.samples) / n;
+    inverse += w * w / r.n_eff;
+  }
+  out.n_eff = 1.0 / inverse;
   out.band_lo = ChiSquareQuantile(0.025, 2.0 * out.n_eff) / out.n_eff;
   out.band_hi = ChiSquareQuantile(0.975, 2.0 * out.n_eff) / out.n_eff;
   return out;

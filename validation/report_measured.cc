@@ -65,8 +65,21 @@ void FiguresTable(const RunFolder& run, Page* p) {
     auto pct = [](const std::optional<double>& v) { return v ? Num("%.1f", 100.0 * *v) : std::string("?"); };
     std::string text = "NEES " + General(c->nees_mean);
     if (c->band)
-      text += Num(" (95 %% band %.2f", (*c->band)[0]) + Num("-%.2f", (*c->band)[1]) + Num(" at %.0f effective samples", c->n_eff.value_or(0.0)) +
+      text += Num(" (95 %% band %.2f", (*c->band)[0]) + Num("-%.2f", (*c->band)[1]) +
+              Num(" at %.1f effective samples", c->n_eff.value_or(0.0)) +
+              (c->standing_spots && *c->standing_spots > 0
+                   ? Num(", %.0f", *c->standing_spots) +
+                         (*c->standing_spots == 1 ? " spot" : " spots") + " she stood still at counted once each" +
+                         (c->standing_samples && c->samples ? Num(" (%.0f %% of the ticks)", 100.0 * *c->standing_samples /
+                                                                              std::max(1.0, c->samples.value_or(0.0)))
+                                              : std::string())
+                   : std::string()) +
               (c->inside_band.value_or(false) ? ": inside)" : ": <strong>outside</strong>)");
+    if (c->nees_mean_moving && c->band_moving)
+      text += Num("; while she moves %.2f", *c->nees_mean_moving) + Num(" (band %.2f", (*c->band_moving)[0]) +
+              Num("-%.2f", (*c->band_moving)[1]) + Num(" at %.0f", c->n_eff_moving.value_or(0.0)) +
+              (c->inside_band_moving.value_or(false) ? ": inside)" : ": <strong>outside</strong>)");
+    if (c->nees_mean_standing) text += Num("; where she stands %.2f", *c->nees_mean_standing);
     text += "; error beyond 1 / 2 / 3 sigma on " + pct(c->exceed[0]) + " / " + pct(c->exceed[1]) + " / " +
             pct(c->exceed[2]) + " % of the ticks (a consistent estimate: " + pct(c->gaussian[0]) + " / " +
             pct(c->gaussian[1]) + " / " + pct(c->gaussian[2]) + " %)";

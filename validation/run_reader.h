@@ -132,6 +132,10 @@ struct SummaryRecord {
     // The estimate's consistency (summary.json's perception.consistency; null in ideal mode).
     struct Consistency {
       std::optional<double> nees_mean, n_eff;
+      std::optional<double> samples, standing_samples, standing_spots, nees_mean_standing;
+      std::optional<double> nees_mean_moving, n_eff_moving;  // the moving samples alone
+      std::optional<std::array<double, 2>> band_moving;
+      std::optional<bool> inside_band_moving;
       std::optional<std::array<double, 2>> band;
       std::optional<bool> inside_band;
       std::array<std::optional<double>, 3> exceed, gaussian;  // k = 1, 2, 3

@@ -194,6 +194,14 @@ inline constexpr char kSingular[] = "singular";  // ticks whose covariance was n
 inline constexpr char kNeesMean[] = "nees_mean";  // 2 when consistent
 inline constexpr char kNeesDof[] = "nees_dof";
 inline constexpr char kNEff[] = "n_eff";  // effective independent samples of the mean
+inline constexpr char kStandingSamples[] = "standing_samples";  // of the samples, those at a standstill
+inline constexpr char kStandingSpots[] = "standing_spots";  // the distinct spots she stood at (one draw each)
+inline constexpr char kNeesMeanStanding[] = "nees_mean_standing";  // over the standstill's samples; null when none
+// The moving samples alone (a run holds many draws there): their mean, n_eff, band.
+inline constexpr char kNeesMeanMoving[] = "nees_mean_moving";  // null when none
+inline constexpr char kNEffMoving[] = "n_eff_moving";
+inline constexpr char kNeesBand95Moving[] = "nees_band_95_moving";
+inline constexpr char kInsideBandMoving[] = "inside_band_moving";
 inline constexpr char kNeesBand95[] = "nees_band_95";  // [lo, hi]: the mean's 95 % band at n_eff
 inline constexpr char kInsideBand[] = "inside_band";
 inline constexpr char kExceedKSigma[] = "exceed_k_sigma";                // by k: fraction with NEES > k^2
@@ -201,7 +209,8 @@ inline constexpr char kExceedKSigmaRadius[] = "exceed_k_sigma_radius";  // by k:
 inline constexpr char kExceedGaussian[] = "exceed_gaussian";             // by k: a Gaussian's, exp(-k^2 / 2)
 inline constexpr const char* kByK[] = {"1", "2", "3"};                   // the keys of the three above: k = 1, 2, 3
 inline constexpr const char* kKeys[] = {
-    kSamples, kSingular, kNeesMean, kNeesDof, kNEff, kNeesBand95, kInsideBand, kExceedKSigma, kExceedKSigmaRadius,
+    kSamples, kSingular, kNeesMean, kNeesDof, kNEff, kStandingSamples, kStandingSpots, kNeesMeanStanding,
+    kNeesMeanMoving, kNEffMoving, kNeesBand95Moving, kInsideBandMoving, kNeesBand95, kInsideBand, kExceedKSigma, kExceedKSigmaRadius,
     kExceedGaussian
 };
 }  // namespace consistency

@@ -84,6 +84,14 @@ SummaryRecord::Perception::Consistency ReadConsistency(const JsonFields& c) {
   SummaryRecord::Perception::Consistency rec;
   rec.nees_mean = c.Number(k::kNeesMean);
   rec.n_eff = c.Number(k::kNEff);
+  rec.samples = c.Number(k::kSamples);
+  rec.standing_samples = c.Number(k::kStandingSamples);
+  rec.standing_spots = c.Number(k::kStandingSpots);
+  rec.nees_mean_standing = c.Number(k::kNeesMeanStanding);
+  rec.nees_mean_moving = c.Number(k::kNeesMeanMoving);
+  rec.n_eff_moving = c.Number(k::kNEffMoving);
+  rec.band_moving = c.Vec2(k::kNeesBand95Moving);
+  rec.inside_band_moving = c.Bool(k::kInsideBandMoving);
   rec.band = c.Vec2(k::kNeesBand95);
   rec.inside_band = c.Bool(k::kInsideBand);
   const JsonFields ex = c.Object(k::kExceedKSigma), ga = c.Object(k::kExceedGaussian);

@@ -81,6 +81,12 @@ struct SweepRun {
   // With the watchers: tracked ticks, those with the error over Z_d, and of
   // those, with the true SSM margin below the error (-1: unknown, ideal perception).
   long tracked_ticks = -1, over_z_d = -1, over_z_d_uncovered = -1;
+  // With the watchers: the estimate's plan NEES (validation/estimate_consistency.h):
+  // its samples (-1 unknown), mean and effective sample count.
+  long nees_samples = -1;
+  double nees_mean = kUnknown, nees_n_eff = kUnknown;
+  long nees_moving_samples = -1;  // ... and of the moving ticks alone
+  double nees_moving_mean = kUnknown, nees_moving_n_eff = kUnknown;
   bool completed = false;
 };
 

@@ -126,10 +126,20 @@ TEST(SweepRows, ARowTravelsBetweenRanksUnchanged) {
   r.completed = true;
   r.completion_time = 88.5;
   r.completion_delay = 18.5;
+  r.nees_samples = 9000;
+  r.nees_mean = 1.75;
+  r.nees_n_eff = 3.5;
+  r.nees_moving_samples = 2000;
+  r.nees_moving_mean = 2.25;
+  r.nees_moving_n_eff = 40.5;
   const SweepRun d = DecodeRun(EncodeRun(r));
   SweepSpec s = Spec(1);
   EXPECT_EQ(SweepCsv(s, {d}), SweepCsv(s, {r}));
   EXPECT_TRUE(std::isnan(d.perception_rmse)) << "unknown stays unknown";
+  EXPECT_EQ(d.nees_samples, 9000);
+  EXPECT_EQ(d.nees_mean, 1.75);
+  EXPECT_EQ(d.nees_moving_samples, 2000);
+  EXPECT_EQ(d.nees_moving_mean, 2.25);
   // Unknown figures are empty fields; a field with a comma or a quote is quoted.
   const std::string csv = SweepCsv(s, {r});
   EXPECT_NE(csv.find(",safecell run 'a b.yaml' --out x\n"), std::string::npos) << csv;

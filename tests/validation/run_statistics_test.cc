@@ -24,7 +24,7 @@ constexpr double kDt = 0.001;
 struct SyntheticRun {
   std::vector<control::SafetyStatus> status;
   std::vector<control::OperatorEstimate> estimates;  // one person
-  std::vector<Eigen::Vector3d> truth;
+  std::vector<Eigen::Vector3d> truth, truth_v;
   std::vector<double> joint_speed;
 
   explicit SyntheticRun(const std::vector<SafetyMode>& modes) {
@@ -40,6 +40,7 @@ struct SyntheticRun {
       e.p_WO = Eigen::Vector3d(1.0, 0.0, 1.3);
       estimates.push_back(e);
       truth.emplace_back(1.0, 0.0, 1.3);
+      truth_v.emplace_back(0.0, 0.0, 0.0);
       joint_speed.push_back(0.0);
     }
   }
@@ -57,6 +58,7 @@ struct SyntheticRun {
       tick.any_estimate = estimates[k].valid;
       tick.persons[0].estimate = &estimates[k];
       tick.persons[0].p_true = truth[k];
+      tick.persons[0].v_true = truth_v[k];
       stats.Add(tick);
     }
     stats.Finish(static_cast<double>(status.size() - 1) * kDt, 0.001, 0.001);
@@ -184,10 +186,36 @@ TEST(RunStatistics, ThePerceptionErrorsAreSummedAgainstTheTruthOverValidTicks) {
   EXPECT_NEAR(e.max_position_error, 0.12, 1e-12);
   EXPECT_NEAR(e.mean_latency(), 0.02, 1e-12);
   EXPECT_EQ(e.consistency.samples, 8);
+  // She stands still at one spot on all of them: one draw.
+  EXPECT_EQ(e.consistency.standing, 8);
+  EXPECT_EQ(e.consistency.standing_spots, 1);
+  EXPECT_NEAR(e.consistency.n_eff, 1.0, 1e-12);
   VerdictInputs in;
   s.FillVerdictInputs(&in);
   EXPECT_EQ(in.perception_ticks, 8);
   EXPECT_NEAR(in.perception_max_error, 0.12, 1e-12);
+}
+
+TEST(RunStatistics, AStandstillsTicksAreGroupedBySpotAndAWalksAreNot) {
+  using M = SafetyMode;
+  SyntheticRun run(Modes({{M::kNominal, 30}}));
+  for (size_t k = 0; k < 30; ++k) {
+    run.estimates[k].p_WO = run.truth[k] + Eigen::Vector3d(0.01, 0.0, 0.0);
+    run.estimates[k].position_cov = Eigen::Matrix3d::Identity() * 1e-4;
+  }
+  // Ticks 10-19 she walks at 1.2 m/s (a tick's travel 1.2 mm); 20-29 she stands 2 m on.
+  for (size_t k = 10; k < 20; ++k) {
+    run.truth[k].x() += 0.0012 * static_cast<double>(k - 9);
+    run.truth_v[k] = Eigen::Vector3d(1.2, 0.0, 0.0);
+  }
+  for (size_t k = 20; k < 30; ++k) run.truth[k].x() += 2.0;
+  for (size_t k = 0; k < 30; ++k) run.estimates[k].p_WO = run.truth[k] + Eigen::Vector3d(0.01, 0.0, 0.0);
+  const ConsistencyFigures f = run.Run().errors().consistency;
+  EXPECT_EQ(f.samples, 30);
+  EXPECT_EQ(f.standing, 20);
+  EXPECT_EQ(f.standing_spots, 2);
+  // 30^2 / (10^2 + 10^2 + 10 2 tau), tau = 1/2 for the walk's ten: 4.29.
+  EXPECT_NEAR(f.n_eff, 900.0 / 210.0, 1e-9);
 }
 
 TEST(RunStatistics, TheTaskCompletesWhenOnThePathAtItsEndAndTheCellTracksIt) {

@@ -90,6 +90,13 @@ runner::RunSummary FullSummary() {
   cf.nees_mean = n.D();  // inside the band
   cf.band_hi = n.D();
   cf.n_eff = n.D();
+  cf.standing = cf.samples / 3;  // some of them: both parts known
+  cf.standing_spots = n.L();
+  cf.nees_mean_standing = n.D();
+  cf.band_moving_lo = n.D();
+  cf.nees_mean_moving = n.D();  // inside its band
+  cf.band_moving_hi = n.D();
+  cf.n_eff_moving = n.D();
   cf.exceed = {n.D(), n.D(), n.D()};
   cf.exceed_radius = {n.D(), n.D(), n.D()};
   p.fused_two = n.L();

@@ -53,6 +53,16 @@ void ExpectPerception(const RunSummary& s, const SummaryRecord::Perception& r) {
   if (r.consistency) {
     EXPECT_EQ(r.consistency->nees_mean, Finite(cf.nees_mean));
     EXPECT_EQ(r.consistency->n_eff, Finite(cf.n_eff));
+    EXPECT_EQ(r.consistency->samples, Some(static_cast<double>(cf.samples)));
+    EXPECT_EQ(r.consistency->standing_samples, Some(static_cast<double>(cf.standing)));
+    const bool standing = cf.standing > 0, moving = cf.moving() > 0;
+    EXPECT_EQ(r.consistency->nees_mean_standing, standing ? Finite(cf.nees_mean_standing) : std::nullopt);
+    EXPECT_EQ(r.consistency->nees_mean_moving, moving ? Finite(cf.nees_mean_moving) : std::nullopt);
+    EXPECT_EQ(r.consistency->n_eff_moving, moving ? Finite(cf.n_eff_moving) : std::nullopt);
+    EXPECT_EQ(r.consistency->band_moving,
+              moving ? Some(std::array<double, 2>{cf.band_moving_lo, cf.band_moving_hi}) : std::nullopt);
+    EXPECT_EQ(r.consistency->inside_band_moving, moving ? Some(cf.moving_inside_band()) : std::nullopt);
+    EXPECT_EQ(r.consistency->standing_spots, Some(static_cast<double>(cf.standing_spots)));
     EXPECT_EQ(r.consistency->band, Some(std::array<double, 2>{cf.band_lo, cf.band_hi}));
     EXPECT_EQ(r.consistency->inside_band, Some(cf.inside_band()));
     for (size_t k = 0; k < 3; ++k) {
