@@ -20,14 +20,14 @@ ViewFootprint PredictFootprint(const CameraModel& camera, const Eigen::Vector3d&
   auto vertical = [&](double h) { return std::sqrt(semi_axes.z() * semi_axes.z() * cos_e * cos_e + h * h * sin_e * sin_e); };
   const double f = std::sqrt(camera.fx() * camera.fy());
   const double px_per_m = f / p_C.z();
-  out.expected_area_px = M_PI * (h_min * px_per_m) * (vertical(h_min) * px_per_m);
+  out.half_height_px = vertical(h_min) * px_per_m;
+  out.expected_area_px = M_PI * (h_min * px_per_m) * out.half_height_px;
   const double half_w = h_max * px_per_m, half_h = vertical(h_max) * px_per_m;
   out.radius_px = std::max(half_w, half_h);
   const CameraConfig& cfg = camera.config();
   out.cut_by_border = out.uv.x() - half_w < 0.0 || out.uv.x() + half_w > cfg.width || out.uv.y() - half_h < 0.0 ||
                       out.uv.y() + half_h > cfg.height;
   out.fill = out.expected_area_px > 0.0 ? std::clamp(blob.area_px / out.expected_area_px, 0.0, 1.0) : 0.0;
-  out.half_height_px = vertical(h_min) * px_per_m;
   out.height_fill = out.half_height_px > 0.0 ? blob.box.height / (2.0 * out.half_height_px) : 0.0;
   // A whole vest passes the colour test on kWholeFill of its ellipse or
   // more (its shaded rim falls below the detector's r_min); less is a vest

@@ -340,6 +340,11 @@ void WriteAnimatedScene(const std::string& path, const std::vector<AnimatedBody>
 }
 
 long CountTrianglesInFile(const std::string& path) {
+  try {
+    CheckBinaryGltfFraming(path, "a read-back");  // a truncated export must not make assimp allocate what it declares
+  } catch (const MeshError&) {
+    return -1;
+  }
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate);
   if (!scene || !scene->mMeshes) return -1;
@@ -350,6 +355,7 @@ long CountTrianglesInFile(const std::string& path) {
 
 FaceNormalCheck CheckFaceNormals(const std::string& path) {
   FaceNormalCheck r;
+  CheckBinaryGltfFraming(path, "the normals check");
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate);  // the file's own normals, unjoined
   if (!scene) throw MeshError("'" + path + "' could not be read by assimp (" + importer.GetErrorString() + ")");

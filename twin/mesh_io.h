@@ -50,12 +50,14 @@ void WriteAnimatedScene(const std::string& path, const std::vector<AnimatedBody>
 
 // Reads `path` back (assimp) and counts its triangles: a truncated or empty
 // export (a full disk, which assimp's exporter does not report) reads as
-// fewer or none. -1 when the file cannot be read at all.
+// fewer or none. -1 when the file cannot be read at all (a binary glTF
+// whose framing lies is not given to assimp).
 long CountTrianglesInFile(const std::string& path);
 
 // The file's vertex normals against its faces' winding: a face disagrees
 // when a corner's normal is more than 10 degrees from the face's
-// (b - a) x (c - a). Faces without normals are counted apart.
+// (b - a) x (c - a). Faces without normals are counted apart. Throws
+// MeshError when assimp cannot read it or a binary glTF's framing lies.
 struct FaceNormalCheck {
   long faces = 0, disagreeing = 0, without_normals = 0;
 };

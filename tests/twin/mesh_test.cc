@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -99,6 +100,16 @@ TEST(BadMesh, ABinaryGltfWhoseFramingLiesIsAnError) {
   EXPECT_NE(LoadError(good.substr(0, good.size() - 7), "cut.glb").find("header declares"), std::string::npos);
   // The same bytes under another extension: checked by their magic.
   EXPECT_NE(LoadError(flipped, "flipped.obj").find("chunk at byte 12 declares"), std::string::npos);
+  // The read-back of an export and the normals check guard it too (assimp
+  // would allocate the 4 GB the flipped length declares).
+  const std::string path = ::testing::TempDir() + "/flipped_" + std::to_string(::getpid()) + ".glb";
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << flipped;
+  }
+  EXPECT_EQ(CountTrianglesInFile(path), -1);
+  EXPECT_THROW(CheckFaceNormals(path), MeshError);
+  std::remove(path.c_str());
 }
 
 TEST(BadMesh, UnreadableFile) {
