@@ -33,6 +33,38 @@ double NormalQuantile(double q) {
 
 }  // namespace
 
+// The regularized lower incomplete gamma function P(a, x) = gamma(a, x) /
+// Gamma(a), a > 0, x >= 0: its series for x < a + 1, else 1 - the upper
+// function's continued fraction (modified Lentz), each to 1e-14.
+double RegularizedGammaP(double a, double x) {
+  if (!(x > 0.0)) return 0.0;
+  const double log_prefix = a * std::log(x) - x - std::lgamma(a);
+  if (x < a + 1.0) {
+    double term = 1.0 / a, sum = term;
+    for (int n = 1; n < 1000; ++n) {
+      term *= x / (a + n);
+      sum += term;
+      if (std::abs(term) < 1e-14 * std::abs(sum)) break;
+    }
+    return std::min(1.0, sum * std::exp(log_prefix));
+  }
+  constexpr double kTiny = 1e-300;
+  double b = x + 1.0 - a, c = 1.0 / kTiny, d = 1.0 / b, h = d;
+  for (int n = 1; n < 1000; ++n) {
+    const double an = -n * (n - a);
+    b += 2.0;
+    d = an * d + b;
+    if (std::abs(d) < kTiny) d = kTiny;
+    c = b + an / c;
+    if (std::abs(c) < kTiny) c = kTiny;
+    d = 1.0 / d;
+    const double delta = d * c;
+    h *= delta;
+    if (std::abs(delta - 1.0) < 1e-14) break;
+  }
+  return std::max(0.0, 1.0 - std::exp(log_prefix) * h);
+}
+
 double ChiSquareQuantile(double q, double dof) {
   if (dof > 50.0) {  // Wilson-Hilferty: within 0.1 % here
     const double z = NormalQuantile(q);
@@ -40,21 +72,12 @@ double ChiSquareQuantile(double q, double dof) {
     const double w = 1.0 - h + z * std::sqrt(h);
     return dof * w * w * w;
   }
-  // Even dof 2m (rounded down: a wider band): P(X > x) = e^(-x/2) sum_{j<m}
-  // (x/2)^j / j!, inverted by bisection.
-  const int m = std::max(1, static_cast<int>(std::floor(dof / 2.0)));
-  auto upper = [m](double x) {
-    double term = std::exp(-0.5 * x), sum = 0.0;
-    for (int j = 0; j < m; ++j) {
-      sum += term;
-      term *= 0.5 * x / (j + 1);
-    }
-    return sum;
-  };
-  double lo = 0.0, hi = 2.0 * m + 40.0 * std::sqrt(2.0 * m) + 40.0;
+  // P(X <= x) = P(dof / 2, x / 2), inverted by bisection (any dof, fractional too).
+  const double a = 0.5 * std::max(dof, 1e-6);
+  double lo = 0.0, hi = dof + 40.0 * std::sqrt(2.0 * dof) + 40.0;
   for (int it = 0; it < 200; ++it) {
     const double mid = 0.5 * (lo + hi);
-    if (1.0 - upper(mid) < q) lo = mid; else hi = mid;
+    if (RegularizedGammaP(a, 0.5 * mid) < q) lo = mid; else hi = mid;
   }
   return 0.5 * (lo + hi);
 }
@@ -86,7 +109,8 @@ void EstimateConsistency::Add(const Eigen::Vector2d& e, const Eigen::Matrix2d& c
   sum_ += eps;
   ++count_;
   if (speed < kStandingSpeed && p_W.allFinite()) {
-    ++spots_[{std::lround(std::floor(p_W.x() / kSpotCell)), std::lround(std::floor(p_W.y() / kSpotCell))}];
+    // Squares centred on multiples of kSpotCell: an authored stop (4.80 m) sits in a square's middle, not on its edge.
+    ++spots_[{std::lround(p_W.x() / kSpotCell), std::lround(p_W.y() / kSpotCell)}];
     return;
   }
   if (moving_ % decimation_ == 0) series_.push_back(eps);
@@ -129,7 +153,11 @@ ConsistencyFigures EstimateConsistency::Figures() const {
   }
   // Back in ticks (the sum over lags of d ticks, times d, is the sum over
   // every lag to within the Riemann sum's error); white noise keeps 1/2.
-  const double tau_ticks = 0.5 + (tau - 0.5) * static_cast<double>(decimation_);
+  // Back in ticks: a correlation smooth over the decimation's d ticks sums
+  // over every lag to d tau (the Riemann sum of the decimated lags, d (tau -
+  // 1/2), misses the (d - 1) / 2 between lag 0 and lag d); white noise
+  // (no lag summed) keeps 1/2.
+  const double tau_ticks = tau > 0.5 ? tau * static_cast<double>(decimation_) : 0.5;
   out.standing = count_ - moving_;
   out.standing_spots = static_cast<long>(spots_.size());
   if (out.standing > 0) out.nees_mean_standing = (sum_ - sum_moving_) / static_cast<double>(out.standing);

@@ -25,7 +25,10 @@
 //   at two spots give eps 0.52 +- 0.06 and 0.51 +- 0.05): one draw however
 //   long she stands. The stops are grouped by spot (a kSpotCell square of
 //   her chest's plan position) and each group counts as one cluster of
-//   perfectly correlated samples (Kish's effective size).
+//   perfectly correlated samples (Kish's effective size). A run that is
+//   mostly stops thus has a wide band: it cannot tell much either way (at
+//   n_eff 2 a NEES of 5 is still inside), and its moving ticks' own band,
+//   or a sweep's pooled one, is where the test has power.
 //   n_eff = n^2 / (sum over spots of n_spot^2 + n_moving 2 tau),
 // which is n / (2 tau) for a run without stops. A run in which she mostly
 // stands at a few spots has few independent draws, and its band says so.
@@ -114,8 +117,11 @@ struct PooledNees {
 PooledNees PoolNees(const std::vector<RunNees>& runs);
 
 // The q-quantile of the chi-square distribution with `dof` degrees of
-// freedom: exact for even dof up to 50 (an odd or fractional dof is rounded
-// down to even: a slightly wider band), Wilson-Hilferty above (within 0.1 %).
+// freedom (any positive dof, fractional too: a band at n_eff 1.9 has 3.8):
+// the regularized incomplete gamma inverted to 1e-9 up to 50 dof,
+// Wilson-Hilferty above (within 0.1 %).
 double ChiSquareQuantile(double q, double dof);
+// P(a, x) = gamma(a, x) / Gamma(a), the chi-square's distribution function at P(dof / 2, x / 2).
+double RegularizedGammaP(double a, double x);
 
 }  // namespace safecell::validation

@@ -74,7 +74,9 @@ void FiguresTable(const RunFolder& run, Page* p) {
                                                                               std::max(1.0, c->samples.value_or(0.0)))
                                               : std::string())
                    : std::string()) +
-              (c->inside_band.value_or(false) ? ": inside)" : ": <strong>outside</strong>)");
+              (c->inside_band.value_or(false)
+                   ? (c->n_eff.value_or(0.0) < 10.0 ? ": inside, a weak test at so few draws)" : ": inside)")
+                   : ": <strong>outside</strong>)");
     if (c->nees_mean_moving && c->band_moving)
       text += Num("; while she moves %.2f", *c->nees_mean_moving) + Num(" (band %.2f", (*c->band_moving)[0]) +
               Num("-%.2f", (*c->band_moving)[1]) + Num(" at %.0f", c->n_eff_moving.value_or(0.0)) +

@@ -202,14 +202,21 @@ void ReadFigures(const nlohmann::json& s, SweepRun* run) {
   run->tracked_ticks = whole({k::kPerception, k::perception::kOverZD, oz::kTrackedTicks});
   run->over_z_d = whole({k::kPerception, k::perception::kOverZD, oz::kTicks});
   run->over_z_d_uncovered = whole({k::kPerception, k::perception::kOverZD, oz::kUncovered});
+  // The NEES figures; a summary written before the stops were counted by
+  // spot (no standing_samples) had an n_eff of another meaning: unknown.
   namespace cs = k::perception::consistency;
-  run->nees_samples = whole({k::kPerception, k::perception::kConsistency, cs::kSamples});
-  run->nees_mean = Real(at({k::kPerception, k::perception::kConsistency, cs::kNeesMean}));
-  run->nees_n_eff = Real(at({k::kPerception, k::perception::kConsistency, cs::kNEff}));
   const long standing = whole({k::kPerception, k::perception::kConsistency, cs::kStandingSamples});
-  run->nees_moving_samples = run->nees_samples >= 0 && standing >= 0 ? run->nees_samples - standing : -1;
-  run->nees_moving_mean = Real(at({k::kPerception, k::perception::kConsistency, cs::kNeesMeanMoving}));
-  run->nees_moving_n_eff = Real(at({k::kPerception, k::perception::kConsistency, cs::kNEffMoving}));
+  if (standing >= 0) {
+    run->nees_samples = whole({k::kPerception, k::perception::kConsistency, cs::kSamples});
+    run->nees_mean = Real(at({k::kPerception, k::perception::kConsistency, cs::kNeesMean}));
+    run->nees_n_eff = Real(at({k::kPerception, k::perception::kConsistency, cs::kNEff}));
+    run->nees_moving_samples = run->nees_samples >= 0 ? run->nees_samples - standing : -1;
+    run->nees_moving_mean = Real(at({k::kPerception, k::perception::kConsistency, cs::kNeesMeanMoving}));
+    run->nees_moving_n_eff = Real(at({k::kPerception, k::perception::kConsistency, cs::kNEffMoving}));
+  } else {
+    run->nees_samples = run->nees_moving_samples = -1;
+    run->nees_mean = run->nees_n_eff = run->nees_moving_mean = run->nees_moving_n_eff = kNaN;
+  }
   run->wall_time = Real(at({k::kWallTimeS}));
 }
 

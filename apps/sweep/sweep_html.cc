@@ -186,7 +186,8 @@ void WriteSweepHtml(const SweepSpec& spec, const std::vector<SweepRun>& runs, co
   double rmse_sum = 0.0;
   int rmse_n = 0;
   long tracked = 0, over = 0, uncovered = 0;  // the watchers' ticks over Z_d, summed over the runs
-  std::vector<validation::RunNees> nees, nees_moving;  // the watchers' NEES per run: all ticks, moving ones
+  std::vector<validation::RunNees> nees_moving;  // the watchers' NEES per run over its moving ticks
+  int nees_unknown = 0;  // runs with the watchers whose summary has no NEES figures (an older version's)
   for (const SweepRun& r : runs) {
     if (!r.ok) continue;
     ++ok;
@@ -203,8 +204,8 @@ void WriteSweepHtml(const SweepSpec& spec, const std::vector<SweepRun>& runs, co
       over += r.over_z_d;
       uncovered += r.over_z_d_uncovered;
     }
-    if (r.nees_samples > 0) nees.push_back({r.nees_samples, r.nees_mean, r.nees_n_eff});
     if (r.nees_moving_samples > 0) nees_moving.push_back({r.nees_moving_samples, r.nees_moving_mean, r.nees_moving_n_eff});
+    if (r.tracked_ticks > 0 && r.nees_samples < 0) ++nees_unknown;
     if (std::isfinite(r.min_clearance) && (!worst || r.min_clearance < worst->min_clearance)) worst = &r;
   }
   std::sort(delays.begin(), delays.end());
@@ -247,19 +248,21 @@ void WriteSweepHtml(const SweepSpec& spec, const std::vector<SweepRun>& runs, co
         std::to_string(over) + " of " + std::to_string(tracked) + " (" + HtmlNumber(static_cast<double>(over) / tracked, "%.1e") +
             "); with the true SSM margin below the error: " + std::to_string(uncovered));
   }
-  auto pooled = [&](const std::vector<validation::RunNees>& of_runs, const std::string& what) {
-    const validation::PooledNees pn = validation::PoolNees(of_runs);
-    if (pn.runs == 0) return;
-    row(what, HtmlNumber(pn.nees_mean, "%.2f") + " over " + std::to_string(pn.runs) + " runs, 95 % band " +
-                  HtmlNumber(pn.band_lo, "%.2f") + "-" + HtmlNumber(pn.band_hi, "%.2f") + " at " +
-                  HtmlNumber(pn.n_eff, "%.0f") + " effective samples: " +
-                  (pn.inside_band() ? std::string("inside")
-                   : pn.nees_mean < pn.band_lo ? std::string("<strong>below</strong> (the covariance too wide)")
-                                               : std::string("<strong>above</strong> (the covariance too small)")));
-  };
-  pooled(nees_moving, "the estimate's plan NEES while she moves, pooled over the runs (2 when consistent)");
-  pooled(nees, "... over every tick (each spot she stands still at counts once a run; a spot every run shares, "
-               "such as a fixed exit, is nearer one draw than one a run: the band is then too narrow)");
+  // Over the moving ticks only: the runs' walks differ, their stops may
+  // not (a fixed exit is one spot in every run, one draw for the sweep), so
+  // a pooled band over every tick would count a shared spot once a run.
+  if (const validation::PooledNees pn = validation::PoolNees(nees_moving); pn.runs > 0) {
+    row("the estimate's plan NEES while she moves, pooled over the runs (2 when consistent)",
+        HtmlNumber(pn.nees_mean, "%.2f") + " over " + std::to_string(pn.runs) + " runs, 95 % band " +
+            HtmlNumber(pn.band_lo, "%.2f") + "-" + HtmlNumber(pn.band_hi, "%.2f") + " at " +
+            HtmlNumber(pn.n_eff, "%.0f") + " effective samples: " +
+            (pn.inside_band() ? std::string("inside")
+             : pn.nees_mean < pn.band_lo ? std::string("<strong>below</strong> (the covariance too wide)")
+                                         : std::string("<strong>above</strong> (the covariance too small)")) +
+            (nees_unknown > 0 ? "; " + std::to_string(nees_unknown) +
+                                    " runs without the figures (summaries of an older version) left out"
+                              : std::string()));
+  }
   if (worst) {
     row("worst minimum human clearance", HtmlNumber(worst->min_clearance) + " m, run " + std::to_string(worst->index) +
                                              ": <code>" + Esc(worst->command) + "</code>");

@@ -26,6 +26,19 @@ TEST(ChiSquareQuantile, MatchesTheTables) {
   EXPECT_NEAR(ChiSquareQuantile(0.025, 10), 3.24697, 1e-4);
   EXPECT_NEAR(ChiSquareQuantile(0.975, 10), 20.4832, 1e-3);
   EXPECT_NEAR(ChiSquareQuantile(0.025, 200), 162.728, 0.2);
+  // Odd and fractional dof (a band at a fractional n_eff): the exact
+  // quantiles (scipy.stats.chi2.ppf) to 1e-6.
+  const struct { double dof, lo, hi; } exact[] = {{1.0, 0.0009820691, 5.0238861873},
+                                                 {2.6, 0.1358162902, 8.5875542217},
+                                                 {3.0, 0.2157952826, 9.3484036045},
+                                                 {3.8, 0.4237103278, 10.7942401735},
+                                                 {6.8, 1.5961305552, 15.7037266773},
+                                                 {17.5, 7.8962660698, 30.8599226670},
+                                                 {50.0, 32.3573636957, 71.4201951875}};
+  for (const auto& x : exact) {
+    EXPECT_NEAR(ChiSquareQuantile(0.025, x.dof), x.lo, 1e-6) << x.dof;
+    EXPECT_NEAR(ChiSquareQuantile(0.975, x.dof), x.hi, 1e-6) << x.dof;
+  }
   EXPECT_NEAR(ChiSquareQuantile(0.975, 200), 241.058, 0.2);
 }
 
@@ -72,7 +85,7 @@ TEST(EstimateConsistency, ACovarianceTooSmallIsOutsideTheBand) {
 TEST(EstimateConsistency, CorrelatedErrorsHaveFewerEffectiveSamples) {
   // AR(1) in each axis with rho per tick: tau = (1 + rho) / (2 (1 - rho))
   // for the error; its NEES (a square) has autocorrelation rho^2 at lag 1,
-  // tau = (1 + rho^2) / (2 (1 - rho^2)): 25.5 ticks at rho = 0.99.
+  // tau = (1 + rho^2) / (2 (1 - rho^2)): 49.75 ticks at rho = 0.99.
   std::mt19937_64 rng(5);
   std::normal_distribution<double> n01;
   const double rho = 0.99;
@@ -121,7 +134,8 @@ TEST(EstimateConsistency, EachSpotSheStandsAtIsOneSample) {
 // images) plus a little noise of its own. With `with_spots` false the
 // samples are given without position and speed (counted as independent in
 // time, as before the standstill clusters).
-bool DrawnStopsInsideBand(std::uint64_t seed, bool with_spots, double* n_eff, bool* moving_inside = nullptr) {
+bool DrawnStopsInsideBand(std::uint64_t seed, bool with_spots, double* n_eff, bool* moving_inside = nullptr,
+                          double* n_eff_moving = nullptr) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> n01;
   const Eigen::Matrix2d P = Cov();
@@ -149,6 +163,7 @@ bool DrawnStopsInsideBand(std::uint64_t seed, bool with_spots, double* n_eff, bo
   const ConsistencyFigures f = c.Figures();
   *n_eff = f.n_eff;
   if (moving_inside) *moving_inside = f.moving_inside_band();
+  if (n_eff_moving) *n_eff_moving = f.n_eff_moving;
   return f.inside_band();
 }
 
@@ -158,15 +173,19 @@ TEST(EstimateConsistency, TheBandOfARunOfStopsCoversAConsistentEstimate) {
   // 1.1 %; the chi-square's fit of a weighted sum of few draws is not exact,
   // hence 90-99 %). Counted as independent in time, the stops' long flat
   // stretches are summed only until their autocorrelation first dips, and
-  // the band is far too narrow: measured 96.5 % against 43.8 %.
+  // the band is far too narrow: measured 97.5 % against 45.3 % (the walks
+  // alone: 94.0 %, their n_eff 83 against 72: the sum stops at its first
+  // autocorrelation under 0.05).
   const int runs = 400;
   int inside = 0, inside_time_only = 0, moving_inside = 0;
-  double n_eff_sum = 0.0, n_eff_time_sum = 0.0;
+  double n_eff_sum = 0.0, n_eff_time_sum = 0.0, n_eff_moving_sum = 0.0;
   for (int i = 0; i < runs; ++i) {
     double ne = 0.0, ne_time = 0.0;
     bool mi = false;
-    inside += DrawnStopsInsideBand(100 + i, true, &ne, &mi);
+    double nm = 0.0;
+    inside += DrawnStopsInsideBand(100 + i, true, &ne, &mi, &nm);
     moving_inside += mi;
+    n_eff_moving_sum += nm;
     inside_time_only += DrawnStopsInsideBand(100 + i, false, &ne_time);
     n_eff_sum += ne;
     n_eff_time_sum += ne_time;
@@ -179,8 +198,10 @@ TEST(EstimateConsistency, TheBandOfARunOfStopsCoversAConsistentEstimate) {
   EXPECT_GE(static_cast<double>(moving_inside) / runs, 0.90);
   EXPECT_LE(static_cast<double>(moving_inside) / runs, 0.99);
   // Three spots, each 4000 of the 19,200 ticks, and 7200 walking ticks at
-  // tau 25.5: n_eff = 19200^2 / (3 4000^2 + 7200 51) = 7.6.
+  // tau 49.75 (the NEES of an AR(1) at rho 0.99, as above): n_eff = 19200^2
+  // / (3 4000^2 + 7200 99.5) = 7.6; the walks alone 7200 / 99.5 = 72.
   EXPECT_NEAR(n_eff_sum / runs, 7.6, 0.5);
+  EXPECT_NEAR(n_eff_moving_sum / runs, 72.4, 0.2 * 72.4);
   EXPECT_GT(n_eff_time_sum / runs, 3.0 * n_eff_sum / runs);
 }
 
