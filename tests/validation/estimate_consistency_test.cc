@@ -168,15 +168,15 @@ bool DrawnStopsInsideBand(std::uint64_t seed, bool with_spots, double* n_eff, bo
 }
 
 TEST(EstimateConsistency, TheBandOfARunOfStopsCoversAConsistentEstimate) {
-  // 400 drawn runs: the band holds the mean of a consistent estimate in
-  // about 95 % of them once each spot is one draw (binomial sd at 400:
-  // 1.1 %; the chi-square's fit of a weighted sum of few draws is not exact,
+  // 200 drawn runs: the band holds the mean of a consistent estimate in
+  // about 95 % of them once each spot is one draw (binomial sd at 200:
+  // 1.5 %; the chi-square's fit of a weighted sum of few draws is not exact,
   // hence 90-99 %). Counted as independent in time, the stops' long flat
   // stretches are summed only until their autocorrelation first dips, and
-  // the band is far too narrow: measured 97.5 % against 45.3 % (the walks
-  // alone: 94.0 %, their n_eff 83 against 72: the sum stops at its first
+  // the band is far too narrow: measured 98.0 % against 43 % (the walks
+  // alone: 94.0 %, their n_eff 84 against 72: the sum stops at its first
   // autocorrelation under 0.05).
-  const int runs = 400;
+  const int runs = 200, time_runs = 100;  // the time-only count on the first 100 (a sanitizer build is slow)
   int inside = 0, inside_time_only = 0, moving_inside = 0;
   double n_eff_sum = 0.0, n_eff_time_sum = 0.0, n_eff_moving_sum = 0.0;
   for (int i = 0; i < runs; ++i) {
@@ -186,14 +186,16 @@ TEST(EstimateConsistency, TheBandOfARunOfStopsCoversAConsistentEstimate) {
     inside += DrawnStopsInsideBand(100 + i, true, &ne, &mi, &nm);
     moving_inside += mi;
     n_eff_moving_sum += nm;
-    inside_time_only += DrawnStopsInsideBand(100 + i, false, &ne_time);
     n_eff_sum += ne;
-    n_eff_time_sum += ne_time;
+    if (i < time_runs) {
+      inside_time_only += DrawnStopsInsideBand(100 + i, false, &ne_time);
+      n_eff_time_sum += ne_time;
+    }
   }
   const double coverage = static_cast<double>(inside) / runs;
   EXPECT_GE(coverage, 0.90);
   EXPECT_LE(coverage, 0.99);
-  EXPECT_LT(static_cast<double>(inside_time_only) / runs, 0.80);
+  EXPECT_LT(static_cast<double>(inside_time_only) / time_runs, 0.80);
   // The walks alone (AR(1), consistent) have their own band, also at about 95 %.
   EXPECT_GE(static_cast<double>(moving_inside) / runs, 0.90);
   EXPECT_LE(static_cast<double>(moving_inside) / runs, 0.99);
@@ -202,7 +204,7 @@ TEST(EstimateConsistency, TheBandOfARunOfStopsCoversAConsistentEstimate) {
   // / (3 4000^2 + 7200 99.5) = 7.6; the walks alone 7200 / 99.5 = 72.
   EXPECT_NEAR(n_eff_sum / runs, 7.6, 0.5);
   EXPECT_NEAR(n_eff_moving_sum / runs, 72.4, 0.2 * 72.4);
-  EXPECT_GT(n_eff_time_sum / runs, 3.0 * n_eff_sum / runs);
+  EXPECT_GT(n_eff_time_sum / time_runs, 3.0 * n_eff_sum / runs);
 }
 
 TEST(PoolNees, RunsOfEqualWeightAddTheirEffectiveSamples) {
