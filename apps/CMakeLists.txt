@@ -51,7 +51,8 @@ add_library(safecell_sweep STATIC
   sweep/calibrate.cc
   sweep/sweep.cc
   sweep/sweep_driver.cc
-  sweep/sweep_html.cc)
+  sweep/sweep_html.cc
+  sweep/sweep_rows.cc)
 target_link_libraries(safecell_sweep
   PUBLIC safecell_runner
   PRIVATE safecell_validation_report safecell_validation nlohmann_json::nlohmann_json opencv_core opencv_imgproc

@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
+
 namespace safecell::sweep {
 
 // The sweep's command line is wrong (exit 2).
@@ -101,6 +103,9 @@ void PrepareSweepFolder(const SweepSpec& spec);
 // Runs one run into DIR/runs/NNNN (or reads it back when complete) and fills its figures.
 void ExecuteRun(const SweepSpec& spec, SweepRun* run);
 // DIR/sweep.csv and DIR/sweep.html from the runs.
+// A run's figures from its summary.json (sweep_rows.cc); what the summary
+// lacks stays unknown.
+void ReadRunFigures(const nlohmann::json& summary, SweepRun* run);
 void WriteSweepResults(const SweepSpec& spec, const std::vector<SweepRun>& runs);
 std::string SweepCsv(const SweepSpec& spec, const std::vector<SweepRun>& runs, bool with_wall_time = true);
 // One row of sweep.csv (no header) and back: how MPI ranks send rows to rank 0.
