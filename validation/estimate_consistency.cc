@@ -151,8 +151,6 @@ ConsistencyFigures EstimateConsistency::Figures() const {
       }
     }
   }
-  // Back in ticks (the sum over lags of d ticks, times d, is the sum over
-  // every lag to within the Riemann sum's error); white noise keeps 1/2.
   // Back in ticks: a correlation smooth over the decimation's d ticks sums
   // over every lag to d tau (the Riemann sum of the decimated lags, d (tau -
   // 1/2), misses the (d - 1) / 2 between lag 0 and lag d); white noise
@@ -165,8 +163,7 @@ ConsistencyFigures EstimateConsistency::Figures() const {
     const double nm = static_cast<double>(moving_);
     out.nees_mean_moving = sum_moving_ / nm;
     out.n_eff_moving = std::max(1.0, nm / (2.0 * tau_ticks));
-    out.band_moving_lo = ChiSquareQuantile(0.025, 2.0 * out.n_eff_moving) / out.n_eff_moving;
-    out.band_moving_hi = ChiSquareQuantile(0.975, 2.0 * out.n_eff_moving) / out.n_eff_moving;
+    MeanNeesBand(out.n_eff_moving, &out.band_moving_lo, &out.band_moving_hi);
   }
   if (spots_.empty()) {
     out.n_eff = std::max(1.0, n / (2.0 * tau_ticks));
@@ -175,33 +172,32 @@ ConsistencyFigures EstimateConsistency::Figures() const {
     for (const auto& [spot, count] : spots_) clustered += static_cast<double>(count) * static_cast<double>(count);
     out.n_eff = std::max(1.0, n * n / (clustered + static_cast<double>(moving_) * 2.0 * tau_ticks));
   }
-  out.band_lo = ChiSquareQuantile(0.025, 2.0 * out.n_eff) / out.n_eff;
-  out.band_hi = ChiSquareQuantile(0.975, 2.0 * out.n_eff) / out.n_eff;
+  MeanNeesBand(out.n_eff, &out.band_lo, &out.band_hi);
   return out;
 }
 
 PooledNees PoolNees(const std::vector<RunNees>& runs) {
   PooledNees out;
-  double sum = 0.0;
+  double sum = 0.0, inverse = 0.0;  // sum n_i mean_i; sum n_i^2 / n_eff_i (= N^2 sum w_i^2 / n_eff_i)
   for (const RunNees& r : runs) {
     if (r.samples <= 0 || !std::isfinite(r.nees_mean) || !(r.n_eff >= 1.0)) continue;
+    const double ni = static_cast<double>(r.samples);
     ++out.runs;
     out.samples += r.samples;
-    sum += static_cast<double>(r.samples) * r.nees_mean;
+    sum += ni * r.nees_mean;
+    inverse += ni * ni / r.n_eff;
   }
   if (out.samples == 0) return out;
   const double n = static_cast<double>(out.samples);
   out.nees_mean = sum / n;
-  double inverse = 0.0;  // sum w_i^2 / n_eff_i
-  for (const RunNees& r : runs) {
-    if (r.samples <= 0 || !std::isfinite(r.nees_mean) || !(r.n_eff >= 1.0)) continue;
-    const double w = static_cast<double>(r.samples) / n;
-    inverse += w * w / r.n_eff;
-  }
-  out.n_eff = 1.0 / inverse;
-  out.band_lo = ChiSquareQuantile(0.025, 2.0 * out.n_eff) / out.n_eff;
-  out.band_hi = ChiSquareQuantile(0.975, 2.0 * out.n_eff) / out.n_eff;
+  out.n_eff = n * n / inverse;
+  MeanNeesBand(out.n_eff, &out.band_lo, &out.band_hi);
   return out;
+}
+
+void MeanNeesBand(double n_eff, double* lo, double* hi) {
+  *lo = ChiSquareQuantile(0.025, 2.0 * n_eff) / n_eff;
+  *hi = ChiSquareQuantile(0.975, 2.0 * n_eff) / n_eff;
 }
 
 }  // namespace safecell::validation

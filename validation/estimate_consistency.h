@@ -25,13 +25,12 @@
 //   at two spots give eps 0.52 +- 0.06 and 0.51 +- 0.05): one draw however
 //   long she stands. The stops are grouped by spot (a kSpotCell square of
 //   her chest's plan position) and each group counts as one cluster of
-//   perfectly correlated samples (Kish's effective size). A run that is
-//   mostly stops thus has a wide band: it cannot tell much either way (at
-//   n_eff 2 a NEES of 5 is still inside), and its moving ticks' own band,
-//   or a sweep's pooled one, is where the test has power.
+//   perfectly correlated samples (Kish's effective size):
 //   n_eff = n^2 / (sum over spots of n_spot^2 + n_moving 2 tau),
-// which is n / (2 tau) for a run without stops. A run in which she mostly
-// stands at a few spots has few independent draws, and its band says so.
+// which is n / (2 tau) for a run without stops. A run that is mostly stops
+// thus has a wide band: it cannot tell much either way (at n_eff 2 a NEES
+// of 5 is still inside), and its moving ticks' own band, or a sweep's
+// pooled one, is where the test has power.
 // Eigen only.
 
 #include <array>
@@ -115,6 +114,10 @@ struct PooledNees {
 };
 // Runs without samples, or with a non-finite mean or n_eff, are left out.
 PooledNees PoolNees(const std::vector<RunNees>& runs);
+
+// The 95 % band of a mean NEES (2 dof a sample) at n_eff effective samples:
+// chi-square with 2 n_eff dof, over n_eff.
+void MeanNeesBand(double n_eff, double* lo, double* hi);
 
 // The q-quantile of the chi-square distribution with `dof` degrees of
 // freedom (any positive dof, fractional too: a band at n_eff 1.9 has 3.8):
