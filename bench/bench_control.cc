@@ -13,6 +13,9 @@
 //                         with the watchers; V = 1: with the validation stage,
 //                         FCL clearances); reports real_time_factor and peak RSS
 //   BM_RenderFrame, BM_DetectAndFuse   the watchers' frame costs
+//   BM_EstimateCovariance/F  the delivered estimate's covariance at the
+//                         leader's tick (F = 1: the whole filter predicted
+//                         and its block taken; 0: the position block's own prediction)
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
@@ -342,6 +345,35 @@ void BM_DetectAndFuse(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_DetectAndFuse)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+void BM_EstimateCovariance(benchmark::State& state) {
+  // A track after two seconds of a walk, as a pending estimate holds it.
+  perception::ChestTracker tracker;
+  perception::BiasConsider consider;
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n(0.0, 0.01);
+  const Eigen::Matrix3d R = 1e-4 * Eigen::Matrix3d::Identity(), B = 0.3 * R;
+  for (int k = 0; k <= 60; ++k) {
+    const double t = k / 30.0;
+    tracker.Update(t, Eigen::Vector3d(1.2 * t + n(rng), 0.4 * t + n(rng), 1.3 + n(rng)), R);
+    consider.Update(perception::ChestTracker::Matrix9::Identity(), tracker.gain(), B, 0.04);
+  }
+  const bool whole = state.range(0) != 0;
+  double age = 0.05;
+  for (auto _ : state) {
+    const double t = tracker.time() + age;
+    age = age < 0.083 ? age + 0.001 : 0.05;  // the leader's ticks over one estimate's age
+    if (whole) {
+      perception::ChestTracker::Vector9 x;
+      perception::ChestTracker::Matrix9 P;
+      tracker.PredictTo(t, &x, &P);
+      benchmark::DoNotOptimize(P);
+    } else {
+      benchmark::DoNotOptimize(perception::WatcherObserver::EstimateCovariance(tracker, consider, t));
+    }
+  }
+}
+BENCHMARK(BM_EstimateCovariance)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 void BM_PaperScenario(benchmark::State& state) {
   auto config = scenario::LoadScenario(Source("scenarios/paper.yaml"));

@@ -47,10 +47,9 @@ void BiasConsider::Update(const Matrix9& F, const Matrix93& K, const Eigen::Matr
   started_ = true;
 }
 
-Eigen::Matrix3d BiasConsider::PositionExcess(const Matrix9& F) const {
+Eigen::Matrix3d BiasConsider::PositionExcess(const Eigen::Matrix<double, 3, 9>& G) const {
   if (!started_) return Eigen::Matrix3d::Zero();
-  const Matrix9 E = F * (D_ - D0_) * F.transpose();
-  const Eigen::Matrix3d p = E.topLeftCorner<3, 3>();
+  const Eigen::Matrix3d p = G * (D_ - D0_) * G.transpose();
   return 0.5 * (p + p.transpose());
 }
 

@@ -32,6 +32,31 @@ void ChestTracker::Transition(int m, double dt, Matrix9* F, Matrix9* Q) const {
     for (int c = 0; c < 3; ++c) Q->block<3, 3>(3 * r, 3 * c) = q * k[r][c] * I;
 }
 
+void ChestTracker::PositionTransition(int m, double dt, Eigen::Matrix<double, 3, 9>* G, double* q_pp) const {
+  // Transition's first three rows: p + dt v (+ dt^2/2 a for constant acceleration).
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  G->setZero();
+  G->block<3, 3>(0, 0) = I;
+  G->block<3, 3>(0, 3) = dt * I;
+  const double d3 = dt * dt * dt;
+  if (m == 0) {
+    *q_pp = params_.accel_psd * d3 / 3;
+    return;
+  }
+  G->block<3, 3>(0, 6) = 0.5 * dt * dt * I;
+  *q_pp = params_.jerk_psd * d3 * dt * dt / 20;
+}
+
+void ChestTracker::MixingWeights(double dt, double c[2], double w[2][2]) const {
+  // The Markov chain over dt: stay with probability exp(-dt / sojourn).
+  const double stay = std::exp(-dt / params_.mean_sojourn_s);
+  const double pi[2][2] = {{stay, 1.0 - stay}, {1.0 - stay, stay}};
+  for (int j = 0; j < 2; ++j) {
+    c[j] = pi[0][j] * mu_[0] + pi[1][j] * mu_[1];
+    for (int i = 0; i < 2; ++i) w[i][j] = pi[i][j] * mu_[i] / c[j];
+  }
+}
+
 void ChestTracker::MixAndPredict(double dt, Vector9 xs[2], Matrix9 Ps[2], double c[2]) const {
   Matrix9 F, Q;
   if (!interacting()) {
@@ -42,21 +67,15 @@ void ChestTracker::MixAndPredict(double dt, Vector9 xs[2], Matrix9 Ps[2], double
     c[1] = 1.0;
     return;
   }
-  // The Markov chain over dt: stay with probability exp(-dt / sojourn).
-  const double stay = std::exp(-dt / params_.mean_sojourn_s);
-  const double pi[2][2] = {{stay, 1.0 - stay}, {1.0 - stay, stay}};
+  double w[2][2];
+  MixingWeights(dt, c, w);
   for (int j = 0; j < 2; ++j) {
-    c[j] = pi[0][j] * mu_[0] + pi[1][j] * mu_[1];
     Vector9 x0 = Vector9::Zero();
-    double w[2];
-    for (int i = 0; i < 2; ++i) {
-      w[i] = pi[i][j] * mu_[i] / c[j];
-      x0 += w[i] * xm_[i];
-    }
+    for (int i = 0; i < 2; ++i) x0 += w[i][j] * xm_[i];
     Matrix9 P0 = Matrix9::Zero();
     for (int i = 0; i < 2; ++i) {
       const Vector9 d = xm_[i] - x0;
-      P0 += w[i] * (Pm_[i] + d * d.transpose());
+      P0 += w[i][j] * (Pm_[i] + d * d.transpose());
     }
     Transition(j, dt, &F, &Q);
     xs[j] = F * x0;
@@ -94,6 +113,41 @@ void ChestTracker::PredictTo(double t, Vector9* x, Matrix9* P) const {
     const Vector9 d = xs[j] - *x;
     *P += c[j] * (Ps[j] + d * d.transpose());
   }
+}
+
+Eigen::Matrix3d ChestTracker::PredictPositionCovariance(double t) const {
+  // PredictTo's mixture with each model's prediction reduced to its position
+  // rows G: G P0 G^T + q_pp I = sum_i w_ij (G Pm_i G^T + (G d_i)(G d_i)^T) + q_pp I.
+  const double dt = std::max(0.0, t - t_);
+  Eigen::Matrix<double, 3, 9> G;
+  double q_pp = 0.0;
+  if (!interacting()) {
+    PositionTransition(1, dt, &G, &q_pp);
+    const Eigen::Matrix3d P = G * Pm_[1] * G.transpose();
+    return 0.5 * (P + P.transpose()) + q_pp * Eigen::Matrix3d::Identity();
+  }
+  double c[2], w[2][2];
+  MixingWeights(dt, c, w);
+  Eigen::Vector3d xs[2];
+  Eigen::Matrix3d Ps[2];
+  for (int j = 0; j < 2; ++j) {
+    PositionTransition(j, dt, &G, &q_pp);
+    Vector9 x0 = Vector9::Zero();
+    for (int i = 0; i < 2; ++i) x0 += w[i][j] * xm_[i];
+    xs[j] = G * x0;
+    Ps[j] = q_pp * Eigen::Matrix3d::Identity();
+    for (int i = 0; i < 2; ++i) {
+      const Eigen::Vector3d d = G * (xm_[i] - x0);
+      Ps[j] += w[i][j] * (G * Pm_[i] * G.transpose() + d * d.transpose());
+    }
+  }
+  const Eigen::Vector3d x = c[0] * xs[0] + c[1] * xs[1];
+  Eigen::Matrix3d P = Eigen::Matrix3d::Zero();
+  for (int j = 0; j < 2; ++j) {
+    const Eigen::Vector3d d = xs[j] - x;
+    P += c[j] * (Ps[j] + d * d.transpose());
+  }
+  return 0.5 * (P + P.transpose());
 }
 
 void ChestTracker::Update(double t, const Eigen::Vector3d& p, const Eigen::Matrix3d& R) {
@@ -164,6 +218,18 @@ ChestTracker::Matrix9 ChestTracker::WeightedTransition(double dt, const double w
   return out;
 }
 
-ChestTracker::Matrix9 ChestTracker::MeanTransition(double dt) const { return WeightedTransition(dt, mu_); }
+Eigen::Matrix<double, 3, 9> ChestTracker::MeanPositionTransition(double dt) const {
+  Eigen::Matrix<double, 3, 9> G, out = Eigen::Matrix<double, 3, 9>::Zero();
+  double q_pp = 0.0;
+  if (!interacting()) {
+    PositionTransition(1, std::max(0.0, dt), &G, &q_pp);
+    return G;
+  }
+  for (int j = 0; j < 2; ++j) {
+    PositionTransition(j, std::max(0.0, dt), &G, &q_pp);
+    out += mu_[j] * G;
+  }
+  return out;
+}
 
 }  // namespace safecell::perception

@@ -10,8 +10,10 @@
 //    acceleration, its acceleration state held at zero), mixed at each
 //    step by a Markov chain of mean sojourn `mean_sojourn_s` and weighted by
 //    each model's measurement likelihood: standing and cruising, the
-//    constant-velocity model dominates and the acceleration stays near its
-//    truth; the other model takes over through the manoeuvre.
+//    constant-velocity model dominates (probability 0.86 on the avatar's
+//    gait with 2 cm noise at 30 Hz; 0.64 through set-offs and stops, where
+//    the other model takes over and its acceleration overshoots as that
+//    filter's does: tests/perception/tracker_onset_test.cc).
 // The estimate (x(), P()) is the models' mixture.
 
 #include <Eigen/Core>
@@ -22,7 +24,12 @@ struct TrackerParams {
   enum class Motion { kConstantAcceleration, kInteracting };
   Motion motion = Motion::kInteracting;
   double jerk_psd = 30.0;        // m^2/s^5: the constant-acceleration model's white jerk
-  double accel_psd = 0.8;        // m^2/s^3: the constant-velocity model's white acceleration
+  // m^2/s^3: the constant-velocity model's white acceleration. Quiet enough
+  // that the model wins a standstill at a 33 ms frame (its Q_pp q dt^3 / 3
+  // 2.5e-7 m^2 against white jerk's 6e-8; at 0.8 it was 1e-5 and the
+  // constant-acceleration model won standing too, its velocity covariance
+  // 10-20 times wider than the error: docs/PERCEPTION.md).
+  double accel_psd = 0.02;
   double mean_sojourn_s = 1.0;   // s: the IMM's mean time in one model
   double initial_pos_std = 0.5;  // m
   double initial_vel_std = 1.0;  // m/s
@@ -41,6 +48,8 @@ class ChestTracker {
   void Update(double t, const Eigen::Vector3d& p, const Eigen::Matrix3d& R);
   // The state extrapolated to t without changing the filter.
   void PredictTo(double t, Vector9* x, Matrix9* P) const;
+  // PredictTo(t)'s position block alone (the same mixture, an eighth of the work).
+  Eigen::Matrix3d PredictPositionCovariance(double t) const;
   const Vector9& x() const { return x_; }
   const Matrix9& P() const { return P_; }
   // The last update as a linear map (perception/bias_consider.h): its gain
@@ -49,8 +58,9 @@ class ChestTracker {
   // transition it predicted over (the models' weighted by their predicted ones).
   const Eigen::Matrix<double, 9, 3>& gain() const { return gain_; }
   const Matrix9& transition() const { return transition_; }
-  // The transition over dt from the filter's time, weighted by the models' probabilities.
-  Matrix9 MeanTransition(double dt) const;
+  // The position rows of the transition over dt from the filter's time,
+  // weighted by the models' probabilities (the map from the state to the extrapolated position).
+  Eigen::Matrix<double, 3, 9> MeanPositionTransition(double dt) const;
   // The IMM's probability of the constant-velocity model (0 with the constant-acceleration filter alone).
   double constant_velocity_probability() const { return interacting() ? mu_[0] : 0.0; }
 
@@ -58,6 +68,10 @@ class ChestTracker {
   bool interacting() const { return params_.motion == TrackerParams::Motion::kInteracting; }
   // Model m's transition over dt: 0 constant velocity, 1 constant acceleration.
   void Transition(int m, double dt, Matrix9* F, Matrix9* Q) const;
+  // Its position rows G (3 x 9) and the position block of Q, q_pp I.
+  void PositionTransition(int m, double dt, Eigen::Matrix<double, 3, 9>* G, double* q_pp) const;
+  // The Markov chain's predicted probabilities over dt, c, and the mixing weights w[i][j] (from i into j).
+  void MixingWeights(double dt, double c[2], double w[2][2]) const;
   // The models' transitions over dt weighted by w (model 1's alone without the IMM).
   Matrix9 WeightedTransition(double dt, const double w[2]) const;
   // The models' states mixed for the step (IMM), predicted over dt.

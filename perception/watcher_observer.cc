@@ -80,7 +80,7 @@ WatcherObserver::WatcherObserver(const twin::CellWorld& world, const WatcherPara
     tr.predicted_searches.assign(cameras_.size(), 0);
     tr.stats.frames.assign(cameras_.size(), 0);
     tr.stats.detections.assign(cameras_.size(), 0);
-    tr.delivered.valid = false;
+    tr.delivered.estimate.valid = false;
     tracks_.push_back(std::move(tr));
   }
   // Look-alike groups: persons sharing a vest colour are told apart by association, not by colour.

@@ -153,7 +153,7 @@ class WatcherObserver final : public OperatorObserver {
     return tracks_[static_cast<size_t>(person)].last_detection[static_cast<size_t>(i)];
   }
   const WatcherStats& stats(int person = 0) const { return tracks_[static_cast<size_t>(person)].stats; }
-  double last_capture_time(int person = 0) const { return tracks_[static_cast<size_t>(person)].delivered.t_capture; }
+  double last_capture_time(int person = 0) const { return tracks_[static_cast<size_t>(person)].delivered.estimate.t_capture; }
   const CameraStats& camera_stats(int i) const { return camera_stats_[static_cast<size_t>(i)]; }
   long link_sent() const { return link_sent_; }
   long track_births() const { return track_births_; }
@@ -215,10 +215,23 @@ class WatcherObserver final : public OperatorObserver {
   bool Fuse(double t, const std::vector<VestDetection>& detections, Eigen::Vector3d* p_W, Eigen::Matrix3d* R,
             int person = 0, Eigen::Matrix3d* B = nullptr);
 
+  // The estimate's position covariance at t (>= the filter's time): the
+  // filter's own prediction plus what the measurements' correlated bias
+  // leaves, carried over the same interval. The analysis mixes the models'
+  // gains into one (an approximation): should its excess make the
+  // covariance not positive, the filter's own is returned and *excess_kept is false.
+  static Eigen::Matrix3d EstimateCovariance(const ChestTracker& tracker, const BiasConsider& consider, double t,
+                                            bool* excess_kept = nullptr);
+
  private:
+  // An estimate on its way to the leader, with the filter and the bias
+  // analysis as they were at its capture: the leader extrapolates it to its
+  // own time, and its covariance goes with it (EstimateCovariance).
   struct Pending {
     double arrival = 0.0;
     control::OperatorEstimate estimate;
+    ChestTracker tracker;
+    BiasConsider consider;
   };
   const twin::CellWorld& world_;
   WatcherParams params_;
@@ -259,7 +272,7 @@ class WatcherObserver final : public OperatorObserver {
     std::vector<int> predicted_searches;        // per camera: frames searched by prediction since a whole one
     double last_detection_time = -1e9;
     std::deque<Pending> queue;
-    control::OperatorEstimate delivered;
+    Pending delivered;  // the newest capture that has arrived
     bool have_delivered = false;
     WatcherStats stats;
     int group = -1;  // its look-alike group (several persons in one vest colour), -1 when its vest is its own

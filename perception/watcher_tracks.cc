@@ -6,7 +6,7 @@
 
 #include "perception/fusion.h"
 
-#include <Eigen/Eigenvalues>
+#include <Eigen/Cholesky>
 
 #include <algorithm>
 #include <cmath>
@@ -66,22 +66,25 @@ void WatcherObserver::UpdateTrack(double t, const std::vector<VestDetection>& de
   pend.estimate.p_WO = x.head<3>();
   pend.estimate.v_WO = x.segment<3>(3);
   pend.estimate.a_WO = x.tail<3>();
-  // The filter averages the measurements' noise down, and their bias only
-  // as far as it is white: the rest stays (perception/bias_consider.h).
-  Eigen::Matrix3d cov = P.block<3, 3>(0, 0) +
-                        track->consider.PositionExcess(track->tracker.MeanTransition(t - track->tracker.time()));
-  // The analysis mixes the models' gains into one (an approximation): should
-  // its excess make the covariance not positive, the filter's own is kept
-  // (counted in the stats).
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov, Eigen::EigenvaluesOnly);
-  if (!(eig.eigenvalues().minCoeff() > 0.0)) {
-    ++track->stats.bias_excess_dropped;
-    cov = P.block<3, 3>(0, 0);
-  }
-  pend.estimate.position_cov = cov;
+  bool excess_kept = true;
+  pend.estimate.position_cov = EstimateCovariance(track->tracker, track->consider, t, &excess_kept);
+  if (!excess_kept) ++track->stats.bias_excess_dropped;
+  pend.tracker = track->tracker;
+  pend.consider = track->consider;
   pend.estimate.valid = t - track->last_detection_time <= params_.lost_after &&
                         (!grouped || track->hits >= params_.confirm_hits);
   track->queue.push_back(pend);
+}
+
+Eigen::Matrix3d WatcherObserver::EstimateCovariance(const ChestTracker& tracker, const BiasConsider& consider, double t,
+                                                    bool* excess_kept) {
+  // The filter averages the measurements' noise down, and their bias only
+  // as far as it is white: the rest stays (perception/bias_consider.h).
+  const Eigen::Matrix3d own = tracker.PredictPositionCovariance(t);
+  const Eigen::Matrix3d cov = own + consider.PositionExcess(tracker.MeanPositionTransition(t - tracker.time()));
+  const bool kept = cov.llt().info() == Eigen::Success;  // positive definite
+  if (excess_kept) *excess_kept = kept;
+  return kept ? cov : own;
 }
 
 control::OperatorEstimate WatcherObserver::Deliver(double t, Track* track) {
@@ -89,8 +92,8 @@ control::OperatorEstimate WatcherObserver::Deliver(double t, Track* track) {
   // the leader keeps the newest capture, extrapolated to t.
   for (auto it = track->queue.begin(); it != track->queue.end();) {
     if (it->arrival <= t + 1e-12) {
-      if (!track->have_delivered || it->estimate.t_capture > track->delivered.t_capture) {
-        track->delivered = it->estimate;
+      if (!track->have_delivered || it->estimate.t_capture > track->delivered.estimate.t_capture) {
+        track->delivered = *it;
         track->have_delivered = true;
       }
       it = track->queue.erase(it);
@@ -98,7 +101,7 @@ control::OperatorEstimate WatcherObserver::Deliver(double t, Track* track) {
       ++it;
     }
   }
-  const control::OperatorEstimate& d = track->delivered;
+  const control::OperatorEstimate& d = track->delivered.estimate;
   control::OperatorEstimate out = d;
   if (!track->have_delivered) {
     out.valid = false;
@@ -107,6 +110,9 @@ control::OperatorEstimate WatcherObserver::Deliver(double t, Track* track) {
   const double dt = t - d.t_capture;
   out.p_WO = d.p_WO + d.v_WO * dt + 0.5 * d.a_WO * dt * dt;
   out.v_WO = d.v_WO + d.a_WO * dt;
+  // The covariance extrapolated with it over the estimate's age (without:
+  // the NEES of four walks' moving ticks 1.50 at the capture, 2.47 delivered).
+  out.position_cov = EstimateCovariance(track->delivered.tracker, track->delivered.consider, t);
   // What the leader can tell: the estimate it holds is valid and not older than the watchers' own limit allows.
   out.valid = d.valid && (t - d.t_capture <= params_.lost_after + params_.latency + params_.link_jitter);
   return out;

@@ -87,6 +87,14 @@ void ReadPerceptionSection(const YAML::Node &n, const std::string &path,
     if (r.Number("bias_floor_px", &p.bias_floor_px, false) && p.bias_floor_px < 0.0)
       r.Problem("bias_floor_px", "must be >= 0 (px)");
   }
+  YAML::Node tn = m.Child("tracker", false);
+  if (tn) {
+    MapReader r(tn, m.PathOf("tracker"), problems);
+    auto &k = p.tracker;
+    Positive(r, "accel_psd", &k.accel_psd, false);
+    Positive(r, "jerk_psd", &k.jerk_psd, false);
+    Positive(r, "mean_sojourn_s", &k.mean_sojourn_s, false);
+  }
   YAML::Node sn = m.Child("sensor", false);
   if (sn) {
     MapReader r(sn, m.PathOf("sensor"), problems);
@@ -195,6 +203,10 @@ std::string PerceptionFingerprint(const ScenarioConfig &c) {
     << p.link_drop_probability << ' ' << p.covariance << ' ' << p.detection_sigma_px << ' '
     << p.height_std << ' ' << p.min_fill << ' ' << p.bias_fraction << ' ' << p.bias_per_loss << ' ' << p.bias_fraction_v << ' ' << p.bias_per_loss_v << ' ' << p.bias_per_height_loss_v << ' '
     << p.bias_floor_px << '\n';
+  // The estimator's own version: bumped when the code changes what an
+  // estimate's covariance means (2: carried over the estimate's age).
+  o << "estimator 2 tracker " << static_cast<int>(p.tracker.motion) << ' ' << p.tracker.accel_psd << ' '
+    << p.tracker.jerk_psd << ' ' << p.tracker.mean_sojourn_s << '\n';
   const auto &q = p.sensor;
   o << "sensor " << q.quantum_efficiency << ' ' << q.dark_noise_e << ' ' << q.saturation_e << ' '
     << q.bit_depth << ' ' << q.gain_db << ' ' << q.black_level_dn << ' ' << q.photons_white_per_ms

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "control/cell_controller.h"
+#include "perception/chest_tracker.h"
 #include "perception/sensor_params.h"
 #include "twin/human_avatar.h"
 #include "twin/operator_script.h"
@@ -138,6 +139,9 @@ struct PerceptionConfig {
   double bias_per_loss_v = 0.0;
   double bias_per_height_loss_v = 1.0;
   double bias_floor_px = 0.0;
+  // The chest tracker's motion models (perception/chest_tracker.h's
+  // TrackerParams): `perception.tracker: {accel_psd, jerk_psd, mean_sojourn_s}`.
+  perception::TrackerParams tracker;
   // `perception.z_d: {calibration: FILE}` (absolute): Z_d's sigmas from
   // `safecell calibrate`'s calibration.json, for this cell's watchers only
   // (its cell_fingerprint must be this scenario's perception_fingerprint).

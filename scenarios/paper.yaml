@@ -195,6 +195,10 @@ perception:
   measurement: {covariance: geometric, detection_sigma_px: 0.03, height_std: 0.01, min_fill: 0.2,
                 bias_fraction: 0.036, bias_per_loss: 0.54, bias_fraction_v: 0.038, bias_per_loss_v: 0.0, bias_per_height_loss_v: 1.0,
                 bias_floor_px: 0.0}
+  # The chest tracker (perception/chest_tracker.h): an IMM of a constant-velocity model (white
+  # acceleration 0.02 m^2/s^3: quiet enough to win a standstill at 30 Hz) and a constant-acceleration
+  # one (white jerk 30 m^2/s^5) for her set-offs and stops, 1 s in one model on average.
+  tracker: {accel_psd: 0.02, jerk_psd: 30.0, mean_sojourn_s: 1.0}
   # Every watcher's sensor in EMVA 1288 terms (perception/sensor_params.h gives the model and the
   # source of these defaults: a 0.4 MP global-shutter CMOS camera of the Sony IMX287 class).
   sensor: {quantum_efficiency: 0.65, dark_noise_e: 10.0, saturation_e: 22000, bit_depth: 12, gain_db: 0.0,

@@ -59,6 +59,7 @@ PerceptionStage::PerceptionStage(const CellModel& model, const twin::CellWorld* 
   wp.detection_sigma_px = config.perception.detection_sigma_px;
   wp.height_std = config.perception.height_std;
   wp.min_fill = config.perception.min_fill;
+  wp.tracker = config.perception.tracker;
   wp.bias.fraction = config.perception.bias_fraction;
   wp.bias.per_loss = config.perception.bias_per_loss;
   wp.bias.fraction_v = config.perception.bias_fraction_v;

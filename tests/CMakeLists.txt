@@ -76,6 +76,7 @@ safecell_test(perception_test
   perception/detector_tracker_test.cc
   perception/sensor_test.cc
   perception/tracker_onset_test.cc
+  perception/tracker_consistency_test.cc
   perception/association_test.cc
   perception/worker_pool_test.cc
   perception/motion_blur_test.cc

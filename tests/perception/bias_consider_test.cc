@@ -33,7 +33,7 @@ TEST(BiasConsider, ABiasThatStaysIsLeftWholeAndAWhiteOneAddsNothing) {
   BiasConsider standing(stays);
   for (int i = 0; i < 400; ++i) standing.Update(Matrix9::Identity(), K, B, 0.0);
   const Eigen::Matrix3d expected = 2.0 * (1.0 - k) / (2.0 - k) * B;
-  EXPECT_LT((standing.PositionExcess(Matrix9::Identity()) - expected).norm(), 1e-9 * B.norm());
+  EXPECT_LT((standing.PositionExcess(Matrix9::Identity().topRows<3>()) - expected).norm(), 1e-9 * B.norm());
 
   // Gone at every update (she walks far between views): no excess.
   BiasCorrelation white;
@@ -42,7 +42,7 @@ TEST(BiasConsider, ABiasThatStaysIsLeftWholeAndAWhiteOneAddsNothing) {
   white.fast_length_m = 1e-3;
   BiasConsider walking(white);
   for (int i = 0; i < 400; ++i) walking.Update(Matrix9::Identity(), K, B, 1.0);
-  EXPECT_LT(walking.PositionExcess(Matrix9::Identity()).norm(), 1e-12);
+  EXPECT_LT(walking.PositionExcess(Matrix9::Identity().topRows<3>()).norm(), 1e-12);
 }
 
 // Below the standing speed her walk counts as none; above, speed x dt.
@@ -119,7 +119,7 @@ TEST(BiasConsider, ItsCovarianceIsTheErrorOfTheBiasItModels) {
     cov_white += e_white.head<3>() * e_white.head<3>().transpose() / draws;
   }
   // The analysis's excess is D - D0: D = excess + D0, with D0 the white draws' covariance.
-  const Eigen::Matrix3d excess = analysis.PositionExcess(Matrix9::Identity());
+  const Eigen::Matrix3d excess = analysis.PositionExcess(Matrix9::Identity().topRows<3>());
   for (int a = 0; a < 3; ++a) {
     EXPECT_NEAR(excess(a, a) + cov_white(a, a), cov(a, a), 0.04 * cov(a, a)) << "axis " << a;
   }

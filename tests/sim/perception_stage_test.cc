@@ -1,5 +1,5 @@
 // The perception stage hands the scenario's measurement model to the
-// watchers whole: every `perception.measurement` field set to a value of its
+// watchers whole: every `perception.measurement` and `perception.tracker` field set to a value of its
 // own (none a default) arrives in the observer's parameters.
 #include "sim/perception_stage.h"
 
@@ -18,7 +18,7 @@
 namespace safecell::sim {
 namespace {
 
-TEST(PerceptionStage, EveryMeasurementFieldReachesTheWatchers) {
+TEST(PerceptionStage, EveryMeasurementAndTrackerFieldReachesTheWatchers) {
   const scenario::ScenarioConfig c = scenario::LoadScenario(
       testing::SourcePath("scenarios/paper.yaml"),
       {{"perception.z_d", "~"},  // its calibration is of the cell's own values, which these void
@@ -32,7 +32,10 @@ TEST(PerceptionStage, EveryMeasurementFieldReachesTheWatchers) {
        {"perception.measurement.bias_fraction_v", "0.047"},
        {"perception.measurement.bias_per_loss_v", "0.12"},
        {"perception.measurement.bias_per_height_loss_v", "0.83"},
-       {"perception.measurement.bias_floor_px", "0.09"}});
+       {"perception.measurement.bias_floor_px", "0.09"},
+       {"perception.tracker.accel_psd", "0.037"},
+       {"perception.tracker.jerk_psd", "41"},
+       {"perception.tracker.mean_sojourn_s", "1.7"}});
   const auto model = BuildCellModel(c);
   KinematicsStage kinematics(*model);
   SolveStartConfigurations(*model, &kinematics);
@@ -52,6 +55,9 @@ TEST(PerceptionStage, EveryMeasurementFieldReachesTheWatchers) {
   EXPECT_EQ(p.bias.per_loss_v, 0.12);
   EXPECT_EQ(p.bias.per_height_loss_v, 0.83);
   EXPECT_EQ(p.bias.floor_px, 0.09);
+  EXPECT_EQ(p.tracker.accel_psd, 0.037);
+  EXPECT_EQ(p.tracker.jerk_psd, 41.0);
+  EXPECT_EQ(p.tracker.mean_sojourn_s, 1.7);
 }
 
 }  // namespace
