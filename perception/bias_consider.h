@@ -59,7 +59,7 @@ class BiasConsider {
   void Update(const Matrix9& F, const Matrix93& K, const Eigen::Matrix3d& B, double travel_m);
   // What the correlated bias adds to the filter's position covariance,
   // carried to the estimate's time by G, the transition's position rows
-  // (ChestTracker::MeanPositionTransition): G (D - D0) G^T. Zero before the first update.
+  // (ChestTracker::ExtrapolationRows): G (D - D0) G^T. Zero before the first update.
   Eigen::Matrix3d PositionExcess(const Eigen::Matrix<double, 3, 9>& G) const;
   // Her walk over dt at the estimated horizontal speed, zero below the standing speed.
   double Travel(double speed, double dt) const { return speed > correlation_.still_speed ? speed * dt : 0.0; }

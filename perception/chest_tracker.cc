@@ -218,18 +218,11 @@ ChestTracker::Matrix9 ChestTracker::WeightedTransition(double dt, const double w
   return out;
 }
 
-Eigen::Matrix<double, 3, 9> ChestTracker::MeanPositionTransition(double dt) const {
-  Eigen::Matrix<double, 3, 9> G, out = Eigen::Matrix<double, 3, 9>::Zero();
-  double q_pp = 0.0;
-  if (!interacting()) {
-    PositionTransition(1, std::max(0.0, dt), &G, &q_pp);
-    return G;
-  }
-  for (int j = 0; j < 2; ++j) {
-    PositionTransition(j, std::max(0.0, dt), &G, &q_pp);
-    out += mu_[j] * G;
-  }
-  return out;
+Eigen::Matrix<double, 3, 9> ChestTracker::ExtrapolationRows(double dt) {
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  Eigen::Matrix<double, 3, 9> G;
+  G << I, dt * I, 0.5 * dt * dt * I;
+  return G;
 }
 
 }  // namespace safecell::perception

@@ -11,9 +11,9 @@
 //    step by a Markov chain of mean sojourn `mean_sojourn_s` and weighted by
 //    each model's measurement likelihood: standing and cruising, the
 //    constant-velocity model dominates (probability 0.86 on the avatar's
-//    gait with 2 cm noise at 30 Hz; 0.64 through set-offs and stops, where
-//    the other model takes over and its acceleration overshoots as that
-//    filter's does: tests/perception/tracker_onset_test.cc).
+//    gait with 2 cm noise at 30 Hz); through set-offs and stops the other
+//    model's share rises (0.36) and the mixture's acceleration overshoots
+//    as that filter's does (tests/perception/tracker_onset_test.cc).
 // The estimate (x(), P()) is the models' mixture.
 
 #include <Eigen/Core>
@@ -24,11 +24,12 @@ struct TrackerParams {
   enum class Motion { kConstantAcceleration, kInteracting };
   Motion motion = Motion::kInteracting;
   double jerk_psd = 30.0;        // m^2/s^5: the constant-acceleration model's white jerk
-  // m^2/s^3: the constant-velocity model's white acceleration. Quiet enough
-  // that the model wins a standstill at a 33 ms frame (its Q_pp q dt^3 / 3
-  // 2.5e-7 m^2 against white jerk's 6e-8; at 0.8 it was 1e-5 and the
-  // constant-acceleration model won standing too, its velocity covariance
-  // 10-20 times wider than the error: docs/PERCEPTION.md).
+  // m^2/s^3: the constant-velocity model's white acceleration. At 0.8 its
+  // position noise over a 33 ms frame (q dt^3 / 3 = 1e-5 m^2 an axis)
+  // spread its prediction wider than the constant-acceleration model's, so
+  // that model won standstills too (probability 0.70-0.83) and held the
+  // velocity covariance 10-20 times wider than the error; at 0.02 (2.5e-7)
+  // the constant-velocity model wins standing and cruising (docs/PERCEPTION.md).
   double accel_psd = 0.02;
   double mean_sojourn_s = 1.0;   // s: the IMM's mean time in one model
   double initial_pos_std = 0.5;  // m
@@ -48,7 +49,7 @@ class ChestTracker {
   void Update(double t, const Eigen::Vector3d& p, const Eigen::Matrix3d& R);
   // The state extrapolated to t without changing the filter.
   void PredictTo(double t, Vector9* x, Matrix9* P) const;
-  // PredictTo(t)'s position block alone (the same mixture, an eighth of the work).
+  // PredictTo(t)'s position block alone (the same mixture from the models' position rows).
   Eigen::Matrix3d PredictPositionCovariance(double t) const;
   const Vector9& x() const { return x_; }
   const Matrix9& P() const { return P_; }
@@ -58,9 +59,11 @@ class ChestTracker {
   // transition it predicted over (the models' weighted by their predicted ones).
   const Eigen::Matrix<double, 9, 3>& gain() const { return gain_; }
   const Matrix9& transition() const { return transition_; }
-  // The position rows of the transition over dt from the filter's time,
-  // weighted by the models' probabilities (the map from the state to the extrapolated position).
-  Eigen::Matrix<double, 3, 9> MeanPositionTransition(double dt) const;
+  // The position rows of the extrapolation p + v dt + a dt^2 / 2 that the
+  // leader applies to an estimate (the map from the state to the position
+  // dt later; PredictTo's mean weighs the acceleration by the chance of
+  // staying in the constant-acceleration model, exp(-dt / mean_sojourn_s)).
+  static Eigen::Matrix<double, 3, 9> ExtrapolationRows(double dt);
   // The IMM's probability of the constant-velocity model (0 with the constant-acceleration filter alone).
   double constant_velocity_probability() const { return interacting() ? mu_[0] : 0.0; }
 

@@ -10,7 +10,8 @@
 // (association.h: gated minimum-cost assignment of blobs to tracks, births,
 // confirmation, deletion; see WatcherParams).
 // Every estimate carries its capture time and reaches the leader `latency`
-// later, extrapolated to the leader's time by the filter's model. With no
+// later, extrapolated to the leader's time by the filter's model, its
+// covariance with it (EstimateCovariance). With no
 // detection for `lost_after` the estimate is declared lost (valid = false).
 // Cameras due at the same tick render and detect in parallel (the first on
 // the caller's thread, the others on a WorkerPool made once); each has its
@@ -131,7 +132,7 @@ struct WatcherStats {
   long fused_two = 0, fused_one = 0;
   long partial_views = 0;  // views whose blob had less than the whole predicted footprint (widened)
   long dropped_views = 0;  // views with less than min_fill of it (not used)
-  long bias_excess_dropped = 0;  // estimates sent with the filter's own covariance: the bias analysis's was not positive
+  long bias_excess_dropped = 0;  // estimates whose bias excess made the covariance at their capture not positive (the filter's own sent)
 };
 
 class WatcherObserver final : public OperatorObserver {

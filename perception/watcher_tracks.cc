@@ -81,8 +81,8 @@ Eigen::Matrix3d WatcherObserver::EstimateCovariance(const ChestTracker& tracker,
   // The filter averages the measurements' noise down, and their bias only
   // as far as it is white: the rest stays (perception/bias_consider.h).
   const Eigen::Matrix3d own = tracker.PredictPositionCovariance(t);
-  const Eigen::Matrix3d cov = own + consider.PositionExcess(tracker.MeanPositionTransition(t - tracker.time()));
-  const bool kept = cov.llt().info() == Eigen::Success;  // positive definite
+  const Eigen::Matrix3d cov = own + consider.PositionExcess(ChestTracker::ExtrapolationRows(t - tracker.time()));
+  const bool kept = cov.allFinite() && cov.llt().info() == Eigen::Success;  // positive definite (LLT passes a NaN)
   if (excess_kept) *excess_kept = kept;
   return kept ? cov : own;
 }

@@ -56,7 +56,8 @@ void CellSimulation::Evaluate() {
   if (validation_) {                                                         // 8 validation (truth vs belief)
     beliefs_.resize(static_cast<size_t>(num_persons()));
     for (int p = 0; p < num_persons(); ++p) {
-      beliefs_[static_cast<size_t>(p)] = {&scoring_->estimate_of_person(p), &operator_->truths()[static_cast<size_t>(p)]};
+      beliefs_[static_cast<size_t>(p)] = {&scoring_->estimate_of_person(p), &operator_->truths()[static_cast<size_t>(p)],
+                                          avatar(p).script().Within(clock_.time())};
     }
     validation_->Run(clock_, loads_->attached_load(), perception_->estimates(), beliefs_,
                      controller().safety().status(), controller().safety().f_min(), events_);

@@ -121,7 +121,7 @@ void ValidationStage::Run(const Clock& clock, int attached_load, const std::vect
     const PersonBelief& pb = persons[k];
     if (!watchers || !pb.estimate || !pb.truth || !pb.estimate->valid) continue;
     const double e = (pb.estimate->p_WO - pb.truth->p_WC).norm();
-    if (e > z_d_person_[k]) over_error_.push_back(e);
+    if (e > z_d_person_[k]) over_error_.push_back({e, pb.on_script});
   }
   const int over = static_cast<int>(over_error_.size());
   // A committed stop (the shield's failsafe: every robot braking to rest on
@@ -161,8 +161,9 @@ void ValidationStage::Run(const Clock& clock, int attached_load, const std::vect
       if (std::isfinite(m.margin)) least = std::min(least, m.margin);
       else known = false;
     }
-    for (const double e : over_error_) {
+    for (const auto& [e, on_script] : over_error_) {
       ++totals_.over_z_d;
+      totals_.over_z_d_on_script += on_script;
       if (!known || !(least >= e)) {
         ++totals_.over_z_d_uncovered;
         totals_.over_z_d_worst_excess =

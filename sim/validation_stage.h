@@ -33,6 +33,7 @@
 
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "control/event_sink.h"
@@ -107,6 +108,7 @@ struct ValidationTotals {
   // counts) was smaller than that error: where the sensing error could have
   // hidden a violation.
   long over_z_d = 0, over_z_d_uncovered = 0;
+  long over_z_d_on_script = 0;  // ... of over_z_d, within her script's time (a random walk's: before its exit)
   double over_z_d_worst_excess = 0.0;  // m, the largest error - margin among the uncovered (0 none)
   std::vector<Eigen::Isometry3d> X_W_bodies_at_worst;  // every world body's pose at the minimum human clearance
 };
@@ -116,6 +118,7 @@ struct ValidationTotals {
 struct PersonBelief {
   const control::OperatorEstimate* estimate = nullptr;
   const twin::OperatorState* truth = nullptr;
+  bool on_script = true;  // within her script's time (twin::OperatorScript::Within)
 };
 
 class ValidationStage {
@@ -178,7 +181,7 @@ class ValidationStage {
   bool stopping_before_ = false;    // the leader in a committed failsafe on the last tick
   std::vector<double> z_d_person_;  // m, this tick's Z_d of each person (her pairs' S_p)
   std::vector<double> z_d_at_stop_; // m, each person's Z_d on the tick that failsafe was committed
-  std::vector<double> over_error_;          // this tick: the errors of the persons over Z_d
+  std::vector<std::pair<double, bool>> over_error_;  // this tick: the errors of the persons over Z_d (and whether on her script)
   static constexpr int kMaxFallbackEvents = 20;
   int fallback_events_ = 0;
 };

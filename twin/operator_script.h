@@ -48,6 +48,9 @@ class OperatorScript {
 
   OperatorState At(double t) const;
   double end_time() const { return legs_.empty() ? 0.0 : legs_.back().t1; }
+  // Whether t is within the script's time (a script of no time: always; a
+  // random walk's ends when she reaches its exit).
+  bool Within(double t) const { return !(end_time() > 0.0) || t <= end_time(); }
 
   struct Leg {
     double t0 = 0.0, t1 = 0.0;

@@ -59,7 +59,8 @@ void RunStatistics::Add(const TickSample& tick) {
       errors_.max_position_error = std::max(errors_.max_position_error, std::sqrt(ep));
       errors_.age_sum += t - est.t_capture;
       ++errors_.valid_ticks;
-      if (ratios_) ratios_->Add(std::sqrt(ep), std::sqrt(est.position_cov.trace()), p.p_true.head<2>());
+      errors_.valid_ticks_on_script += p.on_script;
+      if (ratios_ && p.on_script) ratios_->Add(std::sqrt(ep), std::sqrt(est.position_cov.trace()), p.p_true.head<2>());
       consistency_.Add((est.p_WO - p.p_true).head<2>(), est.position_cov.topLeftCorner<2, 2>(), p.p_true.head<2>(),
                        p.v_true.head<2>().norm());
     } else {

@@ -43,6 +43,7 @@ struct EstimateErrors {
   double age_sum = 0;                                            // s, the estimates' ages summed
   double lost_s = 0;                                             // s x persons without a valid estimate
   long valid_ticks = 0;                                          // person-ticks with a valid estimate
+  long valid_ticks_on_script = 0;                                // ... within her script's time (PersonSample::on_script)
   // The estimate's plan error in its own covariance (estimate_consistency.h).
   ConsistencyFigures consistency;
   // Over the ticks with a valid estimate.
@@ -77,6 +78,10 @@ struct PersonSample {
   const control::OperatorEstimate* estimate = nullptr;
   Eigen::Vector3d p_true = Eigen::Vector3d::Zero(), v_true = Eigen::Vector3d::Zero(),
                   a_true = Eigen::Vector3d::Zero();
+  // Within her script's time (a random walk's ends when she reaches its
+  // exit). The error-over-sigma histogram counts these ticks only: a walk's
+  // stand at its exit for the rest of the run is one spot, not the cell's floor.
+  bool on_script = true;
 };
 
 // One control tick, as the runner saw it after the tick's evaluation.
@@ -94,7 +99,8 @@ struct TickSample {
 class RunStatistics {
  public:
   // `f_min`: the paper's threshold; `dt`: the control tick, s; `ratios`:
-  // the error-over-sigma histogram to fill (watchers, `safecell calibrate`).
+  // the error-over-sigma histogram to fill (watchers, `safecell calibrate`)
+  // with the ticks each person is on her script (PersonSample::on_script).
   RunStatistics(double f_min, double dt, std::optional<ErrorRatioHistogram> ratios = std::nullopt);
 
   void Add(const TickSample& tick);  // every tick, in order

@@ -221,7 +221,14 @@ inline constexpr char kTrackedTicks[] = "tracked_ticks";  // person-ticks with a
 inline constexpr char kFraction[] = "fraction";           // ticks / tracked_ticks
 inline constexpr char kUncovered[] = "uncovered";  // ... of them with the true SSM margin below the error
 inline constexpr char kWorstExcessM[] = "worst_excess_m";  // the largest error - margin of those; null: none or unknown
-inline constexpr const char* kKeys[] = {kTicks, kTrackedTicks, kFraction, kUncovered, kWorstExcessM};
+// The same within her script's time (a random walk's ends at its exit:
+// her stand there after it left out, as the calibration counts).
+inline constexpr char kTicksOnScript[] = "ticks_on_script";
+inline constexpr char kTrackedTicksOnScript[] = "tracked_ticks_on_script";
+inline constexpr char kFractionOnScript[] = "fraction_on_script";
+inline constexpr const char* kKeys[] = {kTicks,          kTrackedTicks,         kFraction,        kUncovered,
+                                        kWorstExcessM,   kTicksOnScript,        kTrackedTicksOnScript,
+                                        kFractionOnScript};
 }  // namespace over_z_d
 }  // namespace perception
 

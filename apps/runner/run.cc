@@ -131,6 +131,7 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
       p.p_true = tru.p_WC;
       p.v_true = tru.v_WC;
       p.a_true = tru.a_WC;
+      p.on_script = sim.avatar(person).script().Within(t);
     }
     stats.Add(tick);
     const double task_error = tick.task_error;
@@ -267,7 +268,7 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
     if (config.perception.mode == scenario::PerceptionMode::kWatchers && !config.validation.ssm.z_d_source.empty()) {
       s.ssm.z_d += " (k from " + config.validation.ssm.z_d_source + ")";
     }
-    s.z_d_check = {tot.over_z_d, tot.over_z_d_uncovered, tot.over_z_d_worst_excess};
+    s.z_d_check = {tot.over_z_d, tot.over_z_d_uncovered, tot.over_z_d_on_script, tot.over_z_d_worst_excess};
     s.belief_events = tot.belief_events;
     s.belief_time_s = static_cast<double>(tot.belief_ticks) * dt;
   }

@@ -135,6 +135,7 @@ struct RunSummary : validation::RunFigures {
   // below the error (sim::ValidationTotals).
   struct ZdCheck {
     long over = 0, uncovered = 0;
+    long over_on_script = 0;  // of over, within her script's time
     double worst_excess = 0.0;  // m (inf: a margin unknown)
   } z_d_check;
   long belief_events = 0;

@@ -138,7 +138,12 @@ nlohmann::json PerceptionJson(const RunSummary& s) {
                        {z::kUncovered, zc.uncovered},
                        {z::kWorstExcessM, zc.uncovered > 0 && std::isfinite(zc.worst_excess)
                                               ? nlohmann::json(zc.worst_excess)
-                                              : nlohmann::json(nullptr)}};
+                                              : nlohmann::json(nullptr)},
+                       {z::kTicksOnScript, zc.over_on_script},
+                       {z::kTrackedTicksOnScript, p.valid_ticks_on_script},
+                       {z::kFractionOnScript, p.valid_ticks_on_script > 0
+                                                  ? static_cast<double>(zc.over_on_script) / p.valid_ticks_on_script
+                                                  : 0.0}};
   } else {
     per[k::kOverZD] = nullptr;
   }

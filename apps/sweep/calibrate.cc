@@ -266,6 +266,8 @@ CalibrationFigures RunCalibration(const CalibrateSpec& spec, int* status) {
   j["seed"] = spec.seed;
   j["ratio"] = "r = |p_est - p_true| / sqrt(trace P): the 3-D error over the 3-D RMS the estimate's covariance claims, "
                "per tracked tick and person (Z_d = k sqrt(trace P))";
+  j["counted"] = "the ticks within her script's time (a random walk's ends when she reaches its exit): her stand "
+                 "there for the rest of the run is one spot, left out";
   j["tracked_ticks"] = f.tracked_ticks;
   j["untracked_ticks"] = all.untracked();
   j["target_exceedance"] = spec.target;

@@ -83,6 +83,8 @@ struct SweepRun {
   // With the watchers: tracked ticks, those with the error over Z_d, and of
   // those, with the true SSM margin below the error (-1: unknown, ideal perception).
   long tracked_ticks = -1, over_z_d = -1, over_z_d_uncovered = -1;
+  // ... within her script's time (a random walk's: until she reaches its exit; -1: unknown, an older summary)
+  long tracked_ticks_on_script = -1, over_z_d_on_script = -1;
   // With the watchers: the estimate's plan NEES (validation/estimate_consistency.h):
   // its samples (-1 unknown), mean and effective sample count.
   long nees_samples = -1;

@@ -186,6 +186,7 @@ void WriteSweepHtml(const SweepSpec& spec, const std::vector<SweepRun>& runs, co
   double rmse_sum = 0.0;
   int rmse_n = 0;
   long tracked = 0, over = 0, uncovered = 0;  // the watchers' ticks over Z_d, summed over the runs
+  long tracked_script = 0, over_script = 0, script_unknown = 0;  // ... within her script's time
   std::vector<validation::RunNees> nees_moving;  // the watchers' NEES per run over its moving ticks
   int nees_unknown = 0;  // runs with the watchers whose summary has no NEES figures (an older version's)
   for (const SweepRun& r : runs) {
@@ -203,6 +204,12 @@ void WriteSweepHtml(const SweepSpec& spec, const std::vector<SweepRun>& runs, co
       tracked += r.tracked_ticks;
       over += r.over_z_d;
       uncovered += r.over_z_d_uncovered;
+      if (r.tracked_ticks_on_script >= 0 && r.over_z_d_on_script >= 0) {
+        tracked_script += r.tracked_ticks_on_script;
+        over_script += r.over_z_d_on_script;
+      } else {
+        ++script_unknown;
+      }
     }
     if (r.nees_moving_samples > 0) nees_moving.push_back({r.nees_moving_samples, r.nees_moving_mean, r.nees_moving_n_eff});
     if (r.tracked_ticks > 0 && r.nees_samples < 0) ++nees_unknown;
@@ -244,9 +251,17 @@ void WriteSweepHtml(const SweepSpec& spec, const std::vector<SweepRun>& runs, co
   row("runs with a tick whose clearance neither FCL nor Bullet could answer", std::to_string(unknown) + " of " +
                                                                                  std::to_string(ok));
   if (tracked > 0) {
-    row("the watchers' error over Z_d (tracked ticks of every run; a calibrated Z_d budgets 1e-4)",
+    row("the watchers' error over Z_d (tracked ticks of every run)",
         std::to_string(over) + " of " + std::to_string(tracked) + " (" + HtmlNumber(static_cast<double>(over) / tracked, "%.1e") +
             "); with the true SSM margin below the error: " + std::to_string(uncovered));
+    // What a calibration budgets (1e-4): the ticks within her script's time,
+    // a random walk's stand at its exit after it left out (safecell calibrate).
+    if (tracked_script > 0) {
+      row("... within her script's time (a random walk's: until she reaches its exit; a calibrated Z_d budgets 1e-4)",
+          std::to_string(over_script) + " of " + std::to_string(tracked_script) + " (" +
+              HtmlNumber(static_cast<double>(over_script) / tracked_script, "%.1e") + ")" +
+              (script_unknown > 0 ? "; " + std::to_string(script_unknown) + " runs of an older version left out" : std::string()));
+    }
   }
   // Over the moving ticks only: the runs' walks differ, their stops may
   // not (a fixed exit is one spot in every run, one draw for the sweep), so

@@ -99,6 +99,8 @@ void ReadRunFigures(const nlohmann::json& s, SweepRun* run) {
   run->tracked_ticks = whole({k::kPerception, k::perception::kOverZD, oz::kTrackedTicks});
   run->over_z_d = whole({k::kPerception, k::perception::kOverZD, oz::kTicks});
   run->over_z_d_uncovered = whole({k::kPerception, k::perception::kOverZD, oz::kUncovered});
+  run->tracked_ticks_on_script = whole({k::kPerception, k::perception::kOverZD, oz::kTrackedTicksOnScript});
+  run->over_z_d_on_script = whole({k::kPerception, k::perception::kOverZD, oz::kTicksOnScript});
   // The NEES figures; a summary written before the stops were counted by
   // spot (no standing_samples) had an n_eff of another meaning: unknown.
   namespace cs = k::perception::consistency;
@@ -125,7 +127,8 @@ std::string SweepCsv(const SweepSpec& spec, const std::vector<SweepRun>& runs, b
   os << ",status,verdict,failed_criteria,min_human_clearance_m,ssm_worst_margin_m,ssm_violations,critical_contacts,"
         "standing_contacts,furniture_contacts,unknown_clearance_ticks,"
         "task_completed,completion_time_s,completion_delay_s,f_min_observed,perception_rmse_m,"
-        "tracked_ticks,over_z_d_ticks,over_z_d_uncovered,nees_mean,nees_n_eff,nees_moving_mean,nees_moving_n_eff";
+        "tracked_ticks,over_z_d_ticks,over_z_d_uncovered,tracked_ticks_on_script,over_z_d_ticks_on_script,"
+        "nees_mean,nees_n_eff,nees_moving_mean,nees_moving_n_eff";
   if (with_wall_time) os << ",wall_time_s";
   os << ",error,command\n";
   for (const SweepRun& r : runs) {
@@ -137,10 +140,11 @@ std::string SweepCsv(const SweepSpec& spec, const std::vector<SweepRun>& runs, b
          << r.unknown_clearance_ticks << ',' << (r.completed ? "true" : "false") << ','
          << Num(r.completion_time) << ',' << Num(r.completion_delay) << ',' << Num(r.f_min_observed) << ','
          << Num(r.perception_rmse) << ',' << Whole(r.tracked_ticks) << ',' << Whole(r.over_z_d) << ','
-         << Whole(r.over_z_d_uncovered) << ',' << Num(r.nees_mean) << ',' << Num(r.nees_n_eff) << ','
-         << Num(r.nees_moving_mean) << ',' << Num(r.nees_moving_n_eff);
+         << Whole(r.over_z_d_uncovered) << ',' << Whole(r.tracked_ticks_on_script) << ',' << Whole(r.over_z_d_on_script)
+         << ',' << Num(r.nees_mean) << ',' << Num(r.nees_n_eff) << ',' << Num(r.nees_moving_mean) << ','
+         << Num(r.nees_moving_n_eff);
     } else {
-      os << ",error,,,,,,,,,,,,,,,,,,,,,";
+      os << ",error,,,,,,,,,,,,,,,,,,,,,,,";
     }
     if (with_wall_time) os << ',' << (r.ok ? Num(r.wall_time) : "");
     os << ',' << CsvField(r.error) << ',' << CsvField(r.command) << '\n';
@@ -170,6 +174,8 @@ std::string EncodeRun(const SweepRun& r) {
                         {"tracked_ticks", r.tracked_ticks},
                         {"over_z_d", r.over_z_d},
                         {"over_z_d_uncovered", r.over_z_d_uncovered},
+                        {"tracked_ticks_on_script", r.tracked_ticks_on_script},
+                        {"over_z_d_on_script", r.over_z_d_on_script},
                         {"nees_samples", r.nees_samples},
                         {"nees_mean", real(r.nees_mean)},
                         {"nees_n_eff", real(r.nees_n_eff)},
@@ -207,6 +213,8 @@ SweepRun DecodeRun(const std::string& text) {
   r.tracked_ticks = j.at("tracked_ticks").get<long>();
   r.over_z_d = j.at("over_z_d").get<long>();
   r.over_z_d_uncovered = j.at("over_z_d_uncovered").get<long>();
+  r.tracked_ticks_on_script = j.at("tracked_ticks_on_script").get<long>();
+  r.over_z_d_on_script = j.at("over_z_d_on_script").get<long>();
   r.nees_samples = j.at("nees_samples").get<long>();
   r.nees_mean = Real(j.at("nees_mean"));
   r.nees_n_eff = Real(j.at("nees_n_eff"));

@@ -51,21 +51,25 @@ TEST(ChestTracker, ThePositionBlocksPredictionIsTheWholeFiltersBlock) {
   }
 }
 
-TEST(ChestTracker, TheMeanPositionTransitionWeighsTheModelsByTheirProbabilities) {
-  // The constant-acceleration filter alone: it maps the state to the predicted position exactly.
+TEST(ChestTracker, TheExtrapolationRowsAreTheFiltersPredictionUpToTheChanceOfLeavingAManoeuvre) {
+  // The constant-acceleration filter alone predicts with exactly those rows.
   const ChestTracker ca = WalkedTracker(TrackerParams::Motion::kConstantAcceleration, 2.0);
   ChestTracker::Vector9 x;
   ChestTracker::Matrix9 P;
   ca.PredictTo(ca.time() + 0.066, &x, &P);
-  EXPECT_LT((ca.MeanPositionTransition(0.066) * ca.x() - x.head<3>()).norm(), 1e-12);
-  // The IMM: p + dt v + mu_ca dt^2/2 a (the constant-velocity model holds no acceleration).
+  EXPECT_LT((ChestTracker::ExtrapolationRows(0.066) * ca.x() - x.head<3>()).norm(), 1e-12);
+  // The IMM weighs the acceleration by the chance of staying in the
+  // constant-acceleration model over dt (the constant-velocity model holds
+  // none): p + dt v + exp(-dt / sojourn) dt^2/2 a.
   const ChestTracker imm = WalkedTracker(TrackerParams::Motion::kInteracting, 2.0);
-  const double dt = 0.066, mu_ca = 1.0 - imm.constant_velocity_probability();
-  ASSERT_GT(mu_ca, 0.01);
-  ASSERT_LT(mu_ca, 0.99);
   const ChestTracker::Vector9& s = imm.x();
-  const Eigen::Vector3d expected = s.head<3>() + dt * s.segment<3>(3) + mu_ca * 0.5 * dt * dt * s.tail<3>();
-  EXPECT_LT((imm.MeanPositionTransition(dt) * s - expected).norm(), 1e-12);
+  ASSERT_GT(s.tail<3>().norm(), 0.01) << "an acceleration to weigh";
+  for (double dt : {0.033, 0.066, 0.5}) {
+    imm.PredictTo(imm.time() + dt, &x, &P);
+    const Eigen::Vector3d expected = s.head<3>() + dt * s.segment<3>(3) + std::exp(-dt / 1.0) * 0.5 * dt * dt * s.tail<3>();
+    EXPECT_LT((x.head<3>() - expected).norm(), 1e-12) << dt;
+    EXPECT_LT((ChestTracker::ExtrapolationRows(dt) * s - expected - (1.0 - std::exp(-dt)) * 0.5 * dt * dt * s.tail<3>()).norm(), 1e-12) << dt;
+  }
 }
 
 struct Nees {
@@ -74,7 +78,8 @@ struct Nees {
 };
 
 // The estimate the leader holds at each tick of a 1 kHz loop: the newest
-// capture that has arrived (latency 50 ms), extrapolated to the tick. Its
+// capture that has arrived (latency 50 ms), extrapolated to the tick as
+// WatcherObserver::Deliver does (p + v dt + a dt^2 / 2 from the capture's state). Its
 // error's NEES (3 dof) over the ticks she walks at, with the covariance
 // carried over the age and with the capture's.
 Nees DeliveredNees(const twin::HumanAvatar& avatar, std::uint64_t seed, double noise_m) {
@@ -102,7 +107,7 @@ Nees DeliveredNees(const twin::HumanAvatar& avatar, std::uint64_t seed, double n
     const twin::OperatorState truth = avatar.Chest(t);
     if (truth.v_WC.head<2>().norm() < 0.1) continue;  // moving ticks
     const ChestTracker& c = captures[static_cast<size_t>(k)];
-    const Eigen::Vector3d e = c.MeanPositionTransition(t - c.time()) * c.x() - truth.p_WC;
+    const Eigen::Vector3d e = ChestTracker::ExtrapolationRows(t - c.time()) * c.x() - truth.p_WC;
     out.carried += e.dot(c.PredictPositionCovariance(t).ldlt().solve(e));
     out.at_capture += e.dot(c.PredictPositionCovariance(c.time()).ldlt().solve(e));
     ++out.n;

@@ -72,7 +72,7 @@ TrackFigures Track(const twin::HumanAvatar& avatar, const TrackerParams& params,
 
 // Before (constant acceleration) and after (IMM), over 10 noise seeds, on
 // the paper scenario's walk and on a brisk one (1.6 m/s, 0.6 s ramps: a true peak of 4 m/s^2).
-TEST(ChestTracker, FollowsOnsetsBetterThanTheConstantAccelerationFilter) {
+TEST(ChestTracker, FollowsTheWalkBetterThanTheConstantAccelerationFilterAndItsOnsetsNoWorse) {
   for (const auto& cs : testing::PaperAndBriskWalks()) {
     const twin::HumanAvatar avatar(cs.script, cs.stature);
     TrackerParams ca, imm;

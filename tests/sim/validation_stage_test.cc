@@ -76,11 +76,11 @@ TEST_F(ValidationStageTest, AnEstimateFartherThanZdIsQueriedAndSetAgainstTheTrue
   est.valid = true;
   est.position_cov = Eigen::Matrix3d::Identity() * 1e-4;  // 3 sigma = 3 sqrt(3e-4) = 5.2 cm, under the 0.1 m floor
   twin::OperatorState truth;
-  auto tick = [&](long k, const Eigen::Vector2d& chest, double error) {
+  auto tick = [&](long k, const Eigen::Vector2d& chest, double error, bool on_script = true) {
     StandAt(chest.x(), chest.y());
     truth.p_WC = Eigen::Vector3d(chest.x(), chest.y(), 1.31);
     est.p_WO = truth.p_WC + Eigen::Vector3d(error, 0.0, 0.0);
-    Run(k, {est}, {{&est, &truth}});
+    Run(k, {est}, {{&est, &truth, on_script}});
     return validation->output();
   };
   const Eigen::Vector2d far(6.0, 5.0);
@@ -116,6 +116,11 @@ TEST_F(ValidationStageTest, AnEstimateFartherThanZdIsQueriedAndSetAgainstTheTrue
   EXPECT_EQ(validation->totals().over_z_d, 3);
   EXPECT_EQ(validation->totals().over_z_d_uncovered, 1);
   EXPECT_NEAR(validation->totals().over_z_d_worst_excess, 0.5 - least, 1e-12);
+  EXPECT_EQ(validation->totals().over_z_d_on_script, 3);
+  // After her script's time (a walk's stand at its exit): counted over Z_d, not on her script.
+  tick(6, far, 0.5, /*on_script=*/false);
+  EXPECT_EQ(validation->totals().over_z_d, 4);
+  EXPECT_EQ(validation->totals().over_z_d_on_script, 3);
   // Ideal perception: Z_d is the stated constant and never judged against an error.
   Build("ideal", 1000000);
   tick(0, far, 0.0);

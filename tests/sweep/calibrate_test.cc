@@ -78,6 +78,7 @@ TEST_F(Calibrate, ItsFiguresAreThoseOfTheWalksHistograms) {
   EXPECT_EQ(j["format"], "safecell.calibration");
   EXPECT_EQ(j["walks"], 3);
   EXPECT_EQ(j["tracked_ticks"].get<long>(), all.ticks());
+  EXPECT_NE(j.value("counted", "").find("within her script's time"), std::string::npos) << "what was counted";
   // k for Z_d = max(floor, k sigma), the floor the scenario's 0.1 m; and for k sigma alone.
   EXPECT_DOUBLE_EQ(j["z_d_floor_m"].get<double>(), 0.1);
   EXPECT_DOUBLE_EQ(all.floor(), 0.1);
@@ -114,6 +115,37 @@ TEST_F(Calibrate, ItsFiguresAreThoseOfTheWalksHistograms) {
   EXPECT_EQ(static_cast<long>(ticks), all.ticks()) << "she walks inside the floor";
   const cv::Mat png = cv::imread((cal / "floor_map.png").string());
   EXPECT_GT(png.cols, 400);
+}
+
+// A walk that reaches its exit within the run (one leg at 2 m/s, no
+// pauses; 25 s): the calibration counts her ticks until then, not her
+// stand at the exit after it, which the run's own figures still hold.
+TEST(CalibrateWalkEnd, TheStandAtTheExitAfterHerWalkIsNotCounted) {
+  const fs::path root = testing::FreshTempDir("calibrate_walk_end");
+  CalibrateSpec spec = Spec(root / "cal");
+  spec.walks = 1;
+  spec.jobs = 1;
+  spec.duration = 25.0;
+  spec.sets = {"operator.random_walk.legs=1", "operator.random_walk.start_pause=[0.0, 0.0]",
+               "operator.random_walk.pause=[0.0, 0.0]", "operator.random_walk.speed=[2.0, 2.0]"};
+  int status = -1;
+  const CalibrationFigures f = RunCalibration(spec, &status);
+  ASSERT_EQ(status, 0);
+  const nlohmann::json run =
+      nlohmann::json::parse(testing::ReadFile((root / "cal" / "walks" / "runs" / "0000" / "summary.json").string()));
+  const long valid = run["perception"]["consistency"]["samples"].get<long>();
+  // Her walk: BS1 (0.5, 4.8) to a point drawn in the area and on to the
+  // exit, at most 26 m at 2 m/s: under 16 s of the 25 (7.9 s here).
+  std::printf("tracked on her walk %ld of %ld valid ticks\n", f.tracked_ticks, valid);
+  EXPECT_GT(f.tracked_ticks, 1000) << "her walk is tracked";
+  EXPECT_LT(f.tracked_ticks, valid - 9000) << "the stand at the exit (over 9 s of ticks) is left out";
+  // The run's own count of her script's tracked ticks is the calibration's.
+  const nlohmann::json& oz = run["perception"]["over_z_d"];
+  ASSERT_TRUE(oz.is_object()) << "the walks run with the validation";
+  EXPECT_EQ(oz["tracked_ticks_on_script"].get<long>(), f.tracked_ticks);
+  EXPECT_EQ(oz["tracked_ticks"].get<long>(), valid);
+  EXPECT_LE(oz["ticks_on_script"].get<long>(), oz["ticks"].get<long>());
+  fs::remove_all(root);
 }
 
 TEST(ChiSquare3, SurvivalAtKnownPoints) {

@@ -3,7 +3,8 @@
 // phases and the failsafes, the paper's scaling invariant (a non-finite f is
 // an unbounded undershoot, ticks without an estimate do not count), the
 // shield's standstill from the plant, the protective rule's shortfall, the
-// perception errors summed against the truth, the task's completion.
+// perception errors summed against the truth (the calibration's histogram
+// on her script's ticks), the task's completion.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -216,6 +217,36 @@ TEST(RunStatistics, AStandstillsTicksAreGroupedBySpotAndAWalksAreNot) {
   EXPECT_EQ(f.standing_spots, 2);
   // 30^2 / (10^2 + 10^2 + 10 2 tau), tau = 1/2 for the walk's ten: 4.29.
   EXPECT_NEAR(f.n_eff, 900.0 / 210.0, 1e-9);
+}
+
+// The calibration's histogram counts her script's ticks only: a random
+// walk's stand at its exit after the walk is left out (the other figures keep it).
+TEST(RunStatistics, TheErrorOverSigmaHistogramCountsTheTicksOnHerScriptOnly) {
+  RunStatistics stats(0.5, kDt, ErrorRatioHistogram(FloorGrid::Centred(Eigen::Vector2d(10.0, 10.0), 0.5), 0.1));
+  control::SafetyStatus st;
+  st.mode = SafetyMode::kNominal;
+  st.sep_margin = std::numeric_limits<double>::quiet_NaN();
+  control::OperatorEstimate e;
+  e.valid = true;
+  e.position_cov = Eigen::Matrix3d::Identity() * 1e-4;  // sigma = sqrt(3) cm
+  TickSample tick;
+  tick.status = &st;
+  tick.persons.resize(1);
+  tick.persons[0].estimate = &e;
+  for (int k = 0; k < 20; ++k) {
+    tick.t = k * kDt;
+    tick.any_estimate = true;
+    tick.persons[0].on_script = k < 12;
+    // On her script 1 cm off (r = 0.58); after it 20 cm off (r = 11.5).
+    e.p_WO = Eigen::Vector3d(1.0, 0.0, 1.3) + Eigen::Vector3d(k < 12 ? 0.01 : 0.2, 0.0, 0.0);
+    tick.persons[0].p_true = Eigen::Vector3d(1.0, 0.0, 1.3);
+    stats.Add(tick);
+  }
+  ASSERT_TRUE(stats.ratios().has_value());
+  EXPECT_EQ(stats.ratios()->ticks(), 12);
+  EXPECT_EQ(stats.ratios()->Above(1.0), 0);
+  EXPECT_NEAR(stats.ratios()->max_ratio(), 0.01 / std::sqrt(3e-4), 1e-9);
+  EXPECT_EQ(stats.errors().valid_ticks, 20);  // the run's errors count every tick
 }
 
 TEST(RunStatistics, TheTaskCompletesWhenOnThePathAtItsEndAndTheCellTracksIt) {

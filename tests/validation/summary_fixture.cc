@@ -83,6 +83,7 @@ runner::RunSummary FullSummary() {
   p.age_sum = n.D();
   p.lost_s = n.D();
   p.valid_ticks = n.L();
+  p.valid_ticks_on_script = n.L();
   auto& cf = p.consistency;
   cf.samples = n.L();
   cf.singular = n.L();
@@ -158,7 +159,7 @@ runner::RunSummary FullSummary() {
   sp.robot_uncertainty = n.D();
   sp.standstill_speed = n.D();
   s.ssm.z_d = "3 sigma (declared)";
-  s.z_d_check = {n.L(), n.L(), n.D()};
+  s.z_d_check = {n.L(), n.L(), n.L(), n.D()};
   s.belief_events = n.L();
   s.belief_time_s = n.D();
   s.verdict.pass = false;
