@@ -98,6 +98,7 @@ void RunStatistics::FillVerdictInputs(VerdictInputs* in) const {
   in->task_completed = s.task_completed;
   in->perception_max_error = errors_.max_position_error;
   in->perception_ticks = errors_.valid_ticks;
+  in->perception_ticks_on_script = errors_.valid_ticks_on_script;
 }
 
 }  // namespace safecell::validation

@@ -83,17 +83,22 @@ Verdict Judge(const VerdictInputs& in) {
                         : std::string(" (a margin unknown)"))
                  : std::string()),
         std::optional<bool>(in.perception_over_z_d_uncovered == 0));
+    const long on = in.perception_ticks_on_script;
     add("perception error over the Z_d assumed by the SSM (reported; a calibrated Z_d budgets " +
-            F("%.0e", kCalibratedExceedance) + " of tracked ticks)",
+            F("%.0e", kCalibratedExceedance) + " of the tracked ticks of her walk)",
         "reported",
         std::to_string(over) + " of " + std::to_string(in.perception_ticks) + " tracked ticks (" +
-            F("%.1e", fraction) + "; max error " + F("%.3f m)", in.perception_max_error),
+            F("%.1e", fraction) + "; max error " + F("%.3f m)", in.perception_max_error) +
+            (on > 0 ? "; within her script's time " + std::to_string(in.perception_over_z_d_on_script) + " of " +
+                          std::to_string(on) + " (" +
+                          F("%.1e)", static_cast<double>(in.perception_over_z_d_on_script) / on)
+                    : std::string()),
         std::nullopt, false);
   } else {
     add("no perception error over Z_d where the true SSM margin was smaller than the error", "0 ticks", not_measured,
         std::nullopt);
     add("perception error over the Z_d assumed by the SSM (reported; a calibrated Z_d budgets " +
-            F("%.0e", kCalibratedExceedance) + " of tracked ticks)",
+            F("%.0e", kCalibratedExceedance) + " of the tracked ticks of her walk)",
         "reported", not_measured, std::nullopt, false);
   }
 

@@ -60,6 +60,9 @@ struct VerdictInputs {
   double perception_over_z_d_worst_excess = 0;  // m, the largest error - margin among those (inf: margin unknown)
   double perception_max_error = 0.0;            // m
   long perception_ticks = 0;                    // ticks with an estimate
+  // The same within her script's time (a random walk's: until she reaches
+  // its exit), what a calibration budgets; the share is given when these ticks are.
+  long perception_over_z_d_on_script = 0, perception_ticks_on_script = 0;
 };
 
 // 1e-6: the scaling's own feasibility tolerance (control/trajectory_scaling.cc).

@@ -295,6 +295,7 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
     vin.perception_over_z_d = s.z_d_check.over;
     vin.perception_over_z_d_uncovered = s.z_d_check.uncovered;
     vin.perception_over_z_d_worst_excess = s.z_d_check.worst_excess;
+    vin.perception_over_z_d_on_script = s.z_d_check.over_on_script;
   }
   vin.min_human_clearance_threshold = config.validation.min_human_clearance;
   vin.protective = s.safety_method == control::SafetyMethod::kProtective;

@@ -126,6 +126,11 @@ TEST(Verdict, ErrorOverZdIsJudgedOnlyWhereTheMarginDidNotCoverIt) {
   const Criterion& reported = Find(v, "perception error over the Z_d assumed");
   EXPECT_FALSE(reported.judged);
   EXPECT_EQ(reported.value.rfind("40 of 1000 tracked ticks (4.0e-02", 0), 0u) << reported.value;
+  EXPECT_EQ(reported.value.find("within her script"), std::string::npos) << "no script ticks given: no share";
+  in.perception_over_z_d_on_script = 30;
+  in.perception_ticks_on_script = 300;
+  EXPECT_NE(Find(Judge(in), "perception error over the Z_d assumed").value.find("within her script's time 30 of 300 (1.0e-01)"),
+            std::string::npos);
   in.perception_over_z_d_uncovered = 1;
   in.perception_over_z_d_worst_excess = std::numeric_limits<double>::infinity();
   v = Judge(in);
