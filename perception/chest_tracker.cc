@@ -33,17 +33,15 @@ void ChestTracker::Transition(int m, double dt, Matrix9* F, Matrix9* Q) const {
 }
 
 void ChestTracker::PositionTransition(int m, double dt, Eigen::Matrix<double, 3, 9>* G, double* q_pp) const {
-  // Transition's first three rows: p + dt v (+ dt^2/2 a for constant acceleration).
-  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
-  G->setZero();
-  G->block<3, 3>(0, 0) = I;
-  G->block<3, 3>(0, 3) = dt * I;
+  // Transition's first three rows: p + dt v + dt^2/2 a (constant
+  // acceleration), without the acceleration for constant velocity.
+  *G = ExtrapolationRows(dt);
   const double d3 = dt * dt * dt;
   if (m == 0) {
+    G->block<3, 3>(0, 6).setZero();
     *q_pp = params_.accel_psd * d3 / 3;
     return;
   }
-  G->block<3, 3>(0, 6) = 0.5 * dt * dt * I;
   *q_pp = params_.jerk_psd * d3 * dt * dt / 20;
 }
 
