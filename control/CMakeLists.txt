@@ -1,6 +1,7 @@
 # control/: the paper's method. Eigen only.
 safecell_module(safecell_control
   SOURCES
+    catch_up_profile.cc
     cell_controller.cc
     distributed_observer.cc
     formation_envelope.cc

@@ -27,7 +27,7 @@ std::unique_ptr<SafetyGovernor> MakeGovernor(const LoadTransportPath& path, cons
     return std::make_unique<ProtectiveLayer>(path, config.safety, config.envelope, config.obstacles);
   }
   if (config.safety.enabled && config.method == SafetyMethod::kShield) {
-    return std::make_unique<Shield>(path, config.safety, config.envelope);
+    return std::make_unique<Shield>(path, config.safety, config.envelope, config.joint_rate_use);
   }
   return std::make_unique<SafetyLayer>(path, config.safety);
 }

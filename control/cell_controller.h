@@ -31,6 +31,7 @@ struct CellControllerConfig {
   int leader = 0;  // 0-based worker index
   SafetyLayerParams safety;
   SafetyMethod method = SafetyMethod::kPaper;
+  JointRateUse joint_rate_use;  // the shield's catch-up: what the joints allow (sim/catch_up_limits.h)
   FormationEnvelope envelope;  // the protective layer's and the shield's declared extent of the formation
   CellObstacles obstacles;     // ... and the cell's static obstacles (the protective layer's barriers)
   StartHoldParams start;       // the robots hold until the agents agree (control/start_gate.h)

@@ -22,8 +22,12 @@ double DistanceTo(const std::vector<PlanCapsule>& posed, const Vector2& p) {
 
 }  // namespace
 
-Shield::Shield(const LoadTransportPath& path, const SafetyLayerParams& params, FormationEnvelope envelope)
-    : params_(params), sp_(params.shield), motion_(path, std::move(envelope)) {
+Shield::Shield(const LoadTransportPath& path, const SafetyLayerParams& params, FormationEnvelope envelope,
+               const JointRateUse& joints)
+    : params_(params),
+      sp_(params.shield),
+      motion_(path, std::move(envelope)),
+      catch_up_(path, params.shield.catch_up, joints) {
   if (!(sp_.stop_decel > 0.0) || !(sp_.stop_time_min > 0.0) || !(sp_.brake_accel > 0.0) || !(sp_.interval > 0.0)) {
     throw std::invalid_argument("Shield: stop_decel, stop_time_min, brake_accel and interval must be > 0");
   }
@@ -169,7 +173,8 @@ void Shield::Step(double t, const std::vector<OperatorEstimate>& persons_in, dou
     resume_since_ = -1.0;
   }
 
-  const PathConstraints pc{s_f, params_.max_rate, params_.max_accel, params_.max_path_accel};
+  // The catch-up's rate bound where this step ends (control/catch_up_profile.h).
+  const PathConstraints pc{s_f, catch_up_.RateCap(s_r_ + dt * s_r_dot_), sp_.catch_up.accel, params_.max_path_accel};
   const DsBounds hard = CalcHardConstraintBounds(pc, s_r_, s_r_dot_, dt);
   const double catch_up = CalcCatchUpBound(pc, s_r_dot_, dt);
   const double ds = s_r_ - s_n, ds_dot = s_r_dot_ - s_n_dot;

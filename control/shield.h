@@ -33,6 +33,7 @@
 #include <limits>
 #include <vector>
 
+#include "control/catch_up_profile.h"
 #include "control/formation_motion.h"
 #include "control/person_roster.h"
 #include "control/safe_stop.h"
@@ -44,7 +45,9 @@ namespace safecell::control {
 
 class Shield final : public SafetyGovernor {
  public:
-  Shield(const LoadTransportPath& path, const SafetyLayerParams& params, FormationEnvelope envelope);
+  // `joints`: what the robots' joints allow the catch-up (empty: no joint rule).
+  Shield(const LoadTransportPath& path, const SafetyLayerParams& params, FormationEnvelope envelope,
+         const JointRateUse& joints = {});
 
   void Step(double t, const std::vector<OperatorEstimate>& persons, double dt, EventSink* events) override;
   const Vector& sigma_r() const override { return sigma_r_; }
@@ -55,6 +58,7 @@ class Shield final : public SafetyGovernor {
   const StopCommand& stop() const override { return stop_; }
 
   const FormationMotion& motion() const { return motion_; }
+  const CatchUpProfile& catch_up() const { return catch_up_; }
   const ShieldParams& params() const { return sp_; }
   // T: the failsafe's duration from path rate s_dot (its ramp at
   // `decel`, 1/s^2: stop_decel for the failsafe itself).
@@ -104,6 +108,7 @@ class Shield final : public SafetyGovernor {
   SafetyLayerParams params_;
   ShieldParams sp_;
   FormationMotion motion_;
+  CatchUpProfile catch_up_;
 
   SafetyMode mode_ = SafetyMode::kNominal;
   bool lost_ = false;

@@ -4,6 +4,7 @@
 // model's figures are at least the verdict's (validation.ssm), so that
 // what the shield verifies is never weaker than what the run is judged by.
 
+#include "control/catch_up_profile.h"
 #include "control/human_reach.h"
 
 namespace safecell::control {
@@ -30,6 +31,10 @@ struct ShieldParams {
   double interval = 0.05;          // s: the failsafe's horizon is verified in time intervals this long (at most)
   double resume_margin = 0.1;      // m: a stop ends once the resume step verifies with this much to spare ...
   double resume_hold = 0.5;        // s: ... for this long (hysteresis: no stop-and-go under noisy estimates)
+  // The catch-up after a stop or a slow-down (control/catch_up_profile.h):
+  // up to catch_up.top_rate where every joint then stays within
+  // catch_up.joint_fraction of its URDF velocity limit, at catch_up.accel.
+  CatchUpParams catch_up;
 };
 
 }  // namespace safecell::control

@@ -78,6 +78,13 @@ void ReadSafetySection(const YAML::Node& n, const std::string& path, ScenarioCon
     NonNegative(r, "crawl_rate", &p.crawl_rate);
     NonNegative(r, "resume_margin", &p.resume_margin);
     NonNegative(r, "resume_hold", &p.resume_hold);
+    if (r.Number("catch_up_rate", &p.catch_up.top_rate, false) && !(p.catch_up.top_rate >= 1.0))
+      r.Problem("catch_up_rate", "must be >= 1 (the nominal rate; 1 = no catch-up faster than the nominal program)");
+    if (r.Number("catch_up_joint_fraction", &p.catch_up.joint_fraction, false) &&
+        !(p.catch_up.joint_fraction > 0.0 && p.catch_up.joint_fraction <= 1.0))
+      r.Problem("catch_up_joint_fraction", "must be in (0, 1]: the share of each joint's URDF velocity limit the "
+                                           "catch-up may use");
+    Positive(r, "catch_up_accel", &p.catch_up.accel, false);
     NonNegative(r, "envelope_margin", &cfg.envelope_margin);
     NonNegative(r, "base_drift_margin", &cfg.base_drift_margin);
     if (p.brake_accel > p.stop_decel)

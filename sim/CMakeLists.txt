@@ -2,6 +2,7 @@
 safecell_module(safecell_sim
   SOURCES
     cell_builder.cc
+    catch_up_limits.cc
     formation_geometry.cc
     cell_model.cc
     cell_simulation.cc

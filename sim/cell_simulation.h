@@ -90,6 +90,7 @@ class CellSimulation {
   // The world's contacts, by kind and class (sim/world_stage.h); null when world.enabled is false.
   const WorldStage* world_stage() const { return world_.get(); }
   long limit_hits() const { return plant_->limit_hits(); }
+  double joint_speed_share_max() const { return plant_->joint_speed_share_max(); }
   // Null when validation.enabled is false or there is no world.
   const ValidationStage* validation() const { return validation_.get(); }
 

@@ -1,6 +1,7 @@
 #include "sim/control_stage.h"
 
 #include "control/format.h"
+#include "sim/catch_up_limits.h"
 #include "sim/formation_geometry.h"
 
 namespace safecell::sim {
@@ -15,6 +16,7 @@ ControlStage::ControlStage(const CellModel& model, const KinematicsStage& kinema
     cc.envelope = BuildFormationEnvelope(model, kinematics);
     cc.obstacles = BuildCellObstacles(model);
   }
+  if (cc.method == control::SafetyMethod::kShield) cc.joint_rate_use = BuildJointRateUse(model, postures);
   cc.leader = model.config.leader;
   cc.bus.seed = seed ^ 0x9e3779b97f4a7c15ULL;
   controller_ = std::make_unique<control::CellController>(*model.task, *model.graph, *model.path, cc, priors, postures,

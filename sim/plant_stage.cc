@@ -33,6 +33,7 @@ void PlantStage::Run(double t_next, const std::vector<Eigen::VectorXd>& y, std::
         }
       }
       if (v_hit) r.last_velocity_limit[j] = t_next;
+      joint_speed_share_max_ = std::max(joint_speed_share_max_, std::abs(r.q_dot(jj)) / info.velocity);
       // Position limit: stop at the limit.
       double q_new = r.q(jj) + dt * r.q_dot(jj);
       const bool p_hit = q_new < info.lower || q_new > info.upper;

@@ -22,10 +22,14 @@ class PlantStage {
   void Run(double t_next, const std::vector<Eigen::VectorXd>& y, std::vector<RobotState>* robots,
            control::EventSink* events);
   long limit_hits() const { return limit_hits_; }
+  // The largest |q_dot_j| / v_max_j of any robot's joint so far (after the
+  // velocity limit: at most 1).
+  double joint_speed_share_max() const { return joint_speed_share_max_; }
 
  private:
   const CellModel& model_;
   long limit_hits_ = 0;
+  double joint_speed_share_max_ = 0.0;
 };
 
 }  // namespace safecell::sim

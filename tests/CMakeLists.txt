@@ -45,6 +45,7 @@ safecell_test(control_test
   control/separation_rule_test.cc
   control/format_test.cc
   control/shield_test.cc
+  control/catch_up_profile_test.cc
   control/worker_agent_test.cc
   control/cell_controller_test.cc
   LIBS safecell_control)
@@ -104,6 +105,7 @@ safecell_test(validation_test
 
 safecell_test(sim_test
   sim/formation_geometry_test.cc
+  sim/catch_up_limits_test.cc
   sim/validation_stage_test.cc
   sim/two_persons_test.cc
   sim/start_hold_test.cc

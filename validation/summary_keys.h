@@ -41,6 +41,7 @@ inline constexpr char kObserverErrorInitial[] = "observer_error_initial";  // th
 inline constexpr char kObserverErrorFinal[] = "observer_error_final";
 inline constexpr char kGainCondition[] = "gain_condition";  // gain_condition::, the sufficient gain condition (15)
 inline constexpr char kLimitHits[] = "limit_hits";          // joint position/velocity limit hits
+inline constexpr char kJointSpeedShareMax[] = "joint_speed_share_max";  // max |q_dot| / v_max of any joint, from the plant
 inline constexpr char kDampingEvents[] = "damping_events";  // the pseudo-inverse's damping switched on
 inline constexpr char kEvents[] = "events";  // events.csv's rows by kind (control/event_kind.h), every kind, 0 included
 inline constexpr char kMessagesDropped[] = "messages_dropped";
@@ -71,7 +72,7 @@ inline constexpr char kRealTimeFactor[] = "real_time_factor";  // simulated over
 inline constexpr const char* kKeys[] = {
     kScenario, kSeed, kDurationS, kPhases, kFMin, kFMinObserved, kFMinObservedScaling, kWorstScalingUndershoot,
     kTaskCompleted, kCompletionTimeS, kNominalCompletionTimeS, kTaskStartS, kTaskErrorFinal, kTaskErrorMax,
-    kObserverErrorInitial, kObserverErrorFinal, kGainCondition, kLimitHits, kDampingEvents, kEvents,
+    kObserverErrorInitial, kObserverErrorFinal, kGainCondition, kLimitHits, kJointSpeedShareMax, kDampingEvents, kEvents,
     kMessagesDropped, kMessagesDelivered, kMinCentroidChestDistanceM, kSafetyMethod, kShield, kSeparationRule,
     kWorld, kContactsByPerson, kContacts, kPerception, kClearance, kSsm, kBeliefVsTruth, kVerdict, kProgram,
     kDate, kScenarioFile, kCell, kScenarioSha256, kTicks, kWallTimeS, kRealTimeFactor

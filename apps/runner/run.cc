@@ -159,6 +159,7 @@ RunSummary RunInto(const scenario::ScenarioConfig& config, const RunOptions& opt
     s.task_start_s = gate.open() ? gate.opened_at() : -1.0;
   }
   s.limit_hits = sim.limit_hits();
+  s.joint_speed_share_max = sim.joint_speed_share_max();
   s.world_enabled = sim.world() != nullptr;
   if (const sim::WorldStage* ws = sim.world_stage()) {
     for (int k = 0; k < twin::kNumContactKinds; ++k) {

@@ -58,6 +58,7 @@ struct RunSummary : validation::RunFigures {
   double task_start_s = 0.0;               // the start gate's opening (control/start_gate.h); -1 if it never opened
   control::GainCondition gain_condition;
   long limit_hits = 0, damping_events = 0, messages_dropped = 0, messages_delivered = 0;
+  double joint_speed_share_max = 0.0;  // the largest |q_dot| / v_max of any joint over the run (from the plant)
   std::map<std::string, long> event_counts;  // events.csv's rows by kind (every kind listed, 0 too)
   std::optional<control::SafetyMethod> safety_method;  // nullopt: off (safety.enabled: false)
   // summary.json's safety_method: the method's name, or "off".

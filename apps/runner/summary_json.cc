@@ -240,6 +240,7 @@ nlohmann::json SummaryJson(const RunSummary& s, const scenario::ScenarioConfig& 
                              {gc::kKSigma, s.gain_condition.k_sigma},
                              {gc::kSatisfied, s.gain_condition.satisfied}};
   j[keys::kLimitHits] = s.limit_hits;
+  j[keys::kJointSpeedShareMax] = s.joint_speed_share_max;
   j[keys::kDampingEvents] = s.damping_events;
   j[keys::kEvents] = s.event_counts;  // every kind (control/event_kind.h), 0 included
   j[keys::kMessagesDropped] = s.messages_dropped;

@@ -3,7 +3,8 @@
 // with ideal perception, tests/golden/golden_test.cc in the file's own
 // mode): no critical contact, no ISO/TS 15066 violation, no robot or
 // carried-load contact with the furniture beyond the plan, every standstill
-// held by every joint (from the plant), every clearance known, the task done.
+// held by every joint (from the plant), every clearance known, the task done,
+// and no joint at its limit while it caught up.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -24,6 +25,13 @@ inline void ExpectShielded(const RunSummary& s, const std::string& replay) {
   EXPECT_EQ(s.shield.standstill_moving_s, 0.0) << replay << ": a joint moved while the shield held";
   EXPECT_LE(s.shield.standstill_max_joint_speed, 1e-9) << replay;
   EXPECT_TRUE(s.task_completed) << replay << ": completion " << s.completion_time_s;
+  // The catch-up within the joints (control/catch_up_profile.h): no joint
+  // reached its velocity or position limit, and the formation kept to its
+  // declared envelope's tracking allowance (safety.shield.envelope_margin,
+  // 0.1 m, in every shipped cell).
+  EXPECT_EQ(s.limit_hits, 0) << replay << ": a joint at its limit (joint_speed_share_max " << s.joint_speed_share_max
+                             << ")";
+  EXPECT_LT(s.task_error_max, 0.1) << replay;
 }
 
 }  // namespace safecell::runner

@@ -108,7 +108,8 @@ TEST(HostileInput, EveryNumericFieldHasABoundAndEveryBoundIsUsed) {
       "\nsafety:\n  method: shield\n  shield: {human_speed: 1.6, human_speed_near: 2.0, limb_speed: 1.6, "
       "reach_radius: 0.825, sigma_k: 5, z_d_min: 0.1, t_reaction: 0.1, intrusion: 0.1, stop_decel: 2, "
       "stop_time_min: 0.1, brake_accel: 1, interval: 0.05, reserve_margin: 0.05, crawl_rate: 0.05, "
-      "resume_margin: 0.1, resume_hold: 0.5, envelope_margin: 0.1, base_drift_margin: 0.35}\n");
+      "resume_margin: 0.1, resume_hold: 0.5, catch_up_rate: 3, catch_up_joint_fraction: 0.9, catch_up_accel: 1, "
+      "envelope_margin: 0.1, base_drift_margin: 0.35}\n");
   ASSERT_NE(shield.find("crawl_rate: 0.05"), std::string::npos);
   LoadScenarioFromString(shield, "shield.yaml", testing::SourcePath("scenarios"));
   all = testing::Replace(all, "    - {name: load1, at: ps1, height: 0.85}",

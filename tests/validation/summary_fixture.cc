@@ -63,6 +63,7 @@ runner::RunSummary FullSummary() {
   s.task_start_s = n.D();
   s.gain_condition = {n.D(), n.D(), n.D(), true};
   s.limit_hits = n.L();
+  s.joint_speed_share_max = n.D();
   s.damping_events = n.L();
   s.messages_dropped = n.L();
   s.messages_delivered = n.L();

@@ -195,6 +195,7 @@ TEST(SummaryKeys, TheKeysOnlyTheWriterUsesHoldTheirOwnValues) {
   EXPECT_EQ(j.at(k::kTaskErrorMax), s.task_error_max);
   EXPECT_EQ(j.at(k::kObserverErrorInitial), s.observer_error_initial);
   EXPECT_EQ(j.at(k::kLimitHits), s.limit_hits);
+  EXPECT_EQ(j.at(k::kJointSpeedShareMax), s.joint_speed_share_max);
   EXPECT_EQ(j.at(k::kDampingEvents), s.damping_events);
   EXPECT_EQ(j.at(k::kEvents), json(s.event_counts));
   EXPECT_EQ(j.at(k::kMessagesDropped), s.messages_dropped);
