@@ -71,6 +71,7 @@ struct SweepRun {
   double ssm_margin = kUnknown;        // m, the worst ISO/TS 15066 margin
   double completion_time = kUnknown;   // s
   double completion_delay = kUnknown;  // s, beyond the nominal task (completed runs)
+  double efficiency = kUnknown;        // nominal task time / completion time (completed runs)
   double f_min_observed = kUnknown;
   double perception_rmse = kUnknown;   // m (watchers)
   double wall_time = kUnknown;         // s

@@ -182,7 +182,7 @@ void WriteSweepHtml(const SweepSpec& spec, const std::vector<SweepRun>& runs, co
 
   int ok = 0, pass = 0, violated = 0, standing = 0, furniture = 0, unknown = 0, completed = 0;
   const SweepRun* worst = nullptr;
-  std::vector<double> delays;
+  std::vector<double> delays, efficiencies;
   double rmse_sum = 0.0;
   int rmse_n = 0;
   long tracked = 0, over = 0, uncovered = 0;  // the watchers' ticks over Z_d, summed over the runs
@@ -199,6 +199,7 @@ void WriteSweepHtml(const SweepSpec& spec, const std::vector<SweepRun>& runs, co
     unknown += r.unknown_clearance_ticks > 0;
     completed += r.completed;
     if (std::isfinite(r.completion_delay)) delays.push_back(r.completion_delay);
+    if (std::isfinite(r.efficiency)) efficiencies.push_back(r.efficiency);
     if (std::isfinite(r.perception_rmse)) rmse_sum += r.perception_rmse, ++rmse_n;
     if (r.tracked_ticks >= 0 && r.over_z_d >= 0 && r.over_z_d_uncovered >= 0) {
       tracked += r.tracked_ticks;
@@ -216,6 +217,7 @@ void WriteSweepHtml(const SweepSpec& spec, const std::vector<SweepRun>& runs, co
     if (std::isfinite(r.min_clearance) && (!worst || r.min_clearance < worst->min_clearance)) worst = &r;
   }
   std::sort(delays.begin(), delays.end());
+  std::sort(efficiencies.begin(), efficiencies.end());
 
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>safecell sweep: "
@@ -288,6 +290,13 @@ void WriteSweepHtml(const SweepSpec& spec, const std::vector<SweepRun>& runs, co
   if (!delays.empty()) {
     row("completion delay (completed runs)", "median " + HtmlNumber(delays[delays.size() / 2], "%.1f") + " s, max " +
                                                  HtmlNumber(delays.back(), "%.1f") + " s");
+  }
+  if (!efficiencies.empty()) {
+    double sum = 0.0;
+    for (double e : efficiencies) sum += e;
+    row("efficiency, nominal task time / completion time (completed runs)",
+        "mean " + HtmlNumber(sum / efficiencies.size()) + ", median " +
+            HtmlNumber(efficiencies[efficiencies.size() / 2]) + ", least " + HtmlNumber(efficiencies.front()));
   }
   if (rmse_n > 0) row("perception position RMSE (mean over runs)", HtmlNumber(rmse_sum / rmse_n) + " m");
   h << "</table>\n";

@@ -86,6 +86,9 @@ void ReadRunFigures(const nlohmann::json& s, SweepRun* run) {
   run->completed = completed.is_boolean() && completed.get<bool>();
   run->completion_time = run->completed ? Real(at({k::kCompletionTimeS})) : kNaN;
   run->completion_delay = run->completed ? run->completion_time - Real(at({k::kNominalCompletionTimeS})) : kNaN;
+  run->efficiency = run->completed && run->completion_time > 0.0
+                        ? Real(at({k::kNominalCompletionTimeS})) / run->completion_time
+                        : kNaN;
   run->f_min_observed = Real(at({k::kFMinObserved}));
   const nlohmann::json mode = at({k::kPerception, k::perception::kMode});
   run->perception_rmse = mode.is_string() && mode.get<std::string>() == scenario::ToString(scenario::PerceptionMode::kWatchers)
@@ -126,7 +129,7 @@ std::string SweepCsv(const SweepSpec& spec, const std::vector<SweepRun>& runs, b
   for (const VariedField& v : spec.vary) os << ',' << CsvField(v.path);
   os << ",status,verdict,failed_criteria,min_human_clearance_m,ssm_worst_margin_m,ssm_violations,critical_contacts,"
         "standing_contacts,furniture_contacts,unknown_clearance_ticks,"
-        "task_completed,completion_time_s,completion_delay_s,f_min_observed,perception_rmse_m,"
+        "task_completed,completion_time_s,completion_delay_s,efficiency,f_min_observed,perception_rmse_m,"
         "tracked_ticks,over_z_d_ticks,over_z_d_uncovered,tracked_ticks_on_script,over_z_d_ticks_on_script,"
         "nees_mean,nees_n_eff,nees_moving_mean,nees_moving_n_eff";
   if (with_wall_time) os << ",wall_time_s";
@@ -138,13 +141,14 @@ std::string SweepCsv(const SweepSpec& spec, const std::vector<SweepRun>& runs, b
       os << ",ok," << r.verdict << ',' << CsvField(r.failed_criteria) << ',' << Num(r.min_clearance) << ',' << Num(r.ssm_margin) << ',' << r.ssm_violations
          << ',' << r.critical_contacts << ',' << r.standing_contacts << ',' << r.furniture_contacts << ','
          << r.unknown_clearance_ticks << ',' << (r.completed ? "true" : "false") << ','
-         << Num(r.completion_time) << ',' << Num(r.completion_delay) << ',' << Num(r.f_min_observed) << ','
+         << Num(r.completion_time) << ',' << Num(r.completion_delay) << ',' << Num(r.efficiency) << ','
+         << Num(r.f_min_observed) << ','
          << Num(r.perception_rmse) << ',' << Whole(r.tracked_ticks) << ',' << Whole(r.over_z_d) << ','
          << Whole(r.over_z_d_uncovered) << ',' << Whole(r.tracked_ticks_on_script) << ',' << Whole(r.over_z_d_on_script)
          << ',' << Num(r.nees_mean) << ',' << Num(r.nees_n_eff) << ',' << Num(r.nees_moving_mean) << ','
          << Num(r.nees_moving_n_eff);
     } else {
-      os << ",error,,,,,,,,,,,,,,,,,,,,,,,";
+      os << ",error,,,,,,,,,,,,,,,,,,,,,,,,";
     }
     if (with_wall_time) os << ',' << (r.ok ? Num(r.wall_time) : "");
     os << ',' << CsvField(r.error) << ',' << CsvField(r.command) << '\n';
@@ -163,6 +167,7 @@ std::string EncodeRun(const SweepRun& r) {
                         {"ssm_margin", real(r.ssm_margin)},
                         {"completion_time", real(r.completion_time)},
                         {"completion_delay", real(r.completion_delay)},
+                        {"efficiency", real(r.efficiency)},
                         {"f_min_observed", real(r.f_min_observed)},
                         {"perception_rmse", real(r.perception_rmse)},
                         {"wall_time", real(r.wall_time)},
@@ -202,6 +207,7 @@ SweepRun DecodeRun(const std::string& text) {
   r.ssm_margin = Real(j.at("ssm_margin"));
   r.completion_time = Real(j.at("completion_time"));
   r.completion_delay = Real(j.at("completion_delay"));
+  r.efficiency = Real(j.at("efficiency"));
   r.f_min_observed = Real(j.at("f_min_observed"));
   r.perception_rmse = Real(j.at("perception_rmse"));
   r.wall_time = Real(j.at("wall_time"));

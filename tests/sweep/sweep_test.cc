@@ -13,6 +13,7 @@
 #include <sstream>
 #include <algorithm>
 
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "tests/test_util.h"
@@ -126,6 +127,7 @@ TEST(SweepRows, ARowTravelsBetweenRanksUnchanged) {
   r.completed = true;
   r.completion_time = 88.5;
   r.completion_delay = 18.5;
+  r.efficiency = 0.75;
   r.nees_samples = 9000;
   r.nees_mean = 1.75;
   r.nees_n_eff = 3.5;
@@ -143,7 +145,18 @@ TEST(SweepRows, ARowTravelsBetweenRanksUnchanged) {
   // Unknown figures are empty fields; a field with a comma or a quote is quoted.
   const std::string csv = SweepCsv(s, {r});
   EXPECT_NE(csv.find(",safecell run 'a b.yaml' --out x\n"), std::string::npos) << csv;
-  EXPECT_NE(csv.find("FAIL,contacts; ssm,-0.25,0.125,3,2,5,1,4,true,88.5,18.5,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("FAIL,contacts; ssm,-0.25,0.125,3,2,5,1,4,true,88.5,18.5,0.75,"), std::string::npos) << csv;
+}
+
+TEST(SweepRows, EfficiencyIsTheNominalTimeOverTheCompletionTimeOfACompletedRun) {
+  nlohmann::json s = {{"task_completed", true}, {"completion_time_s", 87.5}, {"nominal_completion_time_s", 70.0}};
+  SweepRun r;
+  ReadRunFigures(s, &r);
+  EXPECT_DOUBLE_EQ(r.efficiency, 0.8);
+  EXPECT_DOUBLE_EQ(r.completion_delay, 17.5);
+  s["task_completed"] = false;
+  ReadRunFigures(s, &r);
+  EXPECT_TRUE(std::isnan(r.efficiency)) << "a run that did not complete has no efficiency (unknown, an empty field)";
 }
 
 // ---- whole sweeps through the program ----
