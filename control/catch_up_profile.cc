@@ -21,22 +21,31 @@ CatchUpProfile::CatchUpProfile(const LoadTransportPath& path, const CatchUpParam
   const int n = static_cast<int>(std::ceil(path.final_s() / step_)) + 1;
   const int last_u = static_cast<int>(joints.use.size()) - 1;
   cap_.assign(static_cast<size_t>(n), params.top_rate);
+  // The dwells, as intervals of s: a sample within one table step of one
+  // is held to the nominal rate (a dwell shorter than a step included).
+  std::vector<std::pair<double, double>> dwells;
+  for (int w = 0; w < static_cast<int>(path.waypoints().size()); ++w) {
+    const double d = path.waypoints()[static_cast<size_t>(w)].dwell;
+    if (d > 0.0) dwells.emplace_back(path.ArrivalS(w), path.ArrivalS(w) + d);
+  }
   for (int k = 0; k < n; ++k) {
     const double s = k * step_;
-    double c = params.top_rate;
+    // No joint table: no catch-up faster than nominal (the rule needs the joints).
+    double c = 1.0;
     if (!joints.use.empty()) {
-      // The joints' share at s: the largest over the samples around s (the
-      // joints' rates are smooth along the quintic timing).
-      const int j0 = std::clamp(static_cast<int>(std::floor(s / joints.step)) - 1, 0, last_u);
-      const int j1 = std::clamp(static_cast<int>(std::ceil(s / joints.step)) + 1, 0, last_u);
+      // The joints' share over [s - step, s + step], the samples that cover
+      // it (the cap is interpolated between its samples: this covers every
+      // s it applies to; the joints' rates are smooth along the quintic
+      // timing, so their largest sample bounds them up to O(step^2)).
+      const int j0 = std::clamp(static_cast<int>(std::floor((s - step_) / joints.step + 1e-9)), 0, last_u);
+      const int j1 = std::clamp(static_cast<int>(std::ceil((s + step_) / joints.step - 1e-9)), 0, last_u);
       double u = 0.0;
       for (int j = j0; j <= j1; ++j) u = std::max(u, joints.use[static_cast<size_t>(j)]);
-      if (u > 0.0) c = std::min(c, params.joint_fraction / u);
+      c = u > 0.0 ? std::min(params.top_rate, params.joint_fraction / u) : params.top_rate;
     }
-    // In a dwell, or one sample from one: the nominal rate.
-    const bool dwell = path.DwellEnd(s) > s || (k > 0 && path.DwellEnd(s - step_) > s - step_) ||
-                       (k + 1 < n && path.DwellEnd(s + step_) > s + step_);
-    if (dwell) c = 1.0;
+    for (const auto& [a, b] : dwells) {
+      if (s + step_ > a && s - step_ < b) c = 1.0;
+    }
     cap_[static_cast<size_t>(k)] = std::max(1.0, c);
   }
   // Braked in advance: a formation at the cap follows it down at accel.

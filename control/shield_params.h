@@ -33,7 +33,7 @@ struct ShieldParams {
   double resume_hold = 0.5;        // s: ... for this long (hysteresis: no stop-and-go under noisy estimates)
   // The catch-up after a stop or a slow-down (control/catch_up_profile.h):
   // up to catch_up.top_rate where every joint then stays within
-  // catch_up.joint_fraction of its URDF velocity limit, at catch_up.accel.
+  // catch_up.joint_fraction of its URDF velocity limit, at catch_up.accel (1/s).
   CatchUpParams catch_up;
 };
 

@@ -113,7 +113,7 @@ const std::vector<FieldBound> kBounds = {
     {"safety.shield.resume_hold", 0, 60, "s", kReal, "a time"},
     {"safety.shield.catch_up_rate", 1, 10, "", kReal, "the catch-up's path rate bound, >= the nominal rate 1"},
     {"safety.shield.catch_up_joint_fraction", 0, 1, "", kReal, "a share of a joint's velocity limit, in (0, 1]"},
-    {"safety.shield.catch_up_accel", 0, 100, "1/s^2", kReal, "a path acceleration (> 0)"},
+    {"safety.shield.catch_up_accel", 0, 100, "1/s", kReal, "a path acceleration (> 0, <= scaling.max_path_accel)"},
     {"safety.shield.envelope_margin", 0, 2, "m", kReal, "a distance"},
     {"safety.shield.base_drift_margin", 0, 2, "m", kReal, "a distance"},
     // The task.

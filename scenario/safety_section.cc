@@ -146,6 +146,14 @@ void ReadSafetySection(const YAML::Node& n, const std::string& path, ScenarioCon
     Positive(r, "max_path_accel", &s.max_path_accel, false);
     Positive(r, "return_tol", &s.ds_return_tol, false);
   }
+  // The shield's catch-up brakes ahead of a falling bound at catch_up_accel;
+  // the path may brake no harder than max_path_accel.
+  if (shield && sh && s.shield.catch_up.accel > s.max_path_accel) {
+    m.Problem("shield", "catch_up_accel (" + std::to_string(s.shield.catch_up.accel) +
+                            ") must be <= scaling.max_path_accel (" + std::to_string(s.max_path_accel) +
+                            "): the catch-up brakes ahead of its bound at catch_up_accel, and the path brakes no "
+                            "harder than max_path_accel");
+  }
   // Under the paper's method; its defaults are the paper's gains (control/impedance_avoidance.h).
   if (im) {
     MapReader r(im, m.PathOf("impedance"), problems);

@@ -75,9 +75,8 @@ safety:
   scaling:
     k_d: 4.5
     k_p: 5.0
-    max_rate: 1.25        # catch-up: s_r_dot <= 1.25 (at most 25 % faster than nominal)
-    max_accel: 0.5        # catch-up: s_r_ddot <= 0.5 1/s
     max_path_accel: 4.0   # |s_r_ddot| <= 4 1/s in every case (what the robots can follow)
+    # (the catch-up under the shield: safety.shield.catch_up_*, docs/SHIELD.md)
     return_tol: 0.001     # |Ds|, |Ds_dot| below which scaling ends
 
 task:

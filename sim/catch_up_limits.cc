@@ -13,14 +13,6 @@ namespace {
 
 constexpr double kSolved = 1e-9;  // m, rad: the traced arm's residual to its grasp
 
-// One robot traced along the path: its configuration at the last sample
-// (the next one's Newton start) and its kinematics workspace.
-struct Trace {
-  Eigen::VectorXd q;
-  std::unique_ptr<twin::KinematicsWorkspace> ws;
-  twin::EndEffectorKinematics kin;
-};
-
 // The 6-vector from the tool's pose to X_target: [p error; rotation vector].
 Eigen::Matrix<double, 6, 1> PoseError(const Eigen::Isometry3d& X, const Eigen::Isometry3d& X_target) {
   Eigen::Matrix<double, 6, 1> e;
@@ -30,11 +22,21 @@ Eigen::Matrix<double, 6, 1> PoseError(const Eigen::Isometry3d& X, const Eigen::I
   return e;
 }
 
+// The first two joints are prismatic along the world's x and y (the base
+// columns of the geometric Jacobian are [e_x e_y; 0 0]).
+bool PlanBase(const twin::RobotModel& robot, const twin::EndEffectorKinematics& kin) {
+  if (robot.num_base_joints() != 2 || robot.num_joints() != 8) return false;
+  if (!robot.joints()[0].prismatic || !robot.joints()[1].prismatic) return false;
+  Eigen::Matrix<double, 6, 2> plan = Eigen::Matrix<double, 6, 2>::Zero();
+  plan(0, 0) = plan(1, 1) = 1.0;
+  return (kin.J_geometric.leftCols(2) - plan).cwiseAbs().maxCoeff() < 1e-12;
+}
+
 }  // namespace
 
-control::JointRateUse BuildJointRateUse(const CellModel& model, const std::vector<Eigen::VectorXd>& start_q,
-                                        double table_step) {
-  control::JointRateUse out;
+FormationTrace TraceFormation(const CellModel& model, const std::vector<Eigen::VectorXd>& start_q,
+                              double table_step) {
+  FormationTrace out;
   out.step = table_step;
   const control::LoadTransportPath& path = *model.path;
   const twin::RobotModel& robot = *model.robot;
@@ -43,17 +45,27 @@ control::JointRateUse BuildJointRateUse(const CellModel& model, const std::vecto
   const int nb = robot.num_base_joints();
   const int na = nq - nb;
   const int n = static_cast<int>(std::ceil(path.final_s() / table_step)) + 1;
-  out.use.assign(static_cast<size_t>(n), std::numeric_limits<double>::infinity());
-  // The rule below knows a base of two prismatic plan axes (x, y) and a
-  // six-joint arm; any other robot gets no catch-up faster than nominal.
-  if (nb != 2 || na != 6) return out;
+  const int N = model.num_workers;
+  out.q.assign(static_cast<size_t>(n), std::vector<Eigen::VectorXd>(static_cast<size_t>(N)));
+  out.dq_ds = out.q;
   const auto L0 = path.LoadAt(0.0);
-  std::vector<Trace> traces(static_cast<size_t>(model.num_workers));
-  for (int i = 0; i < model.num_workers; ++i) {
-    traces[static_cast<size_t>(i)].q = start_q[static_cast<size_t>(i)];
-    traces[static_cast<size_t>(i)].ws = robot.MakeWorkspace();
-  }
+  std::vector<Eigen::VectorXd> q(start_q);
+  std::vector<Eigen::Vector2d> base0(static_cast<size_t>(N));   // each base's plan position at the start
+  std::vector<Eigen::Vector2d> offset(static_cast<size_t>(N));  // its plan position less its joints' values
+  auto ws = robot.MakeWorkspace();
+  std::vector<Eigen::Isometry3d> X_links;
+  twin::EndEffectorKinematics kin;
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(nq);
+  for (int i = 0; i < N; ++i) {
+    robot.CalcEndEffectorKinematics(q[static_cast<size_t>(i)], zero, Eigen::Vector3d::Zero(), ws.get(), &kin);
+    if (!PlanBase(robot, kin)) {
+      out.unknown = n;
+      return out;
+    }
+    robot.CalcLinkPoses(q[static_cast<size_t>(i)], ws.get(), &X_links);
+    base0[static_cast<size_t>(i)] = X_links[static_cast<size_t>(nb - 1)].translation().head<2>();
+    offset[static_cast<size_t>(i)] = base0[static_cast<size_t>(i)] - start_q[static_cast<size_t>(i)].head(2);
+  }
   Eigen::VectorXd x, dx, ddx;
   for (int k = 0; k < n; ++k) {
     const double s = std::min(k * table_step, path.final_s());
@@ -61,48 +73,72 @@ control::JointRateUse BuildJointRateUse(const CellModel& model, const std::vecto
     const Eigen::Matrix2d R = Eigen::Rotation2Dd(L.yaw - L0.yaw).toRotationMatrix();
     const Eigen::Vector3d omega(0.0, 0.0, L.dyaw);  // the load's (and every grasp's) rotation per unit s
     path.PosesAt(s, &x, &dx, &ddx);
-    double u = 0.0;
-    for (int i = 0; i < model.num_workers && std::isfinite(u); ++i) {
-      Trace& tr = traces[static_cast<size_t>(i)];
-      const Eigen::VectorXd& q0 = start_q[static_cast<size_t>(i)];
-      // The base carried with the load in plan (the holonomic base does not
-      // turn), and its rate per unit s.
-      const Eigen::Vector2d r = R * (q0.head(2) - L0.p.head<2>());
-      tr.q.head(2) = L.p.head<2>() + r;
+    bool known = true;
+    for (int i = 0; i < N; ++i) {
+      Eigen::VectorXd& qi = q[static_cast<size_t>(i)];
+      const Eigen::VectorXd q_before = qi;
+      // The base carried with the load in plan (its joints are its plan
+      // position less a constant offset), and its rate per unit s.
+      const Eigen::Vector2d r = R * (base0[static_cast<size_t>(i)] - L0.p.head<2>());
+      qi.head(2) = L.p.head<2>() + r - offset[static_cast<size_t>(i)];
       const Eigen::Vector2d v_base = L.dp.head<2>() + L.dyaw * Eigen::Vector2d(-r.y(), r.x());
       // The arm solved to its grasp: Newton steps from the sample before.
       Eigen::Isometry3d X_WE = Eigen::Isometry3d::Identity();
       X_WE.translation() = x.segment<3>(6 * i);
       X_WE.linear() = twin::RotationFromEulerZyx(x.segment<3>(6 * i + 3));
-      Eigen::Matrix<double, 6, 1> e;
+      Eigen::Matrix<double, 6, 1> e = Eigen::Matrix<double, 6, 1>::Constant(1.0);
       Eigen::FullPivLU<Eigen::Matrix<double, 6, 6>> lu;
       for (int it = 0; it < 8; ++it) {
-        robot.CalcEndEffectorKinematics(tr.q, zero, tr.kin.x.tail<3>(), tr.ws.get(), &tr.kin);
-        e = PoseError(tr.kin.X_WE, X_WE);
-        lu.compute(tr.kin.J_geometric.rightCols(na).leftCols<6>());
+        robot.CalcEndEffectorKinematics(qi, zero, kin.x.tail<3>(), ws.get(), &kin);
+        e = PoseError(kin.X_WE, X_WE);
+        lu.compute(kin.J_geometric.rightCols(na));
         if (e.norm() < kSolved || !lu.isInvertible()) break;
-        tr.q.tail(na) += lu.solve(e);
+        qi.tail(na) += lu.solve(e);
       }
       bool within = true;
       for (int j = nb; j < nq; ++j) {
-        within = within && tr.q(j) >= joints[static_cast<size_t>(j)].lower && tr.q(j) <= joints[static_cast<size_t>(j)].upper;
+        within = within && qi(j) >= joints[static_cast<size_t>(j)].lower && qi(j) <= joints[static_cast<size_t>(j)].upper;
       }
       if (!(e.norm() < kSolved) || !lu.isInvertible() || !within) {
-        u = std::numeric_limits<double>::infinity();  // not known here: the nominal rate
-        break;
+        known = false;
+        qi = q_before;  // the next sample starts from the last solved configuration
+        continue;
       }
       // The arm's rates per unit s: J_arm dq_arm/ds = the grasp's twist per
       // unit s less what the base's motion gives it.
-      const Eigen::Vector3d p_E = tr.kin.X_WE.translation();
       Eigen::Matrix<double, 6, 1> twist;
-      twist.head<3>() = L.dp + omega.cross(p_E - L.p);
+      twist.head<3>() = L.dp + omega.cross(kin.X_WE.translation() - L.p);
       twist.tail<3>() = omega;
-      const Eigen::Matrix<double, 6, 1> from_base = tr.kin.J_geometric.leftCols(nb) * v_base;
-      const Eigen::Matrix<double, 6, 1> dq_arm = lu.solve(twist - from_base);
-      for (int j = 0; j < nb; ++j) u = std::max(u, std::abs(v_base(j)) / joints[static_cast<size_t>(j)].velocity);
-      for (int j = 0; j < na; ++j) u = std::max(u, std::abs(dq_arm(j)) / joints[static_cast<size_t>(nb + j)].velocity);
+      Eigen::VectorXd rate(nq);
+      rate.head(2) = v_base;
+      rate.tail(na) = lu.solve(twist - kin.J_geometric.leftCols(nb) * v_base);
+      out.q[static_cast<size_t>(k)][static_cast<size_t>(i)] = qi;
+      out.dq_ds[static_cast<size_t>(k)][static_cast<size_t>(i)] = rate;
     }
-    out.use[static_cast<size_t>(k)] = u;
+    if (!known) {
+      ++out.unknown;
+      for (auto& v : out.q[static_cast<size_t>(k)]) v.resize(0);
+      for (auto& v : out.dq_ds[static_cast<size_t>(k)]) v.resize(0);
+    }
+  }
+  return out;
+}
+
+control::JointRateUse JointRateUseOf(const CellModel& model, const FormationTrace& trace) {
+  control::JointRateUse out;
+  out.step = trace.step;
+  const auto& joints = model.robot->joints();
+  out.use.assign(trace.dq_ds.size(), std::numeric_limits<double>::infinity());
+  for (size_t k = 0; k < trace.dq_ds.size(); ++k) {
+    double u = 0.0;
+    for (const Eigen::VectorXd& rate : trace.dq_ds[k]) {
+      if (rate.size() != static_cast<Eigen::Index>(joints.size())) {
+        u = std::numeric_limits<double>::infinity();
+        break;
+      }
+      for (Eigen::Index j = 0; j < rate.size(); ++j) u = std::max(u, std::abs(rate(j)) / joints[static_cast<size_t>(j)].velocity);
+    }
+    out.use[k] = std::isfinite(u) ? u : std::numeric_limits<double>::infinity();
   }
   return out;
 }

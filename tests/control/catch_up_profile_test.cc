@@ -86,16 +86,46 @@ TEST(CatchUpProfile, IsBrakedAheadAtItsAcceleration) {
   }
 }
 
-TEST(CatchUpProfile, WithoutJointsTheTopRateBetweenDwells) {
+TEST(CatchUpProfile, WithoutTheJointsNoCatchUpFasterThanNominal) {
   Carry c;
-  const CatchUpProfile prof(c.path, {2.5, 0.9, 1.0});
-  EXPECT_EQ(prof.RateCap(2.0 + 4.0 + 5.0), 2.5);
-  EXPECT_EQ(prof.RateCap(1.0), 1.0);  // the first dwell
-  // An unknown share (+inf) is the nominal rate.
+  // No joint table, or one whose shares are all unknown (+inf): rate 1.
   JointRateUse unknown = c.Use(0.02);
   for (double& u : unknown.use) u = std::numeric_limits<double>::infinity();
-  const CatchUpProfile none(c.path, {2.5, 0.9, 1.0}, unknown);
-  for (double s = 0.0; s <= c.path.final_s(); s += 0.01) ASSERT_EQ(none.RateCap(s), 1.0) << "s = " << s;
+  for (const JointRateUse& joints : {JointRateUse{}, unknown}) {
+    const CatchUpProfile none(c.path, {2.5, 0.9, 1.0}, joints);
+    for (double s = 0.0; s <= c.path.final_s(); s += 0.01) ASSERT_EQ(none.RateCap(s), 1.0) << "s = " << s;
+  }
+  // Shares of zero (a path that does not move the joints): the top rate
+  // between dwells.
+  JointRateUse still = c.Use(0.02);
+  for (double& u : still.use) u = 0.0;
+  EXPECT_EQ(CatchUpProfile(c.path, {2.5, 0.9, 1.0}, still).RateCap(2.0 + 4.0 + 5.0), 2.5);
+}
+
+TEST(CatchUpProfile, AJointTableFinerThanTheProfileIsReadOverTheWholeSpan) {
+  Carry c;
+  const CatchUpParams p{3.0, 0.9, 1.0};
+  const JointRateUse fine = c.Use(0.005);
+  const CatchUpProfile prof(c.path, p, fine);  // profile step 0.02, joint step 0.005
+  for (size_t k = 0; k < fine.use.size(); ++k) {
+    const double s = k * fine.step;
+    if (prof.RateCap(s) > 1.0) {
+      ASSERT_LE(prof.RateCap(s) * fine.use[k], p.joint_fraction + 1e-9) << "s = " << s;
+    }
+  }
+}
+
+TEST(CatchUpProfile, ADwellShorterThanATableStepIsHeldToNominal) {
+  TaskFunction task(2);
+  const LoadTransportPath path(task,
+                               {{Vector3(-4, 0, 1.1), 0, 0, 0.0},
+                                {Vector3(0, 0, 1.1), 0, 4.0, 0.005},  // 5 ms at rest
+                                {Vector3(4, 0, 1.1), 0, 4.0, 0.0}},
+                               {{Vector3(0, 0.4, 0), Vector3::Zero()}, {Vector3(0, -0.4, 0), Vector3::Zero()}});
+  JointRateUse still;
+  for (double s = 0.0; s <= path.final_s() + 1e-9; s += 0.02) still.use.push_back(0.0);
+  const CatchUpProfile prof(path, {3.0, 0.9, 1.0}, still);
+  for (double s = 4.0; s <= 4.005; s += 1e-3) EXPECT_EQ(prof.RateCap(s), 1.0) << "s = " << s;
 }
 
 TEST(CatchUpProfile, RefusesWhatIsNotARateBound) {

@@ -4,7 +4,7 @@
 // mode): no critical contact, no ISO/TS 15066 violation, no robot or
 // carried-load contact with the furniture beyond the plan, every standstill
 // held by every joint (from the plant), every clearance known, the task done,
-// and no joint at its limit while it caught up.
+// and no joint at a velocity or position limit anywhere in the run.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -26,9 +26,9 @@ inline void ExpectShielded(const RunSummary& s, const std::string& replay) {
   EXPECT_LE(s.shield.standstill_max_joint_speed, 1e-9) << replay;
   EXPECT_TRUE(s.task_completed) << replay << ": completion " << s.completion_time_s;
   // The catch-up within the joints (control/catch_up_profile.h): no joint
-  // reached its velocity or position limit, and the formation kept to its
-  // declared envelope's tracking allowance (safety.shield.envelope_margin,
-  // 0.1 m, in every shipped cell).
+  // reached its velocity or position limit, and the formation tracked its
+  // task (the largest task error, metres and radians stacked, under 0.1:
+  // the declared envelope's tracking allowance is 0.1 m in every shipped cell).
   EXPECT_EQ(s.limit_hits, 0) << replay << ": a joint at its limit (joint_speed_share_max " << s.joint_speed_share_max
                              << ")";
   EXPECT_LT(s.task_error_max, 0.1) << replay;

@@ -52,6 +52,7 @@ TEST(MethodFields, EachMethodSpecificFieldIsHonouredUnderItsMethodAndRefusedUnde
     if (path == "safety.shield.human_speed_near") v = 2.5;   // >= 2.0
     if (path == "safety.shield.limb_speed") v = 2.0;         // >= 1.6
     if (path == "safety.shield.brake_accel") v = 0.5;        // <= stop_decel
+    if (path == "safety.shield.catch_up_accel") v = 1.5;     // <= scaling.max_path_accel
     fields.emplace_back(path, b.integer ? std::to_string(static_cast<long>(v)) : std::to_string(v));
   }
   for (const char* m : {"M", "D", "K"}) fields.emplace_back(std::string("safety.impedance.") + m, "[2.0, 2.0, 2.0]");
@@ -103,6 +104,34 @@ TEST(MethodFields, TheValuesReachTheirMethod) {
       LoadScenario(testing::SourcePath("scenarios/head_on.yaml"), {{"safety.shield.reach_radius", "0.9"}});
   EXPECT_EQ(s.controller.method, control::SafetyMethod::kShield);
   EXPECT_EQ(s.controller.safety.shield.reach_radius, 0.9);
+  const ScenarioConfig c = LoadScenario(testing::SourcePath("scenarios/head_on.yaml"),
+                                        {{"safety.shield.catch_up_rate", "2.5"},
+                                         {"safety.shield.catch_up_joint_fraction", "0.8"},
+                                         {"safety.shield.catch_up_accel", "0.75"}});
+  EXPECT_EQ(c.controller.safety.shield.catch_up.top_rate, 2.5);
+  EXPECT_EQ(c.controller.safety.shield.catch_up.joint_fraction, 0.8);
+  EXPECT_EQ(c.controller.safety.shield.catch_up.accel, 0.75);
+}
+
+// The catch-up brakes ahead of its bound at catch_up_accel: an acceleration
+// the path may not brake at is refused, with both fields named.
+TEST(MethodFields, ACatchUpFasterThanThePathMayBrakeIsRefused) {
+  try {
+    LoadScenario(testing::SourcePath("scenarios/head_on.yaml"), {{"safety.shield.catch_up_accel", "5"}});
+    ADD_FAILURE() << "catch_up_accel 5 > max_path_accel 4 accepted";
+  } catch (const ScenarioError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("catch_up_accel"), std::string::npos) << what;
+    EXPECT_NE(what.find("max_path_accel"), std::string::npos) << what;
+  }
+  for (const char* bad : {"0.5", "nan"}) {
+    EXPECT_THROW(LoadScenario(testing::SourcePath("scenarios/head_on.yaml"), {{"safety.shield.catch_up_rate", bad}}),
+                 ScenarioError)
+        << bad;
+  }
+  EXPECT_THROW(LoadScenario(testing::SourcePath("scenarios/head_on.yaml"),
+                            {{"safety.shield.catch_up_joint_fraction", "1.5"}}),
+               ScenarioError);
 }
 
 }  // namespace

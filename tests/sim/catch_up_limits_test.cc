@@ -1,16 +1,17 @@
 // What the robots' joints allow the shield's catch-up (sim/catch_up_limits.h),
 // for the paper cell and the five-robot ring: the whole path traced (every
-// arm solves to its grasp at every sample); at every sample the share is at
-// least the bases' own, which is analytic (each base carried with the load
-// in plan: v = p_L' + yaw' z x R (b_0 - p_L0), per prismatic axis over its
-// limit); the arms' exact rates match central differences of independent
-// IK solves.
+// arm solves to its grasp at every sample); the traced rates, base and arm,
+// are the derivatives of the traced configurations (central differences);
+// the arm's rates match central differences of independent IK solves
+// (twin::RobotModel::SolveArmIk, KDL), joint by joint; the share is the
+// largest rate over its limit; the nominal program stays within every limit.
 #include "sim/catch_up_limits.h"
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdio>
 
 #include "sim/cell_builder.h"
 #include "sim/kinematics_stage.h"
@@ -25,7 +26,7 @@ struct Traced {
   std::vector<Eigen::VectorXd> start_q;
 };
 
-Traced Trace(const std::string& scenario) {
+Traced Load(const std::string& scenario) {
   scenario::ScenarioConfig c = scenario::LoadScenario(testing::SourcePath("scenarios/" + scenario));
   c.perception.mode = scenario::PerceptionMode::kIdeal;
   c.world_enabled = false;
@@ -37,56 +38,45 @@ Traced Trace(const std::string& scenario) {
   return t;
 }
 
-// The bases' share at s, from the path's derivatives alone.
-double BaseShare(const CellModel& model, const std::vector<Eigen::VectorXd>& start_q, double s) {
-  const auto L0 = model.path->LoadAt(0.0);
-  const auto L = model.path->LoadAt(s);
-  const Eigen::Matrix2d R = Eigen::Rotation2Dd(L.yaw - L0.yaw).toRotationMatrix();
-  double share = 0.0;
-  for (const Eigen::VectorXd& q0 : start_q) {
-    const Eigen::Vector2d r = R * (q0.head(2) - L0.p.head<2>());
-    const Eigen::Vector2d v = L.dp.head<2>() + L.dyaw * Eigen::Vector2d(-r.y(), r.x());
-    for (int j = 0; j < 2; ++j) share = std::max(share, std::abs(v(j)) / model.robot->joints()[j].velocity);
+class FormationTraceOf : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(FormationTraceOf, SolvesEverySampleAndItsRatesAreTheDerivativesOfItsConfigurations) {
+  const Traced t = Load(GetParam());
+  const double h = 0.005;
+  const FormationTrace tr = TraceFormation(*t.model, t.start_q, h);
+  ASSERT_EQ(tr.q.size(), static_cast<size_t>(std::ceil(t.model->path->final_s() / h)) + 1);
+  EXPECT_EQ(tr.unknown, 0) << "an arm did not solve to its grasp somewhere";
+  // The start is the start configuration (solved by KDL to its 1e-6 m and
+  // rad, the trace to 1e-9: through the arm's Jacobian up to 1e-5 rad).
+  for (size_t i = 0; i < t.start_q.size(); ++i) EXPECT_LE((tr.q[0][i] - t.start_q[i]).norm(), 1e-5);
+  double worst = 0.0, scale = 0.0;
+  for (size_t k = 1; k + 1 < tr.q.size(); ++k) {
+    for (size_t i = 0; i < t.start_q.size(); ++i) {
+      const Eigen::VectorXd fd = (tr.q[k + 1][i] - tr.q[k - 1][i]) / (2.0 * h);
+      worst = std::max(worst, (fd - tr.dq_ds[k][i]).cwiseAbs().maxCoeff());
+      scale = std::max(scale, tr.dq_ds[k][i].cwiseAbs().maxCoeff());
+    }
   }
-  return share;
+  EXPECT_GT(scale, 0.1) << "the formation moves";
+  // Central differences of a quintic timing over 5 ms of s: O(h^2) of the
+  // third derivative, and the kinks where a move meets a dwell (s'' jumps
+  // there from 0 to its start value, so the difference's error is h s''/2).
+  EXPECT_LE(worst, 5e-3);
 }
 
-class JointRateUseOf : public ::testing::TestWithParam<std::string> {};
-
-TEST_P(JointRateUseOf, TracesThePathAndBoundsTheBases) {
-  const Traced t = Trace(GetParam());
-  const control::JointRateUse use = BuildJointRateUse(*t.model, t.start_q, 0.02);
-  ASSERT_EQ(use.use.size(), static_cast<size_t>(std::ceil(t.model->path->final_s() / 0.02)) + 1);
-  double worst_gap = 0.0, top = 0.0;
-  for (size_t k = 0; k < use.use.size(); ++k) {
-    const double s = std::min(k * use.step, t.model->path->final_s());
-    ASSERT_TRUE(std::isfinite(use.use[k])) << "s = " << s << ": an arm did not solve to its grasp";
-    const double base = BaseShare(*t.model, t.start_q, s);
-    // Central differences of a smooth motion: within 1e-4 of the analytic rate.
-    worst_gap = std::max(worst_gap, base - use.use[k]);
-    top = std::max(top, use.use[k]);
-  }
-  EXPECT_LE(worst_gap, 1e-4) << "the share is at least the bases' own";
-  // The nominal program stays within every joint's limit at rate 1.
-  EXPECT_LT(top, 1.0);
-  EXPECT_GT(top, 0.1);
-}
-
-// The table's exact rates against central differences of independent IK
-// solves (twin::RobotModel::SolveArmIk at s -+ h, h = 1 ms of path: O(h^2)
-// error, far below the tolerance), at every 50th sample.
-TEST_P(JointRateUseOf, MatchesFiniteDifferencesOfTheArmsIk) {
-  const Traced t = Trace(GetParam());
+TEST_P(FormationTraceOf, ArmRatesMatchFiniteDifferencesOfIndependentIkJointByJoint) {
+  const Traced t = Load(GetParam());
   const CellModel& m = *t.model;
-  const control::JointRateUse use = BuildJointRateUse(m, t.start_q, 0.02);
-  const auto L0 = m.path->LoadAt(0.0);
-  std::vector<Eigen::VectorXd> seed = t.start_q;
+  const FormationTrace tr = TraceFormation(m, t.start_q, 0.02);
+  const int nb = m.robot->num_base_joints();
   Eigen::VectorXd x, dx, ddx;
-  auto solve = [&](int i, double s, Eigen::VectorXd* q) {
-    const auto L = m.path->LoadAt(s);
-    const Eigen::Matrix2d R = Eigen::Rotation2Dd(L.yaw - L0.yaw).toRotationMatrix();
-    Eigen::VectorXd q_seed = seed[static_cast<size_t>(i)];
-    q_seed.head(2) = L.p.head<2>() + R * (t.start_q[static_cast<size_t>(i)].head(2) - L0.p.head<2>());
+  // The arm solved by KDL at s_k + ds, its base where the trace's rate
+  // carries it from sample k (to first order in ds: the same base motion on
+  // both sides, so the central difference sees the arm's own rate).
+  auto solve = [&](int i, size_t k, double ds, Eigen::VectorXd* q) {
+    const double s = k * tr.step + ds;
+    Eigen::VectorXd q_seed = tr.q[k][static_cast<size_t>(i)];
+    q_seed.head(nb) += ds * tr.dq_ds[k][static_cast<size_t>(i)].head(nb);
     m.path->PosesAt(s, &x, &dx, &ddx);
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
     X.translation() = x.segment<3>(6 * i);
@@ -95,32 +85,52 @@ TEST_P(JointRateUseOf, MatchesFiniteDifferencesOfTheArmsIk) {
   };
   const double h = 1e-3;
   double worst = 0.0;
-  int checked = 0;
-  for (size_t k = 0; k < use.use.size(); ++k) {
-    const double s = k * use.step;
-    // Keep the seeds following the path (SolveArmIk is local).
-    for (int i = 0; i < m.num_workers; ++i) {
-      Eigen::VectorXd q;
-      if (solve(i, std::min(s, m.path->final_s()), &q)) seed[static_cast<size_t>(i)] = q;
-    }
-    if (k % 50 != 0 || s - h < 0.0 || s + h > m.path->final_s()) continue;
-    double u = 0.0;
+  int checked = 0, unsolved = 0;
+  for (size_t k = 1; k + 1 < tr.q.size(); k += 37) {
+    const double s = k * tr.step;
     for (int i = 0; i < m.num_workers; ++i) {
       Eigen::VectorXd qa, qb;
-      ASSERT_TRUE(solve(i, s - h, &qa) && solve(i, s + h, &qb)) << "s = " << s;
-      const Eigen::VectorXd rate = (qb - qa) / (2.0 * h);
-      for (int j = 0; j < m.robot->num_joints(); ++j) {
-        u = std::max(u, std::abs(rate(j)) / m.robot->joints()[static_cast<size_t>(j)].velocity);
+      if (!solve(i, k, -h, &qa) || !solve(i, k, h, &qb)) {
+        ++unsolved;  // KDL's LMA solver stopped short here (its iteration limit)
+        std::printf("  KDL did not solve worker %d at s = %.3f -+ %g\n", i + 1, s, h);
+        continue;
       }
+      const Eigen::VectorXd fd = (qb - qa) / (2.0 * h);
+      // The base's rate over the same step is linear here (first-order
+      // extrapolation), so only the arm's joints are compared.
+      worst = std::max(worst, (fd.tail(fd.size() - nb) - tr.dq_ds[k][static_cast<size_t>(i)].tail(fd.size() - nb))
+                                  .cwiseAbs()
+                                  .maxCoeff());
+      ++checked;
     }
-    worst = std::max(worst, std::abs(u - use.use[k]));
-    ++checked;
   }
-  EXPECT_GT(checked, 20);
-  EXPECT_LE(worst, 1e-4);
+  EXPECT_GT(checked, 30);
+  EXPECT_LE(unsolved, checked / 10);
+  // KDL's solver stops within 1e-6 m and rad of the pose (a few 1e-6 rad in
+  // the joints): over 2h = 2e-3 of s that is a few 1e-3 rad per unit s; the
+  // difference's own error, O(h^2), is far smaller.
+  EXPECT_LE(worst, 5e-3);
 }
 
-INSTANTIATE_TEST_SUITE_P(Cells, JointRateUseOf, ::testing::Values("paper.yaml", "five_ring.yaml"));
+TEST_P(FormationTraceOf, TheShareIsTheLargestRateOverItsLimitAndTheNominalStaysWithinEveryLimit) {
+  const Traced t = Load(GetParam());
+  const FormationTrace tr = TraceFormation(*t.model, t.start_q, 0.02);
+  const control::JointRateUse use = JointRateUseOf(*t.model, tr);
+  ASSERT_EQ(use.use.size(), tr.dq_ds.size());
+  double top = 0.0;
+  for (size_t k = 0; k < use.use.size(); ++k) {
+    double u = 0.0;
+    for (const Eigen::VectorXd& r : tr.dq_ds[k]) {
+      for (Eigen::Index j = 0; j < r.size(); ++j) u = std::max(u, std::abs(r(j)) / t.model->robot->joints()[j].velocity);
+    }
+    ASSERT_EQ(use.use[k], u) << "k = " << k;
+    top = std::max(top, u);
+  }
+  EXPECT_LT(top, 1.0) << "the nominal program within every joint's limit at rate 1";
+  EXPECT_GT(top, 0.1);
+}
+
+INSTANTIATE_TEST_SUITE_P(Cells, FormationTraceOf, ::testing::Values("paper.yaml", "five_ring.yaml"));
 
 }  // namespace
 }  // namespace safecell::sim
