@@ -128,7 +128,7 @@ control::JointRateUse JointRateUseOf(const CellModel& model, const FormationTrac
   control::JointRateUse out;
   out.step = trace.step;
   const auto& joints = model.robot->joints();
-  out.use.assign(trace.dq_ds.size(), std::numeric_limits<double>::infinity());
+  out.use.resize(trace.dq_ds.size());
   for (size_t k = 0; k < trace.dq_ds.size(); ++k) {
     double u = 0.0;
     for (const Eigen::VectorXd& rate : trace.dq_ds[k]) {
@@ -138,7 +138,7 @@ control::JointRateUse JointRateUseOf(const CellModel& model, const FormationTrac
       }
       for (Eigen::Index j = 0; j < rate.size(); ++j) u = std::max(u, std::abs(rate(j)) / joints[static_cast<size_t>(j)].velocity);
     }
-    out.use[k] = std::isfinite(u) ? u : std::numeric_limits<double>::infinity();
+    out.use[k] = u;  // +inf where a robot was not solved
   }
   return out;
 }
